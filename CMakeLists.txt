@@ -1,0 +1,32 @@
+# halfway: a Vulkan forward renderer for Blinn-Phong vs Phong and gamma-correct lighting.
+cmake_minimum_required(VERSION 3.25)
+project(halfway LANGUAGES CXX C VERSION 0.1.0)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE RelWithDebInfo CACHE STRING "" FORCE)
+endif()
+# Designated initializers leave defaulted fields out on purpose (Vulkan structs especially).
+add_compile_options(-Wall -Wextra -Werror -Wno-missing-field-initializers)
+
+find_package(Vulkan REQUIRED)
+find_package(glm CONFIG REQUIRED)
+find_package(nlohmann_json CONFIG REQUIRED)
+find_package(OpenEXR CONFIG REQUIRED)
+find_package(CLI11 CONFIG REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(STB REQUIRED IMPORTED_TARGET stb)
+find_program(GLSLANG_VALIDATOR glslangValidator REQUIRED)
+find_program(SPIRV_VAL spirv-val REQUIRED)
+
+include(cmake/Shaders.cmake)
+add_subdirectory(shaders)
+add_subdirectory(src)
+
+include(CTest)
+if(BUILD_TESTING)
+  add_subdirectory(tests)
+endif()

@@ -1,0 +1,58 @@
+#version 460
+// The forward pass's shading: contract §3 per pixel through shading.h, variants chosen by
+// specialization constants so each pipeline carries only the work its objects need.
+#extension GL_GOOGLE_include_directive : require
+#include "gpu_layout.h"
+
+layout(constant_id = HW_SPEC_SPECULAR_MODEL) const int kModel = 1;
+layout(constant_id = HW_SPEC_LIGHT_COUNT) const int kLightCount = 1;
+layout(constant_id = HW_SPEC_ATTENUATION) const int kAttenuation = 2;
+layout(constant_id = HW_SPEC_ENCODE) const int kEncode = 0;
+layout(constant_id = HW_SPEC_TRANSFER) const int kTransfer = 0;
+layout(constant_id = HW_SPEC_TEXTURE) const int kTexture = 0;
+layout(constant_id = HW_SPEC_WRITE_LINEAR) const bool kWriteLinear = false;
+
+layout(set = HW_SET_FRAME, binding = HW_BINDING_FRAME, std140) uniform Frame { GpuFrame frame; };
+layout(set = HW_SET_FRAME, binding = HW_BINDING_OBJECTS, std430) readonly buffer Objects {
+    GpuObject objects[];
+};
+layout(set = HW_SET_TEXTURE, binding = HW_BINDING_TEXTURE) uniform sampler2D albedoTexture;
+
+layout(location = 0) in vec3 inPosition;
+layout(location = 1) in vec2 inUv;
+layout(location = 2) flat in int inObject;
+
+layout(location = 0) out vec4 outDisplay; // what the display attachment stores (§4)
+layout(location = 1) out vec4 outLinear;  // float32 radiance, for --exr
+
+void main() {
+    GpuObject object = objects[inObject];
+    vec3 albedo = object.albedo.rgb;
+    if (kTexture != kTextureNone) {
+        vec3 texel = texture(albedoTexture, inUv).rgb;
+        if (kTexture == kTextureShaderDecode)
+            texel = pow(texel, vec3(kShaderDecodeGamma));
+        albedo *= texel;
+    }
+    vec3 N = object.normal.xyz;
+    vec3 V = normalize(-inPosition);
+    vec3 specularColor = object.params.z > 0.5 ? albedo : object.specular.rgb;
+
+    vec3 radiance = object.albedo.w * albedo;
+    for (int i = 0; i < kLightCount; ++i) {
+        radiance += lightRadiance(kModel, kAttenuation, N, V,
+                                  frame.lights[i].position.xyz - inPosition,
+                                  object.heights[i / 4][i % 4], frame.lights[i].color.rgb, albedo,
+                                  specularColor, object.specular.w, frame.params.x);
+    }
+
+    if (kWriteLinear)
+        outLinear = vec4(radiance, 1.0);
+    vec3 display = radiance;
+    if (kEncode == kEncodeShader) {
+        float g = frame.params.y;
+        display = vec3(encodeTransfer(kTransfer, radiance.r, g), encodeTransfer(kTransfer, radiance.g, g),
+                       encodeTransfer(kTransfer, radiance.b, g));
+    }
+    outDisplay = vec4(display, 1.0);
+}

@@ -1,0 +1,49 @@
+// The GPU data layouts shared by the shaders and the C++ renderer: vec4/mat4 members only, so
+// std140 and std430 place them exactly as C++ does (checked by static_assert below).
+#ifndef HALFWAY_GPU_LAYOUT_H
+#define HALFWAY_GPU_LAYOUT_H
+
+#include "shading.h"
+
+#ifdef __cplusplus
+#include <glm/glm.hpp>
+namespace halfway::gpu {
+using vec4 = glm::vec4;
+using mat4 = glm::mat4;
+#endif
+
+// All positions are camera-relative (computed in double on the CPU), so a scene far from the
+// origin keeps float precision.
+struct GpuLight {
+    vec4 position; // xyz camera-relative
+    vec4 color;    // rgb linear
+};
+
+// Uniform block, one per frame.
+struct GpuFrame {
+    mat4 viewProjection; // camera-relative world → clip (Vulkan depth 0..1, y down)
+    vec4 background;     // rgb linear
+    vec4 params;         // x: min_light_distance, y: gamma_value (power transfer)
+    GpuLight lights[HW_MAX_LIGHTS];
+};
+
+// Storage buffer entry, one per quad; the draw's firstInstance indexes it.
+struct GpuObject {
+    vec4 center;   // xyz camera-relative
+    vec4 axisU;    // xyz: tangent · size.x / 2
+    vec4 axisV;    // xyz: (n × t) · size.y / 2
+    vec4 normal;   // xyz: unit n
+    vec4 albedo;   // rgb: albedo, w: ambient
+    vec4 specular; // rgb: specular colour (or albedo when w of params is 1), w: shininess
+    vec4 params;   // xy: uv_repeat, z: 1 when the specular is tinted by the albedo
+    vec4 heights[HW_MAX_LIGHTS / 4]; // light i's height over the plane: heights[i/4][i%4]
+};
+
+#ifdef __cplusplus
+static_assert(sizeof(GpuLight) == 32);
+static_assert(sizeof(GpuFrame) == 64 + 16 + 16 + 32 * HW_MAX_LIGHTS);
+static_assert(sizeof(GpuObject) == 7 * 16 + 4 * HW_MAX_LIGHTS);
+} // namespace halfway::gpu
+#endif
+
+#endif

@@ -1,0 +1,140 @@
+// The one description of halfway's shading model and display encoding (docs/shading.md):
+// compiled as GLSL (float) by the shaders and as C++ (double) by the CPU reference, so the
+// two cannot drift. Only the common subset of GLSL and C++/GLM may appear below.
+#ifndef HALFWAY_SHADING_H
+#define HALFWAY_SHADING_H
+
+#ifdef __cplusplus
+#include <glm/glm.hpp>
+namespace halfway::shading {
+using real = double;
+using vec3 = glm::dvec3;
+using glm::clamp;
+using glm::dot;
+using glm::inversesqrt;
+using glm::length;
+using glm::max;
+using glm::min;
+using glm::pow;
+#define HW_FN inline
+#define HW_CONST inline constexpr
+#else
+#define real float
+#define HW_FN
+#define HW_CONST const
+#endif
+
+// Layout numbers: these appear in GLSL layout() qualifiers, hence macros.
+#define HW_SPEC_SPECULAR_MODEL 0 // kSpecular*
+#define HW_SPEC_LIGHT_COUNT 1    // 0..kMaxLights: the light loop's bound, unrolled
+#define HW_SPEC_ATTENUATION 2    // kAttenuation*
+#define HW_SPEC_ENCODE 3         // kEncode*: what the fragment shader writes to location 0
+#define HW_SPEC_TRANSFER 4       // kTransfer*: the curve of kEncodeShader and the compute pass
+#define HW_SPEC_TEXTURE 5        // kTexture*: where the albedo comes from
+#define HW_SPEC_WRITE_LINEAR 6   // bool: also write float32 radiance to location 1 (for --exr)
+
+#define HW_SET_FRAME 0
+#define HW_BINDING_FRAME 0   // uniform GpuFrame
+#define HW_BINDING_OBJECTS 1 // readonly buffer GpuObject[]
+#define HW_SET_TEXTURE 1
+#define HW_BINDING_TEXTURE 0 // sampler2D of a textured object
+
+#define HW_MAX_LIGHTS 64
+#define HW_MAX_OBJECTS 256
+
+HW_CONST int kSpecularPhong = 0;
+HW_CONST int kSpecularBlinnPhong = 1;
+
+HW_CONST int kAttenuationNone = 0;
+HW_CONST int kAttenuationInverse = 1;
+HW_CONST int kAttenuationInverseSquare = 2;
+
+HW_CONST int kEncodeNone = 0;   // linear radiance (off, srgb attachment, compute intermediate)
+HW_CONST int kEncodeShader = 1; // the fragment shader applies the transfer curve
+
+HW_CONST int kTransferSrgb = 0;  // IEC 61966-2-1
+HW_CONST int kTransferPower = 1; // x^(1/G)
+
+HW_CONST int kTextureNone = 0;   // constant albedo: no sampler at all
+HW_CONST int kTextureSample = 1; // sampled value is linear (sRGB format decoded it, or linear data)
+HW_CONST int kTextureShaderDecode = 2; // UNORM sRGB data: pow(filtered, 2.2) after filtering
+
+HW_CONST real kShaderDecodeGamma = real(2.2);
+
+// Light fall-off at distance d (contract §3): d' = max(d, minDistance).
+HW_FN real attenuationFactor(int mode, real d, real minDistance) {
+    real dd = max(d, minDistance);
+    if (mode == kAttenuationInverse) return real(1) / dd;
+    if (mode == kAttenuationInverseSquare) return real(1) / (dd * dd);
+    return real(1);
+}
+
+// x^e for x >= 0 with x^0 = 1 everywhere: GLSL leaves pow(0, y) undefined for y <= 0 and
+// lavapipe returns 0 for pow(0, 0), so both ends are handled before pow.
+HW_FN real powSafe(real x, real e) {
+    if (e == real(0)) return real(1);
+    if (x <= real(0)) return real(0);
+    return pow(x, e);
+}
+
+// The specular factor of one light. nl = N·L; L and V are unit vectors.
+HW_FN real specularFactor(int model, vec3 N, vec3 L, vec3 V, real nl, real shininess) {
+    if (model == kSpecularPhong) {
+        vec3 R = real(2) * nl * N - L;
+        return powSafe(max(dot(V, R), real(0)), shininess);
+    }
+    // H = normalize(L + V). L = -V has no halfway vector; it only happens for lights behind
+    // the surface, which never reach here, but a zero vector must not become NaN.
+    vec3 h = L + V;
+    real len2 = dot(h, h);
+    if (len2 <= real(1e-12)) return real(0);
+    vec3 H = h * inversesqrt(len2);
+    return powSafe(max(dot(N, H), real(0)), shininess);
+}
+
+// One light's radiance at a surface point (contract §3). toLight = light − P and
+// height = n·(light − quad centre), the light's height over the quad's plane, so that N·L is
+// exact on the plane and a light in or under the plane lights nothing.
+HW_FN vec3 lightRadiance(int model, int attenuationMode, vec3 N, vec3 V, vec3 toLight, real height,
+                         vec3 lightColor, vec3 albedo, vec3 specularColor, real shininess,
+                         real minDistance) {
+    if (height <= real(0)) return vec3(0);
+    real d = length(toLight);
+    real nl = height / max(d, height); // ≤ 1 even where rounding makes d < h
+    vec3 L = d > real(0) ? toLight / d : N;
+    real att = attenuationFactor(attenuationMode, d, minDistance);
+    real spec = specularFactor(model, N, L, V, nl, shininess);
+    return lightColor * att * (albedo * nl + specularColor * spec);
+}
+
+// A linear channel clamped to [0, 1] for display, NaN → 0, +Inf → 1.
+HW_FN real saturateDisplay(real x) {
+    return x > real(0) ? min(x, real(1)) : real(0);
+}
+
+HW_FN real srgbEncode(real x) {
+    return x <= real(0.0031308) ? real(12.92) * x
+                                : real(1.055) * pow(x, real(1) / real(2.4)) - real(0.055);
+}
+
+HW_FN real srgbDecode(real c) {
+    return c <= real(0.04045) ? c / real(12.92) : pow((c + real(0.055)) / real(1.055), real(2.4));
+}
+
+// The display value in [0, 1] of a linear channel under a transfer curve (contract §4);
+// the code is round(255 · this).
+HW_FN real encodeTransfer(int transfer, real x, real gammaValue) {
+    real s = saturateDisplay(x);
+    if (transfer == kTransferPower) return s > real(0) ? pow(s, real(1) / gammaValue) : real(0);
+    return srgbEncode(s);
+}
+
+#ifdef __cplusplus
+} // namespace halfway::shading
+#undef HW_FN
+#undef HW_CONST
+#else
+#undef real
+#endif
+
+#endif

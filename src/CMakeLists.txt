@@ -1,0 +1,12 @@
+# One library per module; a module links only what is below it, so the direction is enforced:
+#   base  ←  scene, image  ←  reference           (no Vulkan)
+#   base  ←  shader (SPIR-V, no Vulkan)  ←  vk  ←  render (+ scene, image)  ←  app
+add_subdirectory(base)
+add_subdirectory(shading)
+add_subdirectory(scene)
+add_subdirectory(image)
+add_subdirectory(reference)
+add_subdirectory(shader)
+add_subdirectory(vk)
+add_subdirectory(render)
+add_subdirectory(app)

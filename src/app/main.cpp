@@ -1,0 +1,44 @@
+// halfway's entry point: parses the command line, runs one subcommand, and maps every error to
+// the documented exit code with a one-line "halfway: ..." message.
+#include <cstdio>
+#include <exception>
+
+#include <vulkan/vulkan_raii.hpp>
+
+#include "app/commands.h"
+#include "base/error.h"
+
+int main(int argc, char** argv) {
+    using halfway::ExitCode;
+    CLI::App app{"halfway: Blinn-Phong vs Phong and gamma-correct lighting, rendered with Vulkan",
+                 "halfway"};
+    app.require_subcommand(1);
+    app.set_help_all_flag("--help-all", "Every subcommand's options");
+    halfway::app::Action action;
+    halfway::app::addRenderCommand(app, action);
+    halfway::app::addDevicesCommand(app, action);
+    try {
+        app.parse(argc, argv);
+    } catch (const CLI::CallForHelp& e) {
+        return app.exit(e);
+    } catch (const CLI::CallForAllHelp& e) {
+        return app.exit(e);
+    } catch (const CLI::ParseError& e) {
+        std::fprintf(stderr, "halfway: %s (see `halfway --help`)\n", e.what());
+        return int(ExitCode::BadInput);
+    }
+    try {
+        return action();
+    } catch (const halfway::Error& e) {
+        std::fprintf(stderr, "halfway: %s\n", e.what());
+        return int(e.code());
+    } catch (const vk::SystemError& e) {
+        // Vulkan-Hpp names the failing call, e.g. "vk::Device::createImage:
+        // ErrorOutOfDeviceMemory".
+        std::fprintf(stderr, "halfway: Vulkan call failed: %s\n", e.what());
+        return int(ExitCode::Internal);
+    } catch (const std::exception& e) {
+        std::fprintf(stderr, "halfway: internal error: %s\n", e.what());
+        return int(ExitCode::Internal);
+    }
+}

@@ -1,0 +1,46 @@
+// Error figures of a device image against the CPU reference (halfway compare, tests, bench).
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <string>
+
+#include "image/image.h"
+#include "reference/reference.h"
+
+namespace halfway::reference {
+
+// The contract's §3 tolerances; compare's options may change them.
+struct Tolerances {
+    double relativeP999 = 2e-3;  // linear radiance, 99.9th percentile
+    double relativeMax = 2e-2;   // linear radiance, worst pixel
+    double relativeFloor = 1e-4; // relative to max(|r|, this)
+    int codeMax = 1;             // display codes
+};
+
+struct ErrorFigures {
+    std::array<double, 3> relativeMax{};  // per channel, over compared pixels
+    std::array<double, 3> relativeP999{}; // per channel
+    int codeMax = 0;                      // display code error, worst
+    double codeMean = 0;
+    double shareOverOneCode = 0;  // share of compared pixels off by more than one code
+    double psnr = 0;              // dB of the display image, capped at 100
+    std::int64_t nonFinite = 0;   // non-finite values in the device's linear image (all pixels)
+    int worstX = -1, worstY = -1; // pixel of the worst relative radiance error
+    std::int64_t compared = 0;
+    std::int64_t excluded = 0; // edge (and cut-off) pixels left out
+    bool within(const Tolerances&) const;
+    std::string json() const; // one JSON object
+};
+
+// linear: the device's float32 radiance (RGBA); display: its 8-bit image (RGBA). Where ref
+// has an envelope (Options::uvSlackTexels), a channel's error is its distance outside
+// [low, high] in radiance and outside [code(low), code(high)] in display codes, code() being
+// encodeCode under `output` — the encoding of refDisplay, required then. The PSNR is always
+// against refDisplay's exact codes.
+ErrorFigures compareImages(const Result& ref, const image::Image8& refDisplay,
+                           const image::ImageF& linear, const image::Image8& display,
+                           const Tolerances& tolerances,
+                           const scene::ResolvedOutput* output = nullptr);
+
+} // namespace halfway::reference

@@ -1,0 +1,425 @@
+// The CPU reference renderer: every pixel of contract §3 and the encodings of §4, in double.
+#include "reference/reference.h"
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <map>
+#include <optional>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "base/error.h"
+#include "shading.h"
+
+namespace halfway::reference {
+namespace {
+
+using glm::dvec2;
+using glm::dvec3;
+
+int specularModel(scene::SpecularModel model) {
+    return model == scene::SpecularModel::Phong ? shading::kSpecularPhong
+                                                : shading::kSpecularBlinnPhong;
+}
+
+int attenuationMode(scene::Attenuation attenuation) {
+    switch (attenuation) {
+    case scene::Attenuation::None:
+        return shading::kAttenuationNone;
+    case scene::Attenuation::Inverse:
+        return shading::kAttenuationInverse;
+    case scene::Attenuation::InverseSquare:
+        return shading::kAttenuationInverseSquare;
+    }
+    return shading::kAttenuationInverseSquare;
+}
+
+int transferCurve(scene::Transfer transfer) {
+    return transfer == scene::Transfer::Power ? shading::kTransferPower : shading::kTransferSrgb;
+}
+
+// Texel index of coordinate x (in texels) under wrap mode repeat.
+int wrap(double x, int size) {
+    auto k = static_cast<long long>(std::floor(x)) % size;
+    return static_cast<int>(k < 0 ? k + size : k);
+}
+
+// A texture as the device's sampler sees it: no mipmaps, wrap repeat, §4's decode.
+struct Sampler {
+    const image::TextureData* data = nullptr;
+    bool nearest = false;
+    const std::array<double, 256>* decodeTable = nullptr; // hardware: decode texels, then filter
+    bool powAfterFilter = false;                          // shader: filter, then x^2.2
+    double subTexelSteps = 0;   // 2^subTexelBits: bilinear weights on that grid; 0 exact
+    double filteredQuantum = 0; // envelope: ± this on the filtered value of UNORM 8-bit texels
+};
+
+dvec3 texel(const Sampler& sampler, int x, int y) {
+    const image::TextureData& data = *sampler.data;
+    std::size_t i = 4 * (static_cast<std::size_t>(y) * data.width + x);
+    if (data.isFloat()) return {data.rgbaF[i], data.rgbaF[i + 1], data.rgbaF[i + 2]};
+    const std::uint8_t* code = &data.rgba8[i];
+    if (sampler.decodeTable) {
+        const auto& table = *sampler.decodeTable;
+        return {table[code[0]], table[code[1]], table[code[2]]};
+    }
+    return dvec3(code[0], code[1], code[2]) / 255.0;
+}
+
+// Vulkan's texel conventions: texel x covers [x, x+1)/width, its centre is (x+0.5)/width,
+// and v = 0 is row 0 of the data.
+// `widen` is added to the filtered value before any decode: the envelope's allowance for a
+// device that filters 8-bit UNORM texels in 8-bit fixed point.
+dvec3 sample(const Sampler& sampler, dvec2 uv, double widen = 0) {
+    const int w = sampler.data->width, h = sampler.data->height;
+    const double x = uv.x * w, y = uv.y * h;
+    dvec3 value;
+    if (sampler.nearest) {
+        value = texel(sampler, wrap(x, w), wrap(y, h));
+    } else {
+        const double x0 = std::floor(x - 0.5), y0 = std::floor(y - 0.5);
+        double alpha = x - 0.5 - x0, beta = y - 0.5 - y0;
+        if (sampler.subTexelSteps > 0) {
+            // A weight rounded to 1 moves the sample onto the next texel, as on a device.
+            alpha = std::round(alpha * sampler.subTexelSteps) / sampler.subTexelSteps;
+            beta = std::round(beta * sampler.subTexelSteps) / sampler.subTexelSteps;
+        }
+        const int xa = wrap(x0, w), xb = wrap(x0 + 1, w);
+        const int ya = wrap(y0, h), yb = wrap(y0 + 1, h);
+        value =
+            (1 - beta) * ((1 - alpha) * texel(sampler, xa, ya) + alpha * texel(sampler, xb, ya)) +
+            beta * ((1 - alpha) * texel(sampler, xa, yb) + alpha * texel(sampler, xb, yb));
+    }
+    value = glm::max(value + widen, dvec3(0));
+    if (sampler.powAfterFilter) value = glm::pow(value, dvec3(shading::kShaderDecodeGamma));
+    return value;
+}
+
+// Textures loaded once per render; map nodes keep their address, so samplers may point in.
+class TextureCache {
+  public:
+    const image::TextureData& get(const scene::Texture& texture) {
+        const bool builtin = !texture.builtin.empty();
+        const std::string key =
+            builtin ? "builtin:" + texture.builtin : "file:" + texture.file.string();
+        auto it = textures_.find(key);
+        if (it == textures_.end()) {
+            image::TextureData data =
+                builtin ? image::builtinTexture(texture.builtin) : image::loadTexture(texture.file);
+            it = textures_.emplace(key, std::move(data)).first;
+        }
+        return it->second;
+    }
+
+  private:
+    std::map<std::string, image::TextureData> textures_;
+};
+
+Sampler makeSampler(const scene::Texture& texture, const image::TextureData& data,
+                    const Options& options) {
+    Sampler sampler{.data = &data,
+                    .nearest = texture.filter == scene::TextureFilter::Nearest,
+                    .subTexelSteps =
+                        options.subTexelBits > 0 ? std::ldexp(1.0, options.subTexelBits) : 0.0};
+    const bool srgb8 = !data.isFloat() && texture.encoding == scene::TextureEncoding::Srgb;
+    if (srgb8 && options.output.textureDecode == scene::TextureDecode::Hardware)
+        sampler.decodeTable = &options.srgbDecode;
+    if (srgb8 && options.output.textureDecode == scene::TextureDecode::Shader)
+        sampler.powAfterFilter = true;
+    if (!data.isFloat() && !sampler.decodeTable)
+        sampler.filteredQuantum = options.filteredUnormSlack;
+    return sampler;
+}
+
+struct Light {
+    dvec3 position; // camera-relative
+    dvec3 color;
+};
+
+// A quad in camera-relative coordinates, with what shading its pixels needs.
+struct Object {
+    const scene::Quad* quad = nullptr;
+    dvec3 center, normal, tangent, bitangent;
+    bool frontFacing = false;
+    bool cutOff = false;              // Phong with shininess < 1: V·R's sign is an edge
+    std::vector<double> lightHeights; // n·(light − centre) per light
+    std::optional<Sampler> sampler;
+};
+
+// Bits of the per-pixel V·R sign mask, one per light.
+constexpr std::size_t kSignBits = 64;
+static_assert(scene::kMaxLights <= kSignBits);
+
+struct Hit {
+    int object = -1;
+    dvec3 point; // camera-relative
+    double a = 0, b = 0;
+};
+
+// The sign of Phong's V·R as lightRadiance forms R; for the cut-off mask only.
+bool reflectsTowardViewer(dvec3 n, dvec3 v, dvec3 toLight, double height) {
+    if (height <= 0) return false;
+    const double d = glm::length(toLight);
+    const double nl = height / std::max(d, height);
+    const dvec3 l = d > 0 ? toLight / d : n;
+    return glm::dot(v, 2 * nl * n - l) > 0;
+}
+
+class Tracer {
+  public:
+    Tracer(const scene::Scene& scene, const Options& options) : scene_(scene) {
+        const dvec3 origin = scene.camera.position;
+        for (const scene::Light& light : scene.lights)
+            lights_.push_back({light.position - origin, light.color});
+        objects_.reserve(scene.objects.size());
+        for (const scene::Quad& quad : scene.objects) {
+            Object& o = objects_.emplace_back();
+            o.quad = &quad;
+            o.center = quad.center - origin;
+            o.normal = quad.normal;
+            o.tangent = quad.tangent;
+            o.bitangent = glm::cross(quad.normal, quad.tangent);
+            // One-sided and planar: the sign of n·(camera − P) is that of n·(camera − centre).
+            o.frontFacing = glm::dot(o.normal, -o.center) > 0;
+            const scene::Specular& specular = quad.material.specular;
+            o.cutOff = specular.model == scene::SpecularModel::Phong && specular.shininess < 1;
+            for (const Light& light : lights_)
+                o.lightHeights.push_back(glm::dot(o.normal, light.position - o.center));
+            if (quad.material.texture) {
+                const scene::Texture& texture = *quad.material.texture;
+                o.sampler = makeSampler(texture, textures_.get(texture), options);
+            }
+        }
+    }
+
+    // The nearest front-facing hit with view depth in [near, far]; ties keep the lower index.
+    Hit trace(dvec3 dir) const {
+        Hit best;
+        double bestDepth = INFINITY;
+        for (std::size_t k = 0; k < objects_.size(); ++k) {
+            const Object& o = objects_[k];
+            const double facing = glm::dot(o.normal, dir);
+            if (!o.frontFacing || !(facing < 0)) continue;
+            // dir·f = 1, so the ray parameter is the view depth.
+            const double depth = glm::dot(o.normal, o.center) / facing;
+            if (depth < scene_.camera.near || depth > scene_.camera.far || depth >= bestDepth)
+                continue;
+            const dvec3 point = depth * dir;
+            const dvec3 local = point - o.center;
+            const double a = glm::dot(local, o.tangent), b = glm::dot(local, o.bitangent);
+            const dvec2 half = o.quad->size / 2.0;
+            if (std::abs(a) > half.x || std::abs(b) > half.y) continue;
+            best = {static_cast<int>(k), point, a, b};
+            bestDepth = depth;
+        }
+        return best;
+    }
+
+    struct Shaded {
+        dvec3 radiance, low, high;
+    };
+
+    // Radiance at a hit, and its per-channel range over the texture sample positions offset by
+    // {−s, 0, +s}² texels, s = slackTexels (low = high = radiance without texture or slack).
+    Shaded shade(const Hit& hit, double slackTexels) const {
+        const Object& o = objects_[hit.object];
+        const dvec3 base = o.quad->material.albedo;
+        if (!o.sampler) {
+            const dvec3 r = radiance(hit, base);
+            return {r, r, r};
+        }
+        const dvec2 size = o.quad->size, repeat = o.quad->uvRepeat;
+        const dvec2 uv{(hit.a / size.x + 0.5) * repeat.x, (hit.b / size.y + 0.5) * repeat.y};
+        const dvec3 albedo = base * sample(*o.sampler, uv);
+        const dvec3 r = radiance(hit, albedo);
+        if (!(slackTexels > 0)) return {r, r, r};
+        const dvec2 step =
+            slackTexels / dvec2(o.sampler->data->width, o.sampler->data->height); // in uv
+        dvec3 low = albedo, high = albedo;
+        const double q = o.sampler->filteredQuantum;
+        for (int j = -1; j <= 1; ++j) {
+            for (int i = -1; i <= 1; ++i) {
+                const dvec2 at = uv + dvec2(i, j) * step;
+                low = glm::min(low, base * sample(*o.sampler, at, -q));
+                high = glm::max(high, base * sample(*o.sampler, at, q));
+            }
+        }
+        // For a fixed hit, channel c of the radiance is k·albedo[c] + m with k ≥ 0: ambient,
+        // N·L, attenuation, the specular factor and the light colours are all non-negative,
+        // and a specular colour "albedo" only adds such a term. So the extreme albedos give
+        // the extreme radiances, and shading those two is the envelope over all nine.
+        return {r, radiance(hit, low), radiance(hit, high)};
+    }
+
+    // The radiance at a hit for a given albedo.
+    dvec3 radiance(const Hit& hit, dvec3 albedo) const {
+        const Object& o = objects_[hit.object];
+        const scene::Material& material = o.quad->material;
+        const scene::Specular& specular = material.specular;
+        const dvec3 specularColor = specular.fromAlbedo ? albedo : specular.color;
+        const dvec3 v = glm::normalize(-hit.point);
+        const int model = specularModel(specular.model);
+        const int attenuation = attenuationMode(scene_.attenuation);
+        dvec3 radiance = material.ambient * albedo;
+        for (std::size_t i = 0; i < lights_.size(); ++i)
+            radiance += shading::lightRadiance(model, attenuation, o.normal, v,
+                                               lights_[i].position - hit.point, o.lightHeights[i],
+                                               lights_[i].color, albedo, specularColor,
+                                               specular.shininess, scene_.minLightDistance);
+        return radiance;
+    }
+
+    // Bit i set where V·R > 0 for light i; 0 unless the object has Phong's cut-off.
+    std::uint64_t cutOffSigns(const Hit& hit) const {
+        const Object& o = objects_[hit.object];
+        std::uint64_t signs = 0;
+        if (!o.cutOff) return signs;
+        const dvec3 v = glm::normalize(-hit.point);
+        for (std::size_t i = 0; i < lights_.size() && i < kSignBits; ++i)
+            if (reflectsTowardViewer(o.normal, v, lights_[i].position - hit.point,
+                                     o.lightHeights[i]))
+                signs |= std::uint64_t{1} << i;
+        return signs;
+    }
+
+  private:
+    const scene::Scene& scene_;
+    TextureCache textures_;
+    std::vector<Light> lights_;
+    std::vector<Object> objects_;
+};
+
+// Marks pixels whose 3×3 neighbourhood (clamped) holds another object, or for cut-off objects
+// another sign pattern of V·R.
+void markEdges(Result& result, const std::vector<std::uint64_t>& cutOffSigns) {
+    const int w = result.width, h = result.height;
+    for (int y = 0; y < h; ++y) {
+        for (int x = 0; x < w; ++x) {
+            const std::size_t p = static_cast<std::size_t>(y) * w + x;
+            bool edge = false;
+            for (int ny = std::max(y - 1, 0); ny <= std::min(y + 1, h - 1) && !edge; ++ny) {
+                for (int nx = std::max(x - 1, 0); nx <= std::min(x + 1, w - 1); ++nx) {
+                    const std::size_t q = static_cast<std::size_t>(ny) * w + nx;
+                    if (result.hit[q] != result.hit[p] || cutOffSigns[q] != cutOffSigns[p]) {
+                        edge = true;
+                        break;
+                    }
+                }
+            }
+            result.edge[p] = edge;
+        }
+    }
+}
+
+// The display value in [0, 1] of a linear channel under the output's encoding.
+double displayValue(double linear, const scene::ResolvedOutput& output) {
+    switch (output.gamma) {
+    case scene::GammaMode::Off:
+        return shading::saturateDisplay(linear);
+    case scene::GammaMode::Srgb:
+        return shading::srgbEncode(shading::saturateDisplay(linear));
+    case scene::GammaMode::Shader:
+    case scene::GammaMode::Compute:
+        // With the rgba8 intermediate the device quantizes before the compute pass encodes;
+        // the caller applies that to `linear` first.
+        return shading::encodeTransfer(transferCurve(output.transfer), linear, output.gammaValue);
+    }
+    return 0;
+}
+
+} // namespace
+
+std::array<double, 256> Options::exactSrgbDecodeTable() {
+    std::array<double, 256> table{};
+    for (int c = 0; c < 256; ++c)
+        table[c] = shading::srgbDecode(c / 255.0);
+    return table;
+}
+
+Result render(const scene::Scene& scene, const Options& options) {
+    if (options.width < 1 || options.height < 1)
+        throw Error(ExitCode::Internal, "reference: image size must be at least 1×1");
+    if (!(options.uvSlackTexels >= 0) || !std::isfinite(options.uvSlackTexels))
+        throw Error(ExitCode::Internal, "reference: uvSlackTexels must be finite and ≥ 0");
+    if (options.subTexelBits < 0 || options.subTexelBits > 30)
+        throw Error(ExitCode::Internal, "reference: subTexelBits must be in 0..30");
+    const int w = options.width, h = options.height;
+    const Tracer tracer(scene, options);
+    const scene::CameraFrame frame = scene::cameraFrame(scene.camera);
+    const double t = std::tan(glm::radians(scene.camera.fovY) / 2);
+    const double aspect = static_cast<double>(w) / h;
+
+    Result result;
+    result.width = w;
+    result.height = h;
+    const std::size_t pixels = static_cast<std::size_t>(w) * h;
+    result.radiance.resize(3 * pixels);
+    result.hit.resize(pixels);
+    result.edge.resize(pixels);
+    const bool envelope = options.uvSlackTexels > 0;
+    if (envelope) {
+        result.radianceLow.resize(3 * pixels);
+        result.radianceHigh.resize(3 * pixels);
+    }
+    std::vector<std::uint64_t> cutOffSigns(pixels, 0);
+
+    auto renderRow = [&](int y) {
+        const double ndcY = 1 - 2 * (y + 0.5) / h;
+        for (int x = 0; x < w; ++x) {
+            const double ndcX = 2 * (x + 0.5) / w - 1;
+            const dvec3 dir = frame.forward + ndcX * t * aspect * frame.right + ndcY * t * frame.up;
+            const std::size_t p = static_cast<std::size_t>(y) * w + x;
+            const Hit hit = tracer.trace(dir);
+            Tracer::Shaded shaded{scene.background, scene.background, scene.background};
+            if (hit.object >= 0) {
+                shaded = tracer.shade(hit, options.uvSlackTexels);
+                cutOffSigns[p] = tracer.cutOffSigns(hit);
+            }
+            result.hit[p] = hit.object;
+            for (int c = 0; c < 3; ++c) {
+                result.radiance[3 * p + c] = shaded.radiance[c];
+                if (envelope) {
+                    result.radianceLow[3 * p + c] = shaded.low[c];
+                    result.radianceHigh[3 * p + c] = shaded.high[c];
+                }
+            }
+        }
+    };
+    // Rows handed out one at a time: the workers touch disjoint pixels only.
+    std::atomic<int> nextRow{0};
+    auto worker = [&] {
+        for (int y = nextRow++; y < h; y = nextRow++)
+            renderRow(y);
+    };
+    {
+        const unsigned count = std::clamp(std::thread::hardware_concurrency(), 1u, 64u);
+        std::vector<std::jthread> workers;
+        for (unsigned k = 1; k < count; ++k)
+            workers.emplace_back(worker);
+        worker();
+    }
+    markEdges(result, cutOffSigns);
+    return result;
+}
+
+image::Image8 encodeDisplay(const Result& result, const scene::ResolvedOutput& output) {
+    image::Image8 image;
+    image.width = result.width;
+    image.height = result.height;
+    const std::size_t pixels = static_cast<std::size_t>(result.width) * result.height;
+    image.rgba.resize(4 * pixels);
+    for (std::size_t p = 0; p < pixels; ++p) {
+        for (int c = 0; c < 3; ++c)
+            image.rgba[4 * p + c] = encodeCode(result.radiance[3 * p + c], output);
+        image.rgba[4 * p + 3] = 255;
+    }
+    return image;
+}
+
+std::uint8_t encodeCode(double linear, const scene::ResolvedOutput& output) {
+    return static_cast<std::uint8_t>(std::lround(255 * displayValue(linear, output)));
+}
+
+} // namespace halfway::reference

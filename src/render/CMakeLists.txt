@@ -1,0 +1,4 @@
+# render: the passes, pipelines and frame over vk/; turns a scene into images.
+add_library(halfway_render STATIC gpu_scene.cpp textures.cpp forward_pass.cpp renderer.cpp decode_table.cpp)
+target_link_libraries(halfway_render PUBLIC halfway_vk halfway_scene halfway_image halfway_shading)
+add_dependencies(halfway_render halfway_shaders)

@@ -1,0 +1,272 @@
+// Forward pass set-up: descriptor layouts, the variants' pipelines (one per specialization),
+// descriptor sets, and the draws.
+#include "render/forward_pass.h"
+
+#include <cstddef>
+#include <cstring>
+
+#include "shading.h"
+#include "vk/shader_module.h"
+
+namespace halfway::render {
+namespace {
+
+template <typename T>
+vk::Buffer uploadBuffer(const vk::Context& context, const T* data, std::size_t count,
+                        ::vk::BufferUsageFlags usage) {
+    std::size_t size = std::max<std::size_t>(sizeof(T) * count, sizeof(T));
+    vk::Buffer buffer = vk::createBuffer(context, size, usage, vk::MemoryUse::Upload);
+    std::memcpy(buffer.mapped, data, sizeof(T) * count);
+    return buffer;
+}
+
+// Map entries from offsetof, so the struct and the shader's constant_ids cannot disagree silently.
+constexpr ::vk::SpecializationMapEntry kVariantEntries[] = {
+    {HW_SPEC_SPECULAR_MODEL, offsetof(ForwardVariant, specularModel), sizeof(std::int32_t)},
+    {HW_SPEC_LIGHT_COUNT, offsetof(ForwardVariant, lightCount), sizeof(std::int32_t)},
+    {HW_SPEC_ATTENUATION, offsetof(ForwardVariant, attenuation), sizeof(std::int32_t)},
+    {HW_SPEC_ENCODE, offsetof(ForwardVariant, encode), sizeof(std::int32_t)},
+    {HW_SPEC_TRANSFER, offsetof(ForwardVariant, transfer), sizeof(std::int32_t)},
+    {HW_SPEC_TEXTURE, offsetof(ForwardVariant, texture), sizeof(std::int32_t)},
+    {HW_SPEC_WRITE_LINEAR, offsetof(ForwardVariant, writeLinear), sizeof(VkBool32)},
+};
+
+const char* modelName(int model) {
+    return model == shading::kSpecularPhong ? "phong" : "blinn-phong";
+}
+const char* textureName(int mode) {
+    switch (mode) {
+    case shading::kTextureSample:
+        return "sampled";
+    case shading::kTextureShaderDecode:
+        return "sampled+pow2.2";
+    default:
+        return "constant";
+    }
+}
+
+// The variant's constants as SPIR-V bit patterns, read through the map entries.
+std::vector<shader::SpecValue> specValues(const ForwardVariant& variant) {
+    std::vector<shader::SpecValue> values;
+    for (const auto& entry : kVariantEntries) {
+        std::uint32_t bits = 0;
+        std::memcpy(&bits, reinterpret_cast<const char*>(&variant) + entry.offset, sizeof(bits));
+        values.push_back({entry.constantID, bits});
+    }
+    return values;
+}
+
+::vk::raii::Pipeline createPipeline(const vk::Context& context,
+                                    const ::vk::raii::PipelineLayout& layout,
+                                    const ::vk::raii::ShaderModule& vertex,
+                                    const ::vk::raii::ShaderModule& fragment,
+                                    const ForwardTargets& targets) {
+    ::vk::PipelineShaderStageCreateInfo stages[] = {
+        {.stage = ::vk::ShaderStageFlagBits::eVertex, .module = *vertex, .pName = "main"},
+        {.stage = ::vk::ShaderStageFlagBits::eFragment, .module = *fragment, .pName = "main"}};
+    ::vk::PipelineVertexInputStateCreateInfo vertexInput{};
+    ::vk::PipelineInputAssemblyStateCreateInfo assembly{
+        .topology = ::vk::PrimitiveTopology::eTriangleStrip};
+    ::vk::PipelineViewportStateCreateInfo viewport{.viewportCount = 1, .scissorCount = 1};
+    ::vk::PipelineRasterizationStateCreateInfo raster{.polygonMode = ::vk::PolygonMode::eFill,
+                                                      .cullMode = ::vk::CullModeFlagBits::eBack,
+                                                      .frontFace =
+                                                          ::vk::FrontFace::eCounterClockwise,
+                                                      .lineWidth = 1.0f};
+    ::vk::PipelineMultisampleStateCreateInfo multisample{.rasterizationSamples =
+                                                             ::vk::SampleCountFlagBits::e1};
+    ::vk::PipelineDepthStencilStateCreateInfo depth{.depthTestEnable = targets.depth,
+                                                    .depthWriteEnable = targets.depth,
+                                                    .depthCompareOp = ::vk::CompareOp::eGreater};
+    using Component = ::vk::ColorComponentFlagBits;
+    ::vk::PipelineColorBlendAttachmentState noBlend{
+        .colorWriteMask = Component::eR | Component::eG | Component::eB | Component::eA};
+    ::vk::PipelineColorBlendAttachmentState blends[] = {noBlend, noBlend};
+    std::uint32_t colorCount = targets.linear ? 2 : 1;
+    ::vk::PipelineColorBlendStateCreateInfo blend{.attachmentCount = colorCount,
+                                                  .pAttachments = blends};
+    ::vk::DynamicState dynamicStates[] = {::vk::DynamicState::eViewport,
+                                          ::vk::DynamicState::eScissor};
+    ::vk::PipelineDynamicStateCreateInfo dynamic{.dynamicStateCount = 2,
+                                                 .pDynamicStates = dynamicStates};
+    ::vk::Format colorFormats[] = {targets.display, kLinearFormat};
+    ::vk::PipelineRenderingCreateInfo rendering{
+        .colorAttachmentCount = colorCount,
+        .pColorAttachmentFormats = colorFormats,
+        .depthAttachmentFormat = targets.depth ? kDepthFormat : ::vk::Format::eUndefined};
+    ::vk::GraphicsPipelineCreateInfo info{.pNext = &rendering,
+                                          .stageCount = 2,
+                                          .pStages = stages,
+                                          .pVertexInputState = &vertexInput,
+                                          .pInputAssemblyState = &assembly,
+                                          .pViewportState = &viewport,
+                                          .pRasterizationState = &raster,
+                                          .pMultisampleState = &multisample,
+                                          .pDepthStencilState = &depth,
+                                          .pColorBlendState = &blend,
+                                          .pDynamicState = &dynamic,
+                                          .layout = *layout};
+    return context.device.createGraphicsPipeline(context.pipelineCache, info);
+}
+
+} // namespace
+
+ForwardVariant variantOf(const scene::Scene& scene, int object, int textureMode,
+                         const ForwardOptions& options, bool writeLinear) {
+    const auto& material = scene.objects[object].material;
+    return {.specularModel = material.specular.model == scene::SpecularModel::Phong
+                                 ? shading::kSpecularPhong
+                                 : shading::kSpecularBlinnPhong,
+            .lightCount = std::int32_t(scene.lights.size()),
+            .attenuation = options.attenuation,
+            .encode = options.encode,
+            .transfer = options.transfer,
+            .texture = textureMode,
+            .writeLinear = writeLinear ? VK_TRUE : VK_FALSE};
+}
+
+ForwardPass::ForwardPass(const vk::Context& context, const scene::Scene& scene,
+                         const GpuScene& gpuScene, const TextureSet& textures,
+                         const ForwardTargets& targets, const ForwardOptions& options)
+    : frameUniform_(
+          uploadBuffer(context, &gpuScene.frame, 1, ::vk::BufferUsageFlagBits::eUniformBuffer)),
+      objectStorage_(uploadBuffer(context, gpuScene.objects.data(), gpuScene.objects.size(),
+                                  ::vk::BufferUsageFlagBits::eStorageBuffer)) {
+    using Stage = ::vk::ShaderStageFlagBits;
+    const ::vk::DescriptorSetLayoutBinding frameBindings[] = {
+        {.binding = HW_BINDING_FRAME,
+         .descriptorType = ::vk::DescriptorType::eUniformBuffer,
+         .descriptorCount = 1,
+         .stageFlags = Stage::eVertex | Stage::eFragment},
+        {.binding = HW_BINDING_OBJECTS,
+         .descriptorType = ::vk::DescriptorType::eStorageBuffer,
+         .descriptorCount = 1,
+         .stageFlags = Stage::eVertex | Stage::eFragment}};
+    frameLayout_ =
+        context.device.createDescriptorSetLayout({.bindingCount = 2, .pBindings = frameBindings});
+    const ::vk::DescriptorSetLayoutBinding textureBinding{
+        .binding = HW_BINDING_TEXTURE,
+        .descriptorType = ::vk::DescriptorType::eCombinedImageSampler,
+        .descriptorCount = 1,
+        .stageFlags = Stage::eFragment};
+    textureLayout_ =
+        context.device.createDescriptorSetLayout({.bindingCount = 1, .pBindings = &textureBinding});
+    const ::vk::DescriptorSetLayout setLayouts[] = {*frameLayout_, *textureLayout_};
+    pipelineLayout_ =
+        context.device.createPipelineLayout({.setLayoutCount = 2, .pSetLayouts = setLayouts});
+
+    // One texture set per textured visible object (at most 256: small, and simple to index).
+    std::vector<int> textured;
+    for (int k : gpuScene.visible)
+        if (textures.textureOf(k) >= 0) textured.push_back(k);
+    const ::vk::DescriptorPoolSize poolSizes[] = {
+        {::vk::DescriptorType::eUniformBuffer, 1},
+        {::vk::DescriptorType::eStorageBuffer, 1},
+        {::vk::DescriptorType::eCombinedImageSampler,
+         std::uint32_t(std::max<std::size_t>(textured.size(), 1))}};
+    descriptorPool_ = context.device.createDescriptorPool(
+        {.flags = ::vk::DescriptorPoolCreateFlagBits::eFreeDescriptorSet,
+         .maxSets = std::uint32_t(1 + textured.size()),
+         .poolSizeCount = textured.empty() ? 2u : 3u,
+         .pPoolSizes = poolSizes});
+    frameSet_ = context.device.allocateDescriptorSets({.descriptorPool = *descriptorPool_,
+                                                       .descriptorSetCount = 1,
+                                                       .pSetLayouts = &*frameLayout_});
+    ::vk::DescriptorBufferInfo frameInfo{
+        .buffer = *frameUniform_.buffer, .offset = 0, .range = VK_WHOLE_SIZE};
+    ::vk::DescriptorBufferInfo objectInfo{
+        .buffer = *objectStorage_.buffer, .offset = 0, .range = VK_WHOLE_SIZE};
+    std::vector<::vk::WriteDescriptorSet> writes = {
+        {.dstSet = *frameSet_[0],
+         .dstBinding = HW_BINDING_FRAME,
+         .descriptorCount = 1,
+         .descriptorType = ::vk::DescriptorType::eUniformBuffer,
+         .pBufferInfo = &frameInfo},
+        {.dstSet = *frameSet_[0],
+         .dstBinding = HW_BINDING_OBJECTS,
+         .descriptorCount = 1,
+         .descriptorType = ::vk::DescriptorType::eStorageBuffer,
+         .pBufferInfo = &objectInfo}};
+    std::vector<::vk::DescriptorImageInfo> imageInfos(textured.size());
+    std::map<int, int> setOfObject;
+    if (!textured.empty()) {
+        std::vector<::vk::DescriptorSetLayout> layouts(textured.size(), *textureLayout_);
+        textureSets_ = context.device.allocateDescriptorSets(
+            {.descriptorPool = *descriptorPool_,
+             .descriptorSetCount = std::uint32_t(layouts.size()),
+             .pSetLayouts = layouts.data()});
+        for (std::size_t i = 0; i < textured.size(); ++i) {
+            int k = textured[i];
+            imageInfos[i] = {.sampler = *textures.samplerOf(k),
+                             .imageView = *textures.textures()[textures.textureOf(k)].image.view,
+                             .imageLayout = ::vk::ImageLayout::eShaderReadOnlyOptimal};
+            writes.push_back({.dstSet = *textureSets_[i],
+                              .dstBinding = HW_BINDING_TEXTURE,
+                              .descriptorCount = 1,
+                              .descriptorType = ::vk::DescriptorType::eCombinedImageSampler,
+                              .pImageInfo = &imageInfos[i]});
+            setOfObject[k] = int(i);
+        }
+    }
+    context.device.updateDescriptorSets(writes, {});
+
+    // Modules are needed only while pipelines are created.
+    const auto vertexShader = vk::createShaderModule(context, vk::loadModule("forward.vert"));
+    const shader::Words fragmentModule = vk::loadModule("forward.frag");
+    for (int k : gpuScene.visible) {
+        ForwardVariant variant =
+            variantOf(scene, k, textures.shaderMode(k), options, targets.linear);
+        auto found = pipelines_.find(variant);
+        if (found == pipelines_.end()) {
+            // Specialized in SPIR-V rather than through VkSpecializationInfo, so that dead code
+            // (the sampler of an untextured variant) is gone before the driver or the
+            // validation layer sees the module.
+            auto words = shader::specialize(fragmentModule, specValues(variant), "forward.frag");
+            const auto fragmentShader = vk::createShaderModule(context, words);
+            found = pipelines_
+                        .emplace(variant, createPipeline(context, pipelineLayout_, vertexShader,
+                                                         fragmentShader, targets))
+                        .first;
+        }
+        auto set = setOfObject.find(k);
+        draws_.push_back({k, &found->second, set == setOfObject.end() ? -1 : set->second});
+    }
+}
+
+void ForwardPass::record(const ::vk::raii::CommandBuffer& cmd, ::vk::Extent2D extent) const {
+    cmd.setViewport(0, ::vk::Viewport{.x = 0,
+                                      .y = 0,
+                                      .width = float(extent.width),
+                                      .height = float(extent.height),
+                                      .minDepth = 0,
+                                      .maxDepth = 1});
+    cmd.setScissor(0, ::vk::Rect2D{.offset = {0, 0}, .extent = extent});
+    cmd.bindDescriptorSets(::vk::PipelineBindPoint::eGraphics, *pipelineLayout_, HW_SET_FRAME,
+                           *frameSet_[0], {});
+    const ::vk::raii::Pipeline* bound = nullptr;
+    for (const Draw& draw : draws_) {
+        if (draw.pipeline != bound) {
+            cmd.bindPipeline(::vk::PipelineBindPoint::eGraphics, **draw.pipeline);
+            bound = draw.pipeline;
+        }
+        if (draw.textureSet >= 0)
+            cmd.bindDescriptorSets(::vk::PipelineBindPoint::eGraphics, *pipelineLayout_,
+                                   HW_SET_TEXTURE, *textureSets_[draw.textureSet], {});
+        cmd.draw(4, 1, 0, std::uint32_t(draw.object)); // firstInstance indexes the objects
+    }
+}
+
+std::vector<std::string> ForwardPass::describe() const {
+    std::vector<std::string> lines;
+    for (const auto& [v, pipeline] : pipelines_) {
+        lines.push_back(std::string("pipeline forward: specular=") + modelName(v.specularModel) +
+                        " lights=" + std::to_string(v.lightCount) +
+                        " attenuation=" + std::to_string(v.attenuation) +
+                        " encode=" + (v.encode == shading::kEncodeShader ? "shader" : "none") +
+                        " transfer=" + std::to_string(v.transfer) +
+                        " albedo=" + textureName(v.texture) + (v.writeLinear ? " +linear" : ""));
+    }
+    return lines;
+}
+
+} // namespace halfway::render

@@ -1,0 +1,83 @@
+// The forward pass: one draw per visible quad, through the pipeline variants the scene needs.
+#pragma once
+
+#include <compare>
+#include <cstdint>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "render/gpu_scene.h"
+#include "render/textures.h"
+#include "vk/resources.h"
+
+namespace halfway::render {
+
+// The fragment shader's specialization data: one member per constant_id of forward.frag
+// (shaders/shading.h, HW_SPEC_*), in that order.
+struct ForwardVariant {
+    std::int32_t specularModel = 0;
+    std::int32_t lightCount = 0;
+    std::int32_t attenuation = 0;
+    std::int32_t encode = 0;
+    std::int32_t transfer = 0;
+    std::int32_t texture = 0;
+    VkBool32 writeLinear = VK_FALSE;
+    auto operator<=>(const ForwardVariant&) const = default;
+};
+
+// The formats of the pass's attachments.
+struct ForwardTargets {
+    ::vk::Format display = ::vk::Format::eUndefined;
+    bool linear = false; // a float32 radiance attachment at location 1
+    bool depth = false;  // D32_SFLOAT, reversed (greater is nearer)
+};
+
+inline constexpr ::vk::Format kLinearFormat = ::vk::Format::eR32G32B32A32Sfloat;
+inline constexpr ::vk::Format kDepthFormat = ::vk::Format::eD32Sfloat;
+
+// Per-scene choices that are the same for every object.
+struct ForwardOptions {
+    std::int32_t attenuation = 0;
+    std::int32_t encode = 0;
+    std::int32_t transfer = 0;
+};
+
+class ForwardPass {
+  public:
+    ForwardPass(const vk::Context& context, const scene::Scene& scene, const GpuScene& gpuScene,
+                const TextureSet& textures, const ForwardTargets& targets,
+                const ForwardOptions& options);
+
+    // Binds and draws; the caller begins and ends rendering.
+    void record(const ::vk::raii::CommandBuffer& cmd, ::vk::Extent2D extent) const;
+
+    // One line per pipeline variant built.
+    std::vector<std::string> describe() const;
+    std::size_t pipelineCount() const { return pipelines_.size(); }
+
+  private:
+    struct Draw {
+        int object;
+        const ::vk::raii::Pipeline* pipeline;
+        int textureSet; // index into textureSets_, −1 without
+    };
+
+    // Members in creation order; destruction runs bottom-up.
+    vk::Buffer frameUniform_;
+    vk::Buffer objectStorage_;
+    ::vk::raii::DescriptorSetLayout frameLayout_{nullptr};
+    ::vk::raii::DescriptorSetLayout textureLayout_{nullptr};
+    ::vk::raii::PipelineLayout pipelineLayout_{nullptr};
+    ::vk::raii::DescriptorPool descriptorPool_{nullptr};
+    std::vector<::vk::raii::DescriptorSet> frameSet_;
+    std::vector<::vk::raii::DescriptorSet> textureSets_;
+    std::map<ForwardVariant, ::vk::raii::Pipeline> pipelines_;
+    std::vector<Draw> draws_;
+};
+
+// The variant object k of the scene needs.
+ForwardVariant variantOf(const scene::Scene& scene, int object, int textureMode,
+                         const ForwardOptions& options, bool writeLinear);
+
+} // namespace halfway::render

@@ -1,0 +1,157 @@
+// Texture upload, device-side mipmap generation (blits, each level from the one above), samplers.
+#include "render/textures.h"
+
+#include <bit>
+#include <cstring>
+
+#include "image/image.h"
+#include "shading.h"
+#include "vk/commands.h"
+
+namespace halfway::render {
+
+TextureBinding textureBinding(const scene::Texture& texture, bool isFloat,
+                              scene::TextureDecode decode) {
+    if (isFloat) return {shading::kTextureSample, ::vk::Format::eR32G32B32A32Sfloat};
+    if (texture.encoding == scene::TextureEncoding::Linear)
+        return {shading::kTextureSample, ::vk::Format::eR8G8B8A8Unorm};
+    switch (decode) {
+    case scene::TextureDecode::Hardware:
+        return {shading::kTextureSample, ::vk::Format::eR8G8B8A8Srgb};
+    case scene::TextureDecode::Shader:
+        return {shading::kTextureShaderDecode, ::vk::Format::eR8G8B8A8Unorm};
+    case scene::TextureDecode::None:
+        break;
+    }
+    return {shading::kTextureSample, ::vk::Format::eR8G8B8A8Unorm};
+}
+
+namespace {
+
+image::TextureData loadData(const scene::Texture& texture) {
+    return texture.builtin.empty() ? image::loadTexture(texture.file)
+                                   : image::builtinTexture(texture.builtin);
+}
+
+std::uint32_t mipCount(int width, int height) {
+    return std::bit_width(static_cast<std::uint32_t>(std::max(width, height)));
+}
+
+vk::Image upload(const vk::Context& context, const image::TextureData& data, ::vk::Format format,
+                 bool mipmaps) {
+    using Usage = ::vk::ImageUsageFlagBits;
+    std::uint32_t levels = mipmaps ? mipCount(data.width, data.height) : 1;
+    vk::Image image = vk::createImage(
+        context, {.format = format,
+                  .extent = {std::uint32_t(data.width), std::uint32_t(data.height)},
+                  .mipLevels = levels,
+                  .usage = Usage::eSampled | Usage::eTransferDst | Usage::eTransferSrc});
+    const void* bytes = data.isFloat() ? static_cast<const void*>(data.rgbaF.data())
+                                       : static_cast<const void*>(data.rgba8.data());
+    std::size_t size = data.isFloat() ? data.rgbaF.size() * sizeof(float) : data.rgba8.size();
+    vk::Buffer staging = vk::createBuffer(context, size, ::vk::BufferUsageFlagBits::eTransferSrc,
+                                          vk::MemoryUse::Upload);
+    std::memcpy(staging.mapped, bytes, size);
+
+    vk::submitAndWait(context, [&](const ::vk::raii::CommandBuffer& cmd) {
+        vk::imageBarrier(cmd, *image.image, vk::ImageState::Undefined, vk::ImageState::TransferDst);
+        ::vk::BufferImageCopy region{
+            .imageSubresource = {.aspectMask = ::vk::ImageAspectFlagBits::eColor,
+                                 .mipLevel = 0,
+                                 .baseArrayLayer = 0,
+                                 .layerCount = 1},
+            .imageExtent = {std::uint32_t(data.width), std::uint32_t(data.height), 1}};
+        cmd.copyBufferToImage(*staging.buffer, *image.image, ::vk::ImageLayout::eTransferDstOptimal,
+                              region);
+        std::int32_t w = data.width, h = data.height;
+        for (std::uint32_t level = 1; level < levels; ++level) {
+            vk::imageBarrier(cmd, *image.image, vk::ImageState::TransferDst,
+                             vk::ImageState::TransferSrc, ::vk::ImageAspectFlagBits::eColor,
+                             {level - 1, 1});
+            std::int32_t nw = std::max(1, w / 2), nh = std::max(1, h / 2);
+            ::vk::ImageBlit blit{
+                .srcSubresource = {.aspectMask = ::vk::ImageAspectFlagBits::eColor,
+                                   .mipLevel = level - 1,
+                                   .baseArrayLayer = 0,
+                                   .layerCount = 1},
+                .srcOffsets =
+                    std::array<::vk::Offset3D, 2>{::vk::Offset3D{0, 0, 0}, ::vk::Offset3D{w, h, 1}},
+                .dstSubresource = {.aspectMask = ::vk::ImageAspectFlagBits::eColor,
+                                   .mipLevel = level,
+                                   .baseArrayLayer = 0,
+                                   .layerCount = 1},
+                .dstOffsets = std::array<::vk::Offset3D, 2>{::vk::Offset3D{0, 0, 0},
+                                                            ::vk::Offset3D{nw, nh, 1}}};
+            cmd.blitImage(*image.image, ::vk::ImageLayout::eTransferSrcOptimal, *image.image,
+                          ::vk::ImageLayout::eTransferDstOptimal, blit, ::vk::Filter::eLinear);
+            w = nw;
+            h = nh;
+        }
+        if (levels > 1)
+            vk::imageBarrier(cmd, *image.image, vk::ImageState::TransferSrc,
+                             vk::ImageState::FragmentSampled, ::vk::ImageAspectFlagBits::eColor,
+                             {0, levels - 1});
+        vk::imageBarrier(cmd, *image.image, vk::ImageState::TransferDst,
+                         vk::ImageState::FragmentSampled, ::vk::ImageAspectFlagBits::eColor,
+                         {levels - 1, 1});
+    });
+    return image;
+}
+
+std::string labelOf(const scene::Texture& texture, ::vk::Format format) {
+    std::string source =
+        texture.builtin.empty() ? texture.file.string() : "builtin " + texture.builtin;
+    return source + " as " + ::vk::to_string(format);
+}
+
+} // namespace
+
+TextureSet::TextureSet(const vk::Context& context, const scene::Scene& scene,
+                       const std::vector<int>& visible, scene::TextureDecode decode) {
+    std::size_t count = scene.objects.size();
+    objectMode_.assign(count, shading::kTextureNone);
+    objectTexture_.assign(count, -1);
+    objectSampler_.resize(count);
+    std::map<std::tuple<std::string, ::vk::Format, bool>, int>
+        loaded; // one upload per source and format
+    for (int k : visible) {
+        const auto& texture = scene.objects[k].material.texture;
+        if (!texture) continue;
+        std::string source =
+            texture->builtin.empty() ? "file:" + texture->file.string() : texture->builtin;
+        image::TextureData data = loadData(*texture);
+        TextureBinding binding = textureBinding(*texture, data.isFloat(), decode);
+        auto key = std::make_tuple(source, binding.format, texture->mipmaps);
+        auto found = loaded.find(key);
+        if (found == loaded.end()) {
+            textures_.push_back({upload(context, data, binding.format, texture->mipmaps),
+                                 labelOf(*texture, binding.format)});
+            found = loaded.emplace(key, int(textures_.size()) - 1).first;
+        }
+        objectMode_[k] = binding.shaderMode;
+        objectTexture_[k] = found->second;
+        auto samplerKey = std::make_tuple(texture->filter, texture->mipmaps);
+        objectSampler_[k] = samplerKey;
+        if (!samplers_.contains(samplerKey)) {
+            ::vk::Filter filter = texture->filter == scene::TextureFilter::Linear
+                                      ? ::vk::Filter::eLinear
+                                      : ::vk::Filter::eNearest;
+            samplers_.emplace(samplerKey,
+                              context.device.createSampler(
+                                  {.magFilter = filter,
+                                   .minFilter = filter,
+                                   .mipmapMode = ::vk::SamplerMipmapMode::eLinear,
+                                   .addressModeU = ::vk::SamplerAddressMode::eRepeat,
+                                   .addressModeV = ::vk::SamplerAddressMode::eRepeat,
+                                   .addressModeW = ::vk::SamplerAddressMode::eRepeat,
+                                   .minLod = 0.0f,
+                                   .maxLod = texture->mipmaps ? VK_LOD_CLAMP_NONE : 0.0f}));
+        }
+    }
+}
+
+const ::vk::raii::Sampler& TextureSet::samplerOf(int object) const {
+    return samplers_.at(objectSampler_[object]);
+}
+
+} // namespace halfway::render

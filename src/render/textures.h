@@ -1,0 +1,53 @@
+// The scene's textures on the device: uploaded once, mipmapped on the device, one sampler per
+// filter/mipmap combination in use. Nothing is created for a scene without textures.
+#pragma once
+
+#include <map>
+#include <string>
+#include <tuple>
+#include <vector>
+
+#include "scene/scene.h"
+#include "vk/resources.h"
+
+namespace halfway::render {
+
+// How a material's texture is stored and read, per contract §4.
+struct TextureBinding {
+    int shaderMode = 0; // shading::kTexture*
+    ::vk::Format format = ::vk::Format::eUndefined;
+};
+
+struct DeviceTexture {
+    vk::Image image;
+    std::string label; // for --verbose
+};
+
+class TextureSet {
+  public:
+    // Loads, uploads and mipmaps every texture the visible objects use.
+    TextureSet(const vk::Context& context, const scene::Scene& scene,
+               const std::vector<int>& visible, scene::TextureDecode decode);
+
+    // The shader mode of object k (kTextureNone without a texture).
+    int shaderMode(int object) const { return objectMode_[object]; }
+    // Index into textures() and samplers() of object k's texture; −1 without.
+    int textureOf(int object) const { return objectTexture_[object]; }
+    const ::vk::raii::Sampler& samplerOf(int object) const;
+
+    const std::vector<DeviceTexture>& textures() const { return textures_; }
+    std::size_t samplerCount() const { return samplers_.size(); }
+
+  private:
+    // Members in creation order; destruction runs bottom-up.
+    std::vector<DeviceTexture> textures_;
+    std::map<std::tuple<scene::TextureFilter, bool>, ::vk::raii::Sampler> samplers_;
+    std::vector<int> objectMode_;
+    std::vector<int> objectTexture_;
+    std::vector<std::tuple<scene::TextureFilter, bool>> objectSampler_;
+};
+
+TextureBinding textureBinding(const scene::Texture& texture, bool isFloat,
+                              scene::TextureDecode decode);
+
+} // namespace halfway::render

@@ -1,0 +1,130 @@
+// The scene description of the contract (docs/scene-format.md): plain data in double precision,
+// loaded from JSON. Knows no Vulkan.
+#pragma once
+
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include <glm/glm.hpp>
+
+namespace halfway::scene {
+
+enum class SpecularModel { Phong, BlinnPhong };
+enum class Attenuation { None, Inverse, InverseSquare };
+enum class GammaMode { Off, Srgb, Shader, Compute };
+enum class Transfer { Srgb, Power };
+enum class TextureDecode { Hardware, Shader, None };
+enum class Intermediate { Rgba16f, Rgba32f, Rgba8 };
+enum class TextureEncoding { Srgb, Linear };
+enum class TextureFilter { Linear, Nearest };
+
+struct Camera {
+    glm::dvec3 position{0, 0, 3};
+    glm::dvec3 target{0, 0, 0};
+    glm::dvec3 up{0, 1, 0};
+    double fovY = 45; // degrees
+    double near = 0.1;
+    double far = 100;
+};
+
+struct Light {
+    glm::dvec3 position{0};
+    glm::dvec3 color{1};
+};
+
+struct Texture {
+    std::filesystem::path file; // absolute, resolved against the scene's folder; empty for builtin
+    std::string builtin;        // "wood" or "checker"; empty for file
+    TextureEncoding encoding = TextureEncoding::Srgb;
+    TextureFilter filter = TextureFilter::Linear;
+    bool mipmaps = true;
+};
+
+struct Specular {
+    SpecularModel model = SpecularModel::BlinnPhong;
+    double shininess = 32;
+    glm::dvec3 color{1};
+    bool fromAlbedo = false; // "color": "albedo"
+};
+
+struct Material {
+    glm::dvec3 albedo{1};
+    std::optional<Texture> texture;
+    double ambient = 0;
+    Specular specular;
+};
+
+struct Quad {
+    glm::dvec3 center{0};
+    glm::dvec3 normal{0, 1, 0};  // unit
+    glm::dvec3 tangent{1, 0, 0}; // unit, orthogonal to normal
+    glm::dvec2 size{1, 1};
+    glm::dvec2 uvRepeat{1, 1};
+    Material material;
+};
+
+// The "output" block; empty fields fall back to the command line's or the defaults.
+struct OutputOptions {
+    std::optional<GammaMode> gamma;
+    std::optional<Transfer> transfer;
+    std::optional<double> gammaValue;
+    std::optional<TextureDecode> textureDecode;
+    std::optional<Intermediate> intermediate;
+};
+
+struct Scene {
+    std::filesystem::path file; // where it was loaded from (for messages), may be empty
+    Camera camera;
+    glm::dvec3 background{0};
+    Attenuation attenuation = Attenuation::InverseSquare;
+    double minLightDistance = 0.01;
+    OutputOptions output;
+    std::vector<Light> lights;
+    std::vector<Quad> objects;
+};
+
+inline constexpr int kMaxLights = 64;
+inline constexpr int kMaxObjects = 256;
+
+// Parses and validates a scene. Every error throws halfway::Error(BadInput) with a one-line
+// message "FILE: KEY.PATH: problem" (for syntax errors "FILE:LINE:COLUMN: problem").
+// `origin` names the text in messages and resolves relative texture paths.
+Scene parseScene(std::string_view json, const std::filesystem::path& origin);
+// Reads the file (exit-2 error when it cannot be read) and parses it.
+Scene loadScene(const std::filesystem::path& file);
+
+// Parsing of the enumerations' contract names ("blinn-phong", "inverse-square", ...); nullopt
+// for an unknown name. Used by the scene loader and the command line alike.
+std::optional<SpecularModel> parseSpecularModel(std::string_view);
+std::optional<Attenuation> parseAttenuation(std::string_view);
+std::optional<GammaMode> parseGammaMode(std::string_view);
+std::optional<Transfer> parseTransfer(std::string_view);
+std::optional<TextureDecode> parseTextureDecode(std::string_view);
+std::optional<Intermediate> parseIntermediate(std::string_view);
+std::string_view name(SpecularModel);
+std::string_view name(Attenuation);
+std::string_view name(GammaMode);
+std::string_view name(Transfer);
+std::string_view name(TextureDecode);
+std::string_view name(Intermediate);
+
+// The output settings in force: command line over scene over defaults (contract §1, §4).
+struct ResolvedOutput {
+    GammaMode gamma = GammaMode::Srgb;
+    Transfer transfer = Transfer::Srgb;
+    double gammaValue = 2.2;
+    TextureDecode textureDecode = TextureDecode::Hardware; // `none` by default when gamma is off
+    Intermediate intermediate = Intermediate::Rgba16f;
+};
+ResolvedOutput resolveOutput(const OutputOptions& scene, const OutputOptions& commandLine);
+
+// The camera frame of the contract §3 (glm::lookAt's): f forward, r right, u up.
+struct CameraFrame {
+    glm::dvec3 forward, right, up;
+};
+CameraFrame cameraFrame(const Camera&);
+
+} // namespace halfway::scene

@@ -1,0 +1,116 @@
+// Command submission and barriers: every barrier in halfway goes through this table.
+#include "vk/commands.h"
+
+namespace halfway::vk {
+namespace {
+
+using Stage = ::vk::PipelineStageFlagBits2;
+using Access = ::vk::AccessFlagBits2;
+using Layout = ::vk::ImageLayout;
+
+struct Usage {
+    ::vk::PipelineStageFlags2 stage;
+    ::vk::AccessFlags2 access;
+    Layout layout;
+};
+
+Usage usageOf(ImageState state) {
+    switch (state) {
+    case ImageState::Undefined:
+        return {Stage::eNone, Access::eNone, Layout::eUndefined};
+    case ImageState::TransferSrc:
+        return {Stage::eAllTransfer, Access::eTransferRead, Layout::eTransferSrcOptimal};
+    case ImageState::TransferDst:
+        return {Stage::eAllTransfer, Access::eTransferWrite, Layout::eTransferDstOptimal};
+    case ImageState::ColorAttachment:
+        return {Stage::eColorAttachmentOutput,
+                Access::eColorAttachmentWrite | Access::eColorAttachmentRead,
+                Layout::eColorAttachmentOptimal};
+    case ImageState::DepthAttachment:
+        return {Stage::eEarlyFragmentTests | Stage::eLateFragmentTests,
+                Access::eDepthStencilAttachmentWrite | Access::eDepthStencilAttachmentRead,
+                Layout::eDepthAttachmentOptimal};
+    case ImageState::FragmentSampled:
+        return {Stage::eFragmentShader, Access::eShaderSampledRead, Layout::eShaderReadOnlyOptimal};
+    case ImageState::ComputeSampled:
+        return {Stage::eComputeShader, Access::eShaderSampledRead, Layout::eShaderReadOnlyOptimal};
+    case ImageState::ComputeStorageRead:
+        return {Stage::eComputeShader, Access::eShaderStorageRead, Layout::eGeneral};
+    case ImageState::ComputeStorageWrite:
+        return {Stage::eComputeShader, Access::eShaderStorageWrite, Layout::eGeneral};
+    case ImageState::Present:
+        return {Stage::eNone, Access::eNone, Layout::ePresentSrcKHR};
+    }
+    return {};
+}
+
+Usage usageOf(MemoryState state) {
+    switch (state) {
+    case MemoryState::HostWrite:
+        return {Stage::eHost, Access::eHostWrite, Layout::eUndefined};
+    case MemoryState::TransferWrite:
+        return {Stage::eAllTransfer, Access::eTransferWrite, Layout::eUndefined};
+    case MemoryState::TransferRead:
+        return {Stage::eAllTransfer, Access::eTransferRead, Layout::eUndefined};
+    case MemoryState::ComputeWrite:
+        return {Stage::eComputeShader, Access::eShaderStorageWrite, Layout::eUndefined};
+    case MemoryState::ComputeRead:
+        return {Stage::eComputeShader, Access::eShaderStorageRead, Layout::eUndefined};
+    case MemoryState::HostRead:
+        return {Stage::eHost, Access::eHostRead, Layout::eUndefined};
+    case MemoryState::UniformRead:
+        return {Stage::eVertexShader | Stage::eFragmentShader,
+                Access::eUniformRead | Access::eShaderStorageRead, Layout::eUndefined};
+    }
+    return {};
+}
+
+} // namespace
+
+void submitAndWait(const Context& context,
+                   const std::function<void(const ::vk::raii::CommandBuffer&)>& record) {
+    ::vk::raii::CommandBuffers buffers(context.device, {.commandPool = *context.commandPool,
+                                                        .level = ::vk::CommandBufferLevel::ePrimary,
+                                                        .commandBufferCount = 1});
+    auto& cmd = buffers.front();
+    cmd.begin({.flags = ::vk::CommandBufferUsageFlagBits::eOneTimeSubmit});
+    record(cmd);
+    cmd.end();
+    auto fence = context.device.createFence({});
+    ::vk::CommandBufferSubmitInfo cmdInfo{.commandBuffer = *cmd};
+    context.queue.submit2(
+        ::vk::SubmitInfo2{.commandBufferInfoCount = 1, .pCommandBufferInfos = &cmdInfo}, *fence);
+    if (context.device.waitForFences(*fence, true, UINT64_MAX) != ::vk::Result::eSuccess)
+        throw ::vk::SystemError(::vk::make_error_code(::vk::Result::eTimeout), "vkWaitForFences");
+}
+
+void imageBarrier(const ::vk::raii::CommandBuffer& cmd, ::vk::Image image, ImageState from,
+                  ImageState to, ::vk::ImageAspectFlags aspect, MipRange mips) {
+    Usage src = usageOf(from), dst = usageOf(to);
+    ::vk::ImageMemoryBarrier2 barrier{.srcStageMask = src.stage,
+                                      .srcAccessMask = src.access,
+                                      .dstStageMask = dst.stage,
+                                      .dstAccessMask = dst.access,
+                                      .oldLayout = src.layout,
+                                      .newLayout = dst.layout,
+                                      .srcQueueFamilyIndex = VK_QUEUE_FAMILY_IGNORED,
+                                      .dstQueueFamilyIndex = VK_QUEUE_FAMILY_IGNORED,
+                                      .image = image,
+                                      .subresourceRange = {.aspectMask = aspect,
+                                                           .baseMipLevel = mips.base,
+                                                           .levelCount = mips.count,
+                                                           .baseArrayLayer = 0,
+                                                           .layerCount = 1}};
+    cmd.pipelineBarrier2({.imageMemoryBarrierCount = 1, .pImageMemoryBarriers = &barrier});
+}
+
+void memoryBarrier(const ::vk::raii::CommandBuffer& cmd, MemoryState from, MemoryState to) {
+    Usage src = usageOf(from), dst = usageOf(to);
+    ::vk::MemoryBarrier2 barrier{.srcStageMask = src.stage,
+                                 .srcAccessMask = src.access,
+                                 .dstStageMask = dst.stage,
+                                 .dstAccessMask = dst.access};
+    cmd.pipelineBarrier2({.memoryBarrierCount = 1, .pMemoryBarriers = &barrier});
+}
+
+} // namespace halfway::vk

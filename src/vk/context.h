@@ -1,0 +1,65 @@
+// The Vulkan instance, the chosen physical device, its logical device and queue, and the
+// validation layer's messenger.
+#pragma once
+
+#include <atomic>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <vulkan/vulkan_raii.hpp>
+
+namespace halfway::vk {
+
+struct ContextOptions {
+    std::string deviceName;  // first device whose name contains this; empty: the first usable
+    bool validation = false; // Khronos validation layer + messenger
+    std::vector<const char*> instanceExtensions; // e.g. the window's surface extensions
+    bool swapchain = false;                      // enable VK_KHR_swapchain on the device
+};
+
+struct DeviceInfo {
+    std::string name;
+    std::string type;
+    std::string driver;
+    std::uint32_t apiVersion = 0;
+    bool usable = false;
+    std::string missing; // why it is not usable
+};
+
+// Validation messages seen so far; the messenger's callback counts into it. Heap-allocated so
+// its address stays fixed for the callback while Context moves.
+struct ValidationLog {
+    std::atomic<int> messages{0};
+};
+
+// Members in creation order: destruction runs bottom-up, the device before the instance.
+struct Context {
+    ::vk::raii::Context loader;
+    ::vk::raii::Instance instance{nullptr};
+    std::unique_ptr<ValidationLog> validationLog = std::make_unique<ValidationLog>();
+    ::vk::raii::DebugUtilsMessengerEXT messenger{nullptr};
+    ::vk::raii::PhysicalDevice physicalDevice{nullptr};
+    ::vk::PhysicalDeviceProperties properties{};
+    std::uint32_t queueFamily = 0;
+    ::vk::raii::Device device{nullptr};
+    ::vk::raii::Queue queue{nullptr};
+    ::vk::raii::CommandPool commandPool{nullptr};
+    ::vk::raii::PipelineCache pipelineCache{nullptr};
+
+    int validationMessages() const { return validationLog->messages.load(); }
+};
+
+// Creates everything above; throws halfway::Error(NoDevice) naming the missing piece when no
+// device qualifies (Vulkan 1.3, dynamicRendering, synchronization2, maintenance4, the formats).
+Context createContext(const ContextOptions& options);
+
+// Every physical device with whether halfway can use it (for `halfway devices`).
+std::vector<DeviceInfo> listDevices();
+
+// Memory type index with the flags; throws if none.
+std::uint32_t findMemoryType(const Context& context, std::uint32_t typeBits,
+                             ::vk::MemoryPropertyFlags flags);
+
+} // namespace halfway::vk

@@ -1,0 +1,79 @@
+// Buffer and image creation with dedicated memory.
+#include "vk/resources.h"
+
+#include "base/error.h"
+
+namespace halfway::vk {
+namespace {
+
+::vk::raii::DeviceMemory allocate(const Context& context, const ::vk::MemoryRequirements& needs,
+                                  MemoryUse use) {
+    using Flag = ::vk::MemoryPropertyFlagBits;
+    ::vk::MemoryPropertyFlags flags = Flag::eDeviceLocal;
+    if (use != MemoryUse::Device) flags = Flag::eHostVisible | Flag::eHostCoherent;
+    std::uint32_t type = 0;
+    // Cached memory makes reading back several times faster on drivers that distinguish it.
+    try {
+        type = findMemoryType(context, needs.memoryTypeBits,
+                              use == MemoryUse::Readback ? flags | Flag::eHostCached : flags);
+    } catch (const Error&) {
+        type = findMemoryType(context, needs.memoryTypeBits, flags);
+    }
+    return context.device.allocateMemory({.allocationSize = needs.size, .memoryTypeIndex = type});
+}
+
+} // namespace
+
+Buffer createBuffer(const Context& context, ::vk::DeviceSize size, ::vk::BufferUsageFlags usage,
+                    MemoryUse use) {
+    Buffer result;
+    result.size = size;
+    result.buffer = context.device.createBuffer({.size = size, .usage = usage});
+    result.memory = allocate(context, result.buffer.getMemoryRequirements(), use);
+    result.buffer.bindMemory(*result.memory, 0);
+    if (use != MemoryUse::Device) result.mapped = result.memory.mapMemory(0, VK_WHOLE_SIZE);
+    return result;
+}
+
+Image createImage(const Context& context, const ImageDesc& desc) {
+    Image result;
+    result.desc = desc;
+    result.image = context.device.createImage({.imageType = ::vk::ImageType::e2D,
+                                               .format = desc.format,
+                                               .extent = {desc.extent.width, desc.extent.height, 1},
+                                               .mipLevels = desc.mipLevels,
+                                               .arrayLayers = 1,
+                                               .samples = ::vk::SampleCountFlagBits::e1,
+                                               .tiling = ::vk::ImageTiling::eOptimal,
+                                               .usage = desc.usage,
+                                               .initialLayout = ::vk::ImageLayout::eUndefined});
+    result.memory = allocate(context, result.image.getMemoryRequirements(), MemoryUse::Device);
+    result.image.bindMemory(*result.memory, 0);
+    result.view = context.device.createImageView({.image = *result.image,
+                                                  .viewType = ::vk::ImageViewType::e2D,
+                                                  .format = desc.format,
+                                                  .subresourceRange = {.aspectMask = desc.aspect,
+                                                                       .baseMipLevel = 0,
+                                                                       .levelCount = desc.mipLevels,
+                                                                       .baseArrayLayer = 0,
+                                                                       .layerCount = 1}});
+    return result;
+}
+
+std::uint32_t bytesPerTexel(::vk::Format format) {
+    switch (format) {
+    case ::vk::Format::eR8G8B8A8Srgb:
+    case ::vk::Format::eR8G8B8A8Unorm:
+    case ::vk::Format::eB8G8R8A8Srgb:
+    case ::vk::Format::eB8G8R8A8Unorm:
+        return 4;
+    case ::vk::Format::eR16G16B16A16Sfloat:
+        return 8;
+    case ::vk::Format::eR32G32B32A32Sfloat:
+        return 16;
+    default:
+        throwIo("internal: no texel size for " + ::vk::to_string(format));
+    }
+}
+
+} // namespace halfway::vk

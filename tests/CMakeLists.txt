@@ -1,0 +1,47 @@
+# Tests: GoogleTest suites per module, plus command-line and SPIR-V checks. Every test that
+# renders runs on lavapipe (pinned through its ICD file) with the validation layer on.
+find_package(GTest CONFIG REQUIRED)
+include(GoogleTest)
+
+set(HALFWAY_LAVAPIPE_ICD /usr/share/vulkan/icd.d/lvp_icd.x86_64.json)
+set(HALFWAY_TEST_ENV
+    VK_ICD_FILENAMES=${HALFWAY_LAVAPIPE_ICD}
+    HALFWAY_VALIDATION=1
+    HALFWAY_SOURCE_DIR=${CMAKE_SOURCE_DIR}
+    HALFWAY_BUILD_DIR=${CMAKE_BINARY_DIR})
+
+function(halfway_add_gtest name)
+  cmake_parse_arguments(arg "" "" "SOURCES;LIBS" ${ARGN})
+  add_executable(${name} ${arg_SOURCES})
+  target_link_libraries(${name} PRIVATE ${arg_LIBS} GTest::gtest GTest::gtest_main)
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT "${HALFWAY_TEST_ENV}")
+endfunction()
+
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/scene_test.cpp)
+  halfway_add_gtest(scene_test SOURCES scene_test.cpp LIBS halfway_scene)
+endif()
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/image_test.cpp)
+  halfway_add_gtest(image_test SOURCES image_test.cpp LIBS halfway_image)
+endif()
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/reference_test.cpp)
+  halfway_add_gtest(reference_test SOURCES reference_test.cpp LIBS halfway_reference halfway_shading)
+endif()
+
+# SPIR-V: the committed modules are current and valid.
+add_test(NAME spirv_stale COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/spirv_stale.sh ${CMAKE_SOURCE_DIR}
+         ${HALFWAY_SPIRV_DIR} ${GLSLANG_VALIDATOR})
+set_tests_properties(spirv_stale PROPERTIES SKIP_RETURN_CODE 77)
+add_test(NAME spirv_val COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/spirv_val.sh ${SPIRV_VAL}
+         ${CMAKE_SOURCE_DIR}/spirv ${HALFWAY_SPIRV_DIR})
+
+# Rendering on lavapipe against the CPU reference.
+add_library(halfway_device_fixture STATIC device_fixture.cpp)
+target_link_libraries(halfway_device_fixture PUBLIC halfway_render halfway_reference nlohmann_json::nlohmann_json GTest::gtest)
+target_compile_definitions(halfway_device_fixture PUBLIC HALFWAY_TEST_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
+  HALFWAY_TEST_BINARY_DIR="${CMAKE_BINARY_DIR}")
+halfway_add_gtest(render_test SOURCES render_test.cpp LIBS halfway_device_fixture)
+
+# The command line: exit codes, messages, no half-written output.
+halfway_add_gtest(cli_test SOURCES cli_test.cpp LIBS)
+target_compile_definitions(cli_test PRIVATE HALFWAY_BINARY="$<TARGET_FILE:halfway>")
+add_dependencies(cli_test halfway)

@@ -1,0 +1,237 @@
+// The command line as a user meets it: exit codes, one-line messages that name the problem,
+// and no output file left behind on failure (contract §5).
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include <gtest/gtest.h>
+
+namespace {
+
+namespace fs = std::filesystem;
+
+struct Outcome {
+    int code = -1;
+    std::string out, err;
+};
+
+// Runs `halfway ARGS` with lavapipe pinned and validation on; captures stdout and stderr.
+// ctest runs tests in parallel processes: each test's streams go to a folder of its own.
+Outcome halfway(const std::string& args) {
+    fs::path dir = fs::temp_directory_path() /
+                   ("halfway_cli_streams_" +
+                    std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
+    fs::create_directories(dir);
+    fs::path outFile = dir / "stdout.txt", errFile = dir / "stderr.txt";
+    std::string command = std::string(HALFWAY_BINARY) + " " + args + " >" + outFile.string() +
+                          " 2>" + errFile.string();
+    int status = std::system(command.c_str());
+    auto slurp = [](const fs::path& p) {
+        std::ifstream in(p);
+        return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+    };
+    return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, slurp(outFile), slurp(errFile)};
+}
+
+class CliTest : public ::testing::Test {
+  protected:
+    void SetUp() override {
+        dir_ = fs::temp_directory_path() /
+               ("halfway_cli_" +
+                std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
+        fs::remove_all(dir_);
+        fs::create_directories(dir_);
+    }
+    void TearDown() override { fs::remove_all(dir_); }
+    fs::path write(const std::string& name, const std::string& text) {
+        fs::path p = dir_ / name;
+        std::ofstream(p) << text;
+        return p;
+    }
+    std::string png() const { return (dir_ / "out.png").string(); }
+    // Neither the output nor a temporary file of it may be left in the folder.
+    void expectNoOutput() const {
+        EXPECT_FALSE(fs::exists(dir_ / "out.png")) << "an output file was left behind";
+        for (const auto& entry : fs::directory_iterator(dir_))
+            EXPECT_NE(entry.path().filename().string()[0], '.')
+                << "temporary file left: " << entry.path();
+    }
+    // A failure's message: one line, prefixed "halfway: ", containing every word given.
+    static void expectMessage(const Outcome& run, std::initializer_list<std::string> words) {
+        EXPECT_EQ(run.err.rfind("halfway: ", 0), 0u) << run.err;
+        EXPECT_EQ(std::count(run.err.begin(), run.err.end(), '\n'), 1)
+            << "not one line: " << run.err;
+        for (const auto& word : words)
+            EXPECT_NE(run.err.find(word), std::string::npos)
+                << "message lacks \"" << word << "\": " << run.err;
+    }
+    fs::path dir_;
+};
+
+const char* kValidScene = R"({
+  "camera": {"position": [0, 1, 3], "target": [0, -0.5, 0]},
+  "lights": [{"position": [0, 1, 0], "color": [1, 1, 1]}],
+  "objects": [{"type": "quad", "center": [0, -0.5, 0], "normal": [0, 1, 0], "tangent": [1, 0, 0], "size": [4, 4]}]
+})";
+
+TEST_F(CliTest, RendersAValidSceneAndPrintsTiming) {
+    auto scene = write("ok.json", kValidScene);
+    Outcome run = halfway("render " + scene.string() + " --width 64 --height 36 --png " + png() +
+                          " --timing --frames 3");
+    ASSERT_EQ(run.code, 0) << run.err;
+    EXPECT_TRUE(fs::exists(png()));
+    EXPECT_NE(run.out.find("\"frames\":3"), std::string::npos) << run.out;
+    EXPECT_NE(run.out.find("\"gpu_ms\""), std::string::npos);
+    EXPECT_NE(run.out.find("\"readback\""), std::string::npos);
+    EXPECT_EQ(std::count(run.out.begin(), run.out.end(), '\n'), 1)
+        << "stdout must be one JSON line";
+    EXPECT_EQ(run.err, "");
+}
+
+TEST_F(CliTest, MalformedJsonNamesLineAndColumn) {
+    auto scene = write("bad.json", "{\n  \"camera\": {\"position\": [0, 0, 3],,\n}");
+    Outcome run = halfway("render " + scene.string() + " --png " + png());
+    EXPECT_EQ(run.code, 2);
+    expectMessage(run, {"bad.json:2:"});
+    expectNoOutput();
+}
+
+TEST_F(CliTest, UnknownKey) {
+    std::string text = kValidScene;
+    text.replace(text.find("\"lights\""), 0, "\"colour\": 1, ");
+    Outcome run = halfway("render " + write("s.json", text).string() + " --png " + png());
+    EXPECT_EQ(run.code, 2);
+    expectMessage(run, {"s.json", "colour"});
+    expectNoOutput();
+}
+
+TEST_F(CliTest, WrongType) {
+    std::string text = kValidScene;
+    text.replace(text.find("[1, 1, 1]"), 9, "\"white\"");
+    Outcome run = halfway("render " + write("s.json", text).string() + " --png " + png());
+    EXPECT_EQ(run.code, 2);
+    expectMessage(run, {"s.json", "lights[0].color"});
+    expectNoOutput();
+}
+
+TEST_F(CliTest, OutOfRangeValue) {
+    std::string text = kValidScene;
+    text.replace(text.find("\"target\""), 0, "\"fov_y\": 180, ");
+    Outcome run = halfway("render " + write("s.json", text).string() + " --png " + png());
+    EXPECT_EQ(run.code, 2);
+    expectMessage(run, {"s.json", "camera.fov_y"});
+    expectNoOutput();
+}
+
+TEST_F(CliTest, SixtyFiveLights) {
+    std::string lights;
+    for (int i = 0; i < 65; ++i)
+        lights +=
+            std::string(i ? "," : "") + R"({"position": [0, 1, 0], "color": [0.01, 0.01, 0.01]})";
+    std::string text = kValidScene;
+    std::size_t at = text.find("[{\"position\": [0, 1, 0]");
+    text.replace(at, text.find("]", text.find("}]", at)) - at + 1, "[" + lights + "]");
+    Outcome run = halfway("render " + write("s.json", text).string() + " --png " + png());
+    EXPECT_EQ(run.code, 2);
+    expectMessage(run, {"s.json", "lights"});
+    expectNoOutput();
+}
+
+TEST_F(CliTest, MissingTexture) {
+    std::string text = kValidScene;
+    text.replace(text.find("\"size\": [4, 4]"), 14,
+                 R"("size": [4, 4], "material": {"texture": {"file": "nowhere.png"}})");
+    Outcome run = halfway("render " + write("s.json", text).string() + " --png " + png());
+    EXPECT_EQ(run.code, 2);
+    expectMessage(run, {"s.json", "nowhere.png"});
+    expectNoOutput();
+}
+
+TEST_F(CliTest, CorruptTexture) {
+    write("broken.png", "\x89PNG\r\n\x1a\n not really");
+    std::string text = kValidScene;
+    text.replace(text.find("\"size\": [4, 4]"), 14,
+                 R"("size": [4, 4], "material": {"texture": {"file": "broken.png"}})");
+    Outcome run = halfway("render " + write("s.json", text).string() + " --png " + png());
+    EXPECT_EQ(run.code, 2);
+    expectMessage(run, {"broken.png"});
+    expectNoOutput();
+}
+
+TEST_F(CliTest, MissingSceneFile) {
+    Outcome run = halfway("render " + (dir_ / "absent.json").string() + " --png " + png());
+    EXPECT_EQ(run.code, 2);
+    expectMessage(run, {"absent.json"});
+    expectNoOutput();
+}
+
+TEST_F(CliTest, UnwritableOutputPath) {
+    auto scene = write("ok.json", kValidScene);
+    Outcome run = halfway("render " + scene.string() + " --png " +
+                          (dir_ / "no" / "such" / "out.png").string());
+    EXPECT_EQ(run.code, 1);
+    expectMessage(run, {"out.png"});
+    EXPECT_FALSE(fs::exists(dir_ / "no"));
+}
+
+TEST_F(CliTest, ExistingOutputUntouchedOnFailure) {
+    write("out.png", "previous");
+    auto scene = write("bad.json", "{");
+    Outcome run = halfway("render " + scene.string() + " --png " + png());
+    EXPECT_EQ(run.code, 2);
+    std::ifstream in(png());
+    EXPECT_EQ(std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()),
+              "previous");
+}
+
+TEST_F(CliTest, WidthZeroAndHuge) {
+    auto scene = write("ok.json", kValidScene);
+    Outcome zero = halfway("render " + scene.string() + " --width 0 --png " + png());
+    EXPECT_EQ(zero.code, 2);
+    expectMessage(zero, {"--width"});
+    Outcome huge = halfway("render " + scene.string() + " --width 100000 --png " + png());
+    EXPECT_EQ(huge.code, 2);
+    expectMessage(huge, {"--width", "100000", "maxImageDimension2D"});
+    expectNoOutput();
+}
+
+TEST_F(CliTest, NoOutputRequested) {
+    Outcome run = halfway("render " + write("ok.json", kValidScene).string());
+    EXPECT_EQ(run.code, 2);
+    expectMessage(run, {"--png", "--exr", "--timing"});
+}
+
+TEST_F(CliTest, UnknownOptionValue) {
+    Outcome run = halfway("render " + write("ok.json", kValidScene).string() +
+                          " --gamma sometimes --png " + png());
+    EXPECT_EQ(run.code, 2);
+    expectMessage(run, {"--gamma", "sometimes"});
+    expectNoOutput();
+}
+
+TEST_F(CliTest, UnknownDevice) {
+    Outcome run = halfway("render " + write("ok.json", kValidScene).string() +
+                          " --device NoSuchGpu --png " + png());
+    EXPECT_EQ(run.code, 3);
+    expectMessage(run, {"NoSuchGpu"});
+    expectNoOutput();
+}
+
+TEST_F(CliTest, DevicesListsLavapipe) {
+    Outcome run = halfway("devices");
+    EXPECT_EQ(run.code, 0) << run.err;
+    EXPECT_NE(run.out.find("llvmpipe"), std::string::npos) << run.out;
+    EXPECT_NE(run.out.find("usable"), std::string::npos) << run.out;
+}
+
+TEST_F(CliTest, EverySubcommandHasHelp) {
+    for (const char* command : {"render", "devices"}) {
+        Outcome run = halfway(std::string(command) + " --help");
+        EXPECT_EQ(run.code, 0) << command;
+        EXPECT_NE(run.out.find("Usage"), std::string::npos) << command << ": " << run.out;
+    }
+}
+
+} // namespace

@@ -1,0 +1,160 @@
+// The device against the CPU reference: the seed scenes and the core cases at 320×180, within
+// the contract's tolerances, with the validation layer silent.
+#include <cmath>
+
+#include "device_fixture.h"
+
+namespace halfway::test {
+namespace {
+
+constexpr int kWidth = 320, kHeight = 180;
+
+class RenderTest : public DeviceTest {
+  protected:
+    reference::ErrorFigures check(const scene::Scene& scene, const std::string& name,
+                                  scene::OutputOptions options = {}) {
+        auto output = scene::resolveOutput(scene.output, options);
+        Comparison c = renderAndCompare(context(), scene, output, kWidth, kHeight, name);
+        EXPECT_TRUE(c.figures.within({})) << name << ": " << c.figures.json();
+        EXPECT_EQ(c.figures.nonFinite, 0);
+        EXPECT_GT(c.figures.compared, kWidth * kHeight / 4) << "too few pixels compared";
+        return c.figures;
+    }
+    scene::Scene seed(const std::string& file) {
+        scene::Scene s = scene::loadScene(sourceDir() / "scenes" / file);
+        for (auto& object : s.objects)
+            if (object.material.texture)
+                object.material.texture->mipmaps = false; // the reference filters level 0 only
+        return s;
+    }
+};
+
+TEST_F(RenderTest, AdvancedLightingSeedMatchesReference) {
+    check(seed("advanced_lighting.json"), "advanced_lighting");
+}
+
+TEST_F(RenderTest, AdvancedLightingSeedWithPhongMatchesReference) {
+    scene::Scene s = seed("advanced_lighting.json");
+    s.objects[0].material.specular = {
+        .model = scene::SpecularModel::Phong, .shininess = 8, .color = glm::dvec3(0.3)};
+    check(s, "advanced_lighting_phong");
+}
+
+TEST_F(RenderTest, GammaCorrectionSeedMatchesReference) {
+    check(seed("gamma_correction.json"), "gamma_correction");
+}
+
+TEST_F(RenderTest, PhongConstantAlbedo) {
+    auto json = baseScene();
+    json["objects"][0]["material"]["specular"]["model"] = "phong";
+    json["objects"][0]["material"]["specular"]["shininess"] = 8;
+    check(sceneFrom(json), "phong");
+}
+
+TEST_F(RenderTest, BlinnPhongConstantAlbedo) {
+    check(sceneFrom(baseScene()), "blinn_phong");
+}
+
+TEST_F(RenderTest, EachAttenuation) {
+    for (const char* attenuation : {"none", "inverse", "inverse-square"}) {
+        auto json = baseScene();
+        json["attenuation"] = attenuation;
+        check(sceneFrom(json), std::string("attenuation_") + attenuation);
+    }
+}
+
+TEST_F(RenderTest, EachGammaMode) {
+    for (auto mode : {scene::GammaMode::Off, scene::GammaMode::Srgb, scene::GammaMode::Shader}) {
+        check(sceneFrom(baseScene()), "gamma_" + std::string(scene::name(mode)), {.gamma = mode});
+    }
+    check(
+        sceneFrom(baseScene()), "gamma_shader_power",
+        {.gamma = scene::GammaMode::Shader, .transfer = scene::Transfer::Power, .gammaValue = 2.2});
+}
+
+TEST_F(RenderTest, TwoOverlappingObjectsUseDepth) {
+    auto json = baseScene();
+    json["objects"].push_back(
+        {{"type", "quad"},
+         {"center", {0.3, 0.2, -0.5}},
+         {"normal", {0, 0.3, 1}},
+         {"tangent", {1, 0, 0}},
+         {"size", {1.5, 1.5}},
+         {"material",
+          {{"albedo", {0.2, 0.5, 0.9}}, {"specular", {{"model", "phong"}, {"shininess", 16}}}}}});
+    scene::Scene s = sceneFrom(json);
+    auto figures = check(s, "two_objects");
+    EXPECT_GT(figures.excluded, 0) << "the second quad's outline should be excluded as edge";
+}
+
+TEST_F(RenderTest, BackFaceIsCulled) {
+    auto json = baseScene();
+    json["objects"][0]["normal"] = {0, -1, 0}; // facing away from the camera above it
+    scene::Scene s = sceneFrom(json);
+    auto output = scene::resolveOutput(s.output, {});
+    Comparison c = renderAndCompare(context(), s, output, kWidth, kHeight, "back_face");
+    EXPECT_TRUE(c.figures.within({})) << c.figures.json();
+    for (std::size_t p = 0; p < std::size_t(kWidth) * kHeight; ++p)
+        ASSERT_FLOAT_EQ(c.device.linear.rgba[p * 4], float(s.background.r)) << "pixel " << p;
+}
+
+TEST_F(RenderTest, LightBelowTheFloorLightsNothing) {
+    auto json = baseScene();
+    json["lights"][0]["position"] = {0.5, -0.6, 0.5};
+    scene::Scene s = sceneFrom(json);
+    auto c = renderAndCompare(context(), s, scene::resolveOutput(s.output, {}), kWidth, kHeight,
+                              "light_below");
+    EXPECT_TRUE(c.figures.within({})) << c.figures.json();
+    // Ambient only: 0.05 · albedo on the floor.
+    std::size_t centre = (std::size_t(kHeight) * 3 / 4 * kWidth + kWidth / 2) * 4;
+    EXPECT_NEAR(c.device.linear.rgba[centre], 0.05 * 0.8, 1e-6);
+}
+
+TEST_F(RenderTest, ShininessZeroBothModels) {
+    for (const char* model : {"phong", "blinn-phong"}) {
+        auto json = baseScene();
+        json["objects"][0]["material"]["specular"] = {{"model", model}, {"shininess", 0}};
+        check(sceneFrom(json), std::string("shininess0_") + model);
+    }
+}
+
+TEST_F(RenderTest, SpecularTintedByAlbedo) {
+    auto json = baseScene();
+    json["objects"][0]["material"]["specular"]["color"] = "albedo";
+    check(sceneFrom(json), "specular_albedo");
+}
+
+TEST_F(RenderTest, TranslatedFarFromTheOriginRendersTheSameImage) {
+    auto json = baseScene();
+    scene::Scene s = sceneFrom(json);
+    const glm::dvec3 offset(1e5, -1e5, 1e5);
+    s.camera.position += offset;
+    s.camera.target += offset;
+    for (auto& light : s.lights)
+        light.position += offset;
+    for (auto& object : s.objects)
+        object.center += offset;
+    check(s, "translated_1e5");
+}
+
+TEST_F(RenderTest, VerboseDescribesOnlyWhatTheSceneNeeds) {
+    scene::Scene s = sceneFrom(baseScene());
+    render::Renderer renderer(context(), s,
+                              {.width = 64,
+                               .height = 36,
+                               .output = scene::resolveOutput(s.output, {}),
+                               .readDisplay = true});
+    auto lines = renderer.describe();
+    std::string all;
+    for (const auto& line : lines)
+        all += line + "\n";
+    EXPECT_NE(all.find("lights=1"), std::string::npos) << all;
+    EXPECT_NE(all.find("albedo=constant"), std::string::npos) << all;
+    EXPECT_NE(all.find("depth: none"), std::string::npos) << all;
+    EXPECT_NE(all.find("samplers: 0"), std::string::npos) << all;
+    EXPECT_EQ(all.find("linear radiance"), std::string::npos) << "no float target without --exr\n"
+                                                              << all;
+}
+
+} // namespace
+} // namespace halfway::test
