@@ -1,4 +1,5 @@
 # app: the `halfway` command line, the only place that maps errors to exit codes.
-add_executable(halfway main.cpp render_command.cpp devices_command.cpp cli_options.cpp)
+add_executable(halfway main.cpp render_command.cpp devices_command.cpp cli_options.cpp
+  compare_command.cpp validate_command.cpp gallery_command.cpp)
 target_link_libraries(halfway PRIVATE halfway_render halfway_reference CLI11::CLI11 nlohmann_json::nlohmann_json)
 set_target_properties(halfway PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})

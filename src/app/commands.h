@@ -12,5 +12,8 @@ using Action = std::function<int()>; // returns the exit code
 // Each adds its subcommand to `app` and sets `action` when the subcommand is chosen.
 void addRenderCommand(CLI::App& app, Action& action);
 void addDevicesCommand(CLI::App& app, Action& action);
+void addCompareCommand(CLI::App& app, Action& action);
+void addValidateCommand(CLI::App& app, Action& action);
+void addGalleryCommand(CLI::App& app, Action& action);
 
 } // namespace halfway::app

@@ -17,6 +17,9 @@ int main(int argc, char** argv) {
     halfway::app::Action action;
     halfway::app::addRenderCommand(app, action);
     halfway::app::addDevicesCommand(app, action);
+    halfway::app::addCompareCommand(app, action);
+    halfway::app::addValidateCommand(app, action);
+    halfway::app::addGalleryCommand(app, action);
     try {
         app.parse(argc, argv);
     } catch (const CLI::CallForHelp& e) {
