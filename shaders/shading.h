@@ -33,6 +33,13 @@ using glm::pow;
 #define HW_SPEC_TEXTURE 5        // kTexture*: where the albedo comes from
 #define HW_SPEC_WRITE_LINEAR 6   // bool: also write float32 radiance to location 1 (for --exr)
 
+// gamma.comp's constants
+#define HW_SPEC_GAMMA_TRANSFER 0  // kTransfer*
+#define HW_SPEC_GAMMA_GROUP_X 1   // workgroup width
+#define HW_SPEC_GAMMA_GROUP_Y 2   // workgroup height
+#define HW_BINDING_GAMMA_LINEAR 0 // sampler2D: the scene pass's linear intermediate
+#define HW_BINDING_GAMMA_CODES 1  // writeonly buffer uint[]: packed RGBA8 display codes
+
 #define HW_SET_FRAME 0
 #define HW_BINDING_FRAME 0   // uniform GpuFrame
 #define HW_BINDING_OBJECTS 1 // readonly buffer GpuObject[]

@@ -36,12 +36,15 @@ add_test(NAME spirv_val COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/spirv_val.sh ${SPIRV
 
 # Rendering on lavapipe against the CPU reference.
 add_library(halfway_device_fixture STATIC device_fixture.cpp)
-target_link_libraries(halfway_device_fixture PUBLIC halfway_render halfway_reference nlohmann_json::nlohmann_json GTest::gtest)
+target_link_libraries(halfway_device_fixture PUBLIC halfway_comparison nlohmann_json::nlohmann_json GTest::gtest)
 target_compile_definitions(halfway_device_fixture PUBLIC HALFWAY_TEST_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
   HALFWAY_TEST_BINARY_DIR="${CMAKE_BINARY_DIR}")
 halfway_add_gtest(render_test SOURCES render_test.cpp LIBS halfway_device_fixture)
+# The contract's hard cases (scenes/hard/): finite, within the tolerances, validation silent.
+halfway_add_gtest(hard_cases_test SOURCES hard_cases_test.cpp LIBS halfway_device_fixture)
 
 # The command line: exit codes, messages, no half-written output.
 halfway_add_gtest(cli_test SOURCES cli_test.cpp LIBS)
 target_compile_definitions(cli_test PRIVATE HALFWAY_BINARY="$<TARGET_FILE:halfway>")
 add_dependencies(cli_test halfway)
+halfway_add_gtest(gamma_test SOURCES gamma_test.cpp LIBS halfway_device_fixture)

@@ -10,6 +10,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "app/comparison.h"
 #include "image/image.h"
 #include "reference/compare.h"
 #include "reference/reference.h"
@@ -39,15 +40,10 @@ std::filesystem::path testOutputDir();
 nlohmann::json baseScene();
 scene::Scene sceneFrom(const nlohmann::json& json);
 
-struct Comparison {
-    reference::ErrorFigures figures;
-    render::RenderOutput device;
-    reference::Result reference;
-    image::Image8 referenceDisplay;
-};
+using Comparison = app::Comparison;
 
-// Renders on the device (display + linear) and with the reference at W×H and compares; on a
-// failure of the tolerances, writes NAME_device.png, NAME_reference.png, NAME_error.png.
+// app::compareWithReference (mipmaps forced off, the device's decode and filtering slack); on
+// a failure of the tolerances, writes NAME_device.png, NAME_reference.png, NAME_error.png.
 Comparison renderAndCompare(vk::Context& context, const scene::Scene& scene,
                             const scene::ResolvedOutput& output, int width, int height,
                             const std::string& name, const reference::Tolerances& tolerances = {});

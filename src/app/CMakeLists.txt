@@ -3,3 +3,8 @@ add_executable(halfway main.cpp render_command.cpp devices_command.cpp cli_optio
   compare_command.cpp validate_command.cpp gallery_command.cpp)
 target_link_libraries(halfway PRIVATE halfway_render halfway_reference CLI11::CLI11 nlohmann_json::nlohmann_json)
 set_target_properties(halfway PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+# The device-against-reference comparison, shared by `halfway compare` and the device tests.
+add_library(halfway_comparison STATIC comparison.cpp)
+target_link_libraries(halfway_comparison PUBLIC halfway_render halfway_reference)
+target_link_libraries(halfway PRIVATE halfway_comparison)
+target_compile_definitions(halfway PRIVATE HALFWAY_SCENE_DIR="${CMAKE_SOURCE_DIR}/scenes")

@@ -44,6 +44,35 @@ std::string triple(const std::array<double, 3>& v) {
     return "[" + number(v[0]) + "," + number(v[1]) + "," + number(v[2]) + "]";
 }
 
+// The display-code error of pixel p (worst channel): without an envelope |device − reference|,
+// with one the distance outside [code(low), code(high)].
+int pixelCodeError(const Result& ref, const image::Image8& refDisplay, const image::Image8& display,
+                   const scene::ResolvedOutput* output, std::size_t p) {
+    const bool envelope = ref.hasEnvelope();
+    int error = 0;
+    for (int c = 0; c < 3; ++c) {
+        const std::size_t i = 3 * p + c;
+        const int code = display.rgba[4 * p + c];
+        const int low =
+            envelope ? encodeCode(ref.radianceLow[i], *output) : refDisplay.rgba[4 * p + c];
+        const int high =
+            envelope ? encodeCode(ref.radianceHigh[i], *output) : refDisplay.rgba[4 * p + c];
+        error = std::max({error, low - code, code - high});
+    }
+    return error;
+}
+
+void checkInputs(const Result& ref, const image::Image8& refDisplay, const image::Image8& display,
+                 const scene::ResolvedOutput* output) {
+    checkSize(ref, refDisplay.width, refDisplay.height, "the reference display image");
+    checkSize(ref, display.width, display.height, "the display image");
+    if (ref.hasEnvelope() && (ref.radianceLow.size() != ref.radiance.size() ||
+                              ref.radianceHigh.size() != ref.radiance.size()))
+        throw Error(ExitCode::Internal, "compare: the reference's envelope is incomplete");
+    if (ref.hasEnvelope() && !output)
+        throw Error(ExitCode::Internal, "compare: a reference envelope needs the output encoding");
+}
+
 } // namespace
 
 bool ErrorFigures::within(const Tolerances& tolerances) const {
@@ -71,15 +100,9 @@ std::string ErrorFigures::json() const {
 ErrorFigures compareImages(const Result& ref, const image::Image8& refDisplay,
                            const image::ImageF& linear, const image::Image8& display,
                            const Tolerances& tolerances, const scene::ResolvedOutput* output) {
-    checkSize(ref, refDisplay.width, refDisplay.height, "the reference display image");
+    checkInputs(ref, refDisplay, display, output);
     checkSize(ref, linear.width, linear.height, "the linear image");
-    checkSize(ref, display.width, display.height, "the display image");
     const bool envelope = ref.hasEnvelope();
-    if (envelope && (ref.radianceLow.size() != ref.radiance.size() ||
-                     ref.radianceHigh.size() != ref.radiance.size()))
-        throw Error(ExitCode::Internal, "compare: the reference's envelope is incomplete");
-    if (envelope && !output)
-        throw Error(ExitCode::Internal, "compare: a reference envelope needs the output encoding");
 
     ErrorFigures figures;
     const std::size_t pixels = static_cast<std::size_t>(ref.width) * ref.height;
@@ -100,7 +123,6 @@ ErrorFigures compareImages(const Result& ref, const image::Image8& refDisplay,
         }
         ++figures.compared;
         double pixelWorst = 0;
-        int codeError = 0;
         for (int c = 0; c < 3; ++c) {
             // Without an envelope low = high = the exact value, and the distances below are
             // |device − reference|.
@@ -117,11 +139,8 @@ ErrorFigures compareImages(const Result& ref, const image::Image8& refDisplay,
             relative[c].push_back(e);
             figures.relativeMax[c] = std::max(figures.relativeMax[c], e);
             pixelWorst = std::max(pixelWorst, e);
-            const int code = display.rgba[4 * p + c];
-            const int codeLow = envelope ? encodeCode(low, *output) : refDisplay.rgba[4 * p + c];
-            const int codeHigh = envelope ? encodeCode(high, *output) : refDisplay.rgba[4 * p + c];
-            codeError = std::max({codeError, codeLow - code, code - codeHigh});
         }
+        const int codeError = pixelCodeError(ref, refDisplay, display, output, p);
         if (pixelWorst > worst) {
             worst = pixelWorst;
             figures.worstX = static_cast<int>(p % ref.width);
@@ -141,6 +160,41 @@ ErrorFigures compareImages(const Result& ref, const image::Image8& refDisplay,
     const double mse = squaredSum / (3.0 * static_cast<double>(pixels));
     figures.psnr = mse > 0 ? std::min(kPsnrCap, 10 * std::log10(255.0 * 255.0 / mse)) : kPsnrCap;
     return figures;
+}
+
+image::Image8 errorMap(const Result& ref, const image::Image8& refDisplay,
+                       const image::Image8& display, const scene::ResolvedOutput* output) {
+    checkInputs(ref, refDisplay, display, output);
+    using Rgb = std::array<std::uint8_t, 3>;
+    static constexpr std::array<Rgb, 4> kScale{Rgb{0, 0, 0}, Rgb{40, 60, 255}, Rgb{255, 220, 0},
+                                               Rgb{255, 0, 0}};
+    image::Image8 map{ref.width, ref.height,
+                      std::vector<std::uint8_t>(refDisplay.rgba.size(), 255)};
+    for (std::size_t p = 0; p < std::size_t(ref.width) * ref.height; ++p) {
+        const int error = pixelCodeError(ref, refDisplay, display, output, p);
+        const Rgb color = ref.edge[p] ? Rgb{90, 90, 90} : kScale[std::min(error, 3)];
+        std::copy(color.begin(), color.end(), map.rgba.begin() + std::ptrdiff_t(p * 4));
+    }
+    return map;
+}
+
+std::string DecodeError::json() const {
+    return "{\"absolute_max\":" + number(absoluteMax) + ",\"relative_max\":" + number(relativeMax) +
+           ",\"worst_code\":" + std::to_string(worstCode) + "}";
+}
+
+DecodeError decodeError(const std::array<double, 256>& table) {
+    const std::array<double, 256> exact = Options::exactSrgbDecodeTable();
+    DecodeError error;
+    for (int code = 1; code < 256; ++code) {
+        const double difference = std::abs(table[code] - exact[code]);
+        error.absoluteMax = std::max(error.absoluteMax, difference);
+        if (difference / exact[code] > error.relativeMax) {
+            error.relativeMax = difference / exact[code];
+            error.worstCode = code;
+        }
+    }
+    return error;
 }
 
 } // namespace halfway::reference

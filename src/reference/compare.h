@@ -43,4 +43,19 @@ ErrorFigures compareImages(const Result& ref, const image::Image8& refDisplay,
                            const Tolerances& tolerances,
                            const scene::ResolvedOutput* output = nullptr);
 
+// The display-code error of each pixel as a heat map (RGBA): black 0, blue 1, yellow 2, red
+// more; edge pixels grey. The error is compareImages' (outside the envelope where ref has one,
+// `output` then required), so the map shows what the figures count.
+image::Image8 errorMap(const Result& ref, const image::Image8& refDisplay,
+                       const image::Image8& display, const scene::ResolvedOutput* output = nullptr);
+
+// A decode table's own error against the exact sRGB curve over codes 1..255 (code 0 decodes
+// to 0 exactly and has no relative error).
+struct DecodeError {
+    double absoluteMax = 0, relativeMax = 0;
+    int worstCode = 0; // of the relative error
+    std::string json() const;
+};
+DecodeError decodeError(const std::array<double, 256>& table);
+
 } // namespace halfway::reference

@@ -3,6 +3,7 @@
 
 #include <cstring>
 
+#include "render/pipeline_interface.h"
 #include "vk/commands.h"
 #include "vk/resources.h"
 #include "vk/shader_module.h"
@@ -26,17 +27,10 @@ std::array<double, 256> readSrgbDecodeTable(const vk::Context& context) {
 
     auto sampler = context.device.createSampler(
         {.magFilter = ::vk::Filter::eNearest, .minFilter = ::vk::Filter::eNearest});
-    const ::vk::DescriptorSetLayoutBinding bindings[] = {
-        {.binding = 0,
-         .descriptorType = ::vk::DescriptorType::eCombinedImageSampler,
-         .descriptorCount = 1,
-         .stageFlags = ::vk::ShaderStageFlagBits::eCompute},
-        {.binding = 1,
-         .descriptorType = ::vk::DescriptorType::eStorageBuffer,
-         .descriptorCount = 1,
-         .stageFlags = ::vk::ShaderStageFlagBits::eCompute}};
+    const auto bindings = render::layoutBindings({"decode_table.comp"}, 0);
     auto setLayout =
-        context.device.createDescriptorSetLayout({.bindingCount = 2, .pBindings = bindings});
+        context.device.createDescriptorSetLayout(
+        {.bindingCount = std::uint32_t(bindings.size()), .pBindings = bindings.data()});
     auto layout =
         context.device.createPipelineLayout({.setLayoutCount = 1, .pSetLayouts = &*setLayout});
     const ::vk::DescriptorPoolSize sizes[] = {{::vk::DescriptorType::eCombinedImageSampler, 1},

@@ -5,6 +5,7 @@
 #include <cstddef>
 #include <cstring>
 
+#include "render/pipeline_interface.h"
 #include "shading.h"
 #include "vk/shader_module.h"
 
@@ -45,7 +46,9 @@ const char* textureName(int mode) {
     }
 }
 
-// The variant's constants as SPIR-V bit patterns, read through the map entries.
+} // namespace
+
+// Read through the map entries, so the values are exactly what VkSpecializationInfo would pass.
 std::vector<shader::SpecValue> specValues(const ForwardVariant& variant) {
     std::vector<shader::SpecValue> values;
     for (const auto& entry : kVariantEntries) {
@@ -56,11 +59,11 @@ std::vector<shader::SpecValue> specValues(const ForwardVariant& variant) {
     return values;
 }
 
-::vk::raii::Pipeline createPipeline(const vk::Context& context,
-                                    const ::vk::raii::PipelineLayout& layout,
-                                    const ::vk::raii::ShaderModule& vertex,
-                                    const ::vk::raii::ShaderModule& fragment,
-                                    const ForwardTargets& targets) {
+::vk::raii::Pipeline createForwardPipeline(const vk::Context& context,
+                                           const ::vk::raii::PipelineLayout& layout,
+                                           const ::vk::raii::ShaderModule& vertex,
+                                           const ::vk::raii::ShaderModule& fragment,
+                                           const ForwardTargets& targets) {
     ::vk::PipelineShaderStageCreateInfo stages[] = {
         {.stage = ::vk::ShaderStageFlagBits::eVertex, .module = *vertex, .pName = "main"},
         {.stage = ::vk::ShaderStageFlagBits::eFragment, .module = *fragment, .pName = "main"}};
@@ -109,7 +112,20 @@ std::vector<shader::SpecValue> specValues(const ForwardVariant& variant) {
     return context.device.createGraphicsPipeline(context.pipelineCache, info);
 }
 
-} // namespace
+ForwardLayouts createForwardLayouts(const vk::Context& context) {
+    ForwardLayouts out;
+    const auto frameBindings = layoutBindings({"forward.vert", "forward.frag"}, HW_SET_FRAME);
+    out.frame = context.device.createDescriptorSetLayout(
+        {.bindingCount = std::uint32_t(frameBindings.size()), .pBindings = frameBindings.data()});
+    const auto textureBindings = layoutBindings({"forward.vert", "forward.frag"}, HW_SET_TEXTURE);
+    out.texture = context.device.createDescriptorSetLayout(
+        {.bindingCount = std::uint32_t(textureBindings.size()),
+         .pBindings = textureBindings.data()});
+    const ::vk::DescriptorSetLayout setLayouts[] = {*out.frame, *out.texture};
+    out.pipeline =
+        context.device.createPipelineLayout({.setLayoutCount = 2, .pSetLayouts = setLayouts});
+    return out;
+}
 
 ForwardVariant variantOf(const scene::Scene& scene, int object, int textureMode,
                          const ForwardOptions& options, bool writeLinear) {
@@ -132,28 +148,7 @@ ForwardPass::ForwardPass(const vk::Context& context, const scene::Scene& scene,
           uploadBuffer(context, &gpuScene.frame, 1, ::vk::BufferUsageFlagBits::eUniformBuffer)),
       objectStorage_(uploadBuffer(context, gpuScene.objects.data(), gpuScene.objects.size(),
                                   ::vk::BufferUsageFlagBits::eStorageBuffer)) {
-    using Stage = ::vk::ShaderStageFlagBits;
-    const ::vk::DescriptorSetLayoutBinding frameBindings[] = {
-        {.binding = HW_BINDING_FRAME,
-         .descriptorType = ::vk::DescriptorType::eUniformBuffer,
-         .descriptorCount = 1,
-         .stageFlags = Stage::eVertex | Stage::eFragment},
-        {.binding = HW_BINDING_OBJECTS,
-         .descriptorType = ::vk::DescriptorType::eStorageBuffer,
-         .descriptorCount = 1,
-         .stageFlags = Stage::eVertex | Stage::eFragment}};
-    frameLayout_ =
-        context.device.createDescriptorSetLayout({.bindingCount = 2, .pBindings = frameBindings});
-    const ::vk::DescriptorSetLayoutBinding textureBinding{
-        .binding = HW_BINDING_TEXTURE,
-        .descriptorType = ::vk::DescriptorType::eCombinedImageSampler,
-        .descriptorCount = 1,
-        .stageFlags = Stage::eFragment};
-    textureLayout_ =
-        context.device.createDescriptorSetLayout({.bindingCount = 1, .pBindings = &textureBinding});
-    const ::vk::DescriptorSetLayout setLayouts[] = {*frameLayout_, *textureLayout_};
-    pipelineLayout_ =
-        context.device.createPipelineLayout({.setLayoutCount = 2, .pSetLayouts = setLayouts});
+    layouts_ = createForwardLayouts(context);
 
     // One texture set per textured visible object (at most 256: small, and simple to index).
     std::vector<int> textured;
@@ -171,7 +166,7 @@ ForwardPass::ForwardPass(const vk::Context& context, const scene::Scene& scene,
          .pPoolSizes = poolSizes});
     frameSet_ = context.device.allocateDescriptorSets({.descriptorPool = *descriptorPool_,
                                                        .descriptorSetCount = 1,
-                                                       .pSetLayouts = &*frameLayout_});
+                                                       .pSetLayouts = &*layouts_.frame});
     ::vk::DescriptorBufferInfo frameInfo{
         .buffer = *frameUniform_.buffer, .offset = 0, .range = VK_WHOLE_SIZE};
     ::vk::DescriptorBufferInfo objectInfo{
@@ -190,7 +185,7 @@ ForwardPass::ForwardPass(const vk::Context& context, const scene::Scene& scene,
     std::vector<::vk::DescriptorImageInfo> imageInfos(textured.size());
     std::map<int, int> setOfObject;
     if (!textured.empty()) {
-        std::vector<::vk::DescriptorSetLayout> layouts(textured.size(), *textureLayout_);
+        std::vector<::vk::DescriptorSetLayout> layouts(textured.size(), *layouts_.texture);
         textureSets_ = context.device.allocateDescriptorSets(
             {.descriptorPool = *descriptorPool_,
              .descriptorSetCount = std::uint32_t(layouts.size()),
@@ -224,8 +219,9 @@ ForwardPass::ForwardPass(const vk::Context& context, const scene::Scene& scene,
             auto words = shader::specialize(fragmentModule, specValues(variant), "forward.frag");
             const auto fragmentShader = vk::createShaderModule(context, words);
             found = pipelines_
-                        .emplace(variant, createPipeline(context, pipelineLayout_, vertexShader,
-                                                         fragmentShader, targets))
+                        .emplace(variant, createForwardPipeline(context, layouts_.pipeline,
+                                                                vertexShader, fragmentShader,
+                                                                targets))
                         .first;
         }
         auto set = setOfObject.find(k);
@@ -241,7 +237,7 @@ void ForwardPass::record(const ::vk::raii::CommandBuffer& cmd, ::vk::Extent2D ex
                                       .minDepth = 0,
                                       .maxDepth = 1});
     cmd.setScissor(0, ::vk::Rect2D{.offset = {0, 0}, .extent = extent});
-    cmd.bindDescriptorSets(::vk::PipelineBindPoint::eGraphics, *pipelineLayout_, HW_SET_FRAME,
+    cmd.bindDescriptorSets(::vk::PipelineBindPoint::eGraphics, *layouts_.pipeline, HW_SET_FRAME,
                            *frameSet_[0], {});
     const ::vk::raii::Pipeline* bound = nullptr;
     for (const Draw& draw : draws_) {
@@ -250,7 +246,7 @@ void ForwardPass::record(const ::vk::raii::CommandBuffer& cmd, ::vk::Extent2D ex
             bound = draw.pipeline;
         }
         if (draw.textureSet >= 0)
-            cmd.bindDescriptorSets(::vk::PipelineBindPoint::eGraphics, *pipelineLayout_,
+            cmd.bindDescriptorSets(::vk::PipelineBindPoint::eGraphics, *layouts_.pipeline,
                                    HW_SET_TEXTURE, *textureSets_[draw.textureSet], {});
         cmd.draw(4, 1, 0, std::uint32_t(draw.object)); // firstInstance indexes the objects
     }

@@ -9,6 +9,7 @@
 
 #include "render/gpu_scene.h"
 #include "render/textures.h"
+#include "shader/spirv.h"
 #include "vk/resources.h"
 
 namespace halfway::render {
@@ -43,6 +44,25 @@ struct ForwardOptions {
     std::int32_t transfer = 0;
 };
 
+// The forward pipeline's descriptor set layouts (HW_SET_FRAME, HW_SET_TEXTURE) and pipeline
+// layout, built from the module slots of render/pipeline_interface.h.
+struct ForwardLayouts {
+    ::vk::raii::DescriptorSetLayout frame{nullptr};
+    ::vk::raii::DescriptorSetLayout texture{nullptr};
+    ::vk::raii::PipelineLayout pipeline{nullptr};
+};
+ForwardLayouts createForwardLayouts(const vk::Context& context);
+
+// One forward pipeline from its vertex and (specialized) fragment modules.
+::vk::raii::Pipeline createForwardPipeline(const vk::Context& context,
+                                           const ::vk::raii::PipelineLayout& layout,
+                                           const ::vk::raii::ShaderModule& vertex,
+                                           const ::vk::raii::ShaderModule& fragment,
+                                           const ForwardTargets& targets);
+
+// The variant's constants as SPIR-V bit patterns, one per constant_id of forward.frag.
+std::vector<shader::SpecValue> specValues(const ForwardVariant& variant);
+
 class ForwardPass {
   public:
     ForwardPass(const vk::Context& context, const scene::Scene& scene, const GpuScene& gpuScene,
@@ -66,9 +86,7 @@ class ForwardPass {
     // Members in creation order; destruction runs bottom-up.
     vk::Buffer frameUniform_;
     vk::Buffer objectStorage_;
-    ::vk::raii::DescriptorSetLayout frameLayout_{nullptr};
-    ::vk::raii::DescriptorSetLayout textureLayout_{nullptr};
-    ::vk::raii::PipelineLayout pipelineLayout_{nullptr};
+    ForwardLayouts layouts_;
     ::vk::raii::DescriptorPool descriptorPool_{nullptr};
     std::vector<::vk::raii::DescriptorSet> frameSet_;
     std::vector<::vk::raii::DescriptorSet> textureSets_;

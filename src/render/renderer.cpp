@@ -5,6 +5,7 @@
 #include <cstring>
 
 #include "base/error.h"
+#include "render/gamma_pass.h"
 #include "shading.h"
 #include "vk/commands.h"
 #include "vk/resources.h"
@@ -14,8 +15,9 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-// Timestamp slots: the frame's first, after the scene pass, after the readback copies.
-enum Stamp : std::uint32_t { kStampStart, kStampScene, kStampReadback, kStampCount };
+// Timestamp slots: the frame's first, after the scene pass, after the gamma pass (compute
+// only), after the readback copies.
+enum Stamp : std::uint32_t { kStampStart, kStampScene, kStampGamma, kStampReadback, kStampCount };
 
 std::int32_t transferConstant(scene::Transfer t) {
     return t == scene::Transfer::Power ? shading::kTransferPower : shading::kTransferSrgb;
@@ -57,7 +59,15 @@ std::int32_t attenuationConstant(scene::Attenuation a) {
     case scene::GammaMode::Compute:
         break;
     }
-    throw Error(ExitCode::BadInput, "--gamma compute is not implemented yet");
+    switch (output.intermediate) {
+    case scene::Intermediate::Rgba32f:
+        return ::vk::Format::eR32G32B32A32Sfloat;
+    case scene::Intermediate::Rgba8: // the lossy "linear 8-bit" mistake, kept to show banding
+        return ::vk::Format::eR8G8B8A8Unorm;
+    case scene::Intermediate::Rgba16f:
+        break;
+    }
+    return ::vk::Format::eR16G16B16A16Sfloat;
 }
 
 // Everything the frame owns on the device. Members in creation order; destruction bottom-up.
@@ -68,8 +78,9 @@ struct Renderer::Targets {
     vk::Image display;
     std::optional<vk::Image> linear;
     std::optional<vk::Image> depth;
-    std::optional<vk::Buffer> displayReadback;
+    std::optional<vk::Buffer> displayReadback; // copied into, or written by the gamma pass
     std::optional<vk::Buffer> linearReadback;
+    std::optional<GammaPass> gamma;
     ::vk::raii::QueryPool timestamps{nullptr};
     std::vector<::vk::raii::CommandBuffer> commands;
     ::vk::raii::Fence fence{nullptr};
@@ -92,10 +103,12 @@ Renderer::Renderer(const vk::Context& context, const scene::Scene& scene,
                            .transfer = transferConstant(settings.output.transfer)};
     TextureSet textures(context, scene, gpuScene_.visible, settings.output.textureDecode);
     ForwardPass forward(context, scene, gpuScene_, textures, formats, options);
+    const bool compute = settings.output.gamma == scene::GammaMode::Compute;
     vk::Image display =
         vk::createImage(context, {.format = formats.display,
                                   .extent = extent,
-                                  .usage = Usage::eColorAttachment | Usage::eTransferSrc});
+                                  .usage = Usage::eColorAttachment |
+                                           (compute ? Usage::eSampled : Usage::eTransferSrc)});
     targets_.reset(
         new Targets{std::move(textures), std::move(forward), formats, std::move(display)});
     Targets& t = *targets_;
@@ -110,10 +123,18 @@ Renderer::Renderer(const vk::Context& context, const scene::Scene& scene,
                                             .usage = Usage::eDepthStencilAttachment,
                                             .aspect = ::vk::ImageAspectFlagBits::eDepth});
     const std::size_t pixels = std::size_t(settings.width) * settings.height;
-    if (settings.readDisplay)
+    if (compute) // the gamma pass writes codes straight into host-visible memory
+        t.displayReadback =
+            vk::createBuffer(context, pixels * 4, ::vk::BufferUsageFlagBits::eStorageBuffer,
+                             vk::MemoryUse::Readback);
+    else if (settings.readDisplay)
         t.displayReadback =
             vk::createBuffer(context, pixels * vk::bytesPerTexel(formats.display),
                              ::vk::BufferUsageFlagBits::eTransferDst, vk::MemoryUse::Readback);
+    if (compute)
+        t.gamma.emplace(context, t.display, *t.displayReadback,
+                        GammaVariant{.transfer = transferConstant(settings.output.transfer)},
+                        float(settings.output.gammaValue));
     if (settings.readLinear)
         t.linearReadback =
             vk::createBuffer(context, pixels * vk::bytesPerTexel(kLinearFormat),
@@ -182,7 +203,16 @@ Renderer::Renderer(const vk::Context& context, const scene::Scene& scene,
         cmd.copyImageToBuffer(*image.image, ::vk::ImageLayout::eTransferSrcOptimal, *buffer.buffer,
                               region);
     };
-    if (t.displayReadback) copyOut(t.display, *t.displayReadback);
+    if (t.gamma) {
+        vk::imageBarrier(cmd, *t.display.image, vk::ImageState::ColorAttachment,
+                         vk::ImageState::ComputeSampled);
+        t.gamma->record(cmd);
+        cmd.writeTimestamp2(::vk::PipelineStageFlagBits2::eComputeShader, *t.timestamps,
+                            kStampGamma);
+        vk::memoryBarrier(cmd, vk::MemoryState::ComputeWrite, vk::MemoryState::HostRead);
+    } else if (t.displayReadback) {
+        copyOut(t.display, *t.displayReadback);
+    }
     if (t.linearReadback) copyOut(*t.linear, *t.linearReadback);
     cmd.writeTimestamp2(::vk::PipelineStageFlagBits2::eAllTransfer, *t.timestamps, kStampReadback);
     vk::memoryBarrier(cmd, vk::MemoryState::TransferWrite, vk::MemoryState::HostRead);
@@ -210,14 +240,16 @@ RenderOutput Renderer::render(int frames) {
             ::vk::QueryResultFlagBits::e64 | ::vk::QueryResultFlagBits::eWait);
         if (frame == 0) continue; // warm-up: lavapipe compiles shaders at first use
         auto ms = [&](Stamp a, Stamp b) { return double(stamps[b] - stamps[a]) * period; };
+        const Stamp lastPass = t.gamma ? kStampGamma : kStampScene;
+        const bool copies = (t.displayReadback && !t.gamma) || t.linearReadback;
         out.times.wall.push_back(wall);
         out.times.scene.push_back(ms(kStampStart, kStampScene));
-        out.times.gpu.push_back(ms(kStampStart, kStampScene));
-        if (t.displayReadback || t.linearReadback)
-            out.times.readback.push_back(ms(kStampScene, kStampReadback));
+        if (t.gamma) out.times.gamma.push_back(ms(kStampScene, kStampGamma));
+        out.times.gpu.push_back(ms(kStampStart, lastPass));
+        if (copies) out.times.readback.push_back(ms(lastPass, kStampReadback));
     }
     const int w = settings_.width, h = settings_.height;
-    if (t.displayReadback) {
+    if (t.displayReadback && settings_.readDisplay) {
         out.display = {w, h, std::vector<std::uint8_t>(std::size_t(w) * h * 4)};
         std::memcpy(out.display.rgba.data(), t.displayReadback->mapped, out.display.rgba.size());
     }
@@ -244,7 +276,9 @@ std::vector<std::string> Renderer::describe() const {
     lines.push_back("samplers: " + std::to_string(t.textures.samplerCount()));
     lines.push_back(std::string("pass scene: ") + std::to_string(gpuScene_.visible.size()) +
                     " draws");
-    if (t.displayReadback || t.linearReadback) lines.push_back("pass readback: copy to host");
+    if (t.gamma) lines.push_back(t.gamma->describe());
+    if ((t.displayReadback && !t.gamma) || t.linearReadback)
+        lines.push_back("pass readback: copy to host");
     return lines;
 }
 

@@ -1,5 +1,5 @@
-// SPIR-V modules as data: reading a file, specializing constants through SPIRV-Tools'
-// optimizer, validating for Vulkan.
+// SPIR-V modules as data: reading a file, specializing constants and optimizing through
+// SPIRV-Tools' optimizer, validating for Vulkan.
 #pragma once
 
 #include <cstdint>
@@ -26,6 +26,10 @@ struct SpecValue {
 // left is exactly what this variant runs, so no descriptor a variant does not touch remains
 // statically used. Throws Error(Internal) naming `name` if the optimizer fails.
 Words specialize(const Words& module, std::span<const SpecValue> values, const std::string& name);
+
+// `spirv-opt -O`: SPIRV-Tools' performance passes, constants left specializable. Throws
+// Error(Internal) naming `name` if the optimizer fails.
+Words optimize(const Words& module, const std::string& name);
 
 // spirv-val for the Vulkan 1.3 environment with default rules: empty when valid, else the
 // validator's message.

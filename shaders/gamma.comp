@@ -1,0 +1,31 @@
+#version 460
+// The gamma post-process: the scene pass's linear float image → 8-bit display codes, exact
+// transfer curve, round to nearest. Output is a storage buffer of packed RGBA8, not an sRGB
+// storage image: sRGB formats cannot be storage images on lavapipe (nor on most drivers), and a
+// buffer the host maps directly needs no readback copy.
+#extension GL_GOOGLE_include_directive : require
+#include "shading.h"
+
+layout(local_size_x_id = HW_SPEC_GAMMA_GROUP_X, local_size_y_id = HW_SPEC_GAMMA_GROUP_Y) in;
+layout(constant_id = HW_SPEC_GAMMA_TRANSFER) const int kTransfer = 0;
+
+layout(set = 0, binding = HW_BINDING_GAMMA_LINEAR) uniform sampler2D linearImage;
+layout(set = 0, binding = HW_BINDING_GAMMA_CODES, std430) writeonly buffer Codes { uint codes[]; };
+layout(push_constant) uniform Params {
+    uvec2 size;
+    float gammaValue;
+} params;
+
+// saturateDisplay inside encodeTransfer maps NaN to 0 and +Inf to 1 before the curve, so no
+// driver's NaN conversion (lavapipe's imageStore makes NaN 255) can reach the output.
+uint code(float x) {
+    return uint(encodeTransfer(kTransfer, x, params.gammaValue) * 255.0 + 0.5);
+}
+
+void main() {
+    uvec2 p = gl_GlobalInvocationID.xy;
+    if (p.x >= params.size.x || p.y >= params.size.y)
+        return;
+    vec3 c = texelFetch(linearImage, ivec2(p), 0).rgb;
+    codes[p.y * params.size.x + p.x] = code(c.r) | (code(c.g) << 8) | (code(c.b) << 16) | (255u << 24);
+}

@@ -1,0 +1,34 @@
+// One scene rendered on the device and with the CPU reference under the same settings, and the
+// error between them: what `halfway compare` prints and what the device tests assert.
+#pragma once
+
+#include <optional>
+
+#include "image/image.h"
+#include "reference/compare.h"
+#include "reference/reference.h"
+#include "render/renderer.h"
+#include "scene/scene.h"
+#include "vk/context.h"
+
+namespace halfway::app {
+
+struct Comparison {
+    reference::ErrorFigures figures;
+    render::RenderOutput device; // display and linear
+    reference::Result reference;
+    image::Image8 referenceDisplay;
+    // The device's sRGB decode against the exact curve; only for scenes whose textures it
+    // decodes (an sRGB-encoded texture, texture_decode hardware).
+    std::optional<reference::DecodeError> decode;
+};
+
+// Renders `scene` at width×height on the device and with the reference, and compares them.
+// Textured scenes are compared as contract §3 asks: mipmaps off on both sides (the reference
+// filters level 0 only), texels decoded through the device's own sRGB decode, and the
+// filtering slack of the device's subTexelPrecisionBits.
+Comparison compareWithReference(const vk::Context& context, scene::Scene scene,
+                                const scene::ResolvedOutput& output, int width, int height,
+                                const reference::Tolerances& tolerances);
+
+} // namespace halfway::app

@@ -1,0 +1,39 @@
+// The gamma post-process compute pass: reads the linear intermediate image, writes packed
+// RGBA8 display codes into a host-visible buffer (no readback copy needed).
+#pragma once
+
+#include <string>
+
+#include "vk/resources.h"
+
+namespace halfway::render {
+
+// gamma.comp's specialization data, one member per constant_id (HW_SPEC_GAMMA_*).
+struct GammaVariant {
+    std::int32_t transfer = 0;
+    std::uint32_t groupX = 16; // 16×16 beat 8×8 on lavapipe (docs/performance.md)
+    std::uint32_t groupY = 16;
+};
+
+class GammaPass {
+  public:
+    GammaPass(const vk::Context& context, const vk::Image& linear, const vk::Buffer& codes,
+              const GammaVariant& variant, float gammaValue);
+    // Dispatches over the image; the caller puts `linear` in ComputeSampled first.
+    void record(const ::vk::raii::CommandBuffer& cmd) const;
+    std::string describe() const;
+
+  private:
+    // Members in creation order; destruction runs bottom-up.
+    ::vk::raii::Sampler sampler_{nullptr};
+    ::vk::raii::DescriptorSetLayout setLayout_{nullptr};
+    ::vk::raii::PipelineLayout layout_{nullptr};
+    ::vk::raii::DescriptorPool pool_{nullptr};
+    std::vector<::vk::raii::DescriptorSet> set_;
+    ::vk::raii::Pipeline pipeline_{nullptr};
+    GammaVariant variant_;
+    ::vk::Extent2D extent_;
+    float gammaValue_;
+};
+
+} // namespace halfway::render

@@ -1,0 +1,246 @@
+// halfway's module slots, the layouts built from them, and the comparison with a module.
+#include "render/pipeline_interface.h"
+
+#include <algorithm>
+
+#include "shading.h"
+
+namespace halfway::render {
+namespace {
+
+using shader::Binding;
+using shader::DescriptorType;
+using shader::Located;
+using shader::Scalar;
+using shader::SpecConstant;
+using shader::Stage;
+
+// What forward.vert writes and forward.frag reads, in one place so the two cannot disagree.
+const std::vector<Located> kForwardVaryings = {
+    {0, Scalar::Float, 3}, // camera-relative position
+    {1, Scalar::Float, 2}, // uv
+    {2, Scalar::Int, 1},   // object index (flat)
+};
+
+std::vector<std::uint32_t> range(std::uint32_t first, std::uint32_t last) {
+    std::vector<std::uint32_t> values;
+    for (std::uint32_t v = first; v <= last; ++v)
+        values.push_back(v);
+    return values;
+}
+
+std::vector<ModuleSlot> makeSlots() {
+    const Binding frame{HW_SET_FRAME, HW_BINDING_FRAME, DescriptorType::UniformBuffer};
+    const Binding objects{HW_SET_FRAME, HW_BINDING_OBJECTS, DescriptorType::StorageBuffer};
+    const Binding texture{HW_SET_TEXTURE, HW_BINDING_TEXTURE,
+                          DescriptorType::CombinedImageSampler};
+    std::vector<ModuleSlot> slots = {
+        {.name = "forward.vert",
+         .expected = {.entryPoints = {{"main", Stage::Vertex}},
+                      .bindings = {frame, objects},
+                      .outputs = kForwardVaryings}},
+        {.name = "forward.frag",
+         .expected = {.entryPoints = {{"main", Stage::Fragment}},
+                      .bindings = {frame, objects, texture},
+                      // The GLSL defaults: what an unspecialized pipeline would run.
+                      .specConstants = {{HW_SPEC_SPECULAR_MODEL, Scalar::Int, 1},
+                                        {HW_SPEC_LIGHT_COUNT, Scalar::Int, 1},
+                                        {HW_SPEC_ATTENUATION, Scalar::Int, 2},
+                                        {HW_SPEC_ENCODE, Scalar::Int, 0},
+                                        {HW_SPEC_TRANSFER, Scalar::Int, 0},
+                                        {HW_SPEC_TEXTURE, Scalar::Int, 0},
+                                        {HW_SPEC_WRITE_LINEAR, Scalar::Bool, 0}},
+                      .inputs = kForwardVaryings,
+                      .outputs = {{0, Scalar::Float, 4}, {1, Scalar::Float, 4}}},
+         .choices = {{HW_SPEC_SPECULAR_MODEL, "specular model", {0, 1}},
+                     {HW_SPEC_LIGHT_COUNT, "light count", range(0, HW_MAX_LIGHTS)},
+                     {HW_SPEC_ATTENUATION, "attenuation", {0, 1, 2}},
+                     {HW_SPEC_ENCODE, "encode", {0, 1}},
+                     {HW_SPEC_TRANSFER, "transfer", {0, 1}},
+                     {HW_SPEC_TEXTURE, "texture", {0, 1, 2}},
+                     {HW_SPEC_WRITE_LINEAR, "write linear", {0, 1}}}},
+        {.name = "decode_table.comp",
+         .expected = {.entryPoints = {{"main", Stage::Compute}},
+                      .bindings = {{0, 0, DescriptorType::CombinedImageSampler},
+                                   {0, 1, DescriptorType::StorageBuffer}}}},
+        {.name = "gamma.comp",
+         .expected = {.entryPoints = {{"main", Stage::Compute}},
+                      .bindings = {{0, HW_BINDING_GAMMA_LINEAR,
+                                    DescriptorType::CombinedImageSampler},
+                                   {0, HW_BINDING_GAMMA_CODES, DescriptorType::StorageBuffer}},
+                      .pushConstantSize = 12, // uvec2 size, float gammaValue
+                      .specConstants = {{HW_SPEC_GAMMA_TRANSFER, Scalar::Int, 0},
+                                        {HW_SPEC_GAMMA_GROUP_X, Scalar::UInt, 1},
+                                        {HW_SPEC_GAMMA_GROUP_Y, Scalar::UInt, 1}}},
+         .choices = {{HW_SPEC_GAMMA_TRANSFER, "transfer", {0, 1}},
+                     {HW_SPEC_GAMMA_GROUP_X, "workgroup width", {16}},
+                     {HW_SPEC_GAMMA_GROUP_Y, "workgroup height", {16}}}},
+    };
+    for (ModuleSlot& slot : slots) {
+        auto& e = slot.expected;
+        std::sort(e.bindings.begin(), e.bindings.end());
+        std::sort(e.specConstants.begin(), e.specConstants.end());
+        std::sort(e.inputs.begin(), e.inputs.end());
+        std::sort(e.outputs.begin(), e.outputs.end());
+    }
+    return slots;
+}
+
+std::string bindingName(const Binding& b) {
+    return "set " + std::to_string(b.set) + " binding " + std::to_string(b.binding);
+}
+
+std::string specTypeName(Scalar type) { return shader::typeName(type, 1); }
+
+// Differences between two sorted lists keyed by `key`: missing, unexpected, or different.
+template <typename T, typename Key, typename Name, typename Describe>
+void compareLists(std::vector<std::string>& problems, const std::vector<T>& expected,
+                  const std::vector<T>& actual, bool subset, Key key, Name name,
+                  Describe describe) {
+    for (const T& e : expected) {
+        auto found = std::find_if(actual.begin(), actual.end(),
+                                  [&](const T& a) { return key(a) == key(e); });
+        if (found == actual.end()) {
+            if (!subset) problems.push_back(name(e) + " is missing (expected " + describe(e) + ")");
+        } else if (!(*found == e)) {
+            problems.push_back(name(e) + " is " + describe(*found) + ", expected " + describe(e));
+        }
+    }
+    for (const T& a : actual)
+        if (std::none_of(expected.begin(), expected.end(),
+                         [&](const T& e) { return key(a) == key(e); }))
+            problems.push_back(name(a) + " (" + describe(a) + ") is not in halfway's layout");
+}
+
+} // namespace
+
+const std::vector<ModuleSlot>& moduleSlots() {
+    static const std::vector<ModuleSlot> slots = makeSlots();
+    return slots;
+}
+
+const ModuleSlot* findSlot(std::string_view name) {
+    for (const ModuleSlot& slot : moduleSlots())
+        if (slot.name == name) return &slot;
+    return nullptr;
+}
+
+::vk::DescriptorType toVulkan(shader::DescriptorType type) {
+    switch (type) {
+    case DescriptorType::UniformBuffer:
+        return ::vk::DescriptorType::eUniformBuffer;
+    case DescriptorType::StorageBuffer:
+        return ::vk::DescriptorType::eStorageBuffer;
+    case DescriptorType::CombinedImageSampler:
+        return ::vk::DescriptorType::eCombinedImageSampler;
+    case DescriptorType::SampledImage:
+        return ::vk::DescriptorType::eSampledImage;
+    case DescriptorType::StorageImage:
+        return ::vk::DescriptorType::eStorageImage;
+    case DescriptorType::Sampler:
+        return ::vk::DescriptorType::eSampler;
+    case DescriptorType::UniformTexelBuffer:
+        return ::vk::DescriptorType::eUniformTexelBuffer;
+    case DescriptorType::StorageTexelBuffer:
+        return ::vk::DescriptorType::eStorageTexelBuffer;
+    case DescriptorType::Other:
+        break;
+    }
+    throw std::logic_error("pipeline description holds a descriptor type Vulkan lacks");
+}
+
+::vk::ShaderStageFlagBits toVulkan(shader::Stage stage) {
+    switch (stage) {
+    case Stage::Vertex:
+        return ::vk::ShaderStageFlagBits::eVertex;
+    case Stage::Fragment:
+        return ::vk::ShaderStageFlagBits::eFragment;
+    case Stage::Compute:
+        return ::vk::ShaderStageFlagBits::eCompute;
+    case Stage::Other:
+        break;
+    }
+    throw std::logic_error("pipeline description holds a stage Vulkan lacks");
+}
+
+std::vector<::vk::DescriptorSetLayoutBinding>
+layoutBindings(std::initializer_list<std::string_view> slots, std::uint32_t set) {
+    std::vector<::vk::DescriptorSetLayoutBinding> out;
+    for (std::string_view name : slots) {
+        const ModuleSlot* slot = findSlot(name);
+        if (!slot) throw std::logic_error("no module slot " + std::string(name));
+        ::vk::ShaderStageFlags stage = toVulkan(slot->expected.entryPoints.front().stage);
+        for (const Binding& b : slot->expected.bindings) {
+            if (b.set != set) continue;
+            auto found = std::find_if(out.begin(), out.end(),
+                                      [&](const auto& o) { return o.binding == b.binding; });
+            if (found != out.end()) {
+                if (found->descriptorType != toVulkan(b.type))
+                    throw std::logic_error(bindingName(b) + " has two types in " +
+                                           std::string(name) + "'s pipeline");
+                found->stageFlags |= stage;
+            } else {
+                out.push_back({.binding = b.binding,
+                               .descriptorType = toVulkan(b.type),
+                               .descriptorCount = 1,
+                               .stageFlags = stage});
+            }
+        }
+    }
+    std::sort(out.begin(), out.end(),
+              [](const auto& a, const auto& b) { return a.binding < b.binding; });
+    return out;
+}
+
+std::uint32_t setCount(std::initializer_list<std::string_view> slots) {
+    std::uint32_t count = 0;
+    for (std::string_view name : slots)
+        if (const ModuleSlot* slot = findSlot(name))
+            for (const Binding& b : slot->expected.bindings)
+                count = std::max(count, b.set + 1);
+    return count;
+}
+
+std::vector<std::string> compareInterface(const ModuleSlot& slot, const shader::Interface& actual,
+                                          bool subset) {
+    std::vector<std::string> problems;
+    const shader::Interface& expected = slot.expected;
+    const shader::EntryPoint& entry = expected.entryPoints.front();
+    auto main = std::find_if(actual.entryPoints.begin(), actual.entryPoints.end(),
+                             [&](const auto& e) { return e.name == entry.name; });
+    if (main == actual.entryPoints.end()) {
+        problems.push_back("no entry point \"" + entry.name + "\"");
+    } else if (main->stage != entry.stage) {
+        problems.push_back("entry point \"" + entry.name + "\" is a " + toString(main->stage) +
+                           " shader, " + slot.name + " must be a " + toString(entry.stage) +
+                           " shader");
+    }
+    compareLists(
+        problems, expected.bindings, actual.bindings, subset,
+        [](const Binding& b) { return std::pair(b.set, b.binding); }, bindingName,
+        [](const Binding& b) { return toString(b.type); });
+    if (actual.pushConstantSize != expected.pushConstantSize)
+        problems.push_back("push-constant block is " + std::to_string(actual.pushConstantSize) +
+                           " bytes, expected " + std::to_string(expected.pushConstantSize));
+    // A specialized variant has its constants frozen: none may remain, but none may be new.
+    compareLists(
+        problems, expected.specConstants, actual.specConstants, subset,
+        [](const SpecConstant& s) { return s.id; },
+        [](const SpecConstant& s) { return "specialization constant " + std::to_string(s.id); },
+        [](const SpecConstant& s) {
+            return specTypeName(s.type) + " default " + std::to_string(s.defaultBits);
+        });
+    auto locatedName = [](const char* what) {
+        return [what](const Located& l) { return std::string(what) + " location " +
+                                                 std::to_string(l.location); };
+    };
+    auto locatedType = [](const Located& l) { return shader::typeName(l.type, l.components); };
+    auto locationKey = [](const Located& l) { return l.location; };
+    compareLists(problems, expected.inputs, actual.inputs, subset, locationKey,
+                 locatedName("input"), locatedType);
+    compareLists(problems, expected.outputs, actual.outputs, subset, locationKey,
+                 locatedName("output"), locatedType);
+    return problems;
+}
+
+} // namespace halfway::render

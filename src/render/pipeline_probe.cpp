@@ -1,0 +1,231 @@
+// Dummy resources for every descriptor type of halfway's layouts, and one submission per probe.
+#include "render/pipeline_probe.h"
+
+#include <cstring>
+
+#include "render/forward_pass.h"
+#include "render/gpu_scene.h"
+#include "vk/commands.h"
+#include "vk/resources.h"
+#include "vk/shader_module.h"
+
+namespace halfway::render {
+namespace {
+
+constexpr ::vk::Format kProbeDisplay = ::vk::Format::eR8G8B8A8Unorm;
+constexpr ::vk::DeviceSize kScratchSize = 64 * 1024; // covers decode_table's 256 floats
+
+} // namespace
+
+// Members in creation order; destruction runs bottom-up.
+struct PipelineProbe::Resources {
+    vk::Buffer frame;   // GpuFrame: identity view-projection
+    vk::Buffer objects; // two GpuObjects over the pixel, one per winding (either may be culled)
+    vk::Buffer scratch; // what compute modules write
+    vk::Image texture, display, linear;
+    ::vk::raii::Sampler sampler{nullptr};
+    ForwardLayouts forward;
+    ::vk::raii::DescriptorPool pool{nullptr};
+    std::vector<::vk::raii::DescriptorSet> forwardSets;
+    ::vk::raii::ShaderModule vertex{nullptr};
+};
+
+namespace {
+
+// Writes a dummy of each binding's type into `set`.
+void fillSet(const vk::Context& context, const ::vk::raii::DescriptorSet& set,
+             const std::vector<::vk::DescriptorSetLayoutBinding>& bindings,
+             const vk::Buffer& uniform, const vk::Buffer& storage, const vk::Image& image,
+             const ::vk::raii::Sampler& sampler) {
+    ::vk::DescriptorBufferInfo uniformInfo{.buffer = *uniform.buffer, .range = VK_WHOLE_SIZE};
+    ::vk::DescriptorBufferInfo storageInfo{.buffer = *storage.buffer, .range = VK_WHOLE_SIZE};
+    ::vk::DescriptorImageInfo imageInfo{.sampler = *sampler,
+                                        .imageView = *image.view,
+                                        .imageLayout = ::vk::ImageLayout::eShaderReadOnlyOptimal};
+    std::vector<::vk::WriteDescriptorSet> writes;
+    for (const auto& b : bindings) {
+        ::vk::WriteDescriptorSet write{.dstSet = *set,
+                                       .dstBinding = b.binding,
+                                       .descriptorCount = 1,
+                                       .descriptorType = b.descriptorType};
+        switch (b.descriptorType) {
+        case ::vk::DescriptorType::eUniformBuffer:
+            write.pBufferInfo = &uniformInfo;
+            break;
+        case ::vk::DescriptorType::eStorageBuffer:
+            write.pBufferInfo = &storageInfo;
+            break;
+        case ::vk::DescriptorType::eCombinedImageSampler:
+            write.pImageInfo = &imageInfo;
+            break;
+        default:
+            throw std::logic_error("pipeline probe has no dummy for a descriptor type");
+        }
+        writes.push_back(write);
+    }
+    context.device.updateDescriptorSets(writes, {});
+}
+
+::vk::raii::DescriptorPool createPool(const vk::Context& context, std::uint32_t sets) {
+    const ::vk::DescriptorPoolSize sizes[] = {{::vk::DescriptorType::eUniformBuffer, 4 * sets},
+                                              {::vk::DescriptorType::eStorageBuffer, 4 * sets},
+                                              {::vk::DescriptorType::eCombinedImageSampler,
+                                               4 * sets}};
+    return context.device.createDescriptorPool(
+        {.flags = ::vk::DescriptorPoolCreateFlagBits::eFreeDescriptorSet,
+         .maxSets = sets,
+         .poolSizeCount = 3,
+         .pPoolSizes = sizes});
+}
+
+} // namespace
+
+PipelineProbe::PipelineProbe(const vk::Context& context, const shader::Words& vertex)
+    : context_(context), resources_(std::make_unique<Resources>()) {
+    Resources& r = *resources_;
+    r.frame = vk::createBuffer(context, sizeof(gpu::GpuFrame),
+                               ::vk::BufferUsageFlagBits::eUniformBuffer, vk::MemoryUse::Upload);
+    gpu::GpuFrame frame{};
+    frame.viewProjection = gpu::mat4(1.0f);
+    std::memcpy(r.frame.mapped, &frame, sizeof(frame));
+    r.objects = vk::createBuffer(context, 2 * sizeof(gpu::GpuObject),
+                                 ::vk::BufferUsageFlagBits::eStorageBuffer, vk::MemoryUse::Upload);
+    gpu::GpuObject objects[2]{};
+    for (int k = 0; k < 2; ++k) {
+        objects[k].center = {0, 0, 0.5f, 1};
+        objects[k].axisU = {2, 0, 0, 0};
+        objects[k].axisV = {0, k ? -2.0f : 2.0f, 0, 0};
+        objects[k].normal = {0, 0, -1, 0};
+        objects[k].albedo = {0.5f, 0.5f, 0.5f, 0.1f};
+        objects[k].params = {1, 1, 0, 0};
+    }
+    std::memcpy(r.objects.mapped, objects, sizeof(objects));
+    r.scratch = vk::createBuffer(context, kScratchSize, ::vk::BufferUsageFlagBits::eStorageBuffer,
+                                 vk::MemoryUse::Readback);
+    using Usage = ::vk::ImageUsageFlagBits;
+    r.texture = vk::createImage(context, {.format = kProbeDisplay,
+                                          .extent = {1, 1},
+                                          .usage = Usage::eSampled | Usage::eTransferDst});
+    r.display = vk::createImage(context, {.format = kProbeDisplay,
+                                          .extent = {1, 1},
+                                          .usage = Usage::eColorAttachment});
+    r.linear = vk::createImage(context, {.format = kLinearFormat,
+                                         .extent = {1, 1},
+                                         .usage = Usage::eColorAttachment});
+    r.sampler = context.device.createSampler(
+        {.magFilter = ::vk::Filter::eNearest, .minFilter = ::vk::Filter::eNearest});
+    vk::submitAndWait(context, [&](const ::vk::raii::CommandBuffer& cmd) {
+        vk::imageBarrier(cmd, *r.texture.image, vk::ImageState::Undefined,
+                         vk::ImageState::TransferDst);
+        cmd.clearColorImage(*r.texture.image, ::vk::ImageLayout::eTransferDstOptimal,
+                            ::vk::ClearColorValue(std::array<float, 4>{0.5f, 0.5f, 0.5f, 1}),
+                            ::vk::ImageSubresourceRange{.aspectMask =
+                                                            ::vk::ImageAspectFlagBits::eColor,
+                                                        .levelCount = 1,
+                                                        .layerCount = 1});
+        vk::imageBarrier(cmd, *r.texture.image, vk::ImageState::TransferDst,
+                         vk::ImageState::FragmentSampled);
+    });
+
+    r.forward = createForwardLayouts(context);
+    r.pool = createPool(context, 2);
+    const ::vk::DescriptorSetLayout layouts[] = {*r.forward.frame, *r.forward.texture};
+    r.forwardSets = context.device.allocateDescriptorSets(
+        {.descriptorPool = *r.pool, .descriptorSetCount = 2, .pSetLayouts = layouts});
+    fillSet(context, r.forwardSets[0],
+            layoutBindings({"forward.vert", "forward.frag"}, HW_SET_FRAME), r.frame, r.objects,
+            r.texture, r.sampler);
+    fillSet(context, r.forwardSets[1],
+            layoutBindings({"forward.vert", "forward.frag"}, HW_SET_TEXTURE), r.frame, r.objects,
+            r.texture, r.sampler);
+    r.vertex = vk::createShaderModule(context, vertex);
+}
+
+PipelineProbe::~PipelineProbe() = default;
+
+void PipelineProbe::drawForward(const shader::Words& fragment, bool writeLinear) {
+    Resources& r = *resources_;
+    const auto module = vk::createShaderModule(context_, fragment);
+    const auto pipeline =
+        createForwardPipeline(context_, r.forward.pipeline, r.vertex, module,
+                              {.display = kProbeDisplay, .linear = writeLinear, .depth = false});
+    vk::submitAndWait(context_, [&](const ::vk::raii::CommandBuffer& cmd) {
+        std::vector<::vk::RenderingAttachmentInfo> colors;
+        for (const vk::Image* image : {&r.display, &r.linear}) {
+            if (image == &r.linear && !writeLinear) break;
+            vk::imageBarrier(cmd, *image->image, vk::ImageState::Undefined,
+                             vk::ImageState::ColorAttachment);
+            colors.push_back({.imageView = *image->view,
+                              .imageLayout = ::vk::ImageLayout::eColorAttachmentOptimal,
+                              .loadOp = ::vk::AttachmentLoadOp::eClear,
+                              .storeOp = ::vk::AttachmentStoreOp::eStore});
+        }
+        const ::vk::Extent2D extent{1, 1};
+        cmd.beginRendering({.renderArea = {.offset = {0, 0}, .extent = extent},
+                            .layerCount = 1,
+                            .colorAttachmentCount = std::uint32_t(colors.size()),
+                            .pColorAttachments = colors.data()});
+        cmd.setViewport(0, ::vk::Viewport{.width = 1, .height = 1, .minDepth = 0, .maxDepth = 1});
+        cmd.setScissor(0, ::vk::Rect2D{.offset = {0, 0}, .extent = extent});
+        cmd.bindPipeline(::vk::PipelineBindPoint::eGraphics, *pipeline);
+        cmd.bindDescriptorSets(::vk::PipelineBindPoint::eGraphics, *r.forward.pipeline, 0,
+                               {*r.forwardSets[0], *r.forwardSets[1]}, {});
+        cmd.draw(4, 2, 0, 0);
+        cmd.endRendering();
+    });
+}
+
+void PipelineProbe::dispatch(const ModuleSlot& slot, const shader::Words& compute) {
+    Resources& r = *resources_;
+    std::vector<::vk::raii::DescriptorSetLayout> setLayouts;
+    std::vector<std::vector<::vk::DescriptorSetLayoutBinding>> bindings;
+    for (std::uint32_t set = 0; set < setCount({slot.name}); ++set) {
+        bindings.push_back(layoutBindings({slot.name}, set));
+        setLayouts.push_back(context_.device.createDescriptorSetLayout(
+            {.bindingCount = std::uint32_t(bindings.back().size()),
+             .pBindings = bindings.back().data()}));
+    }
+    std::vector<::vk::DescriptorSetLayout> handles;
+    for (const auto& layout : setLayouts)
+        handles.push_back(*layout);
+    const std::uint32_t pushSize = slot.expected.pushConstantSize;
+    const ::vk::PushConstantRange push{
+        .stageFlags = ::vk::ShaderStageFlagBits::eCompute, .offset = 0, .size = pushSize};
+    const auto layout = context_.device.createPipelineLayout(
+        {.setLayoutCount = std::uint32_t(handles.size()),
+         .pSetLayouts = handles.data(),
+         .pushConstantRangeCount = pushSize ? 1u : 0u,
+         .pPushConstantRanges = &push});
+    const auto pool = createPool(context_, std::max<std::uint32_t>(1, std::uint32_t(handles.size())));
+    std::vector<::vk::raii::DescriptorSet> sets;
+    if (!handles.empty())
+        sets = context_.device.allocateDescriptorSets(
+            {.descriptorPool = *pool,
+             .descriptorSetCount = std::uint32_t(handles.size()),
+             .pSetLayouts = handles.data()});
+    for (std::size_t s = 0; s < sets.size(); ++s)
+        fillSet(context_, sets[s], bindings[s], r.frame, r.scratch, r.texture, r.sampler);
+    const auto module = vk::createShaderModule(context_, compute);
+    const auto pipeline = context_.device.createComputePipeline(
+        context_.pipelineCache,
+        {.stage = {.stage = ::vk::ShaderStageFlagBits::eCompute,
+                   .module = *module,
+                   .pName = "main"},
+         .layout = *layout});
+    vk::submitAndWait(context_, [&](const ::vk::raii::CommandBuffer& cmd) {
+        cmd.bindPipeline(::vk::PipelineBindPoint::eCompute, *pipeline);
+        std::vector<::vk::DescriptorSet> setHandles;
+        for (const auto& set : sets)
+            setHandles.push_back(*set);
+        if (!setHandles.empty())
+            cmd.bindDescriptorSets(::vk::PipelineBindPoint::eCompute, *layout, 0, setHandles, {});
+        if (pushSize) {
+            std::vector<std::uint8_t> zeros(pushSize, 0);
+            cmd.pushConstants<std::uint8_t>(*layout, ::vk::ShaderStageFlagBits::eCompute, 0,
+                                            zeros);
+        }
+        cmd.dispatch(1, 1, 1);
+    });
+}
+
+} // namespace halfway::render

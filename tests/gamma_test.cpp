@@ -1,0 +1,244 @@
+// Output encodings (contract §4): each mode's display codes against the exact encode of its own
+// linear radiance, the compute pass on a synthetic float image with the hard values, and the
+// lecture's numbers.
+#include <cmath>
+#include <cstring>
+#include <limits>
+#include <set>
+
+#include "device_fixture.h"
+#include "render/gamma_pass.h"
+#include "shading.h"
+#include "vk/commands.h"
+
+namespace halfway::test {
+namespace {
+
+// True where 255·T(x) lies within 1e-3 of a rounding tie: there either neighbour is right.
+bool nearTie(double x, const scene::ResolvedOutput& output) {
+    double v = 255.0 * double(reference::encodeCode(x, output)); // only to get the mode's curve
+    (void)v;
+    int transfer = output.transfer == scene::Transfer::Power ? shading::kTransferPower
+                                                             : shading::kTransferSrgb;
+    double scaled = 255.0 * (output.gamma == scene::GammaMode::Off
+                                 ? shading::saturateDisplay(x)
+                                 : shading::encodeTransfer(transfer, x, output.gammaValue));
+    return std::abs(scaled - std::floor(scaled) - 0.5) < 1e-3;
+}
+
+class GammaTest : public DeviceTest {
+  protected:
+    // Largest |device code − exact code of the device's own radiance| over non-tie channels.
+    int worstCodeError(const scene::Scene& s, scene::OutputOptions options, int* ties = nullptr) {
+        auto output = scene::resolveOutput(s.output, options);
+        render::Renderer renderer(context(), s,
+                                  {.width = 160,
+                                   .height = 90,
+                                   .output = output,
+                                   .readDisplay = true,
+                                   .readLinear = true});
+        auto out = renderer.render(1);
+        int worst = 0;
+        for (std::size_t p = 0; p < std::size_t(160) * 90; ++p) {
+            for (int c = 0; c < 3; ++c) {
+                double x = out.linear.rgba[p * 4 + c];
+                if (output.gamma == scene::GammaMode::Compute &&
+                    output.intermediate == scene::Intermediate::Rgba8)
+                    x = std::nearbyint(shading::saturateDisplay(x) * 255.0) /
+                        255.0; // what the UNORM intermediate stores
+                if (nearTie(x, output)) {
+                    if (ties) ++*ties;
+                    continue;
+                }
+                worst = std::max(worst, std::abs(int(out.display.rgba[p * 4 + c]) -
+                                                 int(reference::encodeCode(x, output))));
+            }
+        }
+        return worst;
+    }
+    scene::Scene textured() {
+        scene::Scene s = scene::loadScene(sourceDir() / "scenes" / "gamma_correction.json");
+        return s;
+    }
+};
+
+TEST_F(GammaTest, ExactModesEqualTheEncodeOfTheirOwnRadiance) {
+    scene::Scene s = textured();
+    EXPECT_EQ(worstCodeError(s, {.gamma = scene::GammaMode::Off}), 0);
+    EXPECT_EQ(worstCodeError(s, {.gamma = scene::GammaMode::Shader}), 0);
+    EXPECT_EQ(worstCodeError(s, {.gamma = scene::GammaMode::Shader,
+                                 .transfer = scene::Transfer::Power,
+                                 .gammaValue = 2.2}),
+              0);
+    EXPECT_EQ(worstCodeError(s, {.gamma = scene::GammaMode::Compute,
+                                 .intermediate = scene::Intermediate::Rgba32f}),
+              0);
+    EXPECT_EQ(worstCodeError(s, {.gamma = scene::GammaMode::Compute,
+                                 .transfer = scene::Transfer::Power,
+                                 .gammaValue = 2.8,
+                                 .intermediate = scene::Intermediate::Rgba32f}),
+              0);
+    EXPECT_EQ(worstCodeError(s, {.gamma = scene::GammaMode::Compute,
+                                 .intermediate = scene::Intermediate::Rgba8}),
+              0);
+}
+
+TEST_F(GammaTest, ApproximateModesWithinOneCode) {
+    scene::Scene s = textured();
+    EXPECT_LE(worstCodeError(s, {.gamma = scene::GammaMode::Srgb}), 1); // the driver's encoder
+    EXPECT_LE(worstCodeError(s, {.gamma = scene::GammaMode::Compute,
+                                 .intermediate = scene::Intermediate::Rgba16f}),
+              1);
+}
+
+TEST_F(GammaTest, LinearHalfGivesTheLecturesCodes) {
+    // A quad filling the view lit by ambient only: radiance exactly 0.5 everywhere it covers.
+    auto json = baseScene();
+    json["lights"] = nlohmann::json::array();
+    json["camera"] = {{"position", {0, 3, 0.001}}, {"target", {0, -0.5, 0}}};
+    json["objects"][0]["size"] = {100, 100};
+    json["objects"][0]["material"] = {{"albedo", {0.5, 0.5, 0.5}}, {"ambient", 1}};
+    scene::Scene s = sceneFrom(json);
+    auto code = [&](scene::GammaMode mode) {
+        render::Renderer r(context(), s,
+                           {.width = 8,
+                            .height = 8,
+                            .output = scene::resolveOutput(s.output, {.gamma = mode}),
+                            .readDisplay = true});
+        return int(r.render(1).display.rgba[(4 * 8 + 4) * 4]);
+    };
+    EXPECT_EQ(code(scene::GammaMode::Off), 128);
+    int srgb = code(scene::GammaMode::Srgb);
+    EXPECT_TRUE(srgb == 187 || srgb == 188) << srgb;
+    EXPECT_EQ(code(scene::GammaMode::Shader), 188);
+    EXPECT_EQ(code(scene::GammaMode::Compute), 188);
+}
+
+TEST_F(GammaTest, Power22AndSrgbDifferByUpToNineCodesNearBlack) {
+    scene::ResolvedOutput srgb{.gamma = scene::GammaMode::Shader};
+    scene::ResolvedOutput power{
+        .gamma = scene::GammaMode::Shader, .transfer = scene::Transfer::Power, .gammaValue = 2.2};
+    int worst = 0;
+    double at = 0;
+    for (double x = 0; x <= 0.01; x += 1e-6) {
+        int d =
+            std::abs(int(reference::encodeCode(x, srgb)) - int(reference::encodeCode(x, power)));
+        if (d > worst) {
+            worst = d;
+            at = x;
+        }
+    }
+    EXPECT_EQ(worst, 9);
+    EXPECT_NEAR(at, 0.0013, 1e-4);
+}
+
+// The gamma pass alone on a float image holding [0, 1] densely and the hard values.
+TEST_F(GammaTest, ComputePassEncodesSyntheticImageExactly) {
+    const float inf = std::numeric_limits<float>::infinity();
+    std::vector<float> values = {
+        0.0f,  1.0f,    -0.0f,      1e-40f,  1e-45f,
+        2.0f,  1e30f,   inf,        -inf,    std::numeric_limits<float>::quiet_NaN(),
+        -0.5f, -1e-30f, 0.0031308f, 0.04045f};
+    const int dense = 65536;
+    for (int i = 0; i <= dense; ++i)
+        values.push_back(float(i) / dense);
+    const std::uint32_t width = 256, height = std::uint32_t((values.size() + width - 1) / width);
+    values.resize(std::size_t(width) * height, 0.5f);
+
+    using Usage = ::vk::ImageUsageFlagBits;
+    vk::Image image = vk::createImage(context(), {.format = ::vk::Format::eR32G32B32A32Sfloat,
+                                                  .extent = {width, height},
+                                                  .usage = Usage::eSampled | Usage::eTransferDst});
+    vk::Buffer staging =
+        vk::createBuffer(context(), values.size() * 16, ::vk::BufferUsageFlagBits::eTransferSrc,
+                         vk::MemoryUse::Upload);
+    auto* texels = static_cast<float*>(staging.mapped);
+    for (std::size_t i = 0; i < values.size(); ++i)
+        for (int c = 0; c < 4; ++c)
+            texels[i * 4 + c] = values[i];
+    vk::Buffer codes =
+        vk::createBuffer(context(), values.size() * 4, ::vk::BufferUsageFlagBits::eStorageBuffer,
+                         vk::MemoryUse::Readback);
+    for (auto transfer : {scene::Transfer::Srgb, scene::Transfer::Power}) {
+        scene::ResolvedOutput output{.gamma = scene::GammaMode::Compute,
+                                     .transfer = transfer,
+                                     .gammaValue = 2.2,
+                                     .intermediate = scene::Intermediate::Rgba32f};
+        render::GammaPass pass(context(), image, codes,
+                               {.transfer = transfer == scene::Transfer::Power
+                                                ? shading::kTransferPower
+                                                : shading::kTransferSrgb},
+                               2.2f);
+        vk::submitAndWait(context(), [&](const ::vk::raii::CommandBuffer& cmd) {
+            vk::imageBarrier(cmd, *image.image, vk::ImageState::Undefined,
+                             vk::ImageState::TransferDst);
+            ::vk::BufferImageCopy region{
+                .imageSubresource = {.aspectMask = ::vk::ImageAspectFlagBits::eColor,
+                                     .layerCount = 1},
+                .imageExtent = {width, height, 1}};
+            cmd.copyBufferToImage(*staging.buffer, *image.image,
+                                  ::vk::ImageLayout::eTransferDstOptimal, region);
+            vk::imageBarrier(cmd, *image.image, vk::ImageState::TransferDst,
+                             vk::ImageState::ComputeSampled);
+            pass.record(cmd);
+            vk::memoryBarrier(cmd, vk::MemoryState::ComputeWrite, vk::MemoryState::HostRead);
+        });
+        const auto* out = static_cast<const std::uint8_t*>(codes.mapped);
+        int mismatches = 0, ties = 0;
+        for (std::size_t i = 0; i < values.size(); ++i) {
+            double x = values[i];
+            int expected =
+                std::isnan(x) ? 0 : reference::encodeCode(x, output); // NaN → 0 (§4 clamps first)
+            if (!std::isnan(x) && nearTie(x, output)) {
+                ++ties;
+                continue;
+            }
+            if (out[i * 4] != expected || out[i * 4 + 3] != 255) ++mismatches;
+            if (out[i * 4] != expected && mismatches < 5)
+                ADD_FAILURE() << "value " << x << ": code " << int(out[i * 4]) << ", exact "
+                              << expected;
+        }
+        EXPECT_EQ(mismatches, 0);
+        EXPECT_LT(ties, int(values.size()) / 100);
+    }
+}
+
+TEST_F(GammaTest, Rgba8IntermediateBandsTheDarkCodes) {
+    // A floor lit at a low angle: a smooth ramp from about 1 down to black. Count distinct
+    // output codes among the pixels whose linear radiance is in the darkest 10% of [0, 1].
+    auto json = baseScene();
+    json["lights"][0] = {{"position", {0, 0, -3}}, {"color", {1, 1, 1}}};
+    json["attenuation"] = "none";
+    json["background"] = {0, 0, 0}; // excluded by the > 0 test below
+    json["objects"][0]["size"] = {400, 400};
+    json["objects"][0]["material"] = {{"albedo", {1, 1, 1}}, {"specular", {{"color", {0, 0, 0}}}}};
+    scene::Scene s = sceneFrom(json);
+    auto distinctDark = [&](scene::Intermediate intermediate) {
+        auto output = scene::resolveOutput(
+            s.output, {.gamma = scene::GammaMode::Compute, .intermediate = intermediate});
+        render::Renderer r(context(), s,
+                           {.width = 320,
+                            .height = 180,
+                            .output = output,
+                            .readDisplay = true,
+                            .readLinear = true});
+        auto out = r.render(1);
+        std::set<int> codes;
+        for (std::size_t p = 0; p < std::size_t(320) * 180; ++p)
+            if (out.linear.rgba[p * 4] > 0 && out.linear.rgba[p * 4] < 0.1f)
+                codes.insert(out.display.rgba[p * 4]);
+        return int(codes.size());
+    };
+    int rgba8 = distinctDark(scene::Intermediate::Rgba8),
+        rgba16f = distinctDark(scene::Intermediate::Rgba16f);
+    // An 8-bit linear intermediate holds only 26 values below 0.1 (codes 0..25), so at most 26
+    // outputs; fp16 keeps the ramp's gradations.
+    EXPECT_LE(rgba8, 26);
+    EXPECT_GE(rgba16f, 2 * rgba8) << "rgba8 " << rgba8 << ", rgba16f " << rgba16f;
+    RecordProperty("dark_codes_rgba8", rgba8);
+    RecordProperty("dark_codes_rgba16f", rgba16f);
+    std::printf("distinct dark codes: rgba8 %d, rgba16f %d\n", rgba8, rgba16f);
+}
+
+} // namespace
+} // namespace halfway::test
