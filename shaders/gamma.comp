@@ -8,6 +8,7 @@
 
 layout(local_size_x_id = HW_SPEC_GAMMA_GROUP_X, local_size_y_id = HW_SPEC_GAMMA_GROUP_Y) in;
 layout(constant_id = HW_SPEC_GAMMA_TRANSFER) const int kTransfer = 0;
+layout(constant_id = HW_SPEC_GAMMA_BGRA) const bool kBgra = false;
 
 layout(set = 0, binding = HW_BINDING_GAMMA_LINEAR) uniform sampler2D linearImage;
 layout(set = 0, binding = HW_BINDING_GAMMA_CODES, std430) writeonly buffer Codes { uint codes[]; };
@@ -27,5 +28,7 @@ void main() {
     if (p.x >= params.size.x || p.y >= params.size.y)
         return;
     vec3 c = texelFetch(linearImage, ivec2(p), 0).rgb;
+    if (kBgra)
+        c = c.bgr;
     codes[p.y * params.size.x + p.x] = code(c.r) | (code(c.g) << 8) | (code(c.b) << 16) | (255u << 24);
 }

@@ -16,6 +16,7 @@ using glm::length;
 using glm::max;
 using glm::min;
 using glm::pow;
+using glm::sqrt;
 #define HW_FN inline
 #define HW_CONST inline constexpr
 #else
@@ -37,6 +38,8 @@ using glm::pow;
 #define HW_SPEC_GAMMA_TRANSFER 0  // kTransfer*
 #define HW_SPEC_GAMMA_GROUP_X 1   // workgroup width
 #define HW_SPEC_GAMMA_GROUP_Y 2   // workgroup height
+#define HW_SPEC_GAMMA_BGRA 3      // bool: write B, G, R, A bytes (the window copies the codes
+                                  // into a B8G8R8A8 swapchain image, which a copy cannot swizzle)
 #define HW_BINDING_GAMMA_LINEAR 0 // sampler2D: the scene pass's linear intermediate
 #define HW_BINDING_GAMMA_CODES 1  // writeonly buffer uint[]: packed RGBA8 display codes
 
@@ -59,8 +62,10 @@ HW_CONST int kAttenuationInverseSquare = 2;
 HW_CONST int kEncodeNone = 0;   // linear radiance (off, srgb attachment, compute intermediate)
 HW_CONST int kEncodeShader = 1; // the fragment shader applies the transfer curve
 
-HW_CONST int kTransferSrgb = 0;  // IEC 61966-2-1
-HW_CONST int kTransferPower = 1; // x^(1/G)
+HW_CONST int kTransferSrgb = 0;     // IEC 61966-2-1
+HW_CONST int kTransferPower = 1;    // x^(1/G)
+HW_CONST int kTransferSrgbSqrt = 2; // fast sRGB: three square roots (docs/accuracy.md)
+HW_CONST int kTransferSrgbPoly = 3; // fast sRGB: a quintic in sqrt(x)
 
 HW_CONST int kTextureNone = 0;   // constant albedo: no sampler at all
 HW_CONST int kTextureSample = 1; // sampled value is linear (sRGB format decoded it, or linear data)
@@ -128,11 +133,32 @@ HW_FN real srgbDecode(real c) {
     return c <= real(0.04045) ? c / real(12.92) : pow((c + real(0.055)) / real(1.055), real(2.4));
 }
 
+// Fast approximations of srgbEncode above the linear segment, for speed against error:
+// no pow (exp2 and log2), only square roots and multiply-adds. Max error before rounding,
+// measured over [0.0031308, 1] in double: sqrt fit 0.40 codes, quintic 0.41 codes.
+HW_FN real srgbEncodeSqrt(real x) {
+    if (x <= real(0.0031308)) return real(12.92) * x;
+    real s1 = sqrt(x), s2 = sqrt(s1), s3 = sqrt(s2);
+    return min(real(0.585122381) * s1 + real(0.783140355) * s2 - real(0.368262736) * s3, real(1));
+}
+HW_FN real srgbEncodePoly(real x) {
+    if (x <= real(0.0031308)) return real(12.92) * x;
+    real t = sqrt(x); // least-squares quintic in t, fitted over the power segment
+    real p = real(0.2740657839) * t - real(0.9426622314);
+    p = p * t + real(1.3318564971);
+    p = p * t - real(1.0821824755);
+    p = p * t + real(1.4552859116);
+    p = p * t - real(0.0362070254);
+    return clamp(p, real(0), real(1));
+}
+
 // The display value in [0, 1] of a linear channel under a transfer curve (contract §4);
 // the code is round(255 · this).
 HW_FN real encodeTransfer(int transfer, real x, real gammaValue) {
     real s = saturateDisplay(x);
     if (transfer == kTransferPower) return s > real(0) ? pow(s, real(1) / gammaValue) : real(0);
+    if (transfer == kTransferSrgbSqrt) return srgbEncodeSqrt(s);
+    if (transfer == kTransferSrgbPoly) return srgbEncodePoly(s);
     return srgbEncode(s);
 }
 

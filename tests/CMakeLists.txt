@@ -48,3 +48,31 @@ halfway_add_gtest(cli_test SOURCES cli_test.cpp LIBS)
 target_compile_definitions(cli_test PRIVATE HALFWAY_BINARY="$<TARGET_FILE:halfway>")
 add_dependencies(cli_test halfway)
 halfway_add_gtest(gamma_test SOURCES gamma_test.cpp LIBS halfway_device_fixture)
+
+# `halfway compare`: exit codes, --report and --diff.
+halfway_add_gtest(compare_cli_test SOURCES compare_cli_test.cpp LIBS halfway_image nlohmann_json::nlohmann_json)
+target_compile_definitions(compare_cli_test PRIVATE HALFWAY_BINARY="$<TARGET_FILE:halfway>"
+  HALFWAY_SOURCE="${CMAKE_SOURCE_DIR}")
+add_dependencies(compare_cli_test halfway)
+
+# `halfway bench --quick` writes its three files with finite error figures (not a timing).
+add_test(NAME bench_smoke COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/bench_smoke.sh $<TARGET_FILE:halfway>)
+set_tests_properties(bench_smoke PROPERTIES ENVIRONMENT "${HALFWAY_TEST_ENV}" TIMEOUT 120)
+
+# `halfway gallery`: every sheet at its size, index.md, the measured exponent ratios, banding.
+halfway_add_gtest(gallery_test SOURCES gallery_test.cpp LIBS halfway_image)
+target_compile_definitions(gallery_test PRIVATE HALFWAY_BINARY="$<TARGET_FILE:halfway>")
+add_dependencies(gallery_test halfway)
+
+# `halfway window` under its own Xvfb (started and stopped by the test).
+halfway_add_gtest(window_test SOURCES window_test.cpp LIBS halfway_image)
+target_compile_definitions(window_test PRIVATE HALFWAY_BINARY="$<TARGET_FILE:halfway>"
+  HALFWAY_TEST_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+add_dependencies(window_test halfway)
+
+# `halfway validate`: fixtures are compiled at test time from edited copies of the shaders.
+halfway_add_gtest(validate_test SOURCES validate_test.cpp LIBS nlohmann_json::nlohmann_json)
+target_compile_definitions(validate_test PRIVATE HALFWAY_BINARY="$<TARGET_FILE:halfway>"
+  HALFWAY_SPIRV_DIR="${HALFWAY_SPIRV_DIR}" HALFWAY_SHADER_DIR="${CMAKE_SOURCE_DIR}/shaders"
+  HALFWAY_GLSLANG="${GLSLANG_VALIDATOR}")
+add_dependencies(validate_test halfway)

@@ -8,32 +8,15 @@
 
 #include <gtest/gtest.h>
 
+#include "run_halfway.h"
+
 namespace {
 
 namespace fs = std::filesystem;
 
-struct Outcome {
-    int code = -1;
-    std::string out, err;
-};
+using halfway::test::Outcome;
 
-// Runs `halfway ARGS` with lavapipe pinned and validation on; captures stdout and stderr.
-// ctest runs tests in parallel processes: each test's streams go to a folder of its own.
-Outcome halfway(const std::string& args) {
-    fs::path dir = fs::temp_directory_path() /
-                   ("halfway_cli_streams_" +
-                    std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
-    fs::create_directories(dir);
-    fs::path outFile = dir / "stdout.txt", errFile = dir / "stderr.txt";
-    std::string command = std::string(HALFWAY_BINARY) + " " + args + " >" + outFile.string() +
-                          " 2>" + errFile.string();
-    int status = std::system(command.c_str());
-    auto slurp = [](const fs::path& p) {
-        std::ifstream in(p);
-        return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
-    };
-    return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, slurp(outFile), slurp(errFile)};
-}
+Outcome halfway(const std::string& args) { return halfway::test::runHalfway(args); }
 
 class CliTest : public ::testing::Test {
   protected:

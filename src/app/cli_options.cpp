@@ -19,7 +19,7 @@ void addRenderOptions(CLI::App& command, RenderOptions& o) {
                        "Light fall-off: none|inverse|inverse-square");
     command.add_option("--gamma", o.gamma, "Output encoding: off|srgb|shader|compute [srgb]");
     command.add_option("--transfer", o.transfer,
-                       "Curve of shader/compute encoding: srgb|power [srgb]");
+                       "Curve of shader/compute encoding: srgb|power|srgb-sqrt|srgb-poly [srgb]");
     command.add_option("--gamma-value", o.gammaValue, "Exponent G of the power curve, > 0 [2.2]");
     command.add_option(
         "--texture-decode", o.textureDecode,
@@ -61,7 +61,8 @@ Prepared prepare(const std::string& sceneFile, const RenderOptions& o) {
         cli.gamma =
             parseChoice("--gamma", o.gamma, scene::parseGammaMode, "off, srgb, shader, compute");
     if (!o.transfer.empty())
-        cli.transfer = parseChoice("--transfer", o.transfer, scene::parseTransfer, "srgb, power");
+        cli.transfer = parseChoice("--transfer", o.transfer, scene::parseTransfer,
+                                  "srgb, power, srgb-sqrt, srgb-poly");
     if (!o.textureDecode.empty())
         cli.textureDecode = parseChoice("--texture-decode", o.textureDecode,
                                         scene::parseTextureDecode, "hardware, shader, none");
@@ -95,9 +96,10 @@ bool validationRequested() {
     return value && std::string(value) == "1";
 }
 
-vk::Context openDevice(const RenderOptions& o, const Prepared& p) {
-    vk::Context context =
-        vk::createContext({.deviceName = o.device, .validation = validationRequested()});
+vk::Context openDevice(const RenderOptions& o, const Prepared& p, vk::ContextOptions extra) {
+    extra.deviceName = o.device;
+    extra.validation = validationRequested();
+    vk::Context context = vk::createContext(extra);
     std::uint32_t limit = context.properties.limits.maxImageDimension2D;
     for (auto [name, value] : {std::pair{"--width", p.width}, std::pair{"--height", p.height}})
         if (std::uint32_t(value) > limit)

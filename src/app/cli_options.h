@@ -31,8 +31,10 @@ struct Prepared {
 Prepared prepare(const std::string& sceneFile, const RenderOptions& options);
 
 // The device context of a subcommand that renders: validation from HALFWAY_VALIDATION=1,
-// and the image size checked against the device's limit.
-vk::Context openDevice(const RenderOptions& options, const Prepared& prepared);
+// and the image size checked against the device's limit. `extra` carries what a window adds
+// (surface extensions, the swapchain); its device name and validation are set here.
+vk::Context openDevice(const RenderOptions& options, const Prepared& prepared,
+                       vk::ContextOptions extra = {});
 
 bool validationRequested();
 // Exit code after a command that rendered: 1 when the validation layer said anything.

@@ -15,5 +15,7 @@ void addDevicesCommand(CLI::App& app, Action& action);
 void addCompareCommand(CLI::App& app, Action& action);
 void addValidateCommand(CLI::App& app, Action& action);
 void addGalleryCommand(CLI::App& app, Action& action);
+void addWindowCommand(CLI::App& app, Action& action);
+void addBenchCommand(CLI::App& app, Action& action);
 
 } // namespace halfway::app

@@ -1,13 +1,481 @@
-// `halfway gallery` (being written).
+// `halfway gallery`: the lecture's comparisons rendered as labelled PNG sheets, with index.md.
+#include <array>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <numbers>
+#include <set>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <unistd.h>
+
+#include "app/cli_options.h"
 #include "app/commands.h"
+#include "app/gallery_sheet.h"
 #include "base/error.h"
+#include "image/image.h"
+#include "render/renderer.h"
 
 namespace halfway::app {
+namespace {
+
+namespace fs = std::filesystem;
+
+constexpr int kTileWidth = 640, kTileHeight = 360;
+// The exponent search compares many renders; a quarter of the pixels is plenty for a fit.
+constexpr int kMatchWidth = 320, kMatchHeight = 180;
+// Golden-section steps: 2 + 12 evaluations narrow log(e) over [p/8, 8p] to 0.618^13 of its
+// width, under 1% in the exponent.
+constexpr int kSearchRenders = 14;
+// The ramp is one texel per pixel column, wide and low so its darkest tenth spans 128 pixels.
+constexpr int kRampWidth = 1280, kRampHeight = 160;
+constexpr double kDark = 0.1; // "darkest 10%": linear radiance below this
+
+struct GalleryArgs {
+    std::string out = "gallery";
+    std::string scenes = HALFWAY_SCENE_DIR;
+};
+
+// A private temporary folder (the ramp texture and its scene), removed when the gallery ends.
+struct TempFolder {
+    fs::path path;
+    TempFolder() {
+        path = fs::temp_directory_path() / ("halfway_gallery_" + std::to_string(::getpid()));
+        std::error_code ec;
+        fs::remove_all(path, ec);
+        if (!fs::create_directories(path, ec))
+            throwIo(path.string() +
+                    ": cannot create the gallery's temporary folder: " + ec.message());
+    }
+    ~TempFolder() {
+        std::error_code ec;
+        fs::remove_all(path, ec);
+    }
+    TempFolder(const TempFolder&) = delete;
+    TempFolder& operator=(const TempFolder&) = delete;
+};
+
+// What every sheet needs: the one device context of the whole gallery and where scenes are.
+struct Gallery {
+    const vk::Context& context;
+    fs::path scenes;
+    fs::path temp;
+};
+
+// A finished sheet: its image and its entry in index.md.
+struct Sheet {
+    image::Image8 image;
+    std::string title, text;
+};
+
+struct TileSpec {
+    std::string label;
+    RenderOptions options; // over the scene file, as `halfway render` applies them
+};
+
+Prepared setup(const fs::path& sceneFile, RenderOptions options, int width, int height) {
+    options.width = width;
+    options.height = height;
+    return prepare(sceneFile.string(), options);
+}
+
+// The one way the gallery renders: the warm-up frame alone (render(0)) is the image, since
+// no timing is wanted.
+render::RenderOutput renderTile(const Gallery& g, const Prepared& p, bool readLinear) {
+    render::RenderSettings settings{.width = p.width,
+                                    .height = p.height,
+                                    .output = p.output,
+                                    .readDisplay = true,
+                                    .readLinear = readLinear};
+    return render::Renderer(g.context, p.scene, settings).render(0);
+}
+
+std::vector<Tile> renderTiles(const Gallery& g, const std::string& scene,
+                              const std::vector<TileSpec>& specs) {
+    std::vector<Tile> tiles;
+    for (const TileSpec& spec : specs)
+        tiles.push_back(
+            {renderTile(g, setup(g.scenes / scene, spec.options, kTileWidth, kTileHeight), false)
+                 .display,
+             spec.label});
+    return tiles;
+}
+
+RenderOptions specular(const std::string& model, double shininess) {
+    RenderOptions o;
+    o.specular = model;
+    o.shininess = shininess;
+    return o;
+}
+
+std::string fixed(double value, int digits) {
+    std::ostringstream s;
+    s.setf(std::ios::fixed);
+    s.precision(digits);
+    s << value;
+    return s.str();
+}
+
+Sheet cutoffSheet(const Gallery& g) {
+    std::vector<TileSpec> specs;
+    for (double e : {0.5, 1.0})
+        for (auto [model, name] : {std::pair{"phong", "Phong"}, {"blinn-phong", "Blinn-Phong"}})
+            specs.push_back({std::string(name) + ", exponent " + fixed(e, 1), specular(model, e)});
+    return {composeSheet(renderTiles(g, "advanced_lighting.json", specs), 2),
+            "Phong against Blinn-Phong at low exponents: the cut-off",
+            "The advanced_lighting floor (LearnOpenGL 5.1: one white light above a wood floor, "
+            "gamma off) with Phong on the left and Blinn-Phong on the right, at exponents 0.5 "
+            "(top) and 1.0 (bottom). Phong's highlight ends in a hard edge where the angle "
+            "between the view and the reflection vector passes 90 degrees and V.R turns "
+            "negative; a low exponent makes the highlight wide enough to reach it. The lecture "
+            "shows exactly this break and fixes it with the halfway vector H = normalize(L + V): "
+            "for a light and a viewer above the surface N.H stays positive, so Blinn-Phong fades "
+            "smoothly to the far edge of the floor."};
+}
+
+// The rendered radiance's squared distance: the least-squares figure of the exponent search.
+double squaredError(const image::ImageF& a, const image::ImageF& b) {
+    double sum = 0;
+    for (std::size_t i = 0; i < a.rgba.size(); ++i)
+        if (i % 4 != 3) sum += (double(a.rgba[i]) - b.rgba[i]) * (a.rgba[i] - b.rgba[i]);
+    return sum;
+}
+
+// Where the floor is seen from. The lecture's view grazes the floor (camera and light both 0.5
+// above it); its 2-4x rule comes from the near-normal case, where the angle between N and H
+// is half that between R and V. Both are measured, because they disagree.
+struct View {
+    const char* name;
+    bool overhead; // false: the scene file's camera and light
+};
+constexpr View kViews[] = {{"lecture view", false}, {"overhead view", true}};
+
+// A Phong or Blinn-Phong render of the advanced_lighting floor from `view`. `specularOnly`
+// drops texture, albedo and ambient so that the radiance is the highlight alone (the floor's
+// specular colour is a constant 0.3, so the diffuse term would cancel in the fit anyway; an
+// untextured scene makes each of the search's renders cheaper).
+Prepared floorRender(const Gallery& g, const View& view, const std::string& model, double shininess,
+                     int width, int height, bool specularOnly) {
+    Prepared p =
+        setup(g.scenes / "advanced_lighting.json", specular(model, shininess), width, height);
+    if (view.overhead) {
+        // Looking down at the floor at about 70 degrees, the light above it ahead of the camera:
+        // the highlight is seen near the normal.
+        p.scene.camera.position = {0, 2.5, 1};
+        p.scene.camera.target = {0, -0.5, 0};
+        p.scene.camera.up = {0, 0, -1};
+        for (auto& light : p.scene.lights)
+            light.position = {0, 1.5, -1};
+    }
+    if (specularOnly)
+        for (auto& object : p.scene.objects) {
+            object.material.texture.reset();
+            object.material.albedo = glm::dvec3(0);
+            object.material.ambient = 0;
+        }
+    return p;
+}
+
+// The Blinn-Phong exponent whose highlight is nearest, in least squares over the linear
+// radiance, to Phong's at `phong`: golden-section search on log(e) over [p/8, 8p], which holds
+// the lecture's 2-4x and its inverse with room to spare.
+double matchBlinnExponent(const Gallery& g, const View& view, double phong) {
+    auto probe = [&](const char* model, double e) {
+        return renderTile(g, floorRender(g, view, model, e, kMatchWidth, kMatchHeight, true), true)
+            .linear;
+    };
+    const image::ImageF target = probe("phong", phong);
+    double bestError = INFINITY, best = phong;
+    auto error = [&](double logE) {
+        double e = std::exp(logE);
+        double err = squaredError(probe("blinn-phong", e), target);
+        if (err < bestError) bestError = err, best = e;
+        return err;
+    };
+    const double k = (std::sqrt(5.0) - 1) / 2;
+    double a = std::log(phong / 8), b = std::log(8 * phong);
+    double c = b - k * (b - a), d = a + k * (b - a);
+    double fc = error(c), fd = error(d);
+    for (int i = 2; i < kSearchRenders; ++i) {
+        if (fc < fd) {
+            b = d, d = c, fd = fc;
+            c = b - k * (b - a);
+            fc = error(c);
+        } else {
+            a = c, c = d, fc = fd;
+            d = a + k * (b - a);
+            fd = error(d);
+        }
+    }
+    return best;
+}
+
+// Rows of Phong/Blinn-Phong pairs, the lecture's view on the left, overhead on the right: the
+// lecture's Phong 8 against Blinn-Phong 32, then each Phong exponent with its best match.
+Sheet exponentSheet(const Gallery& g) {
+    std::vector<Tile> tiles;
+    auto tile = [&](const View& view, const char* model, double e, std::string label) {
+        tiles.push_back(
+            {renderTile(g, floorRender(g, view, model, e, kTileWidth, kTileHeight, false), false)
+                 .display,
+             std::move(label)});
+    };
+    for (const View& view : kViews) {
+        tile(view, "phong", 8, std::string("Phong 8, ") + view.name);
+        tile(view, "blinn-phong", 32, "Blinn-Phong 32 (the lecture's pair)");
+    }
+    std::string list;
+    for (double p : {4.0, 8.0, 16.0, 32.0, 64.0})
+        for (const View& view : kViews) {
+            double e = matchBlinnExponent(g, view, p);
+            std::string ratio = fixed(e / p, 2);
+            std::cout << "exponent_match: " << view.name << ": phong " << p << " ~ blinn-phong "
+                      << fixed(e, 1) << " (ratio " << ratio << ")" << std::endl;
+            list += "- " + std::string(view.name) + ", Phong " + fixed(p, 0) + ": Blinn-Phong " +
+                    fixed(e, 1) + ", ratio " + ratio + "\n";
+            tile(view, "phong", p, "Phong " + fixed(p, 0) + ", " + view.name);
+            tile(view, "blinn-phong", e,
+                 "Blinn-Phong " + fixed(e, 1) + " = " + ratio + " x Phong " + fixed(p, 0));
+        }
+    return {composeSheet(tiles, 4), "Matching exponents: the 2-4x rule and where it fails",
+            "Phong/Blinn-Phong pairs on the advanced_lighting floor, two pairs a row: on the left "
+            "from the lecture's camera (the floor seen at a grazing angle, the light 0.5 above "
+            "it), on the right from above (camera at (0, 2.5, 1) looking down, light at "
+            "(0, 1.5, -1)). The top row is the lecture's Phong 8 against Blinn-Phong 32; each "
+            "further row is a Phong exponent with the Blinn-Phong exponent whose highlight "
+            "matches best: a least-squares fit over the rendered linear radiance at " +
+                std::to_string(kMatchWidth) + "x" + std::to_string(kMatchHeight) +
+                ", specular only (texture, albedo and ambient removed; the floor's specular "
+                "colour is constant, so the diffuse term would cancel anyway), by golden-section "
+                "search on log(e) over [p/8, 8p] in " +
+                std::to_string(kSearchRenders) +
+                " renders. The lecture's rule of thumb is an exponent 2 to 4 times Phong's, "
+                "because near the normal the angle between N and H is half that between R and V "
+                "(cos(t/2)^4p ~ cos(t)^p): the overhead view agrees, at about 4. At the lecture's "
+                "own grazing view it does not: there L + V is short, so a sideways step of the "
+                "view tilts H far more than it turns V from R, and Blinn-Phong's highlight is a "
+                "narrow streak stretched towards the camera (as the lecture's own pictures "
+                "show) that no higher exponent makes resemble Phong's round one; the least-squares "
+                "match is then a lower exponent than Phong's. Measured:\n\n" +
+                list};
+}
+
+Sheet attenuationSheet(const Gallery& g) {
+    auto options = [](const char* gamma, const char* attenuation) {
+        RenderOptions o;
+        o.gamma = gamma;
+        o.attenuation = attenuation;
+        // LearnOpenGL's uncorrected image samples the wood as it is stored; its corrected one
+        // decodes it (the scene file asks for hardware decoding, which `off` must not keep).
+        o.textureDecode = std::string(gamma) == "off" ? "none" : "hardware";
+        return o;
+    };
+    std::vector<TileSpec> specs = {
+        {"gamma off, 1/d (texture not decoded)", options("off", "inverse")},
+        {"gamma off, 1/d^2 (texture not decoded)", options("off", "inverse-square")},
+        {"gamma srgb, 1/d", options("srgb", "inverse")},
+        {"gamma srgb, 1/d^2", options("srgb", "inverse-square")}};
+    return {composeSheet(renderTiles(g, "gamma_correction.json", specs), 2),
+            "Attenuation with and without gamma correction",
+            "The gamma_correction scene (LearnOpenGL 5.2: four lights of grey 0.25, 0.5, 0.75 "
+            "and 1.0 from left to right over the wood floor): the top row encodes nothing (gamma "
+            "off, the texture sampled as stored), the bottom row writes to an sRGB framebuffer "
+            "(texture decoded by the hardware); the left column falls off as 1/d, the right as "
+            "1/d^2. Without correction the monitor's curve darkens every value again, so the "
+            "physically right 1/d^2 looks far too steep and 1/d looks plausible; that is why the "
+            "lecture pairs 1/d with gamma off. With gamma correction the light is shown as "
+            "computed: 1/d^2 gives the natural fall-off and 1/d looks too bright and flat."};
+}
+
+Sheet textureSheet(const Gallery& g) {
+    auto decode = [](const char* how) {
+        RenderOptions o;
+        o.gamma = "srgb";
+        o.textureDecode = how;
+        return o;
+    };
+    std::vector<TileSpec> specs = {{"texture decode: hardware (sRGB image)", decode("hardware")},
+                                   {"texture decode: shader (pow 2.2)", decode("shader")},
+                                   {"texture decode: none", decode("none")}};
+    return {composeSheet(renderTiles(g, "gamma_correction.json", specs), 3),
+            "Decoding the sRGB texture",
+            "The gamma_correction scene with an sRGB framebuffer and the sRGB wood texture "
+            "decoded three ways: by the hardware (an R8G8B8A8_SRGB image, decoded per texel "
+            "before filtering), in the shader (the filtered value raised to 2.2) and not at all. "
+            "The lecture: textures are authored in sRGB space, so a gamma-corrected pipeline "
+            "must bring them to linear first (GL_SRGB internal formats, or pow 2.2 in the "
+            "shader); otherwise the encode is applied twice and the floor comes out washed "
+            "out and too bright, as in the right tile. The two decodes agree closely: 2.2 is "
+            "near the sRGB curve except in the darkest codes."};
+}
+
+Sheet displaySheet(const Gallery& g) {
+    auto curve = [](const char* transfer, double value) {
+        RenderOptions o;
+        o.gamma = "shader";
+        o.transfer = transfer;
+        o.gammaValue = value;
+        return o;
+    };
+    std::vector<TileSpec> specs = {{"shader, power G = 1.0", curve("power", 1.0)},
+                                   {"shader, power G = 2.2", curve("power", 2.2)},
+                                   {"shader, power G = 2.8", curve("power", 2.8)},
+                                   {"shader, exact sRGB", curve("srgb", 2.2)}};
+    return {composeSheet(renderTiles(g, "gamma_correction.json", specs), 2), "Output curves",
+            "The gamma_correction scene encoded in the fragment shader with x^(1/G) for G = "
+            "1.0, 2.2 and 2.8, and with the exact sRGB curve. G = 1 encodes nothing: the "
+            "monitor's gamma darkens the image as with gamma off. The lecture's "
+            "pow(color, 1/2.2) is nearly the sRGB curve (it differs only in the darkest tones, "
+            "where sRGB is a straight line), while G = 2.8 over-corrects for a 2.2 display and "
+            "lifts the dark and middle tones into a grey, washed-out image. The lecture notes "
+            "that a shader encode must come once, at the very end, and that an sRGB "
+            "framebuffer does the same for you."};
+}
+
+// A linear 0 -> 1 ramp seen head-on on an unlit quad with ambient 1 and nearest filtering, so
+// every pixel's radiance is a ramp texel exactly: whatever banding shows is the encoding's.
+fs::path writeRampScene(const Gallery& g) {
+    image::ImageF ramp{.width = kRampWidth, .height = 1};
+    ramp.rgba.resize(std::size_t(kRampWidth) * 4);
+    for (int i = 0; i < kRampWidth; ++i)
+        for (int c = 0; c < 4; ++c)
+            ramp.rgba[std::size_t(i) * 4 + c] = c == 3 ? 1.f : float(i) / (kRampWidth - 1);
+    image::writeExr(g.temp / "ramp.exr", ramp);
+    // The quad just fills the 45-degree view at distance 1 (0.1% over, so no edge pixel
+    // misses it).
+    const double halfHeight = std::tan(22.5 * std::numbers::pi / 180) * 1.001;
+    const double aspect = double(kRampWidth) / kRampHeight;
+    std::ofstream scene(g.temp / "ramp.json");
+    scene << R"({"camera": {"position": [0, 0, 1], "target": [0, 0, 0], "fov_y": 45},)"
+          << R"( "lights": [], "objects": [{"type": "quad", "center": [0, 0, 0],)"
+          << R"( "normal": [0, 0, 1], "tangent": [1, 0, 0], "size": [)"
+          << fixed(2 * halfHeight * aspect, 6) << ", " << fixed(2 * halfHeight, 6) << "],"
+          << R"( "material": {"ambient": 1, "texture": {"file": "ramp.exr", "encoding": "linear",)"
+          << R"( "filter": "nearest", "mipmaps": false}}}]})";
+    scene.close();
+    if (!scene) throwIo((g.temp / "ramp.json").string() + ": cannot write the ramp scene");
+    return g.temp / "ramp.json";
+}
+
+// Distinct display codes (red; the ramp is grey) among the pixels whose radiance is below kDark.
+int darkCodes(const render::RenderOutput& out) {
+    std::set<std::uint8_t> codes;
+    for (std::size_t i = 0; i < out.linear.rgba.size(); i += 4)
+        if (out.linear.rgba[i] < kDark) codes.insert(out.display.rgba[i]);
+    return int(codes.size());
+}
+
+Sheet bandingSheet(const Gallery& g) {
+    fs::path scene = writeRampScene(g);
+    auto mode = [](const char* gamma, const char* intermediate, const char* transfer) {
+        RenderOptions o;
+        o.gamma = gamma;
+        o.intermediate = intermediate;
+        o.transfer = transfer;
+        return o;
+    };
+    std::vector<TileSpec> specs = {
+        {"off", mode("off", "rgba16f", "srgb")},
+        {"srgb framebuffer", mode("srgb", "rgba16f", "srgb")},
+        {"shader, power 2.2", mode("shader", "rgba16f", "power")},
+        {"compute, sRGB from rgba16f", mode("compute", "rgba16f", "srgb")},
+        {"compute, sRGB from rgba8", mode("compute", "rgba8", "srgb")}};
+    std::vector<Tile> tiles;
+    std::string list;
+    for (const TileSpec& spec : specs) {
+        render::RenderOutput out =
+            renderTile(g, setup(scene, spec.options, kRampWidth, kRampHeight), true);
+        int codes = darkCodes(out);
+        std::cout << "banding: " << spec.label << ": " << codes << " codes below linear " << kDark
+                  << std::endl;
+        list += "- " + spec.label + ": " + std::to_string(codes) + " codes\n";
+        tiles.push_back(
+            {std::move(out.display), spec.label + ": " + std::to_string(codes) + " dark codes"});
+    }
+    return {composeSheet(tiles, 1), "Banding: where the 8-bit codes go",
+            "A linear ramp from 0 (left) to 1 (right), one texel per pixel column, on an unlit "
+            "quad with ambient 1 and nearest filtering, so the radiance is the ramp exactly. "
+            "Each tile counts the distinct output codes among the pixels below linear radiance "
+            "0.1 (the darkest tenth, 128 pixel columns). Storing linear values in 8 bits (`off`, "
+            "and `compute` from an rgba8 intermediate) leaves only about 26 codes for that "
+            "tenth, and the darks band; an encode from full precision (the sRGB framebuffer, "
+            "the shader's power 2.2, `compute` from rgba16f) maps it onto codes 0 to 89, a "
+            "third of the range, of which the 128 columns reach most. That is the lecture's reason "
+            "for gamma: our eyes are more sensitive to "
+            "changes in dark tones, and the sRGB curve gives them the precision. Measured:\n\n" +
+                list};
+}
+
+// index.md, written like every other output: a temporary file in the same folder, then rename.
+void writeTextAtomically(const fs::path& file, const std::string& text) {
+    fs::path temp =
+        file.parent_path() / ("." + file.filename().string() + ".tmp" + std::to_string(::getpid()));
+    {
+        std::ofstream out(temp, std::ios::binary);
+        out << text;
+        out.close();
+        if (!out) {
+            std::error_code ec;
+            fs::remove(temp, ec);
+            throwIo(file.string() + ": cannot write");
+        }
+    }
+    std::error_code ec;
+    fs::rename(temp, file, ec);
+    if (ec) {
+        fs::remove(temp, ec);
+        throwIo(file.string() + ": cannot write: " + ec.message());
+    }
+}
+
+int runGallery(const GalleryArgs& args) {
+    const fs::path out = args.out;
+    std::error_code ec;
+    fs::create_directories(out, ec);
+    if (!fs::is_directory(out, ec)) throwIo(out.string() + ": cannot create the gallery folder");
+    vk::Context context = vk::createContext({.validation = validationRequested()});
+    TempFolder temp;
+    const Gallery gallery{context, args.scenes, temp.path};
+
+    struct Entry {
+        const char* name;
+        Sheet (*make)(const Gallery&);
+    };
+    const std::array<Entry, 6> entries = {{{"phong_vs_blinn_cutoff", cutoffSheet},
+                                           {"exponent_match", exponentSheet},
+                                           {"attenuation_gamma", attenuationSheet},
+                                           {"texture_decode", textureSheet},
+                                           {"display_curves", displaySheet},
+                                           {"banding", bandingSheet}}};
+    std::string index = "# halfway gallery\n\nThe comparisons of LearnOpenGL's \"Advanced "
+                        "Lighting\" and \"Gamma Correction\" chapters, rendered by halfway. "
+                        "Regenerate with `halfway gallery --out DIR`.\n";
+    for (std::size_t i = 0; i < entries.size(); ++i) {
+        std::string file = std::string(entries[i].name) + ".png";
+        std::fprintf(stderr, "halfway: gallery: %zu/%zu %s ...\n", i + 1, entries.size(),
+                     entries[i].name);
+        Sheet sheet = entries[i].make(gallery);
+        image::writePng(out / file, sheet.image);
+        index += "\n## " + std::string(1, char('a' + i)) + ". " + sheet.title + "\n\n![" +
+                 sheet.title + "](" + file + ")\n\n`" + file + "`: " + sheet.text + "\n";
+    }
+    writeTextAtomically(out / "index.md", index);
+    return validationExit(context);
+}
+
+} // namespace
 
 void addGalleryCommand(CLI::App& app, Action& action) {
-    CLI::App* command = app.add_subcommand("gallery", "(not yet available)");
-    command->allow_extras();
-    command->callback([&action] { action = [] () -> int { throwInput("gallery: not implemented yet"); }; });
+    auto args = std::make_shared<GalleryArgs>();
+    CLI::App* command =
+        app.add_subcommand("gallery", "Render the lecture's comparisons as labelled PNG sheets");
+    command->add_option("--out", args->out, "Folder of the sheets and index.md [gallery]");
+    command->add_option("--scenes", args->scenes, "Folder of the lecture's scenes");
+    command->callback([args, &action] { action = [args] { return runGallery(*args); }; });
 }
 
 } // namespace halfway::app

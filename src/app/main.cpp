@@ -20,6 +20,8 @@ int main(int argc, char** argv) {
     halfway::app::addCompareCommand(app, action);
     halfway::app::addValidateCommand(app, action);
     halfway::app::addGalleryCommand(app, action);
+    halfway::app::addWindowCommand(app, action);
+    halfway::app::addBenchCommand(app, action);
     try {
         app.parse(argc, argv);
     } catch (const CLI::CallForHelp& e) {

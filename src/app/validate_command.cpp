@@ -40,9 +40,9 @@ struct ValidateArgs {
 
 struct ModuleReport {
     fs::path path;
-    std::string slotName;                   // the file name without ".spv"
+    std::string slotName;                     // the file name without ".spv"
     const render::ModuleSlot* slot = nullptr; // nullptr: validated on its own
-    shader::Words words;                    // empty when unreadable
+    shader::Words words;                      // empty when unreadable
     std::vector<std::string> problems;
     bool ok() const { return problems.empty(); }
 };
@@ -116,19 +116,20 @@ ModuleReport checkModule(const fs::path& file) {
         // readSpirv's and reflect's messages already start with the file.
         std::string message = e.what();
         std::string prefix = file.string() + ": ";
-        m.problems.push_back(message.starts_with(prefix) ? message.substr(prefix.size())
-                                                         : message);
+        m.problems.push_back(message.starts_with(prefix) ? message.substr(prefix.size()) : message);
     }
     return m;
 }
 
 // The values of one constant the run covers: all of them, except that a long range (the light
-// count, 0..64) is covered by its ends, 1, 2 and the powers of two unless `all`.
+// count, 0..64) is covered by its ends and 1, 2, 4, 16 unless `all`: the light loop is unrolled,
+// so the count changes the code's size, not its paths, and the full range costs ~10× the time.
 std::vector<std::uint32_t> coveredValues(const render::SpecChoice& choice, bool all) {
     if (all || choice.values.size() <= 8) return choice.values;
     std::vector<std::uint32_t> out;
     for (std::uint32_t v : choice.values)
-        if (v == choice.values.front() || v == choice.values.back() || (v & (v - 1)) == 0)
+        if (v == choice.values.front() || v == choice.values.back() || v == 1 || v == 2 || v == 4 ||
+            v == 16)
             out.push_back(v);
     return out;
 }
@@ -244,15 +245,15 @@ std::pair<image::Image8, double> renderWith(const fs::path& dir, const fs::path&
     render::Renderer renderer(context, prepared.scene, settings);
     image::Image8 display = renderer.render(1).display;
     double ms = millisecondsSince(start);
-    if (validationExit(context) != 0) throwIo(scene.string() + ": the validation layer reported messages");
+    if (validationExit(context) != 0)
+        throwIo(scene.string() + ": the validation layer reported messages");
     return {std::move(display), ms};
 }
 
 void runOptimize(const ValidateArgs& args, Report& report) {
     // Both module sets in temporary folders, so the baseline is exactly the input modules;
     // modules halfway needs that were not given come from its own folder.
-    fs::path root = fs::temp_directory_path() /
-                    ("halfway_validate_" + std::to_string(::getpid()));
+    fs::path root = fs::temp_directory_path() / ("halfway_validate_" + std::to_string(::getpid()));
     fs::path plain = root / "plain", optimized = root / "optimized";
     fs::create_directories(plain);
     fs::create_directories(optimized);
@@ -355,8 +356,8 @@ int runValidate(const ValidateArgs& args) {
                           std::to_string(bad) + " failed";
     if (args.variants)
         summary += "; " + std::to_string(report.variants.size()) + " variants, " +
-                   std::to_string(variantFailures) + " failed (covered: " +
-                   report.covered.dump() + ")";
+                   std::to_string(variantFailures) + " failed (covered: " + report.covered.dump() +
+                   ")";
     if (args.json) {
         nlohmann::json out = {{"modules", modules}, {"ok", ok}, {"summary", summary}};
         if (args.variants) out["variants"] = report.variants, out["covered"] = report.covered;
@@ -378,7 +379,7 @@ void addValidateCommand(CLI::App& app, Action& action) {
     command->add_flag("--variants", args->variants,
                       "Also specialize, validate, build and run every variant halfway can select");
     command->add_flag("--all-light-counts", args->allLightCounts,
-                      "With --variants: every light count 0..64, not 0, 1, 2, 4, ..., 64");
+                      "With --variants: every light count 0..64, not only 0, 1, 2, 4, 16, 64");
     command->add_flag("--optimize", args->optimize,
                       "Also check spirv-opt -O output renders the seed scenes within 1 code");
     command->add_option("--scenes", args->sceneDir, "Folder of the seed scenes (--optimize)");

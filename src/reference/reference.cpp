@@ -12,6 +12,7 @@
 
 #include "base/error.h"
 #include "shading.h"
+#include "shading/shading_constants.h"
 
 namespace halfway::reference {
 namespace {
@@ -36,9 +37,8 @@ int attenuationMode(scene::Attenuation attenuation) {
     return shading::kAttenuationInverseSquare;
 }
 
-int transferCurve(scene::Transfer transfer) {
-    return transfer == scene::Transfer::Power ? shading::kTransferPower : shading::kTransferSrgb;
-}
+// The fast sRGB approximations are measured against the curve they approximate.
+int transferCurve(scene::Transfer transfer) { return shading::targetTransferConstant(transfer); }
 
 // Texel index of coordinate x (in texels) under wrap mode repeat.
 int wrap(double x, int size) {
@@ -320,10 +320,14 @@ double displayValue(double linear, const scene::ResolvedOutput& output) {
         return shading::saturateDisplay(linear);
     case scene::GammaMode::Srgb:
         return shading::srgbEncode(shading::saturateDisplay(linear));
-    case scene::GammaMode::Shader:
     case scene::GammaMode::Compute:
-        // With the rgba8 intermediate the device quantizes before the compute pass encodes;
-        // the caller applies that to `linear` first.
+        // The rgba8 intermediate (a UNORM attachment) stores round(255·x)/255 before the
+        // compute pass encodes: §4's x̃. Quantizing twice changes nothing, so callers that
+        // already hold x̃ get the same code.
+        if (output.intermediate == scene::Intermediate::Rgba8)
+            linear = std::nearbyint(shading::saturateDisplay(linear) * 255.0) / 255.0;
+        [[fallthrough]];
+    case scene::GammaMode::Shader:
         return shading::encodeTransfer(transferCurve(output.transfer), linear, output.gammaValue);
     }
     return 0;

@@ -28,8 +28,7 @@ std::array<double, 256> readSrgbDecodeTable(const vk::Context& context) {
     auto sampler = context.device.createSampler(
         {.magFilter = ::vk::Filter::eNearest, .minFilter = ::vk::Filter::eNearest});
     const auto bindings = render::layoutBindings({"decode_table.comp"}, 0);
-    auto setLayout =
-        context.device.createDescriptorSetLayout(
+    auto setLayout = context.device.createDescriptorSetLayout(
         {.bindingCount = std::uint32_t(bindings.size()), .pBindings = bindings.data()});
     auto layout =
         context.device.createPipelineLayout({.setLayoutCount = 1, .pSetLayouts = &*setLayout});

@@ -218,11 +218,11 @@ ForwardPass::ForwardPass(const vk::Context& context, const scene::Scene& scene,
             // validation layer sees the module.
             auto words = shader::specialize(fragmentModule, specValues(variant), "forward.frag");
             const auto fragmentShader = vk::createShaderModule(context, words);
-            found = pipelines_
-                        .emplace(variant, createForwardPipeline(context, layouts_.pipeline,
-                                                                vertexShader, fragmentShader,
-                                                                targets))
-                        .first;
+            found =
+                pipelines_
+                    .emplace(variant, createForwardPipeline(context, layouts_.pipeline,
+                                                            vertexShader, fragmentShader, targets))
+                    .first;
         }
         auto set = setOfObject.find(k);
         draws_.push_back({k, &found->second, set == setOfObject.end() ? -1 : set->second});

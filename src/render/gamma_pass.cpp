@@ -18,6 +18,7 @@ constexpr ::vk::SpecializationMapEntry kGammaEntries[] = {
     {HW_SPEC_GAMMA_TRANSFER, offsetof(GammaVariant, transfer), sizeof(std::int32_t)},
     {HW_SPEC_GAMMA_GROUP_X, offsetof(GammaVariant, groupX), sizeof(std::uint32_t)},
     {HW_SPEC_GAMMA_GROUP_Y, offsetof(GammaVariant, groupY), sizeof(std::uint32_t)},
+    {HW_SPEC_GAMMA_BGRA, offsetof(GammaVariant, bgra), sizeof(VkBool32)},
 };
 
 } // namespace
@@ -96,7 +97,7 @@ void GammaPass::record(const ::vk::raii::CommandBuffer& cmd) const {
 std::string GammaPass::describe() const {
     return "pass gamma: compute, transfer=" + std::to_string(variant_.transfer) + ", workgroup " +
            std::to_string(variant_.groupX) + "x" + std::to_string(variant_.groupY) +
-           ", sampled image in, RGBA8 storage buffer out";
+           ", sampled image in, " + (variant_.bgra ? "BGRA8" : "RGBA8") + " storage buffer out";
 }
 
 } // namespace halfway::render

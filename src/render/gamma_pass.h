@@ -13,6 +13,7 @@ struct GammaVariant {
     std::int32_t transfer = 0;
     std::uint32_t groupX = 16; // 16×16 beat 8×8 on lavapipe (docs/performance.md)
     std::uint32_t groupY = 16;
+    VkBool32 bgra = VK_FALSE; // codes in B, G, R, A byte order, for a B8G8R8A8 swapchain copy
 };
 
 class GammaPass {

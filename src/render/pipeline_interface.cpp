@@ -32,8 +32,7 @@ std::vector<std::uint32_t> range(std::uint32_t first, std::uint32_t last) {
 std::vector<ModuleSlot> makeSlots() {
     const Binding frame{HW_SET_FRAME, HW_BINDING_FRAME, DescriptorType::UniformBuffer};
     const Binding objects{HW_SET_FRAME, HW_BINDING_OBJECTS, DescriptorType::StorageBuffer};
-    const Binding texture{HW_SET_TEXTURE, HW_BINDING_TEXTURE,
-                          DescriptorType::CombinedImageSampler};
+    const Binding texture{HW_SET_TEXTURE, HW_BINDING_TEXTURE, DescriptorType::CombinedImageSampler};
     std::vector<ModuleSlot> slots = {
         {.name = "forward.vert",
          .expected = {.entryPoints = {{"main", Stage::Vertex}},
@@ -71,10 +70,12 @@ std::vector<ModuleSlot> makeSlots() {
                       .pushConstantSize = 12, // uvec2 size, float gammaValue
                       .specConstants = {{HW_SPEC_GAMMA_TRANSFER, Scalar::Int, 0},
                                         {HW_SPEC_GAMMA_GROUP_X, Scalar::UInt, 1},
-                                        {HW_SPEC_GAMMA_GROUP_Y, Scalar::UInt, 1}}},
+                                        {HW_SPEC_GAMMA_GROUP_Y, Scalar::UInt, 1},
+                                        {HW_SPEC_GAMMA_BGRA, Scalar::Bool, 0}}},
          .choices = {{HW_SPEC_GAMMA_TRANSFER, "transfer", {0, 1}},
                      {HW_SPEC_GAMMA_GROUP_X, "workgroup width", {16}},
-                     {HW_SPEC_GAMMA_GROUP_Y, "workgroup height", {16}}}},
+                     {HW_SPEC_GAMMA_GROUP_Y, "workgroup height", {16}},
+                     {HW_SPEC_GAMMA_BGRA, "BGRA byte order", {0, 1}}}},
     };
     for (ModuleSlot& slot : slots) {
         auto& e = slot.expected;
@@ -90,7 +91,9 @@ std::string bindingName(const Binding& b) {
     return "set " + std::to_string(b.set) + " binding " + std::to_string(b.binding);
 }
 
-std::string specTypeName(Scalar type) { return shader::typeName(type, 1); }
+std::string specTypeName(Scalar type) {
+    return shader::typeName(type, 1);
+}
 
 // Differences between two sorted lists keyed by `key`: missing, unexpected, or different.
 template <typename T, typename Key, typename Name, typename Describe>
@@ -211,9 +214,9 @@ std::vector<std::string> compareInterface(const ModuleSlot& slot, const shader::
     if (main == actual.entryPoints.end()) {
         problems.push_back("no entry point \"" + entry.name + "\"");
     } else if (main->stage != entry.stage) {
-        problems.push_back("entry point \"" + entry.name + "\" is a " + toString(main->stage) +
-                           " shader, " + slot.name + " must be a " + toString(entry.stage) +
-                           " shader");
+        // The rest of the interface follows from the stage: one message says it all.
+        return {"entry point \"" + entry.name + "\" is a " + toString(main->stage) + " shader, " +
+                slot.name + " must be a " + toString(entry.stage) + " shader"};
     }
     compareLists(
         problems, expected.bindings, actual.bindings, subset,
@@ -231,8 +234,9 @@ std::vector<std::string> compareInterface(const ModuleSlot& slot, const shader::
             return specTypeName(s.type) + " default " + std::to_string(s.defaultBits);
         });
     auto locatedName = [](const char* what) {
-        return [what](const Located& l) { return std::string(what) + " location " +
-                                                 std::to_string(l.location); };
+        return [what](const Located& l) {
+            return std::string(what) + " location " + std::to_string(l.location);
+        };
     };
     auto locatedType = [](const Located& l) { return shader::typeName(l.type, l.components); };
     auto locationKey = [](const Located& l) { return l.location; };

@@ -67,10 +67,10 @@ void fillSet(const vk::Context& context, const ::vk::raii::DescriptorSet& set,
 }
 
 ::vk::raii::DescriptorPool createPool(const vk::Context& context, std::uint32_t sets) {
-    const ::vk::DescriptorPoolSize sizes[] = {{::vk::DescriptorType::eUniformBuffer, 4 * sets},
-                                              {::vk::DescriptorType::eStorageBuffer, 4 * sets},
-                                              {::vk::DescriptorType::eCombinedImageSampler,
-                                               4 * sets}};
+    const ::vk::DescriptorPoolSize sizes[] = {
+        {::vk::DescriptorType::eUniformBuffer, 4 * sets},
+        {::vk::DescriptorType::eStorageBuffer, 4 * sets},
+        {::vk::DescriptorType::eCombinedImageSampler, 4 * sets}};
     return context.device.createDescriptorPool(
         {.flags = ::vk::DescriptorPoolCreateFlagBits::eFreeDescriptorSet,
          .maxSets = sets,
@@ -106,23 +106,20 @@ PipelineProbe::PipelineProbe(const vk::Context& context, const shader::Words& ve
     r.texture = vk::createImage(context, {.format = kProbeDisplay,
                                           .extent = {1, 1},
                                           .usage = Usage::eSampled | Usage::eTransferDst});
-    r.display = vk::createImage(context, {.format = kProbeDisplay,
-                                          .extent = {1, 1},
-                                          .usage = Usage::eColorAttachment});
-    r.linear = vk::createImage(context, {.format = kLinearFormat,
-                                         .extent = {1, 1},
-                                         .usage = Usage::eColorAttachment});
+    r.display = vk::createImage(
+        context, {.format = kProbeDisplay, .extent = {1, 1}, .usage = Usage::eColorAttachment});
+    r.linear = vk::createImage(
+        context, {.format = kLinearFormat, .extent = {1, 1}, .usage = Usage::eColorAttachment});
     r.sampler = context.device.createSampler(
         {.magFilter = ::vk::Filter::eNearest, .minFilter = ::vk::Filter::eNearest});
     vk::submitAndWait(context, [&](const ::vk::raii::CommandBuffer& cmd) {
         vk::imageBarrier(cmd, *r.texture.image, vk::ImageState::Undefined,
                          vk::ImageState::TransferDst);
-        cmd.clearColorImage(*r.texture.image, ::vk::ImageLayout::eTransferDstOptimal,
-                            ::vk::ClearColorValue(std::array<float, 4>{0.5f, 0.5f, 0.5f, 1}),
-                            ::vk::ImageSubresourceRange{.aspectMask =
-                                                            ::vk::ImageAspectFlagBits::eColor,
-                                                        .levelCount = 1,
-                                                        .layerCount = 1});
+        cmd.clearColorImage(
+            *r.texture.image, ::vk::ImageLayout::eTransferDstOptimal,
+            ::vk::ClearColorValue(std::array<float, 4>{0.5f, 0.5f, 0.5f, 1}),
+            ::vk::ImageSubresourceRange{
+                .aspectMask = ::vk::ImageAspectFlagBits::eColor, .levelCount = 1, .layerCount = 1});
         vk::imageBarrier(cmd, *r.texture.image, vk::ImageState::TransferDst,
                          vk::ImageState::FragmentSampled);
     });
@@ -191,12 +188,13 @@ void PipelineProbe::dispatch(const ModuleSlot& slot, const shader::Words& comput
     const std::uint32_t pushSize = slot.expected.pushConstantSize;
     const ::vk::PushConstantRange push{
         .stageFlags = ::vk::ShaderStageFlagBits::eCompute, .offset = 0, .size = pushSize};
-    const auto layout = context_.device.createPipelineLayout(
-        {.setLayoutCount = std::uint32_t(handles.size()),
-         .pSetLayouts = handles.data(),
-         .pushConstantRangeCount = pushSize ? 1u : 0u,
-         .pPushConstantRanges = &push});
-    const auto pool = createPool(context_, std::max<std::uint32_t>(1, std::uint32_t(handles.size())));
+    const auto layout =
+        context_.device.createPipelineLayout({.setLayoutCount = std::uint32_t(handles.size()),
+                                              .pSetLayouts = handles.data(),
+                                              .pushConstantRangeCount = pushSize ? 1u : 0u,
+                                              .pPushConstantRanges = &push});
+    const auto pool =
+        createPool(context_, std::max<std::uint32_t>(1, std::uint32_t(handles.size())));
     std::vector<::vk::raii::DescriptorSet> sets;
     if (!handles.empty())
         sets = context_.device.allocateDescriptorSets(
@@ -207,11 +205,10 @@ void PipelineProbe::dispatch(const ModuleSlot& slot, const shader::Words& comput
         fillSet(context_, sets[s], bindings[s], r.frame, r.scratch, r.texture, r.sampler);
     const auto module = vk::createShaderModule(context_, compute);
     const auto pipeline = context_.device.createComputePipeline(
-        context_.pipelineCache,
-        {.stage = {.stage = ::vk::ShaderStageFlagBits::eCompute,
-                   .module = *module,
-                   .pName = "main"},
-         .layout = *layout});
+        context_.pipelineCache, {.stage = {.stage = ::vk::ShaderStageFlagBits::eCompute,
+                                           .module = *module,
+                                           .pName = "main"},
+                                 .layout = *layout});
     vk::submitAndWait(context_, [&](const ::vk::raii::CommandBuffer& cmd) {
         cmd.bindPipeline(::vk::PipelineBindPoint::eCompute, *pipeline);
         std::vector<::vk::DescriptorSet> setHandles;
@@ -221,8 +218,7 @@ void PipelineProbe::dispatch(const ModuleSlot& slot, const shader::Words& comput
             cmd.bindDescriptorSets(::vk::PipelineBindPoint::eCompute, *layout, 0, setHandles, {});
         if (pushSize) {
             std::vector<std::uint8_t> zeros(pushSize, 0);
-            cmd.pushConstants<std::uint8_t>(*layout, ::vk::ShaderStageFlagBits::eCompute, 0,
-                                            zeros);
+            cmd.pushConstants<std::uint8_t>(*layout, ::vk::ShaderStageFlagBits::eCompute, 0, zeros);
         }
         cmd.dispatch(1, 1, 1);
     });

@@ -6,7 +6,7 @@
 
 #include "base/error.h"
 #include "render/gamma_pass.h"
-#include "shading.h"
+#include "shading/shading_constants.h"
 #include "vk/commands.h"
 #include "vk/resources.h"
 
@@ -20,7 +20,7 @@ using Clock = std::chrono::steady_clock;
 enum Stamp : std::uint32_t { kStampStart, kStampScene, kStampGamma, kStampReadback, kStampCount };
 
 std::int32_t transferConstant(scene::Transfer t) {
-    return t == scene::Transfer::Power ? shading::kTransferPower : shading::kTransferSrgb;
+    return shading::transferConstant(t);
 }
 
 std::int32_t attenuationConstant(scene::Attenuation a) {
@@ -75,7 +75,12 @@ struct Renderer::Targets {
     TextureSet textures;
     ForwardPass forward;
     ForwardTargets formats;
-    vk::Image display;
+    ::vk::ClearColorValue displayClear;
+    ::vk::ClearColorValue linearClear;
+    // The forward pass's location 0 when it is not the caller's target: the headless display
+    // image, or compute's linear intermediate.
+    std::optional<vk::Image> display;
+    vk::ImageState displayRest = vk::ImageState::ColorAttachment; // where a frame leaves it
     std::optional<vk::Image> linear;
     std::optional<vk::Image> depth;
     std::optional<vk::Buffer> displayReadback; // copied into, or written by the gamma pass
@@ -92,7 +97,18 @@ Renderer::Renderer(const vk::Context& context, const scene::Scene& scene,
       gpuScene_(buildGpuScene(scene, settings.width, settings.height, settings.output.gammaValue)) {
     using Usage = ::vk::ImageUsageFlagBits;
     const ::vk::Extent2D extent{std::uint32_t(settings.width), std::uint32_t(settings.height)};
-    ForwardTargets formats{.display = displayFormat(settings.output),
+    const bool compute = settings.output.gamma == scene::GammaMode::Compute;
+    const bool external = settings.targetFormat != ::vk::Format::eUndefined;
+    if (external) {
+        // Encoding twice (or never) would be silent: refuse a target of the wrong kind.
+        const bool srgbTarget = settings.targetFormat == ::vk::Format::eB8G8R8A8Srgb ||
+                                settings.targetFormat == ::vk::Format::eR8G8B8A8Srgb;
+        if (srgbTarget != (settings.output.gamma == scene::GammaMode::Srgb))
+            throwIo("render target " + ::vk::to_string(settings.targetFormat) +
+                    " does not suit --gamma " + std::string(scene::name(settings.output.gamma)));
+    }
+    ForwardTargets formats{.display = external && !compute ? settings.targetFormat
+                                                           : displayFormat(settings.output),
                            .linear = settings.readLinear,
                            // Overlap needs a depth test only where two quads can be seen.
                            .depth = gpuScene_.visible.size() > 1};
@@ -103,15 +119,22 @@ Renderer::Renderer(const vk::Context& context, const scene::Scene& scene,
                            .transfer = transferConstant(settings.output.transfer)};
     TextureSet textures(context, scene, gpuScene_.visible, settings.output.textureDecode);
     ForwardPass forward(context, scene, gpuScene_, textures, formats, options);
-    const bool compute = settings.output.gamma == scene::GammaMode::Compute;
-    vk::Image display =
-        vk::createImage(context, {.format = formats.display,
-                                  .extent = extent,
-                                  .usage = Usage::eColorAttachment |
-                                           (compute ? Usage::eSampled : Usage::eTransferSrc)});
-    targets_.reset(
-        new Targets{std::move(textures), std::move(forward), formats, std::move(display)});
+    targets_.reset(new Targets{std::move(textures), std::move(forward), formats,
+                               displayClear(scene, settings.output),
+                               ::vk::ClearColorValue(std::array<float, 4>{
+                                   float(scene.background.r), float(scene.background.g),
+                                   float(scene.background.b), 1.0f})});
     Targets& t = *targets_;
+    if (!external || compute) {
+        t.display =
+            vk::createImage(context, {.format = formats.display,
+                                      .extent = extent,
+                                      .usage = Usage::eColorAttachment |
+                                               (compute ? Usage::eSampled : Usage::eTransferSrc)});
+        t.displayRest = compute                ? vk::ImageState::ComputeSampled
+                        : settings.readDisplay ? vk::ImageState::TransferSrc
+                                               : vk::ImageState::ColorAttachment;
+    }
     if (formats.linear)
         t.linear =
             vk::createImage(context, {.format = kLinearFormat,
@@ -124,55 +147,91 @@ Renderer::Renderer(const vk::Context& context, const scene::Scene& scene,
                                             .aspect = ::vk::ImageAspectFlagBits::eDepth});
     const std::size_t pixels = std::size_t(settings.width) * settings.height;
     if (compute) // the gamma pass writes codes straight into host-visible memory
-        t.displayReadback =
-            vk::createBuffer(context, pixels * 4, ::vk::BufferUsageFlagBits::eStorageBuffer,
-                             vk::MemoryUse::Readback);
-    else if (settings.readDisplay)
+        t.displayReadback = vk::createBuffer(context, pixels * 4,
+                                             ::vk::BufferUsageFlagBits::eStorageBuffer |
+                                                 ::vk::BufferUsageFlagBits::eTransferSrc,
+                                             vk::MemoryUse::Readback);
+    else if (settings.readDisplay && !external)
         t.displayReadback =
             vk::createBuffer(context, pixels * vk::bytesPerTexel(formats.display),
                              ::vk::BufferUsageFlagBits::eTransferDst, vk::MemoryUse::Readback);
-    if (compute)
-        t.gamma.emplace(context, t.display, *t.displayReadback,
-                        GammaVariant{.transfer = transferConstant(settings.output.transfer)},
+    if (compute) {
+        // A B8G8R8A8 target receives the codes by a plain copy: the shader writes them in its
+        // byte order.
+        const bool bgra = settings.targetFormat == ::vk::Format::eB8G8R8A8Unorm;
+        t.gamma.emplace(context, *t.display, *t.displayReadback,
+                        GammaVariant{.transfer = transferConstant(settings.output.transfer),
+                                     .bgra = bgra ? VK_TRUE : VK_FALSE},
                         float(settings.output.gammaValue));
+    }
     if (settings.readLinear)
         t.linearReadback =
             vk::createBuffer(context, pixels * vk::bytesPerTexel(kLinearFormat),
                              ::vk::BufferUsageFlagBits::eTransferDst, vk::MemoryUse::Readback);
     t.timestamps = context.device.createQueryPool(
         {.queryType = ::vk::QueryType::eTimestamp, .queryCount = kStampCount});
+    t.fence = context.device.createFence({});
+
+    // Every owned image starts where a frame leaves it, so that each frame's first barrier
+    // orders it after the previous frame's use, whichever frame that was.
+    vk::submitAndWait(context, [&](const ::vk::raii::CommandBuffer& cmd) {
+        if (t.display)
+            vk::imageBarrier(cmd, *t.display->image, vk::ImageState::Undefined, t.displayRest);
+        if (t.linear)
+            vk::imageBarrier(cmd, *t.linear->image, vk::ImageState::Undefined,
+                             vk::ImageState::TransferSrc);
+        if (t.depth)
+            vk::imageBarrier(cmd, *t.depth->image, vk::ImageState::Undefined,
+                             vk::ImageState::DepthAttachment, ::vk::ImageAspectFlagBits::eDepth);
+    });
+    if (external) return;
+
+    // The headless frame is the same every time: record it once.
     t.commands = context.device.allocateCommandBuffers({.commandPool = *context.commandPool,
                                                         .level = ::vk::CommandBufferLevel::ePrimary,
                                                         .commandBufferCount = 1});
-    t.fence = context.device.createFence({});
-
-    // The frame is the same every time: record it once.
     const auto& cmd = t.commands.front();
     cmd.begin({});
-    cmd.resetQueryPool(*t.timestamps, 0, kStampCount);
-    cmd.writeTimestamp2(::vk::PipelineStageFlagBits2::eTopOfPipe, *t.timestamps, kStampStart);
-    vk::imageBarrier(cmd, *t.display.image, vk::ImageState::Undefined,
+    recordFrame(cmd, nullptr, t.displayRest, true);
+    cmd.end();
+}
+
+void Renderer::record(const ::vk::raii::CommandBuffer& cmd, const ColorTarget& target,
+                      vk::ImageState after) const {
+    recordFrame(cmd, &target, after, false);
+}
+
+void Renderer::recordFrame(const ::vk::raii::CommandBuffer& cmd, const ColorTarget* target,
+                           vk::ImageState after, bool stamps) const {
+    const Targets& t = *targets_;
+    const ::vk::Extent2D extent{std::uint32_t(settings_.width), std::uint32_t(settings_.height)};
+    auto stamp = [&](::vk::PipelineStageFlagBits2 stage, Stamp slot) {
+        if (stamps) cmd.writeTimestamp2(stage, *t.timestamps, slot);
+    };
+    if (stamps) cmd.resetQueryPool(*t.timestamps, 0, kStampCount);
+    stamp(::vk::PipelineStageFlagBits2::eTopOfPipe, kStampStart);
+    const bool intoTarget = target && !t.gamma;
+    const ::vk::Image sceneImage = intoTarget ? target->image : *t.display->image;
+    vk::imageBarrier(cmd, sceneImage, intoTarget ? vk::ImageState::Acquired : t.displayRest,
                      vk::ImageState::ColorAttachment);
     if (t.linear)
-        vk::imageBarrier(cmd, *t.linear->image, vk::ImageState::Undefined,
+        vk::imageBarrier(cmd, *t.linear->image, vk::ImageState::TransferSrc,
                          vk::ImageState::ColorAttachment);
     if (t.depth)
-        vk::imageBarrier(cmd, *t.depth->image, vk::ImageState::Undefined,
+        vk::imageBarrier(cmd, *t.depth->image, vk::ImageState::DepthAttachment,
                          vk::ImageState::DepthAttachment, ::vk::ImageAspectFlagBits::eDepth);
     std::vector<::vk::RenderingAttachmentInfo> colors = {
-        {.imageView = *t.display.view,
+        {.imageView = intoTarget ? target->view : *t.display->view,
          .imageLayout = ::vk::ImageLayout::eColorAttachmentOptimal,
          .loadOp = ::vk::AttachmentLoadOp::eClear,
          .storeOp = ::vk::AttachmentStoreOp::eStore,
-         .clearValue = displayClear(scene, settings.output)}};
+         .clearValue = t.displayClear}};
     if (t.linear)
         colors.push_back({.imageView = *t.linear->view,
                           .imageLayout = ::vk::ImageLayout::eColorAttachmentOptimal,
                           .loadOp = ::vk::AttachmentLoadOp::eClear,
                           .storeOp = ::vk::AttachmentStoreOp::eStore,
-                          .clearValue = ::vk::ClearColorValue(std::array<float, 4>{
-                              float(scene.background.r), float(scene.background.g),
-                              float(scene.background.b), 1.0f})});
+                          .clearValue = t.linearClear});
     ::vk::RenderingAttachmentInfo depthAttachment{
         .imageView = t.depth ? *t.depth->view : ::vk::ImageView{},
         .imageLayout = ::vk::ImageLayout::eDepthAttachmentOptimal,
@@ -187,36 +246,55 @@ Renderer::Renderer(const vk::Context& context, const scene::Scene& scene,
                         .pDepthAttachment = t.depth ? &depthAttachment : nullptr});
     t.forward.record(cmd, extent);
     cmd.endRendering();
-    cmd.writeTimestamp2(::vk::PipelineStageFlagBits2::eColorAttachmentOutput, *t.timestamps,
-                        kStampScene);
+    stamp(::vk::PipelineStageFlagBits2::eColorAttachmentOutput, kStampScene);
 
+    const ::vk::ImageSubresourceLayers color{.aspectMask = ::vk::ImageAspectFlagBits::eColor,
+                                             .mipLevel = 0,
+                                             .baseArrayLayer = 0,
+                                             .layerCount = 1};
+    const ::vk::BufferImageCopy region{.imageSubresource = color,
+                                       .imageExtent = {extent.width, extent.height, 1}};
     // Copies, not blits: a blit would convert (and re-encode) the codes.
     auto copyOut = [&](const vk::Image& image, const vk::Buffer& buffer) {
         vk::imageBarrier(cmd, *image.image, vk::ImageState::ColorAttachment,
                          vk::ImageState::TransferSrc);
-        ::vk::BufferImageCopy region{
-            .imageSubresource = {.aspectMask = ::vk::ImageAspectFlagBits::eColor,
-                                 .mipLevel = 0,
-                                 .baseArrayLayer = 0,
-                                 .layerCount = 1},
-            .imageExtent = {extent.width, extent.height, 1}};
         cmd.copyImageToBuffer(*image.image, ::vk::ImageLayout::eTransferSrcOptimal, *buffer.buffer,
                               region);
     };
     if (t.gamma) {
-        vk::imageBarrier(cmd, *t.display.image, vk::ImageState::ColorAttachment,
+        vk::imageBarrier(cmd, *t.display->image, vk::ImageState::ColorAttachment,
                          vk::ImageState::ComputeSampled);
+        // The previous frame's copy out of the codes must be done before they are rewritten.
+        vk::memoryBarrier(cmd, vk::MemoryState::TransferRead, vk::MemoryState::ComputeWrite);
         t.gamma->record(cmd);
-        cmd.writeTimestamp2(::vk::PipelineStageFlagBits2::eComputeShader, *t.timestamps,
-                            kStampGamma);
-        vk::memoryBarrier(cmd, vk::MemoryState::ComputeWrite, vk::MemoryState::HostRead);
+        stamp(::vk::PipelineStageFlagBits2::eComputeShader, kStampGamma);
+        if (target) {
+            vk::memoryBarrier(cmd, vk::MemoryState::ComputeWrite, vk::MemoryState::TransferRead);
+            vk::imageBarrier(cmd, target->image, vk::ImageState::Acquired,
+                             vk::ImageState::TransferDst);
+            cmd.copyBufferToImage(*t.displayReadback->buffer, target->image,
+                                  ::vk::ImageLayout::eTransferDstOptimal, region);
+            vk::imageBarrier(cmd, target->image, vk::ImageState::TransferDst, after);
+        } else {
+            vk::memoryBarrier(cmd, vk::MemoryState::ComputeWrite, vk::MemoryState::HostRead);
+        }
+    } else if (target) {
+        vk::imageBarrier(cmd, target->image, vk::ImageState::ColorAttachment, after);
     } else if (t.displayReadback) {
-        copyOut(t.display, *t.displayReadback);
+        copyOut(*t.display, *t.displayReadback);
     }
     if (t.linearReadback) copyOut(*t.linear, *t.linearReadback);
-    cmd.writeTimestamp2(::vk::PipelineStageFlagBits2::eAllTransfer, *t.timestamps, kStampReadback);
+    stamp(::vk::PipelineStageFlagBits2::eAllTransfer, kStampReadback);
     vk::memoryBarrier(cmd, vk::MemoryState::TransferWrite, vk::MemoryState::HostRead);
-    cmd.end();
+}
+
+image::ImageF Renderer::linear() const {
+    const Targets& t = *targets_;
+    const int w = settings_.width, h = settings_.height;
+    image::ImageF out{w, h, std::vector<float>(std::size_t(w) * h * 4)};
+    if (t.linearReadback)
+        std::memcpy(out.rgba.data(), t.linearReadback->mapped, out.rgba.size() * sizeof(float));
+    return out;
 }
 
 Renderer::~Renderer() = default;
@@ -253,11 +331,7 @@ RenderOutput Renderer::render(int frames) {
         out.display = {w, h, std::vector<std::uint8_t>(std::size_t(w) * h * 4)};
         std::memcpy(out.display.rgba.data(), t.displayReadback->mapped, out.display.rgba.size());
     }
-    if (t.linearReadback) {
-        out.linear = {w, h, std::vector<float>(std::size_t(w) * h * 4)};
-        std::memcpy(out.linear.rgba.data(), t.linearReadback->mapped,
-                    out.linear.rgba.size() * sizeof(float));
-    }
+    if (t.linearReadback) out.linear = linear();
     return out;
 }
 
@@ -265,7 +339,8 @@ std::vector<std::string> Renderer::describe() const {
     const Targets& t = *targets_;
     std::vector<std::string> lines = t.forward.describe();
     auto size = std::to_string(settings_.width) + "x" + std::to_string(settings_.height);
-    lines.push_back("image display: " + ::vk::to_string(t.formats.display) + " " + size);
+    lines.push_back(std::string(t.display ? "image display: " : "target display: ") +
+                    ::vk::to_string(t.formats.display) + " " + size);
     if (t.linear)
         lines.push_back("image linear radiance: " + ::vk::to_string(kLinearFormat) + " " + size);
     lines.push_back(t.depth ? "image depth: " + ::vk::to_string(kDepthFormat) + " " + size

@@ -12,6 +12,7 @@
 #include "render/gpu_scene.h"
 #include "render/textures.h"
 #include "scene/scene.h"
+#include "vk/commands.h"
 #include "vk/context.h"
 
 namespace halfway::render {
@@ -21,6 +22,17 @@ struct RenderSettings {
     scene::ResolvedOutput output;
     bool readDisplay = false; // read the 8-bit display image back (--png)
     bool readLinear = false;  // render and read back float32 radiance (--exr)
+    // Set (a swapchain's B8G8R8A8_SRGB or _UNORM): the frame draws into a caller's image of
+    // this format through record(), and owns no display image of its own (except compute's
+    // intermediate). It must be an sRGB format for `srgb` and UNORM for the others, so that the
+    // codes are encoded exactly once.
+    ::vk::Format targetFormat = ::vk::Format::eUndefined;
+};
+
+// The caller's image the frame draws its display codes into (a swapchain image).
+struct ColorTarget {
+    ::vk::Image image;
+    ::vk::ImageView view;
 };
 
 // Milliseconds per frame; a pass the frame does not have stays empty.
@@ -39,14 +51,27 @@ class Renderer {
     Renderer(const vk::Context& context, const scene::Scene& scene, const RenderSettings& settings);
     ~Renderer();
 
-    // One warm-up frame, then `frames` timed frames; the images are the last frame's.
+    // Headless (no targetFormat): one warm-up frame, then `frames` timed frames; the images
+    // are the last frame's.
     RenderOutput render(int frames);
+
+    // With targetFormat: records one frame into the caller's command buffer. `target` starts
+    // in vk::ImageState::Acquired (contents discarded) and is left in `after`. Frames recorded
+    // this way may overlap on the queue: each orders itself after the previous frame's use of
+    // the images the renderer owns.
+    void record(const ::vk::raii::CommandBuffer& cmd, const ColorTarget& target,
+                vk::ImageState after) const;
+    // The radiance of the last finished frame (readLinear only); the caller waits for it.
+    image::ImageF linear() const;
 
     // What the scene needed: pipeline variants, images, passes (for --verbose).
     std::vector<std::string> describe() const;
 
   private:
     struct Targets;
+    // The passes; `target` null draws into the renderer's own display image (headless).
+    void recordFrame(const ::vk::raii::CommandBuffer& cmd, const ColorTarget* target,
+                     vk::ImageState after, bool stamps) const;
     const vk::Context& context_;
     RenderSettings settings_;
     GpuScene gpuScene_;

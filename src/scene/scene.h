@@ -15,7 +15,8 @@ namespace halfway::scene {
 enum class SpecularModel { Phong, BlinnPhong };
 enum class Attenuation { None, Inverse, InverseSquare };
 enum class GammaMode { Off, Srgb, Shader, Compute };
-enum class Transfer { Srgb, Power };
+// SrgbSqrt and SrgbPoly: fast approximations of Srgb (shaders/shading.h), for speed vs error.
+enum class Transfer { Srgb, Power, SrgbSqrt, SrgbPoly };
 enum class TextureDecode { Hardware, Shader, None };
 enum class Intermediate { Rgba16f, Rgba32f, Rgba8 };
 enum class TextureEncoding { Srgb, Linear };

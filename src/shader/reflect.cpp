@@ -267,7 +267,8 @@ Interface reflect(const Words& module, const std::string& name) {
                 auto set = types.decoration(w[2], spv::DecorationDescriptorSet);
                 auto binding = types.decoration(w[2], spv::DecorationBinding);
                 if (set && binding)
-                    out.bindings.push_back({*set, *binding, types.descriptorType(pointee, storage)});
+                    out.bindings.push_back(
+                        {*set, *binding, types.descriptorType(pointee, storage)});
             }
             break;
         }

@@ -40,6 +40,8 @@ Usage usageOf(ImageState state) {
         return {Stage::eComputeShader, Access::eShaderStorageWrite, Layout::eGeneral};
     case ImageState::Present:
         return {Stage::eNone, Access::eNone, Layout::ePresentSrcKHR};
+    case ImageState::Acquired:
+        return {kAcquireWaitStages, Access::eNone, Layout::eUndefined};
     }
     return {};
 }

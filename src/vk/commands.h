@@ -23,7 +23,16 @@ enum class ImageState {
     ComputeStorageRead,
     ComputeStorageWrite,
     Present,
+    // A swapchain image just acquired, contents discarded: its stages are the ones the acquire
+    // semaphore is waited at (kAcquireWaitStages), so a transition from it waits for the image.
+    Acquired,
 };
+
+// Where a frame waits for its acquired swapchain image: before its first write to it, by the
+// forward pass or by the copy of the compute pass's codes.
+inline constexpr ::vk::PipelineStageFlags2 kAcquireWaitStages =
+    ::vk::PipelineStageFlagBits2::eColorAttachmentOutput |
+    ::vk::PipelineStageFlagBits2::eAllTransfer;
 
 struct MipRange {
     std::uint32_t base = 0;

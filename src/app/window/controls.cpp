@@ -1,0 +1,230 @@
+// Key and mouse handling over the scene: each input edits the scene or its output settings.
+#include "app/window/controls.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <sstream>
+
+#include <glm/glm.hpp>
+
+#define GLFW_INCLUDE_NONE
+#include <GLFW/glfw3.h>
+
+#include "base/error.h"
+
+namespace halfway::app {
+namespace {
+
+template <typename E> E next(E value, int count) {
+    return E((int(value) + 1) % count);
+}
+
+const char* attenuationLabel(scene::Attenuation a) {
+    switch (a) {
+    case scene::Attenuation::None:
+        return "att 1";
+    case scene::Attenuation::Inverse:
+        return "att 1/d";
+    case scene::Attenuation::InverseSquare:
+        break;
+    }
+    return "att 1/d^2";
+}
+
+} // namespace
+
+Controls::Controls(Prepared prepared)
+    : initial_(std::move(prepared)), current_(initial_),
+      lightOn_(initial_.scene.lights.size(), true) {
+    resetCamera();
+}
+
+void Controls::resetCamera() {
+    const auto& c = initial_.scene.camera;
+    glm::dvec3 f = glm::normalize(c.target - c.position);
+    yaw_ = glm::degrees(std::atan2(f.z, f.x));
+    pitch_ = glm::degrees(std::asin(std::clamp(f.y, -1.0, 1.0)));
+    speed_ = std::max(glm::length(c.target - c.position), 1e-3);
+}
+
+Reaction Controls::key(int key) {
+    Reaction r;
+    auto& objects = current_.scene.objects;
+    auto& out = current_.output;
+    switch (key) {
+    case GLFW_KEY_B:
+        // Same highlight size across the switch: Blinn-Phong's N·H exponent is about four
+        // times Phong's V·R exponent.
+        for (auto& o : objects) {
+            auto& s = o.material.specular;
+            const bool phong = s.model == scene::SpecularModel::Phong;
+            s.model = phong ? scene::SpecularModel::BlinnPhong : scene::SpecularModel::Phong;
+            s.shininess = phong ? s.shininess * 4 : s.shininess / 4;
+        }
+        r.rebuild = true;
+        break;
+    case GLFW_KEY_G:
+    case GLFW_KEY_SPACE: {
+        const bool wasSrgb = out.gamma == scene::GammaMode::Srgb;
+        out.gamma = next(out.gamma, 4); // off → srgb → shader → compute
+        r.rebuild = true;
+        r.swapchain = wasSrgb != (out.gamma == scene::GammaMode::Srgb);
+        break;
+    }
+    case GLFW_KEY_T:
+        out.textureDecode = next(out.textureDecode, 3); // hardware → shader → none
+        r.rebuild = true;
+        break;
+    case GLFW_KEY_A:
+        current_.scene.attenuation = next(current_.scene.attenuation, 3);
+        r.rebuild = true;
+        break;
+    case GLFW_KEY_LEFT_BRACKET:
+    case GLFW_KEY_RIGHT_BRACKET:
+        for (auto& o : objects)
+            o.material.specular.shininess = std::clamp(
+                o.material.specular.shininess * (key == GLFW_KEY_RIGHT_BRACKET ? 2.0 : 0.5), 0.0,
+                1e6);
+        r.rebuild = true;
+        break;
+    case GLFW_KEY_R:
+        current_ = initial_;
+        lightOn_.assign(lightOn_.size(), true);
+        resetCamera();
+        r.rebuild = true;
+        r.swapchain = true;
+        break;
+    case GLFW_KEY_P:
+    case GLFW_KEY_F12:
+        r.screenshot = true;
+        break;
+    case GLFW_KEY_H:
+        std::fputs(controlsHelp().c_str(), stdout);
+        std::fflush(stdout);
+        break;
+    case GLFW_KEY_ESCAPE:
+        r.quit = true;
+        break;
+    default:
+        if (key >= GLFW_KEY_1 && key <= GLFW_KEY_9 &&
+            std::size_t(key - GLFW_KEY_1) < lightOn_.size()) {
+            lightOn_[key - GLFW_KEY_1] = !lightOn_[key - GLFW_KEY_1];
+            r.rebuild = true;
+        }
+    }
+    return r;
+}
+
+bool Controls::look(double yawDegrees, double pitchDegrees) {
+    if (yawDegrees == 0 && pitchDegrees == 0) return false;
+    yaw_ += yawDegrees;
+    pitch_ = std::clamp(pitch_ + pitchDegrees, -89.0, 89.0); // never parallel to up
+    auto& c = current_.scene.camera;
+    const double y = glm::radians(yaw_), p = glm::radians(pitch_);
+    glm::dvec3 f{std::cos(y) * std::cos(p), std::sin(p), std::sin(y) * std::cos(p)};
+    c.target = c.position + f * glm::length(c.target - c.position);
+    return true;
+}
+
+bool Controls::move(double forward, double right) {
+    if (forward == 0 && right == 0) return false;
+    auto& c = current_.scene.camera;
+    const auto frame = scene::cameraFrame(c);
+    const glm::dvec3 step = frame.forward * forward + frame.right * right;
+    c.position += step;
+    c.target += step;
+    return true;
+}
+
+bool Controls::zoom(double scrollY) {
+    if (scrollY == 0) return false;
+    auto& fov = current_.scene.camera.fovY;
+    fov = std::clamp(fov - scrollY, 1.0, 120.0);
+    return true;
+}
+
+scene::Scene Controls::scene() const {
+    scene::Scene s = current_.scene;
+    s.lights.clear();
+    for (std::size_t i = 0; i < lightOn_.size(); ++i)
+        if (lightOn_[i] || i >= 9) s.lights.push_back(current_.scene.lights[i]);
+    return s;
+}
+
+std::string Controls::title(double frameMs) const {
+    std::ostringstream t;
+    const auto& objects = current_.scene.objects;
+    if (!objects.empty()) {
+        const auto& s = objects.front().material.specular;
+        t << (s.model == scene::SpecularModel::Phong ? "Phong " : "Blinn-Phong ") << s.shininess;
+    }
+    t << " | gamma " << scene::name(current_.output.gamma) << " | decode "
+      << scene::name(current_.output.textureDecode) << " | "
+      << attenuationLabel(current_.scene.attenuation) << " | lights ";
+    for (std::size_t i = 0; i < lightOn_.size(); ++i)
+        t << (lightOn_[i] ? char('1' + std::min<std::size_t>(i, 8)) : '-');
+    t << " | fov " << current_.scene.camera.fovY;
+    char ms[32];
+    std::snprintf(ms, sizeof ms, " | %.2f ms", frameMs);
+    return "halfway - " + t.str() + ms;
+}
+
+std::string controlsHelp() {
+    return "halfway window controls:\n"
+           "  B          Phong <-> Blinn-Phong; the exponent follows the 4x rule (Phong e <-> "
+           "Blinn-Phong 4e)\n"
+           "  G, Space   gamma: off -> srgb -> shader -> compute\n"
+           "  T          texture decode: hardware -> shader -> none\n"
+           "  A          attenuation: none -> 1/d -> 1/d^2\n"
+           "  [ / ]      halve / double the shininess\n"
+           "  1-9        toggle light 1-9\n"
+           "  right drag look around, and W A S D move meanwhile (so A alone stays attenuation)\n"
+           "  scroll     zoom (field of view, 1-120 degrees)\n"
+           "  R          reset everything\n"
+           "  P, F12     save the frame: PNG (display codes) and EXR (linear radiance)\n"
+           "  H          print these controls\n"
+           "  Esc        quit\n";
+}
+
+std::vector<ScriptedKey> parseKeyScript(const std::string& script) {
+    std::vector<ScriptedKey> keys;
+    std::stringstream in(script);
+    std::string entry;
+    while (std::getline(in, entry, ',')) {
+        auto colon = entry.rfind(':');
+        if (colon == std::string::npos || colon == 0)
+            throwInput("--keys: \"" + entry + "\" is not KEY:FRAME... expected e.g. b:10");
+        std::string name = entry.substr(0, colon);
+        std::transform(name.begin(), name.end(), name.begin(), ::tolower);
+        int frame = -1;
+        try {
+            std::size_t used = 0;
+            frame = std::stoi(entry.substr(colon + 1), &used);
+            if (used != entry.size() - colon - 1) frame = -1;
+        } catch (const std::exception&) {
+        }
+        if (frame < 0) throwInput("--keys: \"" + entry + "\": the frame must be a number >= 0");
+        int key = GLFW_KEY_UNKNOWN;
+        if (name.size() == 1 && name[0] >= 'a' && name[0] <= 'z')
+            key = GLFW_KEY_A + (name[0] - 'a');
+        else if (name.size() == 1 && name[0] >= '0' && name[0] <= '9')
+            key = GLFW_KEY_0 + (name[0] - '0');
+        else if (name == "[")
+            key = GLFW_KEY_LEFT_BRACKET;
+        else if (name == "]")
+            key = GLFW_KEY_RIGHT_BRACKET;
+        else if (name == "space")
+            key = GLFW_KEY_SPACE;
+        else if (name == "f12")
+            key = GLFW_KEY_F12;
+        else if (name == "esc" || name == "escape")
+            key = GLFW_KEY_ESCAPE;
+        if (key == GLFW_KEY_UNKNOWN)
+            throwInput("--keys: unknown key \"" + name + "\" (a-z, 0-9, [, ], space, f12, esc)");
+        keys.push_back({frame, key});
+    }
+    return keys;
+}
+
+} // namespace halfway::app

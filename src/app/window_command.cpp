@@ -1,0 +1,321 @@
+// `halfway window`: the interactive demo. The renderer draws each frame into a swapchain image;
+// the loop here only acquires, submits, presents and reacts to input.
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <deque>
+#include <filesystem>
+#include <optional>
+
+#include "app/cli_options.h"
+#include "app/commands.h"
+#include "app/window/controls.h"
+#include "app/window/surface.h"
+#include "base/error.h"
+#include "image/image.h"
+#include "render/renderer.h"
+#include "vk/commands.h"
+#include "vk/resources.h"
+
+namespace halfway::app {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+constexpr int kFramesInFlight = 2;
+
+struct WindowArgs {
+    std::string scene = HALFWAY_SCENE_DIR "/gamma_correction.json";
+    RenderOptions options;
+    int frames = 0; // 0: until closed
+    std::string keys, resizeAt, screenshot;
+    bool screenshotExr = false, noVsync = false;
+};
+
+// "FRAME:WxH" for --resize-at.
+struct ScriptedResize {
+    int frame = -1, width = 0, height = 0;
+};
+ScriptedResize parseResize(const std::string& text) {
+    ScriptedResize r;
+    char tail = 0;
+    if (!text.empty() &&
+        (std::sscanf(text.c_str(), "%d:%dx%d%c", &r.frame, &r.width, &r.height, &tail) != 3 ||
+         r.frame < 0 || r.width < 1 || r.height < 1))
+        throwInput("--resize-at: \"" + text + "\" is not FRAME:WxH (e.g. 10:640x480)");
+    return r;
+}
+
+// Input the GLFW callbacks collect between two polls.
+struct Input {
+    std::vector<int> pressed;
+    double scroll = 0;
+};
+
+// Per frame in flight: its commands, the wait for its swapchain image, and its end.
+struct FrameSync {
+    ::vk::raii::CommandBuffer cmd;
+    ::vk::raii::Semaphore acquired;
+    ::vk::raii::Fence done;
+};
+
+// Where a screenshot goes: FILE.png, plus FILE.exr when asked for.
+struct ShotFiles {
+    std::filesystem::path png, exr;
+};
+ShotFiles shotFiles(const std::filesystem::path& file, bool exr) {
+    std::filesystem::path base = file;
+    const auto ext = file.extension();
+    if (ext == ".png" || ext == ".exr") base.replace_extension();
+    const bool wantsExr = exr || ext == ".exr";
+    return {ext == ".exr" ? std::filesystem::path(base).concat(".png") : file,
+            wantsExr ? std::filesystem::path(base).concat(".exr") : std::filesystem::path()};
+}
+
+double median(std::deque<double> values) {
+    if (values.empty()) return 0;
+    std::sort(values.begin(), values.end());
+    return values[values.size() / 2];
+}
+
+int runWindow(const WindowArgs& args) {
+    if (args.frames < 0) throwInput("--frames: must be at least 0");
+    const auto script = parseKeyScript(args.keys);
+    const auto resize = parseResize(args.resizeAt);
+    Prepared prepared = prepare(args.scene, args.options);
+
+    GlfwSession glfw;
+    Window window = createWindow(prepared.width, prepared.height, "halfway");
+    vk::Context context =
+        openDevice(args.options, prepared,
+                   {.instanceExtensions = glfw.instanceExtensions(), .swapchain = true});
+    const ::vk::raii::SurfaceKHR surface = createSurface(context, window.get());
+    Controls controls(std::move(prepared));
+
+    Input input;
+    glfwSetWindowUserPointer(window.get(), &input);
+    glfwSetKeyCallback(window.get(), [](GLFWwindow* w, int key, int, int action, int) {
+        if (action == GLFW_PRESS)
+            static_cast<Input*>(glfwGetWindowUserPointer(w))->pressed.push_back(key);
+    });
+    glfwSetScrollCallback(window.get(), [](GLFWwindow* w, double, double y) {
+        static_cast<Input*>(glfwGetWindowUserPointer(w))->scroll += y;
+    });
+
+    // Destruction bottom-up: the renderer and screenshot buffer before the swapchain they use.
+    std::vector<FrameSync> sync;
+    {
+        auto cmds =
+            context.device.allocateCommandBuffers({.commandPool = *context.commandPool,
+                                                   .level = ::vk::CommandBufferLevel::ePrimary,
+                                                   .commandBufferCount = kFramesInFlight});
+        for (auto& cmd : cmds)
+            sync.push_back(
+                {std::move(cmd), context.device.createSemaphore({}),
+                 context.device.createFence({.flags = ::vk::FenceCreateFlagBits::eSignaled})});
+    }
+    Swapchain swapchain;
+    std::optional<vk::Buffer> shotBuffer;
+    std::optional<render::Renderer> renderer;
+    bool rendererLinear = false, swapchainStale = true;
+
+    std::deque<double> frameMs;
+    auto last = Clock::now();
+    double lastX = 0, lastY = 0;
+    bool looking = false;
+    int shots = 0;
+    for (int frame = 0; args.frames == 0 || frame < args.frames;) {
+        glfwPollEvents();
+        if (glfwWindowShouldClose(window.get())) break;
+        const auto now = Clock::now();
+        const double dt = std::chrono::duration<double>(now - last).count();
+        last = now;
+
+        Reaction r;
+        std::vector<int> keys = std::move(input.pressed);
+        input.pressed.clear();
+        for (const auto& k : script)
+            if (k.frame == frame) keys.push_back(k.key);
+        const bool rightHeld =
+            glfwGetMouseButton(window.get(), GLFW_MOUSE_BUTTON_RIGHT) == GLFW_PRESS;
+        for (int key : keys) {
+            if (rightHeld && key == GLFW_KEY_A) continue; // strafing, not attenuation
+            Reaction k = controls.key(key);
+            r.rebuild |= k.rebuild;
+            r.swapchain |= k.swapchain;
+            r.screenshot |= k.screenshot;
+            r.quit |= k.quit;
+        }
+        if (r.quit) break;
+        if (frame == resize.frame) glfwSetWindowSize(window.get(), resize.width, resize.height);
+
+        // The LearnOpenGL camera: look while the right button is held, move with WASD meanwhile.
+        double x = 0, y = 0;
+        glfwGetCursorPos(window.get(), &x, &y);
+        if (rightHeld) {
+            if (looking) r.rebuild |= controls.look((x - lastX) * 0.1, (lastY - y) * 0.1);
+            auto held = [&](int key) { return glfwGetKey(window.get(), key) == GLFW_PRESS; };
+            const double step = controls.moveSpeed() * std::min(dt, 0.1);
+            r.rebuild |= controls.move(step * (held(GLFW_KEY_W) - held(GLFW_KEY_S)),
+                                       step * (held(GLFW_KEY_D) - held(GLFW_KEY_A)));
+        }
+        looking = rightHeld;
+        lastX = x;
+        lastY = y;
+        r.rebuild |= controls.zoom(input.scroll);
+        input.scroll = 0;
+
+        int fbWidth = 0, fbHeight = 0;
+        glfwGetFramebufferSize(window.get(), &fbWidth, &fbHeight);
+        if (fbWidth == 0 || fbHeight == 0) { // minimized: nothing to present to
+            glfwWaitEvents();
+            continue;
+        }
+        const ::vk::Extent2D extent{std::uint32_t(fbWidth), std::uint32_t(fbHeight)};
+        const bool lastFrame = args.frames != 0 && frame == args.frames - 1;
+        const bool shot = r.screenshot || (lastFrame && !args.screenshot.empty());
+        const ShotFiles files = shotFiles(
+            r.screenshot ? std::filesystem::path("halfway-window-" + std::to_string(shots) + ".png")
+                         : std::filesystem::path(args.screenshot),
+            args.screenshotExr || r.screenshot);
+        const bool wantLinear = shot && !files.exr.empty();
+
+        // Anything rebuilt waits for the frames in flight, which still use the old objects.
+        if (swapchainStale || r.swapchain || extent != swapchain.extent) {
+            context.device.waitIdle();
+            renderer.reset();
+            Swapchain old = std::move(swapchain);
+            swapchain = createSwapchain(context, surface,
+                                        {.extent = extent,
+                                         .srgb = controls.output().gamma == scene::GammaMode::Srgb,
+                                         .vsync = !args.noVsync},
+                                        &old);
+            swapchainStale = false;
+        }
+        if (!renderer || r.rebuild || wantLinear != rendererLinear) {
+            context.device.waitIdle();
+            renderer.reset();
+            renderer.emplace(context, controls.scene(),
+                             render::RenderSettings{.width = int(swapchain.extent.width),
+                                                    .height = int(swapchain.extent.height),
+                                                    .output = controls.output(),
+                                                    .readLinear = wantLinear,
+                                                    .targetFormat = swapchain.format});
+            rendererLinear = wantLinear;
+        }
+        const std::size_t shotBytes =
+            std::size_t(swapchain.extent.width) * swapchain.extent.height * 4;
+        if (shot && (!shotBuffer || shotBuffer->size != shotBytes)) {
+            context.device.waitIdle();
+            shotBuffer =
+                vk::createBuffer(context, shotBytes, ::vk::BufferUsageFlagBits::eTransferDst,
+                                 vk::MemoryUse::Readback);
+        }
+
+        FrameSync& f = sync[frame % kFramesInFlight];
+        if (context.device.waitForFences(*f.done, true, UINT64_MAX) != ::vk::Result::eSuccess)
+            throwIo("vkWaitForFences: a frame did not finish");
+        std::uint32_t index = 0;
+        try {
+            auto [result, acquired] = swapchain.swapchain.acquireNextImage(UINT64_MAX, *f.acquired);
+            index = acquired;
+            if (result == ::vk::Result::eSuboptimalKHR) swapchainStale = true; // after this frame
+        } catch (const ::vk::OutOfDateKHRError&) {
+            swapchainStale = true;
+            continue;
+        }
+        context.device.resetFences(*f.done);
+
+        const auto& cmd = f.cmd;
+        cmd.reset();
+        cmd.begin({.flags = ::vk::CommandBufferUsageFlagBits::eOneTimeSubmit});
+        const ::vk::Image image = swapchain.images[index];
+        renderer->record(cmd, {image, *swapchain.views[index]},
+                         shot ? vk::ImageState::TransferSrc : vk::ImageState::Present);
+        if (shot) { // a copy, not a blit: the codes exactly as presented
+            cmd.copyImageToBuffer(
+                image, ::vk::ImageLayout::eTransferSrcOptimal, *shotBuffer->buffer,
+                ::vk::BufferImageCopy{
+                    .imageSubresource = {.aspectMask = ::vk::ImageAspectFlagBits::eColor,
+                                         .layerCount = 1},
+                    .imageExtent = {swapchain.extent.width, swapchain.extent.height, 1}});
+            vk::imageBarrier(cmd, image, vk::ImageState::TransferSrc, vk::ImageState::Present);
+            vk::memoryBarrier(cmd, vk::MemoryState::TransferWrite, vk::MemoryState::HostRead);
+        }
+        cmd.end();
+        const ::vk::SemaphoreSubmitInfo wait{.semaphore = *f.acquired,
+                                             .stageMask = vk::kAcquireWaitStages};
+        // Signalled once everything, the transition to the present layout included, is done.
+        const ::vk::SemaphoreSubmitInfo signal{.semaphore = *swapchain.rendered[index],
+                                               .stageMask =
+                                                   ::vk::PipelineStageFlagBits2::eAllCommands};
+        const ::vk::CommandBufferSubmitInfo cmdInfo{.commandBuffer = *cmd};
+        context.queue.submit2(::vk::SubmitInfo2{.waitSemaphoreInfoCount = 1,
+                                                .pWaitSemaphoreInfos = &wait,
+                                                .commandBufferInfoCount = 1,
+                                                .pCommandBufferInfos = &cmdInfo,
+                                                .signalSemaphoreInfoCount = 1,
+                                                .pSignalSemaphoreInfos = &signal},
+                              *f.done);
+        try {
+            const ::vk::SwapchainKHR handle = *swapchain.swapchain;
+            const ::vk::Semaphore rendered = *swapchain.rendered[index];
+            if (context.queue.presentKHR({.waitSemaphoreCount = 1,
+                                          .pWaitSemaphores = &rendered,
+                                          .swapchainCount = 1,
+                                          .pSwapchains = &handle,
+                                          .pImageIndices = &index}) == ::vk::Result::eSuboptimalKHR)
+                swapchainStale = true;
+        } catch (const ::vk::OutOfDateKHRError&) {
+            swapchainStale = true;
+        }
+
+        if (shot) {
+            if (context.device.waitForFences(*f.done, true, UINT64_MAX) != ::vk::Result::eSuccess)
+                throwIo("vkWaitForFences: the screenshot frame did not finish");
+            const int w = int(swapchain.extent.width), h = int(swapchain.extent.height);
+            image::Image8 codes{w, h, std::vector<std::uint8_t>(shotBytes)};
+            const auto* bytes = static_cast<const std::uint8_t*>(shotBuffer->mapped);
+            const bool bgra = isBgra(swapchain.format);
+            for (std::size_t p = 0; p < std::size_t(w) * h; ++p)
+                for (int c = 0; c < 4; ++c)
+                    codes.rgba[p * 4 + c] = bytes[p * 4 + (bgra && c < 3 ? 2 - c : c)];
+            image::writePng(files.png, codes);
+            if (!files.exr.empty()) image::writeExr(files.exr, renderer->linear());
+            std::fprintf(stderr, "halfway: saved %s%s%s\n", files.png.string().c_str(),
+                         files.exr.empty() ? "" : " and ", files.exr.string().c_str());
+            shots += r.screenshot;
+        }
+
+        frameMs.push_back(dt * 1e3);
+        if (frameMs.size() > 60) frameMs.pop_front();
+        glfwSetWindowTitle(window.get(), controls.title(median(frameMs)).c_str());
+        ++frame;
+    }
+    context.device.waitIdle();
+    return validationExit(context);
+}
+
+} // namespace
+
+void addWindowCommand(CLI::App& app, Action& action) {
+    auto args = std::make_shared<WindowArgs>();
+    CLI::App* command = app.add_subcommand(
+        "window", "The interactive demo: a GLFW window presenting the renderer's frames");
+    command->footer(controlsHelp());
+    command->add_option("scene", args->scene, "Scene file (JSON) [scenes/gamma_correction.json]");
+    addRenderOptions(*command, args->options);
+    command->add_option("--frames", args->frames, "Quit after N frames [0: when closed]");
+    command->add_option("--keys", args->keys,
+                        "Press keys at given frames, e.g. \"b:10,g:20\" (a-z, 0-9, [, ], space, "
+                        "f12, esc)");
+    command->add_option("--resize-at", args->resizeAt,
+                        "Resize the window at a frame, FRAME:WxH (e.g. 10:640x480)");
+    command->add_option("--screenshot", args->screenshot,
+                        "Save the last frame of --frames as PNG (and EXR if FILE ends in .exr)");
+    command->add_flag("--screenshot-exr", args->screenshotExr,
+                      "Also save the last frame's linear radiance as EXR next to the PNG");
+    command->add_flag("--no-vsync", args->noVsync, "Present with IMMEDIATE or MAILBOX, not FIFO");
+    command->callback([args, &action] { action = [args] { return runWindow(*args); }; });
+}
+
+} // namespace halfway::app

@@ -1,0 +1,37 @@
+// Running the `halfway` binary from a test as a user would, capturing its exit code and streams.
+#pragma once
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include <gtest/gtest.h>
+
+namespace halfway::test {
+
+struct Outcome {
+    int code = -1;
+    std::string out, err;
+};
+
+// Runs `halfway ARGS` (HALFWAY_BINARY) in the test's environment; captures stdout and stderr.
+// ctest runs tests in parallel processes: each test's streams go to a folder of its own.
+inline Outcome runHalfway(const std::string& args) {
+    namespace fs = std::filesystem;
+    fs::path dir = fs::temp_directory_path() /
+                   ("halfway_cli_streams_" +
+                    std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
+    fs::create_directories(dir);
+    fs::path outFile = dir / "stdout.txt", errFile = dir / "stderr.txt";
+    std::string command = std::string(HALFWAY_BINARY) + " " + args + " >" + outFile.string() +
+                          " 2>" + errFile.string();
+    int status = std::system(command.c_str());
+    auto slurp = [](const fs::path& p) {
+        std::ifstream in(p);
+        return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+    };
+    return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, slurp(outFile), slurp(errFile)};
+}
+
+} // namespace halfway::test

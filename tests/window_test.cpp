@@ -1,0 +1,239 @@
+// `halfway window` under a private Xvfb: its frames equal the headless renderer's, B switches
+// the specular model, a resize recreates the swapchain cleanly, and no display means exit 3.
+#include <fcntl.h>
+#include <signal.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include <gtest/gtest.h>
+
+#include "image/image.h"
+
+extern char** environ;
+
+namespace {
+
+namespace fs = std::filesystem;
+
+// One Xvfb for the suite. -displayfd lets the server pick a free display number and say which,
+// so parallel test processes never race for the same one.
+class Xvfb {
+  public:
+    Xvfb() {
+        int fds[2];
+        if (pipe(fds) != 0) return;
+        std::string fd = std::to_string(fds[1]);
+        const char* argv[] = {"Xvfb",         "-displayfd", fd.c_str(), "-screen", "0",
+                              "1280x1024x24", "-nolisten",  "tcp",      nullptr};
+        posix_spawn_file_actions_t actions;
+        posix_spawn_file_actions_init(&actions);
+        posix_spawn_file_actions_addclose(&actions, fds[0]);
+        // Xvfb's chatter would drown the test's own messages.
+        posix_spawn_file_actions_addopen(&actions, 2, "/dev/null", O_WRONLY, 0);
+        int rc = posix_spawnp(&pid_, "Xvfb", &actions, nullptr, const_cast<char**>(argv), environ);
+        posix_spawn_file_actions_destroy(&actions);
+        close(fds[1]);
+        if (rc != 0) {
+            pid_ = -1;
+            close(fds[0]);
+            return;
+        }
+        std::string number;
+        char c;
+        while (read(fds[0], &c, 1) == 1 && c != '\n')
+            number += c; // written once it listens
+        close(fds[0]);
+        if (!number.empty()) display_ = ":" + number;
+    }
+    ~Xvfb() {
+        if (pid_ > 0) {
+            kill(pid_, SIGTERM);
+            waitpid(pid_, nullptr, 0);
+        }
+    }
+    const std::string& display() const { return display_; }
+
+  private:
+    pid_t pid_ = -1;
+    std::string display_;
+};
+
+struct Outcome {
+    int code = -1;
+    std::string err;
+};
+
+std::string scene(const std::string& name) {
+    return std::string(HALFWAY_TEST_SOURCE_DIR) + "/scenes/" + name;
+}
+
+class WindowTest : public ::testing::Test {
+  protected:
+    static void SetUpTestSuite() { xvfb_ = new Xvfb; }
+    static void TearDownTestSuite() {
+        delete xvfb_;
+        xvfb_ = nullptr;
+    }
+    void SetUp() override {
+        ASSERT_FALSE(xvfb_->display().empty()) << "Xvfb did not start (Debian: xvfb)";
+        const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+        std::string name = std::string(info->test_suite_name()) + "_" + info->name();
+        std::replace(name.begin(), name.end(), '/', '_'); // parameterized names have slashes
+        dir_ = fs::temp_directory_path() / ("halfway_window_" + name);
+        fs::remove_all(dir_);
+        fs::create_directories(dir_);
+    }
+    void TearDown() override {
+        if (!HasFailure()) fs::remove_all(dir_);
+    }
+
+    // Runs `halfway ARGS` (lavapipe and validation come from the test environment).
+    Outcome halfway(const std::string& args, const std::string& env = "") {
+        fs::path errFile = dir_ / "stderr.txt";
+        std::string command =
+            env + " " + HALFWAY_BINARY + " " + args + " >/dev/null 2>" + errFile.string();
+        int status = std::system(command.c_str());
+        std::ifstream in(errFile);
+        return {WIFEXITED(status) ? WEXITSTATUS(status) : -1,
+                std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>())};
+    }
+    Outcome window(const std::string& args) {
+        return halfway("window " + args, "DISPLAY=" + xvfb_->display());
+    }
+    std::string file(const std::string& name) const { return (dir_ / name).string(); }
+
+    static Xvfb* xvfb_;
+    fs::path dir_;
+};
+Xvfb* WindowTest::xvfb_ = nullptr;
+
+// Largest per-channel code difference, and how many pixels differ by more than `over`.
+struct Difference {
+    int max = 0;
+    long pixelsOver = 0;
+};
+Difference difference(const halfway::image::Image8& a, const halfway::image::Image8& b, int over,
+                      int x0 = 0, int y0 = 0, int x1 = -1, int y1 = -1) {
+    Difference d;
+    if (x1 < 0) x1 = a.width;
+    if (y1 < 0) y1 = a.height;
+    for (int y = y0; y < y1; ++y)
+        for (int x = x0; x < x1; ++x) {
+            int worst = 0;
+            for (int c = 0; c < 3; ++c) {
+                std::size_t i = (std::size_t(y) * a.width + x) * 4 + c;
+                worst = std::max(worst, std::abs(int(a.rgba[i]) - int(b.rgba[i])));
+            }
+            d.max = std::max(d.max, worst);
+            d.pixelsOver += worst > over;
+        }
+    return d;
+}
+
+const char* kSize = " --width 480 --height 270";
+
+class WindowModeTest : public WindowTest, public ::testing::WithParamInterface<const char*> {};
+
+// 30 frames in the window, screenshot of the last: the headless image of the same scene, mode
+// and size within 1 code in every pixel (`srgb` goes through a B8G8R8A8_SRGB swapchain, the
+// others through B8G8R8A8_UNORM; `compute` copies BGRA-ordered codes into it).
+TEST_P(WindowModeTest, ScreenshotEqualsHeadlessRender) {
+    const std::string mode = std::string(" --gamma ") + GetParam() + kSize;
+    Outcome w = window(scene("gamma_correction.json") + mode + " --frames 30 --screenshot " +
+                       file("window.png"));
+    ASSERT_EQ(w.code, 0) << w.err;
+    EXPECT_EQ(w.err.find("validation"), std::string::npos) << w.err;
+    Outcome r =
+        halfway("render " + scene("gamma_correction.json") + mode + " --png " + file("render.png"));
+    ASSERT_EQ(r.code, 0) << r.err;
+    auto a = halfway::image::readPng(file("window.png"));
+    auto b = halfway::image::readPng(file("render.png"));
+    ASSERT_EQ(a.width, 480);
+    ASSERT_EQ(a.height, 270);
+    ASSERT_EQ(b.width, a.width);
+    ASSERT_EQ(b.height, a.height);
+    Difference d = difference(a, b, 1);
+    EXPECT_LE(d.max, 1) << d.pixelsOver << " pixels differ by more than 1 code";
+}
+INSTANTIATE_TEST_SUITE_P(Gamma, WindowModeTest,
+                         ::testing::Values("off", "srgb", "shader", "compute"));
+
+// B at frame 2: Phong 8 becomes Blinn-Phong 32 (the 4× rule), so the window's image equals the
+// headless Blinn-Phong 32 image and differs measurably from Phong 8 around the highlight.
+TEST_F(WindowTest, BSwitchesPhongToBlinnPhong) {
+    const std::string scenePath = scene("advanced_lighting.json");
+    const std::string common = std::string(kSize) + " --gamma shader";
+    Outcome w = window(scenePath + common +
+                       " --specular phong --shininess 8 --keys b:2 --frames 6 --screenshot " +
+                       file("window.png"));
+    ASSERT_EQ(w.code, 0) << w.err;
+    ASSERT_EQ(halfway("render " + scenePath + common + " --specular phong --shininess 8 --png " +
+                      file("phong.png"))
+                  .code,
+              0);
+    ASSERT_EQ(halfway("render " + scenePath + common +
+                      " --specular blinn-phong --shininess 32 --png " + file("blinn.png"))
+                  .code,
+              0);
+    auto shot = halfway::image::readPng(file("window.png"));
+    auto phong = halfway::image::readPng(file("phong.png"));
+    auto blinn = halfway::image::readPng(file("blinn.png"));
+    ASSERT_EQ(shot.width, blinn.width);
+    EXPECT_LE(difference(shot, blinn, 1).max, 1);
+    // The floor's lower half holds the highlight: Phong's and Blinn-Phong's differ there.
+    Difference d = difference(shot, phong, 4, 0, shot.height / 2, shot.width, shot.height);
+    EXPECT_GT(d.pixelsOver, 1000) << "max difference " << d.max;
+}
+
+// A resize through GLFW at frame 5: the swapchain is recreated (the screenshot has the new
+// size) and the validation layer stays silent (exit 0 with it on).
+TEST_F(WindowTest, ResizeRecreatesTheSwapchain) {
+    Outcome w = window(scene("gamma_correction.json") + kSize +
+                       " --gamma compute --resize-at 5:320x200 --frames 15 --screenshot " +
+                       file("resized.png"));
+    ASSERT_EQ(w.code, 0) << w.err;
+    EXPECT_EQ(w.err.find("validation"), std::string::npos) << w.err;
+    auto shot = halfway::image::readPng(file("resized.png"));
+    EXPECT_EQ(shot.width, 320);
+    EXPECT_EQ(shot.height, 200);
+}
+
+// The screenshot's EXR is the linear radiance of the same frame: the headless EXR.
+TEST_F(WindowTest, ScreenshotExrIsTheLinearRadiance) {
+    Outcome w = window(scene("gamma_correction.json") + kSize + " --frames 3 --screenshot " +
+                       file("shot.exr"));
+    ASSERT_EQ(w.code, 0) << w.err;
+    ASSERT_TRUE(fs::exists(file("shot.png")));
+    ASSERT_EQ(
+        halfway("render " + scene("gamma_correction.json") + kSize + " --exr " + file("render.exr"))
+            .code,
+        0);
+    auto a = halfway::image::readExr(file("shot.exr"));
+    auto b = halfway::image::readExr(file("render.exr"));
+    ASSERT_EQ(a.rgba.size(), b.rgba.size());
+    double worst = 0;
+    for (std::size_t i = 0; i < a.rgba.size(); ++i)
+        worst = std::max(worst, double(std::abs(a.rgba[i] - b.rgba[i])));
+    EXPECT_LE(worst, 1e-6);
+}
+
+TEST_F(WindowTest, NoDisplayExitsThree) {
+    Outcome w = halfway("window --frames 1", "env -u DISPLAY -u WAYLAND_DISPLAY");
+    EXPECT_EQ(w.code, 3) << w.err;
+    EXPECT_NE(w.err.find("no display"), std::string::npos) << w.err;
+}
+
+TEST_F(WindowTest, BadKeyScriptIsUsageError) {
+    Outcome w = window("--keys q:x --frames 1");
+    EXPECT_EQ(w.code, 2) << w.err;
+    EXPECT_NE(w.err.find("--keys"), std::string::npos) << w.err;
+}
+
+} // namespace
