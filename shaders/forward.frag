@@ -11,6 +11,7 @@ layout(constant_id = HW_SPEC_ENCODE) const int kEncode = 0;
 layout(constant_id = HW_SPEC_TRANSFER) const int kTransfer = 0;
 layout(constant_id = HW_SPEC_TEXTURE) const int kTexture = 0;
 layout(constant_id = HW_SPEC_WRITE_LINEAR) const bool kWriteLinear = false;
+layout(constant_id = HW_SPEC_EXPONENT) const int kExponent = 0;
 
 layout(set = HW_SET_FRAME, binding = HW_BINDING_FRAME, std140) uniform Frame { GpuFrame frame; };
 layout(set = HW_SET_FRAME, binding = HW_BINDING_OBJECTS, std430) readonly buffer Objects {
@@ -43,7 +44,7 @@ void main() {
         radiance += lightRadiance(kModel, kAttenuation, N, V,
                                   frame.lights[i].position.xyz - inPosition,
                                   object.heights[i / 4][i % 4], frame.lights[i].color.rgb, albedo,
-                                  specularColor, object.specular.w, frame.params.x);
+                                  specularColor, object.specular.w, kExponent, frame.params.x);
     }
 
     if (kWriteLinear)

@@ -33,6 +33,7 @@ using glm::sqrt;
 #define HW_SPEC_TRANSFER 4       // kTransfer*: the curve of kEncodeShader and the compute pass
 #define HW_SPEC_TEXTURE 5        // kTexture*: where the albedo comes from
 #define HW_SPEC_WRITE_LINEAR 6   // bool: also write float32 radiance to location 1 (for --exr)
+#define HW_SPEC_EXPONENT 7       // 0: pow(x, shininess); n > 0: shininess is the integer n, x^n by squaring
 
 // gamma.comp's constants
 #define HW_SPEC_GAMMA_TRANSFER 0  // kTransfer*
@@ -81,19 +82,40 @@ HW_FN real attenuationFactor(int mode, real d, real minDistance) {
     return real(1);
 }
 
+// The largest shininess a pipeline bakes in as an integer exponent (kept small so that the
+// squarings' rounding stays far below the tolerances).
+HW_CONST int kMaxIntegerExponent = 1024;
+
+// x^n for x >= 0 and an integer 1 <= n <= kMaxIntegerExponent by repeated squaring: with n a
+// specialization constant the loop unrolls to about 2·log2(n) multiplies, where pow costs a
+// log2 and an exp2.
+HW_FN real powInteger(real x, int n) {
+    real result = real(1);
+    real square = x;
+    for (int bit = 0; bit < 11; ++bit) {
+        if ((n & (1 << bit)) != 0) result *= square;
+        if ((n >> (bit + 1)) == 0) break;
+        square *= square;
+    }
+    return result;
+}
+
 // x^e for x >= 0 with x^0 = 1 everywhere: GLSL leaves pow(0, y) undefined for y <= 0 and
-// lavapipe returns 0 for pow(0, 0), so both ends are handled before pow.
-HW_FN real powSafe(real x, real e) {
+// lavapipe returns 0 for pow(0, 0), so both ends are handled before pow. integerExponent > 0
+// says e is that integer (see powInteger).
+HW_FN real powSafe(real x, real e, int integerExponent) {
+    if (integerExponent > 0) return powInteger(x, integerExponent);
     if (e == real(0)) return real(1);
     if (x <= real(0)) return real(0);
     return pow(x, e);
 }
 
 // The specular factor of one light. nl = N·L; L and V are unit vectors.
-HW_FN real specularFactor(int model, vec3 N, vec3 L, vec3 V, real nl, real shininess) {
+HW_FN real specularFactor(int model, vec3 N, vec3 L, vec3 V, real nl, real shininess,
+                          int integerExponent) {
     if (model == kSpecularPhong) {
         vec3 R = real(2) * nl * N - L;
-        return powSafe(max(dot(V, R), real(0)), shininess);
+        return powSafe(max(dot(V, R), real(0)), shininess, integerExponent);
     }
     // H = normalize(L + V). L = -V has no halfway vector; it only happens for lights behind
     // the surface, which never reach here, but a zero vector must not become NaN.
@@ -101,7 +123,7 @@ HW_FN real specularFactor(int model, vec3 N, vec3 L, vec3 V, real nl, real shini
     real len2 = dot(h, h);
     if (len2 <= real(1e-12)) return real(0);
     vec3 H = h * inversesqrt(len2);
-    return powSafe(max(dot(N, H), real(0)), shininess);
+    return powSafe(max(dot(N, H), real(0)), shininess, integerExponent);
 }
 
 // One light's radiance at a surface point (contract §3). toLight = light − P and
@@ -109,13 +131,13 @@ HW_FN real specularFactor(int model, vec3 N, vec3 L, vec3 V, real nl, real shini
 // exact on the plane and a light in or under the plane lights nothing.
 HW_FN vec3 lightRadiance(int model, int attenuationMode, vec3 N, vec3 V, vec3 toLight, real height,
                          vec3 lightColor, vec3 albedo, vec3 specularColor, real shininess,
-                         real minDistance) {
+                         int integerExponent, real minDistance) {
     if (height <= real(0)) return vec3(0);
     real d = length(toLight);
     real nl = height / max(d, height); // ≤ 1 even where rounding makes d < h
     vec3 L = d > real(0) ? toLight / d : N;
     real att = attenuationFactor(attenuationMode, d, minDistance);
-    real spec = specularFactor(model, N, L, V, nl, shininess);
+    real spec = specularFactor(model, N, L, V, nl, shininess, integerExponent);
     return lightColor * att * (albedo * nl + specularColor * spec);
 }
 

@@ -672,7 +672,7 @@ TEST(ReferenceSlack, EnvelopeShadesTheExtremeAlbedos) {
                shading::lightRadiance(
                    shading::kSpecularBlinnPhong, shading::kAttenuationInverseSquare, n,
                    glm::normalize(s.camera.position - point), lightPosition - point,
-                   lightPosition.y, lightColor, albedo, albedo, floor.material.specular.shininess,
+                   lightPosition.y, lightColor, albedo, albedo, floor.material.specular.shininess, 0,
                    s.minLightDistance);
     };
     dvec3 lo{INFINITY}, hi{-INFINITY};

@@ -193,7 +193,8 @@ TEST_F(ValidateTest, VariantsCoverEveryClaimedCombination) {
     EXPECT_EQ(frag["specular model"], nlohmann::json({0, 1}));
     EXPECT_EQ(frag["attenuation"], nlohmann::json({0, 1, 2}));
     EXPECT_EQ(frag["encode"], nlohmann::json({0, 1}));
-    EXPECT_EQ(frag["transfer"], nlohmann::json({0, 1}));
+    EXPECT_EQ(frag["transfer"], nlohmann::json({0, 1, 2, 3}));
+    EXPECT_EQ(frag["integer exponent"], nlohmann::json({0, 64}));
     EXPECT_EQ(frag["texture"], nlohmann::json({0, 1, 2}));
     EXPECT_EQ(frag["write linear"], nlohmann::json({0, 1}));
     EXPECT_EQ(frag["light count"], nlohmann::json({0, 1, 2, 4, 16, 64}));

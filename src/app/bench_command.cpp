@@ -361,7 +361,7 @@ std::string loadAverage() {
 
 struct Yardstick {
     Size size;
-    Stats copy;
+    Stats copy, copyWall;
 };
 
 struct ReportInputs {
@@ -464,9 +464,13 @@ std::string report(const std::vector<Row>& rows, const ReportInputs& in) {
           "`shaders/bench_copy.comp` moves the gamma pass's bytes (8 B read, 4 B written per "
           "pixel; storage buffers, four pixels an invocation, 1024-wide groups) and does "
           "nothing else. The ratio is the gamma pass's median over the copy's: how far the pass "
-          "is from what its memory traffic alone costs.\n\n";
+          "is from what its memory traffic alone costs. The copy's wall time (submit to fence, "
+          "recording included) is given too: on lavapipe the timestamps do not wait for a "
+          "compute dispatch to finish (a 1080p copy reads about 0.1 ms by timestamps, 7 ms "
+          "submit to fence), so there the timestamp ratio overstates the gap and the compute "
+          "pass's timestamps deserve the same doubt.\n\n";
     md << "| scene | size | gamma pass (rgba16f intermediate) | gamma pass ms | copy ms | ratio "
-          "|\n|---|---|---|---|---|---|\n";
+          "| copy wall ms |\n|---|---|---|---|---|---|---|\n";
     for (const Yardstick& y : in.yardsticks)
         for (const Row& r : rows)
             if (r.gammaPass && r.config.size == y.size &&
@@ -476,7 +480,8 @@ std::string report(const std::vector<Row>& rows, const ReportInputs& in) {
                 md << "| " << r.scene << " | " << y.size.text() << " | "
                    << encodingLabel(r.config.output) << " | " << msCell(*r.gammaPass) << " | "
                    << msCell(y.copy) << " | "
-                   << number(r.gammaPass->median / std::max(y.copy.median, 1e-9), "%.2f") << " |\n";
+                   << number(r.gammaPass->median / std::max(y.copy.median, 1e-9), "%.2f") << " | "
+                   << msCell(y.copyWall) << " |\n";
 
     md << "\n## Scaling\n\n";
     for (const auto& name : in.scenes)
@@ -594,10 +599,11 @@ int runBench(const BenchArgs& args) {
         }
     }
     for (const Size& size : sizes) {
-        in.yardsticks.push_back(
-            {size, stats(timeBenchCopy(context, std::uint32_t(size.pixels()), frames))});
-        std::fprintf(stderr, "halfway: bench yardstick copy %s: %.3f ms\n", size.text().c_str(),
-                     in.yardsticks.back().copy.median);
+        const CopyTimes copy = timeBenchCopy(context, std::uint32_t(size.pixels()), frames);
+        in.yardsticks.push_back({size, stats(copy.gpu), stats(copy.wall)});
+        std::fprintf(stderr, "halfway: bench yardstick copy %s: GPU %.3f ms, wall %.3f ms\n",
+                     size.text().c_str(), in.yardsticks.back().copy.median,
+                     in.yardsticks.back().copyWall.median);
     }
     markPareto(rows);
     in.loadAfter = loadAverage();

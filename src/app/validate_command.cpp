@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <iostream>
 #include <optional>
+#include <set>
 
 #include <unistd.h>
 
@@ -137,11 +138,16 @@ std::vector<std::uint32_t> coveredValues(const render::SpecChoice& choice, bool 
 struct VariantOutcome {
     std::vector<std::string> problems;
     double ms = 0;
+    bool sameAsEarlier = false; // specialized to the words of a variant already run
 };
 
 // Specialize, validate, check the interface (what is left must match), create and run.
+// `drawn` holds the specialized modules already run on the device: a combination that
+// specializes to the same words (a transfer curve without shader encoding, an exponent
+// without lights) is the same pipeline, so it is validated and checked but not run twice.
 VariantOutcome runVariant(const vk::Context& context, render::PipelineProbe& probe,
-                          const ModuleReport& m, const std::vector<shader::SpecValue>& values) {
+                          const ModuleReport& m, const std::vector<shader::SpecValue>& values,
+                          std::set<shader::Words>& drawn) {
     VariantOutcome out;
     auto start = Clock::now();
     int before = context.validationMessages();
@@ -157,7 +163,9 @@ VariantOutcome runVariant(const vk::Context& context, render::PipelineProbe& pro
             bool linear = std::any_of(values.begin(), values.end(), [](const auto& v) {
                 return v.id == HW_SPEC_WRITE_LINEAR && v.bits != 0;
             });
-            if (m.slot->expected.entryPoints.front().stage == shader::Stage::Compute)
+            if (!drawn.insert(words).second)
+                out.sameAsEarlier = true;
+            else if (m.slot->expected.entryPoints.front().stage == shader::Stage::Compute)
                 probe.dispatch(*m.slot, words);
             else
                 probe.drawForward(words, linear);
@@ -182,6 +190,7 @@ void runVariants(const ValidateArgs& args, Report& report) {
         if (m.slotName == "forward.vert" && m.ok()) vertex = m.words;
     if (vertex.empty()) vertex = vk::loadModule("forward.vert");
     render::PipelineProbe probe(context, vertex);
+    std::set<shader::Words> drawn;
     for (const auto& m : report.modules) {
         if (!m.ok() || !m.slot) continue;
         auto stage = m.slot->expected.entryPoints.front().stage;
@@ -202,11 +211,12 @@ void runVariants(const ValidateArgs& args, Report& report) {
                 values.push_back({m.slot->choices[a].id, axes[a][index[a]]});
                 constants[m.slot->choices[a].name] = axes[a][index[a]];
             }
-            VariantOutcome outcome = runVariant(context, probe, m, values);
+            VariantOutcome outcome = runVariant(context, probe, m, values, drawn);
             if (!outcome.problems.empty()) ++report.failures;
             report.variants.push_back({{"module", m.slotName},
                                        {"constants", constants},
                                        {"ok", outcome.problems.empty()},
+                                       {"same_module_as_earlier", outcome.sameAsEarlier},
                                        {"problems", outcome.problems},
                                        {"ms", outcome.ms}});
             if (!args.json) {
@@ -214,7 +224,8 @@ void runVariants(const ValidateArgs& args, Report& report) {
                 for (const auto& [name, value] : constants.items())
                     line += " " + name + "=" + value.dump();
                 if (outcome.problems.empty())
-                    std::printf("%s: OK (%.0f ms)\n", line.c_str(), outcome.ms);
+                    std::printf("%s: OK (%.0f ms%s)\n", line.c_str(), outcome.ms,
+                                outcome.sameAsEarlier ? ", same module as an earlier variant" : "");
                 else
                     std::fprintf(stderr, "halfway: %s: %s\n", line.c_str(),
                                  joined(outcome.problems).c_str());

@@ -267,7 +267,8 @@ class Tracer {
             radiance += shading::lightRadiance(model, attenuation, o.normal, v,
                                                lights_[i].position - hit.point, o.lightHeights[i],
                                                lights_[i].color, albedo, specularColor,
-                                               specular.shininess, scene_.minLightDistance);
+                                               specular.shininess, /*integerExponent=*/0,
+                                               scene_.minLightDistance);
         return radiance;
     }
 

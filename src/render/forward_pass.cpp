@@ -2,6 +2,7 @@
 // descriptor sets, and the draws.
 #include "render/forward_pass.h"
 
+#include <cmath>
 #include <cstddef>
 #include <cstring>
 
@@ -30,6 +31,7 @@ constexpr ::vk::SpecializationMapEntry kVariantEntries[] = {
     {HW_SPEC_TRANSFER, offsetof(ForwardVariant, transfer), sizeof(std::int32_t)},
     {HW_SPEC_TEXTURE, offsetof(ForwardVariant, texture), sizeof(std::int32_t)},
     {HW_SPEC_WRITE_LINEAR, offsetof(ForwardVariant, writeLinear), sizeof(VkBool32)},
+    {HW_SPEC_EXPONENT, offsetof(ForwardVariant, exponent), sizeof(std::int32_t)},
 };
 
 const char* modelName(int model) {
@@ -127,6 +129,14 @@ ForwardLayouts createForwardLayouts(const vk::Context& context) {
     return out;
 }
 
+// A shininess that is a whole number in [1, kMaxIntegerExponent] is baked into the pipeline
+// and raised by squaring (11–15% of a lavapipe frame in the prototype); others use pow.
+std::int32_t integerExponent(double shininess) {
+    if (shininess >= 1 && shininess <= shading::kMaxIntegerExponent && shininess == std::floor(shininess))
+        return std::int32_t(shininess);
+    return 0;
+}
+
 ForwardVariant variantOf(const scene::Scene& scene, int object, int textureMode,
                          const ForwardOptions& options, bool writeLinear) {
     const auto& material = scene.objects[object].material;
@@ -138,7 +148,8 @@ ForwardVariant variantOf(const scene::Scene& scene, int object, int textureMode,
             .encode = options.encode,
             .transfer = options.transfer,
             .texture = textureMode,
-            .writeLinear = writeLinear ? VK_TRUE : VK_FALSE};
+            .writeLinear = writeLinear ? VK_TRUE : VK_FALSE,
+            .exponent = integerExponent(material.specular.shininess)};
 }
 
 ForwardPass::ForwardPass(const vk::Context& context, const scene::Scene& scene,

@@ -24,6 +24,7 @@ struct ForwardVariant {
     std::int32_t transfer = 0;
     std::int32_t texture = 0;
     VkBool32 writeLinear = VK_FALSE;
+    std::int32_t exponent = 0; // the shininess when it is an integer in [1, kMaxIntegerExponent]
     auto operator<=>(const ForwardVariant&) const = default;
 };
 
