@@ -44,7 +44,7 @@ void main() {
         radiance += lightRadiance(kModel, kAttenuation, N, V,
                                   frame.lights[i].position.xyz - inPosition,
                                   object.heights[i / 4][i % 4], frame.lights[i].color.rgb, albedo,
-                                  specularColor, object.specular.w, kExponent, frame.params.x);
+                                  specularColor, object.specular.w, kExponent, frame.params.x, frame.params.z);
     }
 
     if (kWriteLinear)

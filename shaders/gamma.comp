@@ -3,6 +3,9 @@
 // transfer curve, round to nearest. Output is a storage buffer of packed RGBA8, not an sRGB
 // storage image: sRGB formats cannot be storage images on lavapipe (nor on most drivers), and a
 // buffer the host maps directly needs no readback copy.
+// Measured on lavapipe at 1920×1080 (docs/performance.md): copying the attachment into a storage
+// buffer first and reading words, a uniform texel buffer, 2–8 pixels per invocation and 32×8 or
+// one-row workgroups were none faster than this plain texelFetch beyond the noise.
 #extension GL_GOOGLE_include_directive : require
 #include "shading.h"
 

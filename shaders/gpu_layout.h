@@ -23,7 +23,7 @@ struct GpuLight {
 struct GpuFrame {
     mat4 viewProjection; // camera-relative world → clip (Vulkan depth 0..1, y down)
     vec4 background;     // rgb linear
-    vec4 params;         // x: min_light_distance, y: gamma_value (power transfer)
+    vec4 params;         // x: min_light_distance, y: gamma_value (power transfer), z: 1/x
     GpuLight lights[HW_MAX_LIGHTS];
 };
 

@@ -74,14 +74,6 @@ HW_CONST int kTextureShaderDecode = 2; // UNORM sRGB data: pow(filtered, 2.2) af
 
 HW_CONST real kShaderDecodeGamma = real(2.2);
 
-// Light fall-off at distance d (contract §3): d' = max(d, minDistance).
-HW_FN real attenuationFactor(int mode, real d, real minDistance) {
-    real dd = max(d, minDistance);
-    if (mode == kAttenuationInverse) return real(1) / dd;
-    if (mode == kAttenuationInverseSquare) return real(1) / (dd * dd);
-    return real(1);
-}
-
 // The largest shininess a pipeline bakes in as an integer exponent (kept small so that the
 // squarings' rounding stays far below the tolerances).
 HW_CONST int kMaxIntegerExponent = 1024;
@@ -128,15 +120,23 @@ HW_FN real specularFactor(int model, vec3 N, vec3 L, vec3 V, real nl, real shini
 
 // One light's radiance at a surface point (contract §3). toLight = light − P and
 // height = n·(light − quad centre), the light's height over the quad's plane, so that N·L is
-// exact on the plane and a light in or under the plane lights nothing.
+// exact on the plane and a light in or under the plane lights nothing. invMinDistance is
+// 1/minDistance, computed once by the caller. One reciprocal square root serves L, N·L and
+// the fall-off: divisions dominate this loop on a CPU rasterizer.
 HW_FN vec3 lightRadiance(int model, int attenuationMode, vec3 N, vec3 V, vec3 toLight, real height,
                          vec3 lightColor, vec3 albedo, vec3 specularColor, real shininess,
-                         int integerExponent, real minDistance) {
+                         int integerExponent, real minDistance, real invMinDistance) {
     if (height <= real(0)) return vec3(0);
-    real d = length(toLight);
-    real nl = height / max(d, height); // ≤ 1 even where rounding makes d < h
-    vec3 L = d > real(0) ? toLight / d : N;
-    real att = attenuationFactor(attenuationMode, d, minDistance);
+    real d2 = dot(toLight, toLight);
+    bool apart = d2 > real(0); // d = 0 needs h = 0, returned above; guard float underflow
+    real invD = apart ? inversesqrt(d2) : real(0);
+    real d = d2 * invD;
+    real nl = apart ? min(height * invD, real(1)) : real(1); // h/d, ≤ 1 where rounding makes d < h
+    vec3 L = apart ? toLight * invD : N;
+    real invClamped = d >= minDistance ? invD : invMinDistance; // 1/max(d, minDistance)
+    real att = attenuationMode == kAttenuationInverse         ? invClamped
+               : attenuationMode == kAttenuationInverseSquare ? invClamped * invClamped
+                                                              : real(1);
     real spec = specularFactor(model, N, L, V, nl, shininess, integerExponent);
     return lightColor * att * (albedo * nl + specularColor * spec);
 }

@@ -16,23 +16,12 @@ namespace fs = std::filesystem;
 
 using halfway::test::Outcome;
 
-Outcome halfway(const std::string& args) { return halfway::test::runHalfway(args); }
+Outcome halfway(const std::string& args) {
+    return halfway::test::runHalfway(args);
+}
 
-class CliTest : public ::testing::Test {
+class CliTest : public halfway::test::ScratchTest {
   protected:
-    void SetUp() override {
-        dir_ = fs::temp_directory_path() /
-               ("halfway_cli_" +
-                std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
-        fs::remove_all(dir_);
-        fs::create_directories(dir_);
-    }
-    void TearDown() override { fs::remove_all(dir_); }
-    fs::path write(const std::string& name, const std::string& text) {
-        fs::path p = dir_ / name;
-        std::ofstream(p) << text;
-        return p;
-    }
     std::string png() const { return (dir_ / "out.png").string(); }
     // Neither the output nor a temporary file of it may be left in the folder.
     void expectNoOutput() const {
@@ -50,7 +39,6 @@ class CliTest : public ::testing::Test {
             EXPECT_NE(run.err.find(word), std::string::npos)
                 << "message lacks \"" << word << "\": " << run.err;
     }
-    fs::path dir_;
 };
 
 const char* kValidScene = R"({

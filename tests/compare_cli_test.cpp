@@ -14,16 +14,8 @@ namespace {
 
 namespace fs = std::filesystem;
 
-class CompareCliTest : public ::testing::Test {
+class CompareCliTest : public halfway::test::ScratchTest {
   protected:
-    void SetUp() override {
-        dir_ = fs::temp_directory_path() /
-               ("halfway_compare_cli_" +
-                std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
-        fs::remove_all(dir_);
-        fs::create_directories(dir_);
-    }
-    void TearDown() override { fs::remove_all(dir_); }
     // The exit code of `halfway compare SCENE ARGS` (lavapipe and validation from ctest's
     // environment), at a small size so that the suite stays quick; stdout kept in out_.
     int compare(const std::string& scene, const std::string& args) {
@@ -33,7 +25,6 @@ class CompareCliTest : public ::testing::Test {
         out_ = run.out + run.err;
         return run.code;
     }
-    fs::path dir_;
     std::string out_;
 };
 

@@ -673,7 +673,7 @@ TEST(ReferenceSlack, EnvelopeShadesTheExtremeAlbedos) {
                    shading::kSpecularBlinnPhong, shading::kAttenuationInverseSquare, n,
                    glm::normalize(s.camera.position - point), lightPosition - point,
                    lightPosition.y, lightColor, albedo, albedo, floor.material.specular.shininess, 0,
-                   s.minLightDistance);
+                   s.minLightDistance, 1.0 / s.minLightDistance);
     };
     dvec3 lo{INFINITY}, hi{-INFINITY};
     for (int y : {1, 2}) {

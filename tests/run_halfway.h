@@ -34,4 +34,24 @@ inline Outcome runHalfway(const std::string& args) {
     return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, slurp(outFile), slurp(errFile)};
 }
 
+// A test with a scratch folder of its own (named after the suite and test, so parallel ctest
+// processes never share one), emptied before and removed after the test.
+class ScratchTest : public ::testing::Test {
+  protected:
+    void SetUp() override {
+        const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+        dir_ = std::filesystem::temp_directory_path() /
+               ("halfway_" + std::string(info->test_suite_name()) + "_" + info->name());
+        std::filesystem::remove_all(dir_);
+        std::filesystem::create_directories(dir_);
+    }
+    void TearDown() override { std::filesystem::remove_all(dir_); }
+    std::filesystem::path write(const std::string& name, const std::string& bytes) {
+        std::filesystem::path p = dir_ / name;
+        std::ofstream(p, std::ios::binary) << bytes;
+        return p;
+    }
+    std::filesystem::path dir_;
+};
+
 } // namespace halfway::test

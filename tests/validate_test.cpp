@@ -21,22 +21,8 @@ std::string slurp(const fs::path& p) {
     return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
 }
 
-class ValidateTest : public ::testing::Test {
+class ValidateTest : public halfway::test::ScratchTest {
   protected:
-    void SetUp() override {
-        dir_ = fs::temp_directory_path() /
-               ("halfway_validate_" +
-                std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
-        fs::remove_all(dir_);
-        fs::create_directories(dir_);
-    }
-    void TearDown() override { fs::remove_all(dir_); }
-
-    fs::path write(const std::string& name, const std::string& bytes) {
-        fs::path p = dir_ / name;
-        std::ofstream(p, std::ios::binary) << bytes;
-        return p;
-    }
     static std::string module(const std::string& name) {
         return slurp(fs::path(HALFWAY_SPIRV_DIR) / (name + ".spv"));
     }
@@ -66,7 +52,6 @@ class ValidateTest : public ::testing::Test {
             EXPECT_NE(run.err.find(word), std::string::npos)
                 << "message lacks \"" << word << "\": " << run.err;
     }
-    fs::path dir_;
 };
 
 TEST_F(ValidateTest, ProjectModulesPass) {

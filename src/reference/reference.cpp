@@ -268,7 +268,8 @@ class Tracer {
                                                lights_[i].position - hit.point, o.lightHeights[i],
                                                lights_[i].color, albedo, specularColor,
                                                specular.shininess, /*integerExponent=*/0,
-                                               scene_.minLightDistance);
+                                               scene_.minLightDistance,
+                                               1.0 / scene_.minLightDistance);
         return radiance;
     }
 

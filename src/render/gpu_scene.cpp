@@ -38,7 +38,8 @@ GpuScene buildGpuScene(const scene::Scene& scene, int width, int height, double 
     const glm::dvec3 eye = scene.camera.position;
     result.frame.viewProjection = glm::mat4(viewProjection(scene.camera, width, height));
     result.frame.background = toVec4(scene.background, 1.0);
-    result.frame.params = glm::vec4(float(scene.minLightDistance), float(gammaValue), 0.0f, 0.0f);
+    result.frame.params = glm::vec4(float(scene.minLightDistance), float(gammaValue),
+                                    float(1.0 / scene.minLightDistance), 0.0f);
     for (std::size_t i = 0; i < scene.lights.size(); ++i) {
         result.frame.lights[i].position = toVec4(scene.lights[i].position - eye, 1.0);
         result.frame.lights[i].color = toVec4(scene.lights[i].color, 1.0);
