@@ -76,3 +76,10 @@ target_compile_definitions(validate_test PRIVATE HALFWAY_BINARY="$<TARGET_FILE:h
   HALFWAY_SPIRV_DIR="${HALFWAY_SPIRV_DIR}" HALFWAY_SHADER_DIR="${CMAKE_SOURCE_DIR}/shaders"
   HALFWAY_GLSLANG="${GLSLANG_VALIDATOR}")
 add_dependencies(validate_test halfway)
+
+# Seeded random scenes at the ends of the scene format's ranges against the reference.
+halfway_add_gtest(property_test SOURCES property_test.cpp LIBS halfway_device_fixture)
+# Mutated scenes and textures load or are refused with BadInput, quickly, without crashing.
+halfway_add_gtest(mutation_test SOURCES mutation_test.cpp
+  LIBS halfway_scene halfway_image nlohmann_json::nlohmann_json PkgConfig::STB)
+target_compile_definitions(mutation_test PRIVATE HALFWAY_TEST_SOURCE_DIR="${CMAKE_SOURCE_DIR}")

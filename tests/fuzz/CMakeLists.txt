@@ -1,0 +1,36 @@
+# libFuzzer targets for the scene and texture loaders: a project of its own, built with clang
+# only, from just the scene and image sources (the renderer needs neither clang nor ASan here).
+#   cmake -S tests/fuzz -B build-fuzz -G Ninja -DCMAKE_CXX_COMPILER=clang++
+cmake_minimum_required(VERSION 3.25)
+project(halfway_fuzz LANGUAGES CXX)
+
+if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+  message(FATAL_ERROR "the fuzz targets need clang (libFuzzer): -DCMAKE_CXX_COMPILER=clang++")
+endif()
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE RelWithDebInfo CACHE STRING "" FORCE)
+endif()
+# The loaders are instrumented with the sanitizers too: that is where the bugs would be.
+add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined)
+add_link_options(-fsanitize=fuzzer,address,undefined)
+
+set(HALFWAY_SRC ${CMAKE_CURRENT_SOURCE_DIR}/../../src)
+find_package(glm CONFIG REQUIRED)
+find_package(nlohmann_json CONFIG REQUIRED)
+find_package(OpenEXR CONFIG REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(STB REQUIRED IMPORTED_TARGET stb)
+
+add_library(fuzz_scene STATIC ${HALFWAY_SRC}/scene/scene.cpp)
+target_include_directories(fuzz_scene PUBLIC ${HALFWAY_SRC})
+target_link_libraries(fuzz_scene PUBLIC glm::glm PRIVATE nlohmann_json::nlohmann_json)
+add_library(fuzz_image STATIC ${HALFWAY_SRC}/image/io.cpp ${HALFWAY_SRC}/image/procedural.cpp)
+target_include_directories(fuzz_image PUBLIC ${HALFWAY_SRC})
+target_link_libraries(fuzz_image PRIVATE PkgConfig::STB OpenEXR::OpenEXR)
+
+add_executable(scene_fuzzer scene_fuzzer.cpp)
+target_link_libraries(scene_fuzzer PRIVATE fuzz_scene)
+add_executable(texture_fuzzer texture_fuzzer.cpp)
+target_link_libraries(texture_fuzzer PRIVATE fuzz_image)
