@@ -63,16 +63,6 @@ class HardCaseTest : public DeviceTest {
     }
 };
 
-scene::Scene translated(scene::Scene s, const glm::dvec3& offset) {
-    s.camera.position += offset;
-    s.camera.target += offset;
-    for (auto& light : s.lights)
-        light.position += offset;
-    for (auto& object : s.objects)
-        object.center += offset;
-    return s;
-}
-
 // The largest jump of the radiance's slope along row y within columns [x0, x1)
 // (|r(x−1) − 2r(x) + r(x+1)| of the RGB sum), over triples of pixels none of which is an edge
 // pixel.
@@ -184,14 +174,15 @@ TEST_F(HardCaseTest, TranslatedSceneRendersTheSameImage) {
     const auto output = scene::resolveOutput(origin.output, {});
     for (double offset : {1e4, 1e5}) {
         const std::string name = "translate_" + std::to_string(offset);
-        const Comparison far = check(translated(origin, glm::dvec3(offset, -offset, offset)), name);
+        const Comparison far =
+            check(scene::translated(origin, glm::dvec3(offset, -offset, offset)), name);
         const reference::ErrorFigures againstOrigin =
             reference::compareImages(atOrigin.reference, atOrigin.referenceDisplay,
                                      far.device.linear, far.device.display, {}, &output);
         EXPECT_TRUE(againstOrigin.within({})) << name << " vs origin: " << againstOrigin.json();
     }
     // Beyond 1e5 the contract asks for a finite image only.
-    checkFinite(translated(origin, glm::dvec3(1e6, -1e6, 1e6)), "translate_1e6");
+    checkFinite(scene::translated(origin, glm::dvec3(1e6, -1e6, 1e6)), "translate_1e6");
 }
 
 TEST_F(HardCaseTest, ExtremeCameras) {

@@ -257,14 +257,7 @@ scene::Scene roomScene() {
 
 TEST(Reference, TranslationByHundredThousandKeepsTheImage) {
     const scene::Scene near = roomScene();
-    scene::Scene far = near;
-    const dvec3 offset{1e5, -1e5, 1e5};
-    far.camera.position += offset;
-    far.camera.target += offset;
-    for (auto& light : far.lights)
-        light.position += offset;
-    for (auto& quad : far.objects)
-        quad.center += offset;
+    const scene::Scene far = scene::translated(near, dvec3{1e5, -1e5, 1e5});
     const auto a = reference::render(near, options(64, 36));
     const auto b = reference::render(far, options(64, 36));
     ASSERT_EQ(a.hit, b.hit);
@@ -672,8 +665,8 @@ TEST(ReferenceSlack, EnvelopeShadesTheExtremeAlbedos) {
                shading::lightRadiance(
                    shading::kSpecularBlinnPhong, shading::kAttenuationInverseSquare, n,
                    glm::normalize(s.camera.position - point), lightPosition - point,
-                   lightPosition.y, lightColor, albedo, albedo, floor.material.specular.shininess, 0,
-                   s.minLightDistance, 1.0 / s.minLightDistance);
+                   lightPosition.y, lightColor, albedo, albedo, floor.material.specular.shininess,
+                   0, s.minLightDistance, 1.0 / s.minLightDistance);
     };
     dvec3 lo{INFINITY}, hi{-INFINITY};
     for (int y : {1, 2}) {

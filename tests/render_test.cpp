@@ -126,15 +126,7 @@ TEST_F(RenderTest, SpecularTintedByAlbedo) {
 
 TEST_F(RenderTest, TranslatedFarFromTheOriginRendersTheSameImage) {
     auto json = baseScene();
-    scene::Scene s = sceneFrom(json);
-    const glm::dvec3 offset(1e5, -1e5, 1e5);
-    s.camera.position += offset;
-    s.camera.target += offset;
-    for (auto& light : s.lights)
-        light.position += offset;
-    for (auto& object : s.objects)
-        object.center += offset;
-    check(s, "translated_1e5");
+    check(scene::translated(sceneFrom(json), glm::dvec3(1e5, -1e5, 1e5)), "translated_1e5");
 }
 
 TEST_F(RenderTest, VerboseDescribesOnlyWhatTheSceneNeeds) {

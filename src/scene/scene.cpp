@@ -654,4 +654,14 @@ CameraFrame cameraFrame(const Camera& camera) {
     return {forward, right, glm::cross(right, forward)};
 }
 
+Scene translated(Scene scene, const glm::dvec3& offset) {
+    scene.camera.position += offset;
+    scene.camera.target += offset;
+    for (auto& light : scene.lights)
+        light.position += offset;
+    for (auto& object : scene.objects)
+        object.center += offset;
+    return scene;
+}
+
 } // namespace halfway::scene

@@ -122,6 +122,10 @@ struct ResolvedOutput {
 };
 ResolvedOutput resolveOutput(const OutputOptions& scene, const OutputOptions& commandLine);
 
+// The same scene moved by `offset`: camera, target, lights and objects alike (the image must
+// not change; tests use it to check camera-relative precision).
+Scene translated(Scene scene, const glm::dvec3& offset);
+
 // The camera frame of the contract §3 (glm::lookAt's): f forward, r right, u up.
 struct CameraFrame {
     glm::dvec3 forward, right, up;
