@@ -1,5 +1,6 @@
 #version 460
-// The forward pass's vertices: each quad's four corners from its GpuObject, no vertex buffer.
+// The forward pass's vertices: each quad's frustum-clipped corners from its GpuObject, no
+// vertex buffer.
 #extension GL_GOOGLE_include_directive : require
 #include "gpu_layout.h"
 
@@ -13,13 +14,13 @@ layout(location = 1) out vec2 outUv;
 layout(location = 2) flat out int outObject;
 
 void main() {
-    // Triangle strip (−1,−1), (1,−1), (−1,1), (1,1) in the quad's (t, n × t) frame: counter-
-    // clockwise seen from the front.
-    vec2 corner = vec2((gl_VertexIndex & 1) != 0 ? 1.0 : -1.0, (gl_VertexIndex & 2) != 0 ? 1.0 : -1.0);
+    // The CPU clipped the quad to the frustum and ordered its corners as a triangle strip
+    // (counter-clockwise seen from the front); gl_VertexIndex walks them.
     GpuObject object = objects[gl_InstanceIndex];
-    vec3 position = object.center.xyz + corner.x * object.axisU.xyz + corner.y * object.axisV.xyz;
+    vec3 position = object.polygon[gl_VertexIndex].xyz;
+    vec4 uvPair = object.polygonUv[gl_VertexIndex / 2];
     outPosition = position;
-    outUv = (corner * 0.5 + 0.5) * object.params.xy;
+    outUv = (gl_VertexIndex % 2) == 0 ? uvPair.xy : uvPair.zw;
     outObject = gl_InstanceIndex;
     gl_Position = frame.viewProjection * vec4(position, 1.0);
 }

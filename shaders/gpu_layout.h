@@ -37,12 +37,18 @@ struct GpuObject {
     vec4 specular; // rgb: specular colour (or albedo when w of params is 1), w: shininess
     vec4 params;   // xy: uv_repeat, z: 1 when the specular is tinted by the albedo
     vec4 heights[HW_MAX_LIGHTS / 4]; // light i's height over the plane: heights[i/4][i%4]
+    // The quad clipped to the view frustum in double on the CPU (a huge quad seen from a tiny
+    // near distance would otherwise reach the rasterizer's clipper in float and lose pixels):
+    // up to HW_MAX_POLYGON camera-relative vertices in triangle-strip order (xyz), and their
+    // texture coordinates, two a vec4.
+    vec4 polygon[HW_MAX_POLYGON];
+    vec4 polygonUv[HW_MAX_POLYGON / 2];
 };
 
 #ifdef __cplusplus
 static_assert(sizeof(GpuLight) == 32);
 static_assert(sizeof(GpuFrame) == 64 + 16 + 16 + 32 * HW_MAX_LIGHTS);
-static_assert(sizeof(GpuObject) == 7 * 16 + 4 * HW_MAX_LIGHTS);
+static_assert(sizeof(GpuObject) == 7 * 16 + 4 * HW_MAX_LIGHTS + 16 * HW_MAX_POLYGON + 8 * HW_MAX_POLYGON);
 } // namespace halfway::gpu
 #endif
 

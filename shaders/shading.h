@@ -52,6 +52,7 @@ using glm::sqrt;
 
 #define HW_MAX_LIGHTS 64
 #define HW_MAX_OBJECTS 256
+#define HW_MAX_POLYGON 10 // a quad clipped by the six frustum planes: at most 4 + 6 corners
 
 HW_CONST int kSpecularPhong = 0;
 HW_CONST int kSpecularBlinnPhong = 1;

@@ -42,11 +42,15 @@ class GammaTest : public DeviceTest {
         for (std::size_t p = 0; p < std::size_t(160) * 90; ++p) {
             for (int c = 0; c < 3; ++c) {
                 double x = out.linear.rgba[p * 4 + c];
+                // The UNORM intermediate rounds too: the tie rule applies to that rounding.
+                bool quantizeTie = false;
                 if (output.gamma == scene::GammaMode::Compute &&
-                    output.intermediate == scene::Intermediate::Rgba8)
-                    x = std::nearbyint(shading::saturateDisplay(x) * 255.0) /
-                        255.0; // what the UNORM intermediate stores
-                if (nearTie(x, output)) {
+                    output.intermediate == scene::Intermediate::Rgba8) {
+                    const double scaled = shading::saturateDisplay(x) * 255.0;
+                    quantizeTie = std::abs(scaled - std::floor(scaled) - 0.5) < 1e-3;
+                    x = std::nearbyint(scaled) / 255.0; // what the UNORM intermediate stores
+                }
+                if (quantizeTie || nearTie(x, output)) {
                     if (ties) ++*ties;
                     continue;
                 }

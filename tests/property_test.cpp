@@ -50,17 +50,7 @@ class Generator {
             objects.push_back(quad(plane));
             planes.push_back(plane);
         }
-        json camera = this->camera(planes[0]);
-        // A known limit, not a tolerance (docs/accuracy.md): on lavapipe a quad more than ~1e5
-        // times larger than the near distance loses coverage or interpolation precision (seeds
-        // 159, 439, 515 and 761 of the first 1000 did, before this line). Until halfway clips
-        // quads against the frustum on the CPU, the generator keeps every quad within it.
-        double extent = 0;
-        for (const Plane& plane : planes)
-            extent = std::max({extent, plane.size.x, plane.size.y});
-        const double near = std::max(camera["near"].get<double>(), extent / 1e5);
-        camera["near"] = near;
-        camera["far"] = std::min(std::max(camera["far"].get<double>(), near * 1.5), 1e10);
+        const json camera = this->camera(planes[0]);
         json lights = json::array();
         for (int i = 0, n = integer(0, 8); i < n; ++i)
             lights.push_back(light(planes[std::size_t(integer(0, quadCount - 1))], scale));

@@ -132,7 +132,8 @@ ForwardLayouts createForwardLayouts(const vk::Context& context) {
 // A shininess that is a whole number in [1, kMaxIntegerExponent] is baked into the pipeline
 // and raised by squaring (11–15% of a lavapipe frame in the prototype); others use pow.
 std::int32_t integerExponent(double shininess) {
-    if (shininess >= 1 && shininess <= shading::kMaxIntegerExponent && shininess == std::floor(shininess))
+    if (shininess >= 1 && shininess <= shading::kMaxIntegerExponent &&
+        shininess == std::floor(shininess))
         return std::int32_t(shininess);
     return 0;
 }
@@ -236,7 +237,8 @@ ForwardPass::ForwardPass(const vk::Context& context, const scene::Scene& scene,
                     .first;
         }
         auto set = setOfObject.find(k);
-        draws_.push_back({k, &found->second, set == setOfObject.end() ? -1 : set->second});
+        draws_.push_back({k, &found->second, set == setOfObject.end() ? -1 : set->second,
+                          gpuScene.vertexCount[std::size_t(k)]});
     }
 }
 
@@ -259,7 +261,8 @@ void ForwardPass::record(const ::vk::raii::CommandBuffer& cmd, ::vk::Extent2D ex
         if (draw.textureSet >= 0)
             cmd.bindDescriptorSets(::vk::PipelineBindPoint::eGraphics, *layouts_.pipeline,
                                    HW_SET_TEXTURE, *textureSets_[draw.textureSet], {});
-        cmd.draw(4, 1, 0, std::uint32_t(draw.object)); // firstInstance indexes the objects
+        cmd.draw(std::uint32_t(draw.vertexCount), 1, 0,
+                 std::uint32_t(draw.object)); // firstInstance indexes the objects
     }
 }
 

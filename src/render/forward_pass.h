@@ -81,7 +81,8 @@ class ForwardPass {
     struct Draw {
         int object;
         const ::vk::raii::Pipeline* pipeline;
-        int textureSet; // index into textureSets_, −1 without
+        int textureSet;  // index into textureSets_, −1 without
+        int vertexCount; // the clipped polygon's corners, drawn as a strip
     };
 
     // Members in creation order; destruction runs bottom-up.

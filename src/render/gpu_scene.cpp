@@ -28,6 +28,42 @@ glm::dmat4 viewProjection(const scene::Camera& camera, int width, int height) {
 }
 
 namespace {
+
+using Polygon = std::vector<glm::dvec3>;
+
+// Sutherland–Hodgman: the part of a convex polygon where plane(p) ≥ 0; keeps the winding.
+template <typename Plane> Polygon clip(const Polygon& polygon, Plane plane) {
+    Polygon out;
+    for (std::size_t i = 0; i < polygon.size(); ++i) {
+        const glm::dvec3& a = polygon[i];
+        const glm::dvec3& b = polygon[(i + 1) % polygon.size()];
+        const double da = plane(a), db = plane(b);
+        if (da >= 0) out.push_back(a);
+        if ((da >= 0) != (db >= 0)) out.push_back(a + (b - a) * (da / (da - db)));
+    }
+    return out;
+}
+
+// The quad's corners (camera-relative, counter-clockwise from the front) clipped in double to
+// the view frustum: the near and far planes pulled in by a hair, so that float rounding cannot
+// push a vertex back out, and the sides widened by 5%, so that the cut lies off screen.
+Polygon clipToFrustum(const Polygon& corners, const scene::Camera& camera, int width, int height) {
+    const scene::CameraFrame axes = scene::cameraFrame(camera);
+    const double ty = std::tan(glm::radians(camera.fovY) / 2.0) * 1.05;
+    const double tx = ty * double(width) / double(height);
+    const double near = camera.near * (1 + 1e-5), far = camera.far * (1 - 1e-5);
+    auto depth = [&](const glm::dvec3& p) { return glm::dot(p, axes.forward); };
+    auto x = [&](const glm::dvec3& p) { return glm::dot(p, axes.right); };
+    auto y = [&](const glm::dvec3& p) { return glm::dot(p, axes.up); };
+    Polygon p = clip(corners, [&](const glm::dvec3& v) { return depth(v) - near; });
+    p = clip(p, [&](const glm::dvec3& v) { return far - depth(v); });
+    p = clip(p, [&](const glm::dvec3& v) { return depth(v) * tx - x(v); });
+    p = clip(p, [&](const glm::dvec3& v) { return depth(v) * tx + x(v); });
+    p = clip(p, [&](const glm::dvec3& v) { return depth(v) * ty - y(v); });
+    p = clip(p, [&](const glm::dvec3& v) { return depth(v) * ty + y(v); });
+    return p;
+}
+
 glm::vec4 toVec4(const glm::dvec3& v, double w = 0.0) {
     return glm::vec4(glm::dvec4(v, w));
 }
@@ -61,9 +97,27 @@ GpuScene buildGpuScene(const scene::Scene& scene, int width, int height, double 
             double h = glm::dot(quad.normal, scene.lights[i].position - quad.center);
             object.heights[i / 4][i % 4] = float(h);
         }
-        result.objects.push_back(object);
         // One-sided: seen from behind (n·(camera − P) ≤ 0, the same for every P of the plane).
-        if (glm::dot(quad.normal, eye - quad.center) > 0.0) result.visible.push_back(int(k));
+        const bool facing = glm::dot(quad.normal, eye - quad.center) > 0.0;
+        const glm::dvec3 c = quad.center - eye, t = quad.tangent, b = glm::cross(quad.normal, t);
+        const glm::dvec3 u = t * (quad.size.x / 2), v = b * (quad.size.y / 2);
+        const Polygon polygon = facing ? clipToFrustum({c - u - v, c + u - v, c + u + v, c - u + v},
+                                                       scene.camera, width, height)
+                                       : Polygon{};
+        // Strip order of a convex polygon: 0, 1, n−1, 2, n−2, … keeps every triangle's winding.
+        const int n = int(polygon.size());
+        for (int i = 0, lo = 1, hi = n - 1; i < n; ++i) {
+            const int corner = i == 0 ? 0 : (i % 2 == 1 ? lo++ : hi--);
+            const glm::dvec3& p = polygon[std::size_t(corner)];
+            const glm::dvec2 uv{(glm::dot(p - c, t) / quad.size.x + 0.5) * quad.uvRepeat.x,
+                                (glm::dot(p - c, b) / quad.size.y + 0.5) * quad.uvRepeat.y};
+            object.polygon[i] = toVec4(p, 1.0);
+            object.polygonUv[i / 2][(i % 2) * 2] = float(uv.x);
+            object.polygonUv[i / 2][(i % 2) * 2 + 1] = float(uv.y);
+        }
+        result.objects.push_back(object);
+        result.vertexCount.push_back(n);
+        if (n >= 3) result.visible.push_back(int(k));
     }
     return result;
 }

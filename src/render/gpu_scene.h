@@ -11,7 +11,8 @@ namespace halfway::render {
 struct GpuScene {
     gpu::GpuFrame frame{};
     std::vector<gpu::GpuObject> objects; // one per scene object, in scene order
-    std::vector<int> visible;            // objects facing the camera, in scene order
+    std::vector<int> visible;            // objects facing the camera and in view, in scene order
+    std::vector<int> vertexCount;        // per object: its clipped polygon's corners (0: unseen)
 };
 
 // Camera-relative world → clip for a W×H image: glm::lookAt's frame, Vulkan's y-down clip
