@@ -19,6 +19,7 @@
 #include "app/commands.h"
 #include "app/comparison.h"
 #include "base/error.h"
+#include "image/image.h"
 #include "render/renderer.h"
 
 extern char** environ;
@@ -493,13 +494,6 @@ std::string report(const std::vector<Row>& rows, const ReportInputs& in) {
     return md.str();
 }
 
-void writeText(const fs::path& file, const std::string& text) {
-    std::ofstream out(file, std::ios::binary | std::ios::trunc);
-    if (out) out << text;
-    if (out) out.close();
-    if (!out) throwIo(file.string() + ": cannot write");
-}
-
 // tools/plot_bench.py through Debian's python3 (the one with python3-matplotlib); exec'd
 // directly, no shell, so no path needs quoting. Returns the script's exit status, or −1.
 int runPlot(const fs::path& csvFile, const fs::path& pngFile) {
@@ -609,7 +603,7 @@ int runBench(const BenchArgs& args) {
     in.loadAfter = loadAverage();
 
     const fs::path csvFile = out / "results.csv", pngFile = out / "speed_vs_error.png";
-    writeText(csvFile, csv(rows));
+    image::writeFile(csvFile, csv(rows));
     const int plot = runPlot(csvFile, pngFile);
     in.plotted = plot == 0;
     if (plot == 3)
@@ -620,7 +614,7 @@ int runBench(const BenchArgs& args) {
                      "halfway: warning: tools/plot_bench.py failed (status %d); "
                      "speed_vs_error.png not drawn\n",
                      plot);
-    writeText(out / "report.md", report(rows, in));
+    image::writeFile(out / "report.md", report(rows, in));
     std::fprintf(stderr, "halfway: bench wrote %s, %s%s\n", csvFile.c_str(),
                  (out / "report.md").c_str(), in.plotted ? (", " + pngFile.string()).c_str() : "");
     return validationExit(context);

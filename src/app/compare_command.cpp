@@ -1,14 +1,10 @@
 // `halfway compare`: one scene on the device and with the CPU reference; prints the error
 // figures, optionally writes them as JSON and a heat map, and exits 4 over the tolerances.
-#include <cerrno>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
-#include <fstream>
 #include <memory>
-
-#include <unistd.h>
 
 #include <nlohmann/json.hpp>
 
@@ -27,31 +23,6 @@ struct CompareArgs {
     std::string report, diff;
     reference::Tolerances tolerances;
 };
-
-// The report through a temporary file in the same folder and a rename (contract §5: never a
-// half-written file; an existing one stays as it was on failure).
-void writeTextAtomically(const std::filesystem::path& file, const std::string& text) {
-    namespace fs = std::filesystem;
-    fs::path temp = file.parent_path() /
-                    ("." + file.filename().string() + ".tmp-" + std::to_string(::getpid()));
-    std::error_code ec;
-    {
-        std::ofstream out(temp, std::ios::binary | std::ios::trunc);
-        if (out) out << text;
-        if (out) out.close();
-        if (!out) {
-            const std::string reason = std::strerror(errno);
-            fs::remove(temp, ec);
-            throwIo(file.string() + ": cannot write --report: " + reason);
-        }
-    }
-    fs::rename(temp, file, ec);
-    if (ec) {
-        std::error_code ignored;
-        fs::remove(temp, ignored);
-        throwIo(file.string() + ": cannot write --report: " + ec.message());
-    }
-}
 
 void checkTolerance(const char* option, double value) {
     if (!(std::isfinite(value) && value >= 0))
@@ -113,7 +84,7 @@ int runCompare(const CompareArgs& args) {
     const bool within = c.figures.within(args.tolerances);
     print(c, args, prepared, within);
     if (!args.report.empty())
-        writeTextAtomically(args.report, report(c, args, prepared, context, within).dump(2) + "\n");
+        image::writeFile(args.report, report(c, args, prepared, context, within).dump(2) + "\n");
     if (!args.diff.empty())
         image::writePng(args.diff, reference::errorMap(c.reference, c.referenceDisplay,
                                                        c.device.display, &prepared.output));

@@ -410,28 +410,6 @@ Sheet bandingSheet(const Gallery& g) {
                 list};
 }
 
-// index.md, written like every other output: a temporary file in the same folder, then rename.
-void writeTextAtomically(const fs::path& file, const std::string& text) {
-    fs::path temp =
-        file.parent_path() / ("." + file.filename().string() + ".tmp" + std::to_string(::getpid()));
-    {
-        std::ofstream out(temp, std::ios::binary);
-        out << text;
-        out.close();
-        if (!out) {
-            std::error_code ec;
-            fs::remove(temp, ec);
-            throwIo(file.string() + ": cannot write");
-        }
-    }
-    std::error_code ec;
-    fs::rename(temp, file, ec);
-    if (ec) {
-        fs::remove(temp, ec);
-        throwIo(file.string() + ": cannot write: " + ec.message());
-    }
-}
-
 int runGallery(const GalleryArgs& args) {
     const fs::path out = args.out;
     std::error_code ec;
@@ -463,7 +441,7 @@ int runGallery(const GalleryArgs& args) {
         index += "\n## " + std::string(1, char('a' + i)) + ". " + sheet.title + "\n\n![" +
                  sheet.title + "](" + file + ")\n\n`" + file + "`: " + sheet.text + "\n";
     }
-    writeTextAtomically(out / "index.md", index);
+    image::writeFile(out / "index.md", index);
     return validationExit(context);
 }
 

@@ -44,6 +44,8 @@ bool isBuiltinTexture(std::string_view name);
 // Writes atomically: a temporary file in the same folder, then rename; on failure nothing is
 // left behind and an existing file is untouched (halfway::Error, Internal, naming the file).
 void writePng(const std::filesystem::path& file, const Image8& image); // RGB, alpha dropped
+// Any other output (reports, CSV, Markdown) written the same atomic way.
+void writeFile(const std::filesystem::path& file, std::string_view bytes);
 // float32 R, G, B with the Rec.709/sRGB D65 chromaticities attribute.
 void writeExr(const std::filesystem::path& file, const ImageF& image);
 

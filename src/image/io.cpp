@@ -27,6 +27,7 @@
 #include <fstream>
 #include <span>
 #include <string>
+#include <string_view>
 #include <system_error>
 
 namespace halfway::image {
@@ -233,6 +234,10 @@ void checkWritable(const fs::path& file, int width, int height, std::size_t valu
 }
 
 } // namespace
+
+void writeFile(const fs::path& file, std::string_view bytes) {
+    writeAtomically(file, std::span<const char>(bytes.data(), bytes.size()));
+}
 
 TextureData loadTexture(const fs::path& file) {
     const std::vector<std::uint8_t> bytes = readBytes(file);

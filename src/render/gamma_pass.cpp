@@ -3,6 +3,7 @@
 
 #include <cstddef>
 
+#include "render/pipeline_interface.h"
 #include "shading.h"
 #include "vk/shader_module.h"
 
@@ -29,17 +30,10 @@ GammaPass::GammaPass(const vk::Context& context, const vk::Image& linear, const 
     using Stage = ::vk::ShaderStageFlagBits;
     sampler_ = context.device.createSampler(
         {.magFilter = ::vk::Filter::eNearest, .minFilter = ::vk::Filter::eNearest});
-    const ::vk::DescriptorSetLayoutBinding bindings[] = {
-        {.binding = HW_BINDING_GAMMA_LINEAR,
-         .descriptorType = ::vk::DescriptorType::eCombinedImageSampler,
-         .descriptorCount = 1,
-         .stageFlags = Stage::eCompute},
-        {.binding = HW_BINDING_GAMMA_CODES,
-         .descriptorType = ::vk::DescriptorType::eStorageBuffer,
-         .descriptorCount = 1,
-         .stageFlags = Stage::eCompute}};
-    setLayout_ =
-        context.device.createDescriptorSetLayout({.bindingCount = 2, .pBindings = bindings});
+    // The layout comes from the one description `halfway validate` checks the module against.
+    const auto bindings = layoutBindings({"gamma.comp"}, 0);
+    setLayout_ = context.device.createDescriptorSetLayout(
+        {.bindingCount = std::uint32_t(bindings.size()), .pBindings = bindings.data()});
     const ::vk::PushConstantRange push{
         .stageFlags = Stage::eCompute, .offset = 0, .size = sizeof(PushConstants)};
     layout_ = context.device.createPipelineLayout({.setLayoutCount = 1,
