@@ -289,6 +289,45 @@ TEST(Reference, EdgeMaskMarksTheQuadBorderOnly) {
     EXPECT_EQ(edgeCount(r), (23 * 23 - 21 * 21) + (21 * 21 - 19 * 19));
 }
 
+// A sliver 0.3 px wide between two pixel centres of a 41×41 view (pixel 4/41 at the plane).
+// Its border 1/100 px from column 20's centre may cover that centre on a device, though not in
+// the reference: those pixels are edges. Moved to 0.3 px away, nothing is uncertain.
+TEST(Reference, SliverNearAPixelCentreIsAnEdge) {
+    const double pixel = 4.0 / 41;
+    auto render = [&](double offsetPixels) {
+        scene::Scene s = topDown(2, {0.3 * pixel, 2});
+        // Column 20's centre is x = 0; the sliver spans offset … offset + 0.3 px.
+        s.objects[0].center.x = (offsetPixels + 0.15) * pixel;
+        return reference::render(s, options(41, 41));
+    };
+    const auto near = render(0.01);
+    const auto far = render(0.35);
+    for (const auto* r : {&near, &far})
+        for (auto h : r->hit)
+            ASSERT_EQ(h, -1); // the reference's rays miss it either way
+    EXPECT_EQ(edgeCount(far), 0);
+    for (int y = 0; y < 41; ++y) {
+        const bool spanned = std::abs((y + 0.5) * pixel - 2) < 1; // rows the quad's 2 units span
+        EXPECT_EQ(edgeAt(near, 20, y), spanned) << y;
+        EXPECT_FALSE(edgeAt(near, 19, y)) << y;
+        EXPECT_FALSE(edgeAt(near, 21, y)) << y;
+    }
+}
+
+// Two coincident quads: the depth test may pick either anywhere, so every covered pixel is
+// uncertain. Lifted by 1% of the distance, only the borders are.
+TEST(Reference, DepthTiesAreEdges) {
+    auto render = [&](double lift) {
+        scene::Scene s = topDown(2, {2, 2});
+        s.objects.push_back(s.objects[0]);
+        s.objects[1].center.y = lift;
+        return reference::render(s, options(41, 41));
+    };
+    const auto tied = render(0);
+    EXPECT_EQ(edgeCount(tied), 23 * 23); // the 21×21 covered pixels and the ring around them
+    EXPECT_EQ(edgeCount(render(0.02)), (23 * 23 - 21 * 21) + (21 * 21 - 19 * 19));
+}
+
 // Camera 3 above, light at height 0.1 over the origin: at (x, 0, z) Phong's V·R has the sign
 // of 3·0.1 − x² − z², so it changes on the circle of radius √0.3 — inside the view (±3).
 TEST(Reference, PhongCutOffIsAnEdgeBelowShininessOne) {

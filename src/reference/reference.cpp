@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "base/error.h"
+#include "reference/visibility_margin.h"
 #include "shading.h"
 #include "shading/shading_constants.h"
 
@@ -38,7 +39,9 @@ int attenuationMode(scene::Attenuation attenuation) {
 }
 
 // The fast sRGB approximations are measured against the curve they approximate.
-int transferCurve(scene::Transfer transfer) { return shading::targetTransferConstant(transfer); }
+int transferCurve(scene::Transfer transfer) {
+    return shading::targetTransferConstant(transfer);
+}
 
 // Texel index of coordinate x (in texels) under wrap mode repeat.
 int wrap(double x, int size) {
@@ -264,12 +267,10 @@ class Tracer {
         const int attenuation = attenuationMode(scene_.attenuation);
         dvec3 radiance = material.ambient * albedo;
         for (std::size_t i = 0; i < lights_.size(); ++i)
-            radiance += shading::lightRadiance(model, attenuation, o.normal, v,
-                                               lights_[i].position - hit.point, o.lightHeights[i],
-                                               lights_[i].color, albedo, specularColor,
-                                               specular.shininess, /*integerExponent=*/0,
-                                               scene_.minLightDistance,
-                                               1.0 / scene_.minLightDistance);
+            radiance += shading::lightRadiance(
+                model, attenuation, o.normal, v, lights_[i].position - hit.point, o.lightHeights[i],
+                lights_[i].color, albedo, specularColor, specular.shininess, /*integerExponent=*/0,
+                scene_.minLightDistance, 1.0 / scene_.minLightDistance);
         return radiance;
     }
 
@@ -294,13 +295,14 @@ class Tracer {
 };
 
 // Marks pixels whose 3×3 neighbourhood (clamped) holds another object, or for cut-off objects
-// another sign pattern of V·R.
-void markEdges(Result& result, const std::vector<std::uint64_t>& cutOffSigns) {
+// another sign pattern of V·R, and pixels where a device's visibility is uncertain.
+void markEdges(Result& result, const std::vector<std::uint64_t>& cutOffSigns,
+               const std::vector<std::uint8_t>& uncertain) {
     const int w = result.width, h = result.height;
     for (int y = 0; y < h; ++y) {
         for (int x = 0; x < w; ++x) {
             const std::size_t p = static_cast<std::size_t>(y) * w + x;
-            bool edge = false;
+            bool edge = uncertain[p] != 0;
             for (int ny = std::max(y - 1, 0); ny <= std::min(y + 1, h - 1) && !edge; ++ny) {
                 for (int nx = std::max(x - 1, 0); nx <= std::min(x + 1, w - 1); ++nx) {
                     const std::size_t q = static_cast<std::size_t>(ny) * w + nx;
@@ -353,6 +355,7 @@ Result render(const scene::Scene& scene, const Options& options) {
         throw Error(ExitCode::Internal, "reference: subTexelBits must be in 0..30");
     const int w = options.width, h = options.height;
     const Tracer tracer(scene, options);
+    const VisibilityMargin margin(scene, w, h);
     const scene::CameraFrame frame = scene::cameraFrame(scene.camera);
     const double t = std::tan(glm::radians(scene.camera.fovY) / 2);
     const double aspect = static_cast<double>(w) / h;
@@ -370,6 +373,7 @@ Result render(const scene::Scene& scene, const Options& options) {
         result.radianceHigh.resize(3 * pixels);
     }
     std::vector<std::uint64_t> cutOffSigns(pixels, 0);
+    std::vector<std::uint8_t> uncertain(pixels, 0);
 
     auto renderRow = [&](int y) {
         const double ndcY = 1 - 2 * (y + 0.5) / h;
@@ -384,6 +388,7 @@ Result render(const scene::Scene& scene, const Options& options) {
                 cutOffSigns[p] = tracer.cutOffSigns(hit);
             }
             result.hit[p] = hit.object;
+            uncertain[p] = margin.uncertain(x, y, hit.object);
             for (int c = 0; c < 3; ++c) {
                 result.radiance[3 * p + c] = shaded.radiance[c];
                 if (envelope) {
@@ -406,7 +411,7 @@ Result render(const scene::Scene& scene, const Options& options) {
             workers.emplace_back(worker);
         worker();
     }
-    markEdges(result, cutOffSigns);
+    markEdges(result, cutOffSigns, uncertain);
     return result;
 }
 

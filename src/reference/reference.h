@@ -32,9 +32,12 @@ struct Options {
 
 struct Result {
     int width = 0, height = 0;
-    std::vector<double> radiance;   // linear RGB, 3 per pixel, row 0 = top
-    std::vector<std::int32_t> hit;  // object index per pixel, −1 for background
-    std::vector<std::uint8_t> edge; // 1: next to an object edge (or Phong's cut-off, shininess < 1)
+    std::vector<double> radiance;  // linear RGB, 3 per pixel, row 0 = top
+    std::vector<std::int32_t> hit; // object index per pixel, −1 for background
+    // 1: next to an object edge — another object in the 3×3 neighbourhood, or a visibility
+    // boundary within VisibilityMargin's margin of the centre — or, with shininess < 1, next to
+    // Phong's cut-off.
+    std::vector<std::uint8_t> edge;
     // Per channel the least and greatest radiance over the sample positions within
     // uvSlackTexels of the exact one (a 3×3 pattern of offsets); equal to radiance where no
     // texture is hit. Empty when uvSlackTexels is 0.

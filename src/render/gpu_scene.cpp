@@ -3,6 +3,8 @@
 
 #include <cmath>
 
+#include "scene/polygon.h"
+
 namespace halfway::render {
 
 glm::dmat4 viewProjection(const scene::Camera& camera, int width, int height) {
@@ -29,20 +31,8 @@ glm::dmat4 viewProjection(const scene::Camera& camera, int width, int height) {
 
 namespace {
 
-using Polygon = std::vector<glm::dvec3>;
-
-// Sutherland–Hodgman: the part of a convex polygon where plane(p) ≥ 0; keeps the winding.
-template <typename Plane> Polygon clip(const Polygon& polygon, Plane plane) {
-    Polygon out;
-    for (std::size_t i = 0; i < polygon.size(); ++i) {
-        const glm::dvec3& a = polygon[i];
-        const glm::dvec3& b = polygon[(i + 1) % polygon.size()];
-        const double da = plane(a), db = plane(b);
-        if (da >= 0) out.push_back(a);
-        if ((da >= 0) != (db >= 0)) out.push_back(a + (b - a) * (da / (da - db)));
-    }
-    return out;
-}
+using scene::clipConvex;
+using scene::Polygon;
 
 // The quad's corners (camera-relative, counter-clockwise from the front) clipped in double to
 // the view frustum: the near and far planes pulled in by a hair, so that float rounding cannot
@@ -55,12 +45,12 @@ Polygon clipToFrustum(const Polygon& corners, const scene::Camera& camera, int w
     auto depth = [&](const glm::dvec3& p) { return glm::dot(p, axes.forward); };
     auto x = [&](const glm::dvec3& p) { return glm::dot(p, axes.right); };
     auto y = [&](const glm::dvec3& p) { return glm::dot(p, axes.up); };
-    Polygon p = clip(corners, [&](const glm::dvec3& v) { return depth(v) - near; });
-    p = clip(p, [&](const glm::dvec3& v) { return far - depth(v); });
-    p = clip(p, [&](const glm::dvec3& v) { return depth(v) * tx - x(v); });
-    p = clip(p, [&](const glm::dvec3& v) { return depth(v) * tx + x(v); });
-    p = clip(p, [&](const glm::dvec3& v) { return depth(v) * ty - y(v); });
-    p = clip(p, [&](const glm::dvec3& v) { return depth(v) * ty + y(v); });
+    Polygon p = clipConvex(corners, [&](const glm::dvec3& v) { return depth(v) - near; });
+    p = clipConvex(p, [&](const glm::dvec3& v) { return far - depth(v); });
+    p = clipConvex(p, [&](const glm::dvec3& v) { return depth(v) * tx - x(v); });
+    p = clipConvex(p, [&](const glm::dvec3& v) { return depth(v) * tx + x(v); });
+    p = clipConvex(p, [&](const glm::dvec3& v) { return depth(v) * ty - y(v); });
+    p = clipConvex(p, [&](const glm::dvec3& v) { return depth(v) * ty + y(v); });
     return p;
 }
 
@@ -100,10 +90,9 @@ GpuScene buildGpuScene(const scene::Scene& scene, int width, int height, double 
         // One-sided: seen from behind (n·(camera − P) ≤ 0, the same for every P of the plane).
         const bool facing = glm::dot(quad.normal, eye - quad.center) > 0.0;
         const glm::dvec3 c = quad.center - eye, t = quad.tangent, b = glm::cross(quad.normal, t);
-        const glm::dvec3 u = t * (quad.size.x / 2), v = b * (quad.size.y / 2);
-        const Polygon polygon = facing ? clipToFrustum({c - u - v, c + u - v, c + u + v, c - u + v},
-                                                       scene.camera, width, height)
-                                       : Polygon{};
+        const Polygon polygon =
+            facing ? clipToFrustum(scene::quadCorners(quad, eye), scene.camera, width, height)
+                   : Polygon{};
         // Strip order of a convex polygon: 0, 1, n−1, 2, n−2, … keeps every triangle's winding.
         const int n = int(polygon.size());
         for (int i = 0, lo = 1, hi = n - 1; i < n; ++i) {
