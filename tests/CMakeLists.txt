@@ -83,3 +83,27 @@ halfway_add_gtest(property_test SOURCES property_test.cpp LIBS halfway_device_fi
 halfway_add_gtest(mutation_test SOURCES mutation_test.cpp
   LIBS halfway_scene halfway_image nlohmann_json::nlohmann_json PkgConfig::STB)
 target_compile_definitions(mutation_test PRIVATE HALFWAY_TEST_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+
+# libFuzzer targets of the loaders, when clang++ is there (tools/setup installs it): a project
+# of their own (tests/fuzz: clang, ASan, UBSan), each run briefly here from the committed seeds.
+find_program(HALFWAY_CLANGXX NAMES clang++ clang++-14)
+option(HALFWAY_FUZZ "Build the libFuzzer targets when clang++ is found" ON)
+if(HALFWAY_FUZZ AND HALFWAY_CLANGXX)
+  include(ExternalProject)
+  set(HALFWAY_FUZZ_DIR ${CMAKE_BINARY_DIR}/fuzz)
+  ExternalProject_Add(halfway_fuzz
+    SOURCE_DIR ${CMAKE_CURRENT_SOURCE_DIR}/fuzz
+    BINARY_DIR ${HALFWAY_FUZZ_DIR}
+    CMAKE_ARGS -DCMAKE_CXX_COMPILER=${HALFWAY_CLANGXX} -DCMAKE_BUILD_TYPE=RelWithDebInfo
+    BUILD_ALWAYS ON
+    INSTALL_COMMAND ""
+    BUILD_BYPRODUCTS ${HALFWAY_FUZZ_DIR}/scene_fuzzer ${HALFWAY_FUZZ_DIR}/texture_fuzzer)
+  set(run_fuzzer ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/run_fuzzer.sh)
+  add_test(NAME fuzz_scene COMMAND ${run_fuzzer} ${HALFWAY_FUZZ_DIR}/scene_fuzzer 20000
+           ${HALFWAY_FUZZ_DIR}/artifacts/scene ${CMAKE_SOURCE_DIR}/scenes ${CMAKE_SOURCE_DIR}/scenes/hard)
+  add_test(NAME fuzz_texture COMMAND ${run_fuzzer} ${HALFWAY_FUZZ_DIR}/texture_fuzzer 1000
+           ${HALFWAY_FUZZ_DIR}/artifacts/texture ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/corpus/texture)
+  set_tests_properties(fuzz_scene fuzz_texture PROPERTIES TIMEOUT 300)
+else()
+  message(STATUS "halfway: no clang++, so no libFuzzer targets (tests/fuzz/README.md)")
+endif()

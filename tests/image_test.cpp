@@ -375,6 +375,21 @@ TEST_F(ImageFiles, HugePngIsRefusedFromItsHeader) {
     EXPECT_EQ(loadTexture(dir / "edge.png").width, 16384);
 }
 
+// stb would reserve a chunk's declared length before reading it: a lying IDAT length is
+// refused from the chunk list, naming the chunk.
+TEST_F(ImageFiles, PngChunkLongerThanTheFileIsRefused) {
+    Bytes png = makePng(4, 4, 8, 6, Bytes(4 * (1 + 16), 0));
+    const std::size_t idat = std::string(png.begin(), png.end()).find("IDAT");
+    ASSERT_NE(idat, std::string::npos);
+    for (int i = 0; i < 4; ++i)
+        png[idat - 4 + i] = std::uint8_t(0x7fffff00u >> (24 - 8 * i));
+    writeFile(dir / "lying.png", png);
+    std::string message;
+    EXPECT_EQ(errorCode([&] { loadTexture(dir / "lying.png"); }, &message), ExitCode::BadInput);
+    EXPECT_NE(message.find("lying.png"), std::string::npos) << message;
+    EXPECT_NE(message.find("IDAT claims 2147483392 bytes"), std::string::npos) << message;
+}
+
 TEST_F(ImageFiles, HugeExrIsRefusedFromItsHeader) {
     writeExr(dir / "t.exr", floatImage());
     Bytes exr = readFile(dir / "t.exr");

@@ -1,13 +1,17 @@
 // Deterministic mutations of valid scenes and textures (truncation, byte flips, type swaps,
 // extreme numbers, deep nesting, bad UTF-8, lying image headers): each must load or throw
-// halfway::Error(BadInput), quickly and within a 4 GiB address-space limit, and never crash.
+// halfway::Error(BadInput), quickly, within a 4 GiB address-space limit and without one huge
+// allocation, and never crash.
+#include <atomic>
 #include <chrono>
 #include <cstdint>
+#include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <functional>
 #include <iterator>
+#include <new>
 #include <string>
 #include <sys/resource.h>
 #include <unistd.h>
@@ -21,6 +25,23 @@
 #include "image/image.h"
 #include "scene/scene.h"
 
+// The largest single operator new request since the last reset. OpenEXR's C++ reader sizes
+// attributes and tables with new; such an allocation driven by a lying header shows here even
+// though, never touched, it would not show in resident memory.
+static std::atomic<std::size_t> largestNew{0};
+
+void* operator new(std::size_t size) {
+    for (std::size_t seen = largestNew;
+         size > seen && !largestNew.compare_exchange_weak(seen, size);) {
+    }
+    if (void* p = std::malloc(size ? size : 1)) return p;
+    throw std::bad_alloc();
+}
+void* operator new[](std::size_t size) {
+    return ::operator new(size);
+}
+// libstdc++'s operator delete frees with std::free, so it stays as it is.
+
 namespace halfway {
 namespace {
 
@@ -33,6 +54,8 @@ constexpr rlim_t kAddressSpaceLimit = rlim_t{4} << 30;
 // Peak resident memory after each case: the inputs are tiny, so anything near this is a
 // header-driven allocation that slipped through.
 constexpr long kMaxResidentKiB = 1l << 20;
+// The inputs decode to a few KiB; the largest legitimate request is the 1 MiB text case.
+constexpr std::size_t kMaxAllocation = std::size_t{64} << 20;
 
 // A huge allocation fails (std::bad_alloc, caught as a test failure) instead of swapping.
 const bool kLimited = [] {
@@ -45,6 +68,7 @@ const bool kLimited = [] {
 void expectLoadsOrRefuses(const std::string& label, const std::function<void()>& load) {
     ASSERT_TRUE(kLimited) << "setrlimit(RLIMIT_AS) failed";
     const auto start = std::chrono::steady_clock::now();
+    largestNew = 0;
     try {
         load();
     } catch (const Error& e) {
@@ -60,6 +84,7 @@ void expectLoadsOrRefuses(const std::string& label, const std::function<void()>&
     rusage usage{};
     getrusage(RUSAGE_SELF, &usage);
     EXPECT_LT(usage.ru_maxrss, kMaxResidentKiB) << label << ": peak resident KiB";
+    EXPECT_LT(largestNew.load(), kMaxAllocation) << label << ": largest allocation";
 }
 
 // Offsets to cut or flip at: every one of the first and last 64 bytes (headers, trailers) and
@@ -316,6 +341,15 @@ TEST_F(TextureMutation, Png) {
     // IHDR: width at byte 16, height at 20, big-endian (stb does not check the CRC).
     lyingSizes("PNG", original, 16, 4, true, kLyingValues);
     lyingSizes("PNG", original, 20, 4, true, kLyingValues);
+    // Every chunk's length field (stb reserves a chunk's declared length before reading it).
+    for (std::size_t at = 8; at + 12 <= original.size();) {
+        const std::uint32_t length = std::uint32_t(std::uint8_t(original[at])) << 24 |
+                                     std::uint32_t(std::uint8_t(original[at + 1])) << 16 |
+                                     std::uint32_t(std::uint8_t(original[at + 2])) << 8 |
+                                     std::uint8_t(original[at + 3]);
+        lyingSizes("PNG chunk " + original.substr(at + 4, 4), original, at, 4, true, kLyingValues);
+        at += 12 + length;
+    }
 }
 
 TEST_F(TextureMutation, Jpeg) {
@@ -332,6 +366,22 @@ TEST_F(TextureMutation, Jpeg) {
 TEST_F(TextureMutation, Exr) {
     const Bytes original = exr();
     mutateBytes("EXR", original);
+    // Every header attribute's size field lies, with its own type and with a type OpenEXR does
+    // not know (its value is then allocated at the declared size).
+    for (std::size_t at = 8; at < original.size() && original[at] != 0;) {
+        const std::string name = original.c_str() + at;
+        const std::size_t type = at + name.size() + 1;
+        const std::size_t size = type + std::strlen(original.c_str() + type) + 1;
+        ASSERT_LE(size + 4, original.size()) << name;
+        lyingSizes("EXR " + name, original, size, 4, false, kLyingValues);
+        Bytes unknownType = original;
+        unknownType[type] = 'X';
+        lyingSizes("EXR " + name + " of an unknown type", unknownType, size, 4, false,
+                   kLyingValues);
+        std::uint32_t length = 0;
+        std::memcpy(&length, original.data() + size, 4); // little-endian, as x86
+        at = size + 4 + length;
+    }
     // The box2i of dataWindow and displayWindow: xMin, yMin, xMax, yMax, little-endian int32
     // after the name, the type name and a 4-byte size.
     for (const char* attribute : {"dataWindow", "displayWindow"}) {

@@ -12,6 +12,7 @@
 #include <ImfOutputFile.h>
 #include <ImfStandardAttributes.h>
 #include <ImfStdIO.h>
+#include <openexr.h>
 #include <stb_image.h>
 #include <stb_image_write.h>
 
@@ -25,10 +26,12 @@
 #include <cstring>
 #include <exception>
 #include <fstream>
+#include <memory>
 #include <span>
 #include <string>
 #include <string_view>
 #include <system_error>
+#include <type_traits>
 
 namespace halfway::image {
 namespace {
@@ -78,9 +81,20 @@ Format detect(std::span<const std::uint8_t> bytes) {
     return Format::Unknown;
 }
 
+// A decoder's reason may quote bytes of the file: those outside printable ASCII are escaped,
+// so that the message stays one readable line.
 [[noreturn]] void throwInvalid(const fs::path& file, const char* reason) {
-    throwInput(name(file) +
-               ": not a valid PNG/JPEG/OpenEXR image: " + (reason ? reason : "unknown error"));
+    std::string text;
+    for (const char* c = reason ? reason : "unknown error"; *c; ++c) {
+        const auto byte = static_cast<unsigned char>(*c);
+        if (byte >= 0x20 && byte < 0x7f) {
+            text += *c;
+        } else {
+            constexpr char kHex[] = "0123456789abcdef";
+            text += {'\\', 'x', kHex[byte >> 4], kHex[byte & 15]};
+        }
+    }
+    throwInput(name(file) + ": not a valid PNG/JPEG/OpenEXR image: " + text);
 }
 [[noreturn]] void throwInvalid(const fs::path& file, const std::string& reason) {
     throwInvalid(file, reason.c_str());
@@ -96,7 +110,26 @@ void checkSize(const fs::path& file, std::int64_t width, std::int64_t height) {
 }
 
 // PNG or JPEG through stb_image, as 8-bit RGBA (16-bit PNGs are reduced to 8 bits by stb).
+// stb_image grows its buffer to each PNG chunk's declared length before reading the chunk, so
+// a lying length costs gigabytes. So the chunk list is walked first: every chunk must fit in
+// the file.
+void checkPngChunks(const fs::path& file, std::span<const std::uint8_t> bytes) {
+    std::size_t at = sizeof kPngMagic;
+    while (at < bytes.size()) {
+        if (bytes.size() - at < 12) throwInvalid(file, "truncated chunk");
+        const std::uint64_t length = std::uint64_t(bytes[at]) << 24 | bytes[at + 1] << 16 |
+                                     bytes[at + 2] << 8 | bytes[at + 3];
+        const std::string type(reinterpret_cast<const char*>(&bytes[at + 4]), 4);
+        if (length > bytes.size() - at - 12)
+            throwInvalid(file, "chunk " + type + " claims " + std::to_string(length) +
+                                   " bytes, past the end of the file");
+        at += 12 + std::size_t(length);
+        if (type == "IEND") return;
+    }
+}
+
 Image8 decodeStb(const fs::path& file, std::span<const std::uint8_t> bytes) {
+    if (detect(bytes) == Format::Png) checkPngChunks(file, bytes);
     const auto* data = reinterpret_cast<const stbi_uc*>(bytes.data());
     const int length = static_cast<int>(bytes.size()); // bounded by kMaxFileBytes
     int width = 0, height = 0, channels = 0;
@@ -144,7 +177,49 @@ class MemoryStream : public Imf::IStream {
     std::uint64_t position_ = 0;
 };
 
+// OpenEXR's C++ reader (3.1) allocates each header attribute at the size the file declares
+// before reading it, and parses a known type by its own layout whatever that size says, so a
+// few lying bytes cost gigabytes. Its C core checks both, and the image and tile sizes. So the
+// core reads the header first, strictly, and only a header it accepts reaches the C++ reader.
+void checkExrHeader(const fs::path& file, std::span<const std::uint8_t> bytes) {
+    struct Source {
+        std::span<const std::uint8_t> bytes;
+        std::string error; // the core's first message
+    } source{bytes, {}};
+    exr_context_initializer_t init = EXR_DEFAULT_CONTEXT_INITIALIZER;
+    init.user_data = &source;
+    init.read_fn = [](exr_const_context_t, void* user, void* buffer, std::uint64_t size,
+                      std::uint64_t offset, exr_stream_error_func_ptr_t) -> std::int64_t {
+        const auto& all = static_cast<const Source*>(user)->bytes;
+        if (offset >= all.size()) return 0;
+        const std::uint64_t count = std::min<std::uint64_t>(size, all.size() - offset);
+        std::memcpy(buffer, all.data() + offset, std::size_t(count));
+        return std::int64_t(count);
+    };
+    init.size_fn = [](exr_const_context_t, void* user) -> std::int64_t {
+        return std::int64_t(static_cast<const Source*>(user)->bytes.size());
+    };
+    init.error_handler_fn = [](exr_const_context_t context, exr_result_t, const char* message) {
+        void* user = nullptr;
+        if (exr_get_user_data(context, &user) != EXR_ERR_SUCCESS || !user || !message) return;
+        std::string& error = static_cast<Source*>(user)->error;
+        if (error.empty()) error = std::string(message).substr(0, std::string(message).find('\n'));
+    };
+    init.max_image_width = init.max_image_height = kMaxTextureSize;
+    init.max_tile_width = init.max_tile_height = kMaxTextureSize;
+    init.flags = EXR_CONTEXT_FLAG_STRICT_HEADER;
+    exr_context_t raw = nullptr;
+    const exr_result_t result = exr_start_read(&raw, file.c_str(), &init);
+    const std::unique_ptr<std::remove_pointer_t<exr_context_t>,
+                          decltype([](exr_context_t c) { exr_finish(&c); })>
+        context(raw);
+    if (result != EXR_ERR_SUCCESS)
+        throwInvalid(file,
+                     source.error.empty() ? exr_get_default_error_message(result) : source.error);
+}
+
 ImageF decodeExr(const fs::path& file, std::span<const std::uint8_t> bytes) {
+    checkExrHeader(file, bytes);
     try {
         MemoryStream stream(file, bytes);
         Imf::InputFile input(stream);

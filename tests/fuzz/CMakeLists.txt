@@ -28,7 +28,7 @@ target_include_directories(fuzz_scene PUBLIC ${HALFWAY_SRC})
 target_link_libraries(fuzz_scene PUBLIC glm::glm PRIVATE nlohmann_json::nlohmann_json)
 add_library(fuzz_image STATIC ${HALFWAY_SRC}/image/io.cpp ${HALFWAY_SRC}/image/procedural.cpp)
 target_include_directories(fuzz_image PUBLIC ${HALFWAY_SRC})
-target_link_libraries(fuzz_image PRIVATE PkgConfig::STB OpenEXR::OpenEXR)
+target_link_libraries(fuzz_image PRIVATE PkgConfig::STB OpenEXR::OpenEXR OpenEXR::OpenEXRCore)
 
 add_executable(scene_fuzzer scene_fuzzer.cpp)
 target_link_libraries(scene_fuzzer PRIVATE fuzz_scene)
