@@ -22,29 +22,32 @@ layout(set = HW_SET_TEXTURE, binding = HW_BINDING_TEXTURE) uniform sampler2D alb
 layout(location = 0) in vec3 inPosition;
 layout(location = 1) in vec2 inUv;
 layout(location = 2) flat in int inObject;
+layout(location = 3) in vec3 inLocal;
 
 layout(location = 0) out vec4 outDisplay; // what the display attachment stores (§4)
 layout(location = 1) out vec4 outLinear;  // float32 radiance, for --exr
 
 void main() {
-    GpuObject object = objects[inObject];
-    vec3 albedo = object.albedo.rgb;
+    // Members are read from the buffer where they are used: a copy of the whole GpuObject
+    // (1.5 KiB) into a local made lavapipe compile a 64-light variant 6× slower.
+    vec3 albedo = objects[inObject].albedo.rgb;
     if (kTexture != kTextureNone) {
         vec3 texel = texture(albedoTexture, inUv).rgb;
         if (kTexture == kTextureShaderDecode)
             texel = pow(texel, vec3(kShaderDecodeGamma));
         albedo *= texel;
     }
-    vec3 N = object.normal.xyz;
+    vec3 N = objects[inObject].normal.xyz;
     vec3 V = normalize(-inPosition);
-    vec3 specularColor = object.params.z > 0.5 ? albedo : object.specular.rgb;
+    vec4 specular = objects[inObject].specular; // rgb: colour, w: shininess
+    vec3 specularColor = objects[inObject].params.z > 0.5 ? albedo : specular.rgb;
 
-    vec3 radiance = object.albedo.w * albedo;
+    vec3 radiance = objects[inObject].albedo.w * albedo;
     for (int i = 0; i < kLightCount; ++i) {
-        radiance += lightRadiance(kModel, kAttenuation, N, V,
-                                  frame.lights[i].position.xyz - inPosition,
-                                  object.heights[i / 4][i % 4], frame.lights[i].color.rgb, albedo,
-                                  specularColor, object.specular.w, kExponent, frame.params.x, frame.params.z);
+        vec4 light = objects[inObject].lights[i]; // xyz: relative to the shading origin, w: height
+        radiance += lightRadiance(kModel, kAttenuation, N, V, light.xyz - inLocal, light.w,
+                                  frame.lightColors[i].rgb, albedo, specularColor, specular.w,
+                                  kExponent, frame.params.x, frame.params.z);
     }
 
     if (kWriteLinear)

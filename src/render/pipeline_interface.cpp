@@ -20,6 +20,7 @@ const std::vector<Located> kForwardVaryings = {
     {0, Scalar::Float, 3}, // camera-relative position
     {1, Scalar::Float, 2}, // uv
     {2, Scalar::Int, 1},   // object index (flat)
+    {3, Scalar::Float, 3}, // position relative to the object's shading origin
 };
 
 std::vector<std::uint32_t> range(std::uint32_t first, std::uint32_t last) {
