@@ -136,6 +136,14 @@ TEST_F(HardCaseTest, SharpHighlight) {
         checkBothModels(load("sharp_highlight.json"), "sharp", shininess, kOddWidth, kOddHeight);
 }
 
+// A 6 mm quad lit from 1–2 mm, seen from 5 units through a 0.08° lens: camera-relative float
+// positions there carry ~3e-7, which turn the light vector by ~2e-4 rad and, through Phong's
+// exponent 256, put the specular 2.3e-2 off at p99.9. Light vectors relative to the quad's own
+// centre (the per-object shading origin) keep it near 3e-4.
+TEST_F(HardCaseTest, TinyQuadLitFromMillimetresSeenFromAfar) {
+    checkBothModels(load("tiny_quad_near_light.json"), "tiny_quad", 256);
+}
+
 TEST_F(HardCaseTest, BrightAndDimLightsInEveryGammaMode) {
     const std::vector<std::pair<std::string, scene::OutputOptions>> modes = {
         {"off", {.gamma = GammaMode::Off}},

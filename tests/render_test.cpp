@@ -44,6 +44,22 @@ TEST_F(RenderTest, GammaCorrectionSeedMatchesReference) {
     check(seed("gamma_correction.json"), "gamma_correction");
 }
 
+// Far inside the contract's 2e-3: docs/accuracy.md gives 2.4e-6–2.7e-6 at p99.9 for the lecture
+// scenes at 640×360. A regression to ~3e-4 (the floor cut into thin triangles at the view's
+// sides) passed the contract's tolerance unnoticed; this bound catches it. (At 320×180 the
+// far floor is minified so far that the worst 0.1% sit between very different texels.)
+TEST_F(RenderTest, LectureScenesKeepTheirDocumentedPrecision) {
+    for (const char* file : {"advanced_lighting.json", "gamma_correction.json"}) {
+        const scene::Scene s = seed(file);
+        const auto output = scene::resolveOutput(s.output, {.gamma = scene::GammaMode::Srgb});
+        const Comparison c =
+            renderAndCompare(context(), s, output, 640, 360, std::string("precision_") + file);
+        EXPECT_TRUE(c.figures.within({})) << file << ": " << c.figures.json();
+        for (int channel = 0; channel < 3; ++channel)
+            EXPECT_LT(c.figures.relativeP999[channel], 2e-5) << file << " channel " << channel;
+    }
+}
+
 TEST_F(RenderTest, PhongConstantAlbedo) {
     auto json = baseScene();
     json["objects"][0]["material"]["specular"]["model"] = "phong";
