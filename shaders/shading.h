@@ -103,13 +103,38 @@ HW_FN real powSafe(real x, real e, int integerExponent) {
     return pow(x, e);
 }
 
-// The specular factor of one light. nl = N·L; L and V are unit vectors.
-HW_FN real specularFactor(int model, vec3 N, vec3 L, vec3 V, real nl, real shininess,
+// One light's direction as §3 forms it from toLight = light − P and the light's height over the
+// plane: L, N·L = h/d (≤ 1 where rounding makes d < h), d and 1/d. One reciprocal square root
+// serves all four: divisions dominate the light loop on a CPU rasterizer.
+struct LightGeometry {
+    vec3 L;
+    real nl;
+    real d;
+    real invD;
+};
+
+HW_FN LightGeometry lightGeometry(vec3 N, vec3 toLight, real height) {
+    LightGeometry g;
+    real d2 = dot(toLight, toLight);
+    bool apart = d2 > real(0); // d = 0 needs h = 0, which lights nothing; guard float underflow
+    g.invD = apart ? inversesqrt(d2) : real(0);
+    g.d = d2 * g.invD;
+    g.nl = apart ? min(height * g.invD, real(1)) : real(1);
+    g.L = apart ? toLight * g.invD : N;
+    return g;
+}
+
+// Phong's reflected light direction R = 2(N·L)N − L.
+HW_FN vec3 phongReflection(vec3 N, LightGeometry g) {
+    return real(2) * g.nl * N - g.L;
+}
+
+// The specular factor of one light. V is a unit vector.
+HW_FN real specularFactor(int model, vec3 N, LightGeometry g, vec3 V, real shininess,
                           int integerExponent) {
-    if (model == kSpecularPhong) {
-        vec3 R = real(2) * nl * N - L;
-        return powSafe(max(dot(V, R), real(0)), shininess, integerExponent);
-    }
+    vec3 L = g.L;
+    if (model == kSpecularPhong)
+        return powSafe(max(dot(V, phongReflection(N, g)), real(0)), shininess, integerExponent);
     // H = normalize(L + V). L = -V has no halfway vector; it only happens for lights behind
     // the surface, which never reach here, but a zero vector must not become NaN.
     vec3 h = L + V;
@@ -122,24 +147,18 @@ HW_FN real specularFactor(int model, vec3 N, vec3 L, vec3 V, real nl, real shini
 // One light's radiance at a surface point (contract §3). toLight = light − P and
 // height = n·(light − quad centre), the light's height over the quad's plane, so that N·L is
 // exact on the plane and a light in or under the plane lights nothing. invMinDistance is
-// 1/minDistance, computed once by the caller. One reciprocal square root serves L, N·L and
-// the fall-off: divisions dominate this loop on a CPU rasterizer.
+// 1/minDistance, computed once by the caller.
 HW_FN vec3 lightRadiance(int model, int attenuationMode, vec3 N, vec3 V, vec3 toLight, real height,
                          vec3 lightColor, vec3 albedo, vec3 specularColor, real shininess,
                          int integerExponent, real minDistance, real invMinDistance) {
     if (height <= real(0)) return vec3(0);
-    real d2 = dot(toLight, toLight);
-    bool apart = d2 > real(0); // d = 0 needs h = 0, returned above; guard float underflow
-    real invD = apart ? inversesqrt(d2) : real(0);
-    real d = d2 * invD;
-    real nl = apart ? min(height * invD, real(1)) : real(1); // h/d, ≤ 1 where rounding makes d < h
-    vec3 L = apart ? toLight * invD : N;
-    real invClamped = d >= minDistance ? invD : invMinDistance; // 1/max(d, minDistance)
+    LightGeometry g = lightGeometry(N, toLight, height);
+    real invClamped = g.d >= minDistance ? g.invD : invMinDistance; // 1/max(d, minDistance)
     real att = attenuationMode == kAttenuationInverse         ? invClamped
                : attenuationMode == kAttenuationInverseSquare ? invClamped * invClamped
                                                               : real(1);
-    real spec = specularFactor(model, N, L, V, nl, shininess, integerExponent);
-    return lightColor * att * (albedo * nl + specularColor * spec);
+    real spec = specularFactor(model, N, g, V, shininess, integerExponent);
+    return lightColor * att * (albedo * g.nl + specularColor * spec);
 }
 
 // A linear channel clamped to [0, 1] for display, NaN → 0, +Inf → 1.

@@ -161,13 +161,10 @@ struct Hit {
     double a = 0, b = 0;
 };
 
-// The sign of Phong's V·R as lightRadiance forms R; for the cut-off mask only.
+// The sign of Phong's V·R, R formed as lightRadiance forms it; for the cut-off mask only.
 bool reflectsTowardViewer(dvec3 n, dvec3 v, dvec3 toLight, double height) {
     if (height <= 0) return false;
-    const double d = glm::length(toLight);
-    const double nl = height / std::max(d, height);
-    const dvec3 l = d > 0 ? toLight / d : n;
-    return glm::dot(v, 2 * nl * n - l) > 0;
+    return glm::dot(v, shading::phongReflection(n, shading::lightGeometry(n, toLight, height))) > 0;
 }
 
 class Tracer {
