@@ -18,6 +18,7 @@
 #include "app/cli_options.h"
 #include "app/commands.h"
 #include "app/comparison.h"
+#include "app/frame_stats.h"
 #include "base/error.h"
 #include "image/image.h"
 #include "render/renderer.h"
@@ -55,29 +56,18 @@ struct Config {
     Size size;
 };
 
-struct Stats {
-    double median = 0, min = 0, max = 0;
-};
-
 struct Row {
     std::string scene;
     std::vector<std::string> sweeps;
     Config config;
     int lightCount = 0; // what was rendered
     int frames = 0;
-    Stats gpu, wall, scenePass;
-    std::optional<Stats> gammaPass;
+    FrameStats gpu, wall, scenePass;
+    std::optional<FrameStats> gammaPass;
     Size errorSize;
     reference::ErrorFigures figures;
     bool pareto = false;
 };
-
-Stats stats(std::vector<double> values) {
-    std::sort(values.begin(), values.end());
-    const std::size_t n = values.size();
-    const double median = n % 2 ? values[n / 2] : (values[n / 2 - 1] + values[n / 2]) / 2;
-    return {median, values.front(), values.back()};
-}
 
 std::vector<Size> parseSizes(const std::string& text) {
     std::vector<Size> sizes;
@@ -318,7 +308,7 @@ std::string csv(const std::vector<Row>& rows) {
                                            std::to_string(r.config.size.width),
                                            std::to_string(r.config.size.height),
                                            std::to_string(r.frames)};
-        for (const Stats& s : {r.gpu, r.wall, r.scenePass})
+        for (const FrameStats& s : {r.gpu, r.wall, r.scenePass})
             for (double v : {s.median, s.min, s.max})
                 fields.push_back(number(v));
         for (int i = 0; i < 3; ++i) // a frame without a gamma pass leaves its fields empty
@@ -362,7 +352,7 @@ std::string loadAverage() {
 
 struct Yardstick {
     Size size;
-    Stats copy, copyWall;
+    FrameStats copy, copyWall;
 };
 
 struct ReportInputs {
@@ -375,7 +365,7 @@ struct ReportInputs {
     bool plotted = false;
 };
 
-std::string msCell(const Stats& s) {
+std::string msCell(const FrameStats& s) {
     return number(s.median, "%.3f") + " [" + number(s.min, "%.3f") + "–" + number(s.max, "%.3f") +
            "]";
 }
@@ -567,10 +557,10 @@ int runBench(const BenchArgs& args) {
                     context, s,
                     {.width = c.size.width, .height = c.size.height, .output = c.output});
                 const render::FrameTimes times = renderer.render(frames).times;
-                row.gpu = stats(times.gpu);
-                row.wall = stats(times.wall);
-                row.scenePass = stats(times.scene);
-                if (!times.gamma.empty()) row.gammaPass = stats(times.gamma);
+                row.gpu = frameStats(times.gpu);
+                row.wall = frameStats(times.wall);
+                row.scenePass = frameStats(times.scene);
+                if (!times.gamma.empty()) row.gammaPass = frameStats(times.gamma);
             }
             row.errorSize = errorSize(c.size, errorPixels);
             const std::string key = configKey(c, false) + "|" + row.errorSize.text();
@@ -594,7 +584,7 @@ int runBench(const BenchArgs& args) {
     }
     for (const Size& size : sizes) {
         const CopyTimes copy = timeBenchCopy(context, std::uint32_t(size.pixels()), frames);
-        in.yardsticks.push_back({size, stats(copy.gpu), stats(copy.wall)});
+        in.yardsticks.push_back({size, frameStats(copy.gpu), frameStats(copy.wall)});
         std::fprintf(stderr, "halfway: bench yardstick copy %s: GPU %.3f ms, wall %.3f ms\n",
                      size.text().c_str(), in.yardsticks.back().copy.median,
                      in.yardsticks.back().copyWall.median);

@@ -8,6 +8,7 @@
 
 #include "app/cli_options.h"
 #include "app/commands.h"
+#include "app/frame_stats.h"
 #include "base/error.h"
 #include "image/image.h"
 #include "render/renderer.h"
@@ -24,10 +25,8 @@ struct RenderArgs {
 };
 
 nlohmann::json summary(std::vector<double> values) {
-    std::sort(values.begin(), values.end());
-    std::size_t n = values.size();
-    double median = n % 2 ? values[n / 2] : (values[n / 2 - 1] + values[n / 2]) / 2;
-    return {{"min", values.front()}, {"median", median}, {"max", values.back()}};
+    const FrameStats s = frameStats(std::move(values));
+    return {{"min", s.min}, {"median", s.median}, {"max", s.max}};
 }
 
 // An output path must be a file in an existing folder; checked before rendering so that a
