@@ -390,6 +390,33 @@ TEST_F(ImageFiles, PngChunkLongerThanTheFileIsRefused) {
     EXPECT_NE(message.find("IDAT claims 2147483392 bytes"), std::string::npos) << message;
 }
 
+// Within the per-side limit but far more pixels than the bytes could hold at the format's best
+// compression: refused before stb sizes its buffers for them (1 GiB for this PNG).
+TEST_F(ImageFiles, ImageClaimingMorePixelsThanItsBytesHoldIsRefused) {
+    writeFile(dir / "big.png", makePng(16384, 16384, 8, 6, Bytes(100, 0)));
+    std::string message;
+    EXPECT_EQ(errorCode([&] { loadTexture(dir / "big.png"); }, &message), ExitCode::BadInput);
+    EXPECT_NE(message.find("16384x16384 pixels cannot fit in"), std::string::npos) << message;
+
+    Bytes jpeg;
+    const Image8 small = noisyImage(16, 16);
+    const auto append = [](void* context, void* data, int size) {
+        auto* out = static_cast<Bytes*>(context);
+        out->insert(out->end(), static_cast<std::uint8_t*>(data),
+                    static_cast<std::uint8_t*>(data) + size);
+    };
+    ASSERT_TRUE(stbi_write_jpg_to_func(append, &jpeg, 16, 16, 4, small.rgba.data(), 90));
+    std::size_t sof = 0;
+    while (sof + 1 < jpeg.size() && !(jpeg[sof] == 0xff && jpeg[sof + 1] == 0xc0))
+        ++sof;
+    ASSERT_LT(sof + 9, jpeg.size());
+    for (std::size_t at : {sof + 5, sof + 7}) // height, width: big-endian 16 bits
+        jpeg[at] = 0x40, jpeg[at + 1] = 0x00;
+    writeFile(dir / "big.jpg", jpeg);
+    EXPECT_EQ(errorCode([&] { loadTexture(dir / "big.jpg"); }, &message), ExitCode::BadInput);
+    EXPECT_NE(message.find("16384x16384 pixels cannot fit in"), std::string::npos) << message;
+}
+
 TEST_F(ImageFiles, HugeExrIsRefusedFromItsHeader) {
     writeExr(dir / "t.exr", floatImage());
     Bytes exr = readFile(dir / "t.exr");

@@ -128,6 +128,28 @@ void checkPngChunks(const fs::path& file, std::span<const std::uint8_t> bytes) {
     }
 }
 
+// stb sizes its buffers from the header before it reads the data: a PNG's whole inflated image,
+// a JPEG's component planes. So a file too small to hold the image it claims, even at its
+// format's best compression, is refused first: deflate packs at most 1032 bytes into one, and
+// a JPEG spends at least one bit on each 8×8 block of its full-resolution component.
+void checkClaimedSize(const fs::path& file, std::span<const std::uint8_t> bytes, std::int64_t width,
+                      std::int64_t height) {
+    std::uint64_t least = 0;
+    if (detect(bytes) == Format::Png) {
+        // IHDR, which stb_image has checked comes first: bit depth at byte 24, colour type 25.
+        const std::uint64_t depth = bytes[24], colour = bytes[25];
+        const std::uint64_t samples = colour == 2 ? 3 : colour == 4 ? 2 : colour == 6 ? 4 : 1;
+        const std::uint64_t row = 1 + (std::uint64_t(width) * samples * depth + 7) / 8;
+        least = row * std::uint64_t(height) / 1032;
+    } else {
+        least = std::uint64_t((width + 7) / 8) * std::uint64_t((height + 7) / 8) / 8;
+    }
+    if (bytes.size() < least)
+        throwInvalid(file, std::to_string(width) + "x" + std::to_string(height) +
+                               " pixels cannot fit in " + std::to_string(bytes.size()) +
+                               " bytes (at least " + std::to_string(least) + ")");
+}
+
 Image8 decodeStb(const fs::path& file, std::span<const std::uint8_t> bytes) {
     if (detect(bytes) == Format::Png) checkPngChunks(file, bytes);
     const auto* data = reinterpret_cast<const stbi_uc*>(bytes.data());
@@ -137,6 +159,7 @@ Image8 decodeStb(const fs::path& file, std::span<const std::uint8_t> bytes) {
     if (!stbi_info_from_memory(data, length, &width, &height, &channels))
         throwInvalid(file, stbi_failure_reason());
     checkSize(file, width, height);
+    checkClaimedSize(file, bytes, width, height);
 
     int decodedWidth = 0, decodedHeight = 0;
     stbi_uc* pixels =
