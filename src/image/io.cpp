@@ -109,7 +109,6 @@ void checkSize(const fs::path& file, std::int64_t width, std::int64_t height) {
                    std::to_string(kMaxTextureSize) + " per side");
 }
 
-// PNG or JPEG through stb_image, as 8-bit RGBA (16-bit PNGs are reduced to 8 bits by stb).
 // stb_image grows its buffer to each PNG chunk's declared length before reading the chunk, so
 // a lying length costs gigabytes. So the chunk list is walked first: every chunk must fit in
 // the file.
@@ -150,6 +149,7 @@ void checkClaimedSize(const fs::path& file, std::span<const std::uint8_t> bytes,
                                " bytes (at least " + std::to_string(least) + ")");
 }
 
+// PNG or JPEG through stb_image, as 8-bit RGBA (16-bit PNGs are reduced to 8 bits by stb).
 Image8 decodeStb(const fs::path& file, std::span<const std::uint8_t> bytes) {
     if (detect(bytes) == Format::Png) checkPngChunks(file, bytes);
     const auto* data = reinterpret_cast<const stbi_uc*>(bytes.data());
