@@ -9,6 +9,7 @@
 
 #include "app/cli_options.h"
 #include "app/commands.h"
+#include "app/frame_stats.h"
 #include "app/window/controls.h"
 #include "app/window/surface.h"
 #include "base/error.h"
@@ -69,12 +70,6 @@ ShotFiles shotFiles(const std::filesystem::path& file, bool exr) {
     const bool wantsExr = exr || ext == ".exr";
     return {ext == ".exr" ? std::filesystem::path(base).concat(".png") : file,
             wantsExr ? std::filesystem::path(base).concat(".exr") : std::filesystem::path()};
-}
-
-double median(std::deque<double> values) {
-    if (values.empty()) return 0;
-    std::sort(values.begin(), values.end());
-    return values[values.size() / 2];
 }
 
 int runWindow(const WindowArgs& args) {
@@ -288,7 +283,9 @@ int runWindow(const WindowArgs& args) {
 
         frameMs.push_back(dt * 1e3);
         if (frameMs.size() > 60) frameMs.pop_front();
-        glfwSetWindowTitle(window.get(), controls.title(median(frameMs)).c_str());
+        glfwSetWindowTitle(
+            window.get(),
+            controls.title(frameStats({frameMs.begin(), frameMs.end()}).median).c_str());
         ++frame;
     }
     context.device.waitIdle();
