@@ -68,10 +68,7 @@ VisibilityMargin::VisibilityMargin(const scene::Scene& scene, int width, int hei
         if (!o.facing) continue;
         const scene::Polygon corners = scene::quadCorners(quad, camera.position);
         auto clipped = [&](double near, double far) {
-            auto depth = [&](const dvec3& p) { return glm::dot(p, frame_.forward); };
-            scene::Polygon p =
-                scene::clipConvex(corners, [&](const dvec3& v) { return depth(v) - near; });
-            return scene::clipConvex(p, [&](const dvec3& v) { return far - depth(v); });
+            return scene::clipToDepthRange(corners, frame_.forward, near, far);
         };
         const scene::Polygon outer =
             clipped(camera.near * (1 - kClipBand), camera.far * (1 + kClipBand));

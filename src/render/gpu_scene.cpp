@@ -49,8 +49,7 @@ Polygon clipToFrustum(const Polygon& corners, const scene::Camera& camera, int w
     auto depth = [&](const glm::dvec3& p) { return glm::dot(p, axes.forward); };
     auto x = [&](const glm::dvec3& p) { return glm::dot(p, axes.right); };
     auto y = [&](const glm::dvec3& p) { return glm::dot(p, axes.up); };
-    Polygon p = clipConvex(corners, [&](const glm::dvec3& v) { return depth(v) - near; });
-    p = clipConvex(p, [&](const glm::dvec3& v) { return far - depth(v); });
+    Polygon p = scene::clipToDepthRange(corners, axes.forward, near, far);
     p = clipConvex(p, [&](const glm::dvec3& v) { return depth(v) * tx - x(v); });
     p = clipConvex(p, [&](const glm::dvec3& v) { return depth(v) * tx + x(v); });
     p = clipConvex(p, [&](const glm::dvec3& v) { return depth(v) * ty - y(v); });

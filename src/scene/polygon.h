@@ -32,4 +32,12 @@ template <typename Plane> Polygon clipConvex(const Polygon& polygon, Plane plane
     return out;
 }
 
+// The part of a camera-relative polygon whose view depth (along `forward`) lies in [near, far].
+inline Polygon clipToDepthRange(const Polygon& polygon, const glm::dvec3& forward, double near,
+                                double far) {
+    const Polygon p =
+        clipConvex(polygon, [&](const glm::dvec3& v) { return glm::dot(v, forward) - near; });
+    return clipConvex(p, [&](const glm::dvec3& v) { return far - glm::dot(v, forward); });
+}
+
 } // namespace halfway::scene
