@@ -1,6 +1,8 @@
 #version 460
-// The forward pass's shading: contract §3 per pixel through shading.h, variants chosen by
-// specialization constants so each pipeline carries only the work its objects need.
+// The forward pass's shading: contract §3 per pixel through shading.h, in each quad's own frame
+// (N = (0, 0, 1)), variants chosen by specialization constants so each pipeline carries only
+// the work its objects need. Per-object data arrives as flat varyings: no buffer is read for
+// the first HW_VARYING_LIGHTS lights.
 #extension GL_GOOGLE_include_directive : require
 #include "gpu_layout.h"
 
@@ -12,6 +14,10 @@ layout(constant_id = HW_SPEC_TRANSFER) const int kTransfer = 0;
 layout(constant_id = HW_SPEC_TEXTURE) const int kTexture = 0;
 layout(constant_id = HW_SPEC_WRITE_LINEAR) const bool kWriteLinear = false;
 layout(constant_id = HW_SPEC_EXPONENT) const int kExponent = 0;
+layout(constant_id = HW_SPEC_SPECULAR_ALBEDO) const bool kSpecularAlbedo = false;
+layout(constant_id = HW_SPEC_MIN_DISTANCE2) const float kMinDistance2 = 1e-4;
+layout(constant_id = HW_SPEC_INV_MIN_DISTANCE) const float kInvMinDistance = 100.0;
+layout(constant_id = HW_SPEC_GAMMA_VALUE) const float kGammaValue = 2.2;
 
 layout(set = HW_SET_FRAME, binding = HW_BINDING_FRAME, std140) uniform Frame { GpuFrame frame; };
 layout(set = HW_SET_FRAME, binding = HW_BINDING_OBJECTS, std430) readonly buffer Objects {
@@ -19,44 +25,55 @@ layout(set = HW_SET_FRAME, binding = HW_BINDING_OBJECTS, std430) readonly buffer
 };
 layout(set = HW_SET_TEXTURE, binding = HW_BINDING_TEXTURE) uniform sampler2D albedoTexture;
 
-layout(location = 0) in vec3 inPosition;
-layout(location = 1) in vec2 inUv;
-layout(location = 2) flat in int inObject;
-layout(location = 3) in vec3 inLocal;
+layout(location = 0) in vec4 inPlane;
+layout(location = 1) flat in vec4 inAlbedo;
+layout(location = 2) flat in vec4 inSpecular;
+layout(location = 3) flat in vec4 inCamera;
+layout(location = 4) flat in vec4 inLights[HW_VARYING_LIGHT_VECS];
 
 layout(location = 0) out vec4 outDisplay; // what the display attachment stores (§4)
 layout(location = 1) out vec4 outLinear;  // float32 radiance, for --exr
 
+// Float f of the packed light data; constant after the light loop unrolls.
+float lightFloat(int f) {
+    return inLights[f / 4][f % 4];
+}
+
 void main() {
-    // Members are read from the buffer where they are used: a copy of the whole GpuObject
-    // (1.5 KiB) into a local made lavapipe compile a 64-light variant 6× slower.
-    vec3 albedo = objects[inObject].albedo.rgb;
+    vec3 albedo = inAlbedo.rgb;
     if (kTexture != kTextureNone) {
-        vec3 texel = texture(albedoTexture, inUv).rgb;
+        vec3 texel = texture(albedoTexture, inPlane.zw).rgb;
         if (kTexture == kTextureShaderDecode)
             texel = pow(texel, vec3(kShaderDecodeGamma));
         albedo *= texel;
     }
-    vec3 N = objects[inObject].normal.xyz;
-    vec3 V = normalize(-inPosition);
-    vec4 specular = objects[inObject].specular; // rgb: colour, w: shininess
-    vec3 specularColor = objects[inObject].params.z > 0.5 ? albedo : specular.rgb;
+    const vec3 N = vec3(0.0, 0.0, 1.0);
+    vec3 toCamera = vec3(inCamera.xy - inPlane.xy, inCamera.z);
+    vec3 V = toCamera * inversesqrt(dot(toCamera, toCamera));
+    vec3 specularColor = kSpecularAlbedo ? albedo : inSpecular.rgb;
 
-    vec3 radiance = objects[inObject].albedo.w * albedo;
-    for (int i = 0; i < kLightCount; ++i) {
-        vec4 light = objects[inObject].lights[i]; // xyz: relative to the shading origin, w: height
-        radiance += lightRadiance(kModel, kAttenuation, N, V, light.xyz - inLocal, light.w,
-                                  frame.lightColors[i].rgb, albedo, specularColor, specular.w,
-                                  kExponent, frame.params.x, frame.params.z);
+    vec3 radiance = inAlbedo.w * albedo;
+    for (int i = 0; i < min(kLightCount, HW_VARYING_LIGHTS); ++i) {
+        vec2 light = vec2(lightFloat(6 * i), lightFloat(6 * i + 1));
+        float height = lightFloat(6 * i + 2);
+        vec3 color = vec3(lightFloat(6 * i + 3), lightFloat(6 * i + 4), lightFloat(6 * i + 5));
+        radiance += lightRadiance(kModel, kAttenuation, N, V, vec3(light - inPlane.xy, height),
+                                  height, color, albedo, specularColor, inSpecular.w, kExponent,
+                                  kMinDistance2, kInvMinDistance);
+    }
+    for (int i = HW_VARYING_LIGHTS; i < kLightCount; ++i) {
+        vec3 light = objects[int(inCamera.w)].lights[i].xyz;
+        radiance += lightRadiance(kModel, kAttenuation, N, V, vec3(light.xy - inPlane.xy, light.z),
+                                  light.z, frame.lightColors[i].rgb, albedo, specularColor,
+                                  inSpecular.w, kExponent, kMinDistance2, kInvMinDistance);
     }
 
     if (kWriteLinear)
         outLinear = vec4(radiance, 1.0);
     vec3 display = radiance;
-    if (kEncode == kEncodeShader) {
-        float g = frame.params.y;
-        display = vec3(encodeTransfer(kTransfer, radiance.r, g), encodeTransfer(kTransfer, radiance.g, g),
-                       encodeTransfer(kTransfer, radiance.b, g));
-    }
+    if (kEncode == kEncodeShader)
+        display = vec3(encodeTransfer(kTransfer, radiance.r, kGammaValue),
+                       encodeTransfer(kTransfer, radiance.g, kGammaValue),
+                       encodeTransfer(kTransfer, radiance.b, kGammaValue));
     outDisplay = vec4(display, 1.0);
 }

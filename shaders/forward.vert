@@ -1,28 +1,36 @@
 #version 460
 // The forward pass's vertices: each quad's frustum-clipped corners from its GpuObject, no
-// vertex buffer.
+// vertex buffer. Everything per object reaches the fragment shader as flat varyings.
 #extension GL_GOOGLE_include_directive : require
 #include "gpu_layout.h"
+
+layout(constant_id = HW_SPEC_LIGHT_COUNT) const int kLightCount = 1;
 
 layout(set = HW_SET_FRAME, binding = HW_BINDING_FRAME, std140) uniform Frame { GpuFrame frame; };
 layout(set = HW_SET_FRAME, binding = HW_BINDING_OBJECTS, std430) readonly buffer Objects {
     GpuObject objects[];
 };
 
-layout(location = 0) out vec3 outPosition; // camera-relative
-layout(location = 1) out vec2 outUv;
-layout(location = 2) flat out int outObject;
-layout(location = 3) out vec3 outLocal; // relative to the object's shading origin
+layout(location = 0) out vec4 outPlane;          // xy: P in the quad's frame, zw: uv
+layout(location = 1) flat out vec4 outAlbedo;    // rgb, w: ambient
+layout(location = 2) flat out vec4 outSpecular;  // rgb, w: shininess
+layout(location = 3) flat out vec4 outCamera;    // xyz: camera in the quad's frame, w: object
+layout(location = 4) flat out vec4 outLights[HW_VARYING_LIGHT_VECS]; // six floats a light
 
 void main() {
     // The CPU clipped the quad to the frustum and ordered its corners as a triangle strip
     // (counter-clockwise seen from the front); gl_VertexIndex walks them.
-    // Members read where used: no copy of the whole GpuObject (see forward.frag).
-    vec3 position = objects[gl_InstanceIndex].polygon[gl_VertexIndex].xyz;
-    vec4 uvPair = objects[gl_InstanceIndex].polygonUv[gl_VertexIndex / 2];
-    outPosition = position;
-    outLocal = objects[gl_InstanceIndex].polygonLocal[gl_VertexIndex].xyz;
-    outUv = (gl_VertexIndex % 2) == 0 ? uvPair.xy : uvPair.zw;
-    outObject = gl_InstanceIndex;
-    gl_Position = frame.viewProjection * vec4(position, 1.0);
+    const int k = gl_InstanceIndex;
+    outPlane = objects[k].polygonPlane[gl_VertexIndex];
+    outAlbedo = objects[k].albedo;
+    outSpecular = objects[k].specular;
+    outCamera = vec4(objects[k].camera.xyz, float(k));
+    for (int i = 0; i < min(kLightCount, HW_VARYING_LIGHTS); ++i) {
+        vec3 light = objects[k].lights[i].xyz;
+        vec3 color = frame.lightColors[i].rgb;
+        float data[6] = float[6](light.x, light.y, light.z, color.r, color.g, color.b);
+        for (int c = 0; c < 6; ++c)
+            outLights[(6 * i + c) / 4][(6 * i + c) % 4] = data[c];
+    }
+    gl_Position = frame.viewProjection * vec4(objects[k].polygon[gl_VertexIndex].xyz, 1.0);
 }

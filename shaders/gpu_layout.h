@@ -9,47 +9,64 @@
 #include <glm/glm.hpp>
 namespace halfway::gpu {
 using vec4 = glm::vec4;
+using ivec4 = glm::ivec4;
 using mat4 = glm::mat4;
 #endif
 
-// Positions are relative to the camera or to the object (computed in double on the CPU), so a
-// scene far from the origin keeps float precision.
-
-// Uniform block, one per frame.
+// Per frame, read by the vertex shader (and by the fragment shader only for lights past
+// HW_VARYING_LIGHTS). Computed in double on the CPU, rewritten whenever the camera moves.
 struct GpuFrame {
     mat4 viewProjection; // camera-relative world → clip (Vulkan depth 0..1, y down)
-    vec4 background;     // rgb linear
-    vec4 params;         // x: min_light_distance, y: gamma_value (power transfer), z: 1/x
     vec4 lightColors[HW_MAX_LIGHTS]; // rgb linear
 };
 
-// Storage buffer entry, one per quad; the draw's firstInstance indexes it.
+// One per quad, per frame; the draw's firstInstance indexes it. The vertex shader hands the
+// fragment shader everything as varyings: a fragment shader's buffer loads are per-lane loops
+// on a CPU rasterizer, its varyings are not (docs/performance.md).
+//
+// Shading happens in the quad's own frame: x along its tangent, y along n × t, z along n, so
+// N = (0, 0, 1). The frame's origin lies in the plane, at the quad's centre or at the foot of
+// the camera, whichever its visible part lies closer to: a vector light − P is then formed from
+// two small floats, not two large ones (a tiny quad lit from 1e-3 and seen from 0.4 keeps 400×
+// more precision), and P's height is exactly 0.
 struct GpuObject {
-    vec4 center;   // xyz camera-relative
-    vec4 axisU;    // xyz: tangent · size.x / 2
-    vec4 axisV;    // xyz: (n × t) · size.y / 2
-    vec4 normal;   // xyz: unit n
     vec4 albedo;   // rgb: albedo, w: ambient
-    vec4 specular; // rgb: specular colour (or albedo when w of params is 1), w: shininess
-    vec4 params;   // xy: uv_repeat, z: 1 when the specular is tinted by the albedo
-    // Light i: xyz its position relative to the object's shading origin, w its height over
-    // the plane. The origin is the camera or the quad's centre, whichever its visible part lies
-    // closer to: a light vector light − P is then formed from two small floats, not two large
-    // ones (a tiny quad lit from 1e-3 and seen from 0.4 keeps 400× more precision).
-    vec4 lights[HW_MAX_LIGHTS];
+    vec4 specular; // rgb: specular colour, w: shininess
+    vec4 camera;   // xyz: the camera in the quad's frame (z its height, > 0), w: unused
+    vec4 lights[HW_MAX_LIGHTS]; // xy: light i in the quad's frame, z: its height over the plane
     // The quad clipped to the view frustum in double on the CPU (a huge quad seen from a tiny
     // near distance would otherwise reach the rasterizer's clipper in float and lose pixels):
-    // up to HW_MAX_POLYGON vertices in triangle-strip order, camera-relative (xyz) and relative
-    // to the shading origin (xyz), and their texture coordinates, two a vec4.
+    // up to HW_MAX_POLYGON vertices in triangle-strip order, camera-relative (xyz), and in the
+    // quad's frame (xy) with their texture coordinates (zw).
     vec4 polygon[HW_MAX_POLYGON];
-    vec4 polygonLocal[HW_MAX_POLYGON];
-    vec4 polygonUv[HW_MAX_POLYGON / 2];
+    vec4 polygonPlane[HW_MAX_POLYGON];
+};
+
+// The uber baseline (`--shader uber`, uber.vert/uber.frag): one module for every setting, the
+// way LearnOpenGL writes it. Its frame block holds the switches and the lights (camera-relative
+// positions) as runtime values; each draw pushes its object's material.
+struct GpuUberFrame {
+    mat4 viewProjection;
+    vec4 lightPositions[HW_MAX_LIGHTS]; // xyz camera-relative
+    vec4 lightColors[HW_MAX_LIGHTS];    // rgb linear
+    ivec4 switches; // x: attenuation, y: encode, z: transfer, w: light count (kAttenuation* ...)
+    vec4 params;    // x: min_light_distance², y: 1/min_light_distance, z: gamma value
+};
+
+// Push constants of one uber draw.
+struct GpuUberObject {
+    vec4 normal;   // xyz: unit n, w: n·centre (camera-relative)
+    vec4 albedo;   // rgb, w: ambient
+    vec4 specular; // rgb, w: shininess
+    ivec4 modes;   // x: specular model, y: texture mode, z: 1 when the specular colour is the albedo
 };
 
 #ifdef __cplusplus
-static_assert(sizeof(GpuFrame) == 64 + 16 + 16 + 16 * HW_MAX_LIGHTS);
-static_assert(sizeof(GpuObject) ==
-              7 * 16 + 16 * HW_MAX_LIGHTS + 2 * 16 * HW_MAX_POLYGON + 8 * HW_MAX_POLYGON);
+static_assert(sizeof(GpuUberFrame) == 64 + 32 * HW_MAX_LIGHTS + 32);
+static_assert(sizeof(GpuUberObject) == 64);
+static_assert(sizeof(GpuFrame) == 64 + 16 * HW_MAX_LIGHTS);
+static_assert(sizeof(GpuObject) == 3 * 16 + 16 * HW_MAX_LIGHTS + 2 * 16 * HW_MAX_POLYGON);
+static_assert(HW_VARYING_LIGHT_VECS * 4 >= HW_VARYING_LIGHTS * 6);
 } // namespace halfway::gpu
 #endif
 

@@ -34,6 +34,10 @@ using glm::sqrt;
 #define HW_SPEC_TEXTURE 5        // kTexture*: where the albedo comes from
 #define HW_SPEC_WRITE_LINEAR 6   // bool: also write float32 radiance to location 1 (for --exr)
 #define HW_SPEC_EXPONENT 7       // 0: pow(x, shininess); n > 0: shininess is the integer n, x^n by squaring
+#define HW_SPEC_SPECULAR_ALBEDO 8 // bool: the specular colour is the albedo ("albedo" in the scene)
+#define HW_SPEC_MIN_DISTANCE2 9   // float: min_light_distance²
+#define HW_SPEC_INV_MIN_DISTANCE 10 // float: 1 / min_light_distance
+#define HW_SPEC_GAMMA_VALUE 11    // float: the power transfer's G
 
 // gamma.comp's constants
 #define HW_SPEC_GAMMA_TRANSFER 0  // kTransfer*
@@ -53,6 +57,13 @@ using glm::sqrt;
 #define HW_MAX_LIGHTS 64
 #define HW_MAX_OBJECTS 256
 #define HW_MAX_POLYGON 10 // a quad clipped by the six frustum planes: at most 4 + 6 corners
+// Lights 0 .. HW_VARYING_LIGHTS−1 reach the fragment shader as flat varyings, six floats each
+// (x, y, height in the quad's frame; colour), packed into HW_VARYING_LIGHT_VECS vec4s: together
+// with the four other varyings and gl_Position that fills the 128 components a device must
+// offer. Further lights
+// are read from the object buffer (slower: see docs/performance.md).
+#define HW_VARYING_LIGHTS 17
+#define HW_VARYING_LIGHT_VECS 26
 
 HW_CONST int kSpecularPhong = 0;
 HW_CONST int kSpecularBlinnPhong = 1;
@@ -103,61 +114,72 @@ HW_FN real powSafe(real x, real e, int integerExponent) {
     return pow(x, e);
 }
 
-// One light's direction as §3 forms it from toLight = light − P and the light's height over the
-// plane: L, N·L = h/d (≤ 1 where rounding makes d < h), d and 1/d. One reciprocal square root
-// serves all four: divisions dominate the light loop on a CPU rasterizer.
+// x^(e/2) for x = c² >= 0, that is c^e without forming c = sqrt(x): Blinn-Phong's N·H is a
+// ratio whose square needs no square root. integerExponent > 0 says e is that integer; an even
+// one is (c²)^(e/2) by squaring, an odd one takes the one square root.
+HW_FN real powHalf(real x, real e, int integerExponent) {
+    if (integerExponent > 0) {
+        real even = powInteger(x, integerExponent / 2);
+        return (integerExponent % 2) == 0 ? even : even * sqrt(x);
+    }
+    if (e == real(0)) return real(1);
+    if (x <= real(0)) return real(0);
+    return pow(x, e * real(0.5));
+}
+
+// One light's distance terms as §3 forms them from toLight = light − P and the light's height
+// over the plane: d², 1/d and N·L = h/d (≤ 1 where rounding makes d < h). One square root and
+// one division serve all three. d² is kept from 0 (and from the fragment shader's flushed
+// denormals) so that a light at P gives finite numbers; it lights nothing (h = 0 there).
 struct LightGeometry {
-    vec3 L;
-    real nl;
-    real d;
+    real d2;
     real invD;
+    real nl;
 };
 
-HW_FN LightGeometry lightGeometry(vec3 N, vec3 toLight, real height) {
+HW_FN LightGeometry lightGeometry(vec3 toLight, real height) {
     LightGeometry g;
-    real d2 = dot(toLight, toLight);
-    bool apart = d2 > real(0); // d = 0 needs h = 0, which lights nothing; guard float underflow
-    g.invD = apart ? inversesqrt(d2) : real(0);
-    g.d = d2 * g.invD;
-    g.nl = apart ? min(height * g.invD, real(1)) : real(1);
-    g.L = apart ? toLight * g.invD : N;
+    g.d2 = max(dot(toLight, toLight), real(1e-30));
+    g.invD = real(1) / sqrt(g.d2);
+    g.nl = min(height * g.invD, real(1));
     return g;
 }
 
-// Phong's reflected light direction R = 2(N·L)N − L.
-HW_FN vec3 phongReflection(vec3 N, LightGeometry g) {
-    return real(2) * g.nl * N - g.L;
+// Phong's V·R with R = 2(N·L)N − L, as 2(N·L)(N·V) − L·V: no reflected vector is formed.
+HW_FN real phongCosine(vec3 N, vec3 V, vec3 toLight, LightGeometry g) {
+    return real(2) * g.nl * dot(N, V) - g.invD * dot(toLight, V);
 }
 
 // The specular factor of one light. V is a unit vector.
-HW_FN real specularFactor(int model, vec3 N, LightGeometry g, vec3 V, real shininess,
-                          int integerExponent) {
-    vec3 L = g.L;
+HW_FN real specularFactor(int model, vec3 N, vec3 V, vec3 toLight, LightGeometry g,
+                          real shininess, int integerExponent) {
     if (model == kSpecularPhong)
-        return powSafe(max(dot(V, phongReflection(N, g)), real(0)), shininess, integerExponent);
-    // H = normalize(L + V). L = -V has no halfway vector; it only happens for lights behind
-    // the surface, which never reach here, but a zero vector must not become NaN.
-    vec3 h = L + V;
+        return powSafe(max(phongCosine(N, V, toLight, g), real(0)), shininess, integerExponent);
+    // N·H = N·(L + V) / |L + V|, raised to the exponent as (N·H)² = (N·(L + V))² / |L + V|².
+    // L = −V has no halfway vector; it only happens for lights behind the surface, which never
+    // reach here, but a zero vector must not become NaN.
+    vec3 h = toLight * g.invD + V;
     real len2 = dot(h, h);
-    if (len2 <= real(1e-12)) return real(0);
-    vec3 H = h * inversesqrt(len2);
-    return powSafe(max(dot(N, H), real(0)), shininess, integerExponent);
+    real c = dot(N, h);
+    if (len2 <= real(1e-12) || c <= real(0)) return real(0);
+    return powHalf(c * c / len2, shininess, integerExponent);
 }
 
 // One light's radiance at a surface point (contract §3). toLight = light − P and
 // height = n·(light − quad centre), the light's height over the quad's plane, so that N·L is
-// exact on the plane and a light in or under the plane lights nothing. invMinDistance is
-// 1/minDistance, computed once by the caller.
+// exact on the plane and a light in or under the plane lights nothing. The shaders light in
+// each quad's own frame, where N = (0, 0, 1) and the dot products with N fold to one component.
+// minDistance2 is min_light_distance², invMinDistance its reciprocal, both from the caller.
 HW_FN vec3 lightRadiance(int model, int attenuationMode, vec3 N, vec3 V, vec3 toLight, real height,
                          vec3 lightColor, vec3 albedo, vec3 specularColor, real shininess,
-                         int integerExponent, real minDistance, real invMinDistance) {
+                         int integerExponent, real minDistance2, real invMinDistance) {
     if (height <= real(0)) return vec3(0);
-    LightGeometry g = lightGeometry(N, toLight, height);
-    real invClamped = g.d >= minDistance ? g.invD : invMinDistance; // 1/max(d, minDistance)
+    LightGeometry g = lightGeometry(toLight, height);
+    real invClamped = g.d2 >= minDistance2 ? g.invD : invMinDistance; // 1/max(d, minDistance)
     real att = attenuationMode == kAttenuationInverse         ? invClamped
                : attenuationMode == kAttenuationInverseSquare ? invClamped * invClamped
                                                               : real(1);
-    real spec = specularFactor(model, N, g, V, shininess, integerExponent);
+    real spec = specularFactor(model, N, V, toLight, g, shininess, integerExponent);
     return lightColor * att * (albedo * g.nl + specularColor * spec);
 }
 

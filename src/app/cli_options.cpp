@@ -26,6 +26,9 @@ void addRenderOptions(CLI::App& command, RenderOptions& o) {
         "sRGB texture decode: hardware|shader|none [hardware; none with --gamma off]");
     command.add_option("--intermediate", o.intermediate,
                        "Linear image the compute encoding reads: rgba16f|rgba32f|rgba8 [rgba16f]");
+    command.add_option("--shader", o.shader,
+                       "Fragment shading: specialized (a pipeline per variant) or uber (one "
+                       "runtime-switched module, the baseline) [specialized]");
     command.add_option("--device", o.device,
                        "Use the first Vulkan device whose name contains NAME");
     command.add_flag("--verbose", o.verbose,
@@ -62,7 +65,7 @@ Prepared prepare(const std::string& sceneFile, const RenderOptions& o) {
             parseChoice("--gamma", o.gamma, scene::parseGammaMode, "off, srgb, shader, compute");
     if (!o.transfer.empty())
         cli.transfer = parseChoice("--transfer", o.transfer, scene::parseTransfer,
-                                  "srgb, power, srgb-sqrt, srgb-poly");
+                                   "srgb, power, srgb-sqrt, srgb-poly");
     if (!o.textureDecode.empty())
         cli.textureDecode = parseChoice("--texture-decode", o.textureDecode,
                                         scene::parseTextureDecode, "hardware, shader, none");
@@ -70,6 +73,8 @@ Prepared prepare(const std::string& sceneFile, const RenderOptions& o) {
         cli.intermediate = parseChoice("--intermediate", o.intermediate, scene::parseIntermediate,
                                        "rgba16f, rgba32f, rgba8");
     cli.gammaValue = o.gammaValue;
+    if (!o.shader.empty() && o.shader != "specialized" && o.shader != "uber")
+        throwInput("--shader: unknown value \"" + o.shader + "\" (expected specialized, uber)");
     std::optional<scene::SpecularModel> specular;
     if (!o.specular.empty())
         specular =
@@ -88,6 +93,7 @@ Prepared prepare(const std::string& sceneFile, const RenderOptions& o) {
     p.output = scene::resolveOutput(p.scene.output, cli);
     p.width = o.width.value_or(1280);
     p.height = o.height.value_or(720);
+    p.uber = o.shader == "uber";
     return p;
 }
 

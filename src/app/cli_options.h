@@ -14,7 +14,7 @@ namespace halfway::app {
 
 struct RenderOptions {
     std::optional<int> width, height;
-    std::string specular, attenuation, gamma, transfer, textureDecode, intermediate;
+    std::string specular, attenuation, gamma, transfer, textureDecode, intermediate, shader;
     std::optional<double> shininess, gammaValue;
     std::string device;
     bool verbose = false;
@@ -27,6 +27,7 @@ struct Prepared {
     scene::Scene scene;
     scene::ResolvedOutput output;
     int width = 1280, height = 720;
+    bool uber = false; // --shader uber
 };
 Prepared prepare(const std::string& sceneFile, const RenderOptions& options);
 

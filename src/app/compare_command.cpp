@@ -80,7 +80,7 @@ int runCompare(const CompareArgs& args) {
     Prepared prepared = prepare(args.scene, args.options);
     vk::Context context = openDevice(args.options, prepared);
     Comparison c = compareWithReference(context, prepared.scene, prepared.output, prepared.width,
-                                        prepared.height, args.tolerances);
+                                        prepared.height, args.tolerances, prepared.uber);
     const bool within = c.figures.within(args.tolerances);
     print(c, args, prepared, within);
     if (!args.report.empty())

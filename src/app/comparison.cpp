@@ -21,7 +21,7 @@ bool decodesSrgbTextures(const scene::Scene& scene, const scene::ResolvedOutput&
 
 Comparison compareWithReference(const vk::Context& context, scene::Scene scene,
                                 const scene::ResolvedOutput& output, int width, int height,
-                                const reference::Tolerances& tolerances) {
+                                const reference::Tolerances& tolerances, bool uber) {
     for (auto& object : scene.objects)
         if (object.material.texture) object.material.texture->mipmaps = false;
 
@@ -31,7 +31,8 @@ Comparison compareWithReference(const vk::Context& context, scene::Scene scene,
                                .height = height,
                                .output = output,
                                .readDisplay = true,
-                               .readLinear = true});
+                               .readLinear = true,
+                               .uber = uber});
     result.device = renderer.render(1);
 
     const int subTexelBits = int(context.properties.limits.subTexelPrecisionBits);

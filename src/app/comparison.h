@@ -29,6 +29,6 @@ struct Comparison {
 // filtering slack of the device's subTexelPrecisionBits.
 Comparison compareWithReference(const vk::Context& context, scene::Scene scene,
                                 const scene::ResolvedOutput& output, int width, int height,
-                                const reference::Tolerances& tolerances);
+                                const reference::Tolerances& tolerances, bool uber = false);
 
 } // namespace halfway::app

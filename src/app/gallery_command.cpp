@@ -90,7 +90,8 @@ render::RenderOutput renderTile(const Gallery& g, const Prepared& p, bool readLi
                                     .height = p.height,
                                     .output = p.output,
                                     .readDisplay = true,
-                                    .readLinear = readLinear};
+                                    .readLinear = readLinear,
+                                    .uber = p.uber};
     return render::Renderer(g.context, p.scene, settings).render(0);
 }
 

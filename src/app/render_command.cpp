@@ -59,7 +59,8 @@ int runRender(const RenderArgs& args) {
                                     .height = prepared.height,
                                     .output = prepared.output,
                                     .readDisplay = !args.png.empty(),
-                                    .readLinear = !args.exr.empty()};
+                                    .readLinear = !args.exr.empty(),
+                                    .uber = prepared.uber};
     render::Renderer renderer(context, prepared.scene, settings);
     if (args.options.verbose)
         for (const auto& line : renderer.describe())

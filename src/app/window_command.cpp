@@ -194,6 +194,7 @@ int runWindow(const WindowArgs& args) {
                                                     .height = int(swapchain.extent.height),
                                                     .output = controls.output(),
                                                     .readLinear = wantLinear,
+                                                    .uber = controls.uber(),
                                                     .targetFormat = swapchain.format});
             rendererLinear = wantLinear;
         }

@@ -161,10 +161,10 @@ struct Hit {
     double a = 0, b = 0;
 };
 
-// The sign of Phong's V·R, R formed as lightRadiance forms it; for the cut-off mask only.
+// The sign of Phong's V·R, formed as lightRadiance forms it; for the cut-off mask only.
 bool reflectsTowardViewer(dvec3 n, dvec3 v, dvec3 toLight, double height) {
     if (height <= 0) return false;
-    return glm::dot(v, shading::phongReflection(n, shading::lightGeometry(n, toLight, height))) > 0;
+    return shading::phongCosine(n, v, toLight, shading::lightGeometry(toLight, height)) > 0;
 }
 
 class Tracer {
@@ -267,7 +267,7 @@ class Tracer {
             radiance += shading::lightRadiance(
                 model, attenuation, o.normal, v, lights_[i].position - hit.point, o.lightHeights[i],
                 lights_[i].color, albedo, specularColor, specular.shininess, /*integerExponent=*/0,
-                scene_.minLightDistance, 1.0 / scene_.minLightDistance);
+                scene_.minLightDistance * scene_.minLightDistance, 1.0 / scene_.minLightDistance);
         return radiance;
     }
 

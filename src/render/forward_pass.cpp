@@ -8,6 +8,7 @@
 
 #include "render/pipeline_interface.h"
 #include "shading.h"
+#include "vk/commands.h"
 #include "vk/shader_module.h"
 
 namespace halfway::render {
@@ -22,6 +23,30 @@ vk::Buffer uploadBuffer(const vk::Context& context, const T* data, std::size_t c
     return buffer;
 }
 
+template <typename T>
+vk::Buffer uploadValue(const vk::Context& context, const T& value, ::vk::BufferUsageFlags usage) {
+    return uploadBuffer(context, &value, 1, usage);
+}
+
+// A 1×1 white RGBA8 texture, ready to sample.
+vk::Image blankTexture(const vk::Context& context) {
+    vk::Image image = vk::createImage(context, {.format = ::vk::Format::eR8G8B8A8Unorm,
+                                                .extent = {1, 1},
+                                                .usage = ::vk::ImageUsageFlagBits::eSampled |
+                                                         ::vk::ImageUsageFlagBits::eTransferDst});
+    vk::submitAndWait(context, [&](const ::vk::raii::CommandBuffer& cmd) {
+        vk::imageBarrier(cmd, *image.image, vk::ImageState::Undefined, vk::ImageState::TransferDst);
+        cmd.clearColorImage(
+            *image.image, ::vk::ImageLayout::eTransferDstOptimal,
+            ::vk::ClearColorValue(std::array<float, 4>{1, 1, 1, 1}),
+            ::vk::ImageSubresourceRange{
+                .aspectMask = ::vk::ImageAspectFlagBits::eColor, .levelCount = 1, .layerCount = 1});
+        vk::imageBarrier(cmd, *image.image, vk::ImageState::TransferDst,
+                         vk::ImageState::FragmentSampled);
+    });
+    return image;
+}
+
 // Map entries from offsetof, so the struct and the shader's constant_ids cannot disagree silently.
 constexpr ::vk::SpecializationMapEntry kVariantEntries[] = {
     {HW_SPEC_SPECULAR_MODEL, offsetof(ForwardVariant, specularModel), sizeof(std::int32_t)},
@@ -32,6 +57,10 @@ constexpr ::vk::SpecializationMapEntry kVariantEntries[] = {
     {HW_SPEC_TEXTURE, offsetof(ForwardVariant, texture), sizeof(std::int32_t)},
     {HW_SPEC_WRITE_LINEAR, offsetof(ForwardVariant, writeLinear), sizeof(VkBool32)},
     {HW_SPEC_EXPONENT, offsetof(ForwardVariant, exponent), sizeof(std::int32_t)},
+    {HW_SPEC_SPECULAR_ALBEDO, offsetof(ForwardVariant, specularAlbedo), sizeof(VkBool32)},
+    {HW_SPEC_MIN_DISTANCE2, offsetof(ForwardVariant, minDistance2), sizeof(float)},
+    {HW_SPEC_INV_MIN_DISTANCE, offsetof(ForwardVariant, invMinDistance), sizeof(float)},
+    {HW_SPEC_GAMMA_VALUE, offsetof(ForwardVariant, gammaValue), sizeof(float)},
 };
 
 const char* modelName(int model) {
@@ -46,6 +75,36 @@ const char* textureName(int mode) {
     default:
         return "constant";
     }
+}
+
+// The uber baseline's frame block: the lights camera-relative, the switches as values.
+gpu::GpuUberFrame uberFrame(const scene::Scene& scene, const GpuScene& gpuScene,
+                            const ForwardOptions& options) {
+    gpu::GpuUberFrame frame{};
+    frame.viewProjection = gpuScene.frame.viewProjection;
+    for (std::size_t i = 0; i < scene.lights.size(); ++i) {
+        frame.lightPositions[i] =
+            glm::vec4(glm::dvec4(scene.lights[i].position - scene.camera.position, 1.0));
+        frame.lightColors[i] = gpuScene.frame.lightColors[i];
+    }
+    frame.switches = {options.attenuation, options.encode, options.transfer,
+                      std::int32_t(scene.lights.size())};
+    frame.params = glm::vec4(float(options.minLightDistance * options.minLightDistance),
+                             float(1.0 / options.minLightDistance), float(options.gammaValue), 0);
+    return frame;
+}
+
+gpu::GpuUberObject uberObject(const scene::Scene& scene, int k, int textureMode) {
+    const scene::Quad& quad = scene.objects[std::size_t(k)];
+    const scene::Material& m = quad.material;
+    const glm::dvec3 center = quad.center - scene.camera.position;
+    return {.normal = glm::vec4(glm::dvec4(quad.normal, glm::dot(quad.normal, center))),
+            .albedo = glm::vec4(glm::dvec4(m.albedo, m.ambient)),
+            .specular = glm::vec4(glm::dvec4(m.specular.color, m.specular.shininess)),
+            .modes = {m.specular.model == scene::SpecularModel::Phong
+                          ? shading::kSpecularPhong
+                          : shading::kSpecularBlinnPhong,
+                      textureMode, m.specular.fromAlbedo ? 1 : 0, 0}};
 }
 
 } // namespace
@@ -114,18 +173,27 @@ std::vector<shader::SpecValue> specValues(const ForwardVariant& variant) {
     return context.device.createGraphicsPipeline(context.pipelineCache, info);
 }
 
-ForwardLayouts createForwardLayouts(const vk::Context& context) {
+ForwardLayouts createForwardLayouts(const vk::Context& context, bool uber) {
     ForwardLayouts out;
-    const auto frameBindings = layoutBindings({"forward.vert", "forward.frag"}, HW_SET_FRAME);
+    auto bindings = [uber](std::uint32_t set) {
+        return uber ? layoutBindings({"uber.vert", "uber.frag"}, set)
+                    : layoutBindings({"forward.vert", "forward.frag"}, set);
+    };
+    const auto frameBindings = bindings(HW_SET_FRAME);
     out.frame = context.device.createDescriptorSetLayout(
         {.bindingCount = std::uint32_t(frameBindings.size()), .pBindings = frameBindings.data()});
-    const auto textureBindings = layoutBindings({"forward.vert", "forward.frag"}, HW_SET_TEXTURE);
+    const auto textureBindings = bindings(HW_SET_TEXTURE);
     out.texture = context.device.createDescriptorSetLayout(
         {.bindingCount = std::uint32_t(textureBindings.size()),
          .pBindings = textureBindings.data()});
     const ::vk::DescriptorSetLayout setLayouts[] = {*out.frame, *out.texture};
-    out.pipeline =
-        context.device.createPipelineLayout({.setLayoutCount = 2, .pSetLayouts = setLayouts});
+    const ::vk::PushConstantRange push{.stageFlags = ::vk::ShaderStageFlagBits::eFragment,
+                                       .offset = 0,
+                                       .size = sizeof(gpu::GpuUberObject)};
+    out.pipeline = context.device.createPipelineLayout({.setLayoutCount = 2,
+                                                        .pSetLayouts = setLayouts,
+                                                        .pushConstantRangeCount = uber ? 1u : 0u,
+                                                        .pPushConstantRanges = &push});
     return out;
 }
 
@@ -150,22 +218,30 @@ ForwardVariant variantOf(const scene::Scene& scene, int object, int textureMode,
             .transfer = options.transfer,
             .texture = textureMode,
             .writeLinear = writeLinear ? VK_TRUE : VK_FALSE,
-            .exponent = integerExponent(material.specular.shininess)};
+            .exponent = integerExponent(material.specular.shininess),
+            .specularAlbedo = material.specular.fromAlbedo ? VK_TRUE : VK_FALSE,
+            .minDistance2 = float(options.minLightDistance * options.minLightDistance),
+            .invMinDistance = float(1.0 / options.minLightDistance),
+            .gammaValue = float(options.gammaValue)};
 }
 
 ForwardPass::ForwardPass(const vk::Context& context, const scene::Scene& scene,
                          const GpuScene& gpuScene, const TextureSet& textures,
                          const ForwardTargets& targets, const ForwardOptions& options)
-    : frameUniform_(
-          uploadBuffer(context, &gpuScene.frame, 1, ::vk::BufferUsageFlagBits::eUniformBuffer)),
+    : frameUniform_(options.uber ? uploadValue(context, uberFrame(scene, gpuScene, options),
+                                               ::vk::BufferUsageFlagBits::eUniformBuffer)
+                                 : uploadValue(context, gpuScene.frame,
+                                               ::vk::BufferUsageFlagBits::eUniformBuffer)),
       objectStorage_(uploadBuffer(context, gpuScene.objects.data(), gpuScene.objects.size(),
-                                  ::vk::BufferUsageFlagBits::eStorageBuffer)) {
-    layouts_ = createForwardLayouts(context);
+                                  ::vk::BufferUsageFlagBits::eStorageBuffer)),
+      uber_(options.uber) {
+    layouts_ = createForwardLayouts(context, uber_);
 
-    // One texture set per textured visible object (at most 256: small, and simple to index).
+    // One texture set per textured visible object (at most 256: small, and simple to index);
+    // the uber baseline gives every object one.
     std::vector<int> textured;
     for (int k : gpuScene.visible)
-        if (textures.textureOf(k) >= 0) textured.push_back(k);
+        if (uber_ || textures.textureOf(k) >= 0) textured.push_back(k);
     const ::vk::DescriptorPoolSize poolSizes[] = {
         {::vk::DescriptorType::eUniformBuffer, 1},
         {::vk::DescriptorType::eStorageBuffer, 1},
@@ -204,9 +280,20 @@ ForwardPass::ForwardPass(const vk::Context& context, const scene::Scene& scene,
              .pSetLayouts = layouts.data()});
         for (std::size_t i = 0; i < textured.size(); ++i) {
             int k = textured[i];
-            imageInfos[i] = {.sampler = *textures.samplerOf(k),
-                             .imageView = *textures.textures()[textures.textureOf(k)].image.view,
-                             .imageLayout = ::vk::ImageLayout::eShaderReadOnlyOptimal};
+            if (textures.textureOf(k) >= 0) {
+                imageInfos[i] = {.sampler = *textures.samplerOf(k),
+                                 .imageView =
+                                     *textures.textures()[textures.textureOf(k)].image.view,
+                                 .imageLayout = ::vk::ImageLayout::eShaderReadOnlyOptimal};
+            } else {
+                if (!blank_) {
+                    blank_ = blankTexture(context);
+                    blankSampler_ = context.device.createSampler({});
+                }
+                imageInfos[i] = {.sampler = *blankSampler_,
+                                 .imageView = *blank_->view,
+                                 .imageLayout = ::vk::ImageLayout::eShaderReadOnlyOptimal};
+            }
             writes.push_back({.dstSet = *textureSets_[i],
                               .dstBinding = HW_BINDING_TEXTURE,
                               .descriptorCount = 1,
@@ -218,18 +305,30 @@ ForwardPass::ForwardPass(const vk::Context& context, const scene::Scene& scene,
     context.device.updateDescriptorSets(writes, {});
 
     // Modules are needed only while pipelines are created.
-    const auto vertexShader = vk::createShaderModule(context, vk::loadModule("forward.vert"));
-    const shader::Words fragmentModule = vk::loadModule("forward.frag");
+    const bool linear = targets.linear;
+    const shader::Words vertexModule = vk::loadModule(uber_ ? "uber.vert" : "forward.vert");
+    const shader::Words fragmentModule = vk::loadModule(uber_ ? "uber.frag" : "forward.frag");
     for (int k : gpuScene.visible) {
-        ForwardVariant variant =
-            variantOf(scene, k, textures.shaderMode(k), options, targets.linear);
+        // The uber baseline has one pipeline: its key says only whether it writes --exr.
+        ForwardVariant variant = uber_
+                                     ? ForwardVariant{.writeLinear = linear ? VK_TRUE : VK_FALSE}
+                                     : variantOf(scene, k, textures.shaderMode(k), options, linear);
         auto found = pipelines_.find(variant);
         if (found == pipelines_.end()) {
             // Specialized in SPIR-V rather than through VkSpecializationInfo, so that dead code
             // (the sampler of an untextured variant) is gone before the driver or the
             // validation layer sees the module.
-            auto words = shader::specialize(fragmentModule, specValues(variant), "forward.frag");
-            const auto fragmentShader = vk::createShaderModule(context, words);
+            const shader::SpecValue uberValues[] = {
+                {HW_SPEC_WRITE_LINEAR, std::uint32_t(variant.writeLinear)}};
+            const shader::SpecValue vertexValues[] = {
+                {HW_SPEC_LIGHT_COUNT, std::uint32_t(variant.lightCount)}};
+            const auto fragmentShader = vk::createShaderModule(
+                context,
+                uber_ ? shader::specialize(fragmentModule, uberValues, "uber.frag")
+                      : shader::specialize(fragmentModule, specValues(variant), "forward.frag"));
+            const auto vertexShader = vk::createShaderModule(
+                context, uber_ ? vertexModule
+                               : shader::specialize(vertexModule, vertexValues, "forward.vert"));
             found =
                 pipelines_
                     .emplace(variant, createForwardPipeline(context, layouts_.pipeline,
@@ -237,8 +336,10 @@ ForwardPass::ForwardPass(const vk::Context& context, const scene::Scene& scene,
                     .first;
         }
         auto set = setOfObject.find(k);
-        draws_.push_back({k, &found->second, set == setOfObject.end() ? -1 : set->second,
-                          gpuScene.vertexCount[std::size_t(k)]});
+        draws_.push_back(
+            {k, &found->second, set == setOfObject.end() ? -1 : set->second,
+             gpuScene.vertexCount[std::size_t(k)],
+             uber_ ? uberObject(scene, k, textures.shaderMode(k)) : gpu::GpuUberObject{}});
     }
 }
 
@@ -261,6 +362,9 @@ void ForwardPass::record(const ::vk::raii::CommandBuffer& cmd, ::vk::Extent2D ex
         if (draw.textureSet >= 0)
             cmd.bindDescriptorSets(::vk::PipelineBindPoint::eGraphics, *layouts_.pipeline,
                                    HW_SET_TEXTURE, *textureSets_[draw.textureSet], {});
+        if (uber_)
+            cmd.pushConstants<gpu::GpuUberObject>(
+                *layouts_.pipeline, ::vk::ShaderStageFlagBits::eFragment, 0, draw.uber);
         cmd.draw(std::uint32_t(draw.vertexCount), 1, 0,
                  std::uint32_t(draw.object)); // firstInstance indexes the objects
     }
@@ -269,6 +373,11 @@ void ForwardPass::record(const ::vk::raii::CommandBuffer& cmd, ::vk::Extent2D ex
 std::vector<std::string> ForwardPass::describe() const {
     std::vector<std::string> lines;
     for (const auto& [v, pipeline] : pipelines_) {
+        if (uber_) {
+            lines.push_back(std::string("pipeline forward: uber (runtime switches)") +
+                            (v.writeLinear ? " +linear" : ""));
+            continue;
+        }
         lines.push_back(std::string("pipeline forward: specular=") + modelName(v.specularModel) +
                         " lights=" + std::to_string(v.lightCount) +
                         " attenuation=" + std::to_string(v.attenuation) +

@@ -4,6 +4,7 @@
 #include <compare>
 #include <cstdint>
 #include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -25,6 +26,10 @@ struct ForwardVariant {
     std::int32_t texture = 0;
     VkBool32 writeLinear = VK_FALSE;
     std::int32_t exponent = 0; // the shininess when it is an integer in [1, kMaxIntegerExponent]
+    VkBool32 specularAlbedo = VK_FALSE;
+    float minDistance2 = 1e-4f; // min_light_distance²
+    float invMinDistance = 100.0f;
+    float gammaValue = 2.2f;
     auto operator<=>(const ForwardVariant&) const = default;
 };
 
@@ -43,6 +48,11 @@ struct ForwardOptions {
     std::int32_t attenuation = 0;
     std::int32_t encode = 0;
     std::int32_t transfer = 0;
+    double minLightDistance = 0.01;
+    double gammaValue = 2.2;
+    // The uber baseline: uber.vert/uber.frag, one pipeline whose switches are runtime values
+    // (gpu_layout.h's GpuUberFrame), instead of a specialized pipeline per variant.
+    bool uber = false;
 };
 
 // The forward pipeline's descriptor set layouts (HW_SET_FRAME, HW_SET_TEXTURE) and pipeline
@@ -52,7 +62,7 @@ struct ForwardLayouts {
     ::vk::raii::DescriptorSetLayout texture{nullptr};
     ::vk::raii::PipelineLayout pipeline{nullptr};
 };
-ForwardLayouts createForwardLayouts(const vk::Context& context);
+ForwardLayouts createForwardLayouts(const vk::Context& context, bool uber = false);
 
 // One forward pipeline from its vertex and (specialized) fragment modules.
 ::vk::raii::Pipeline createForwardPipeline(const vk::Context& context,
@@ -81,8 +91,9 @@ class ForwardPass {
     struct Draw {
         int object;
         const ::vk::raii::Pipeline* pipeline;
-        int textureSet;  // index into textureSets_, −1 without
-        int vertexCount; // the clipped polygon's corners, drawn as a strip
+        int textureSet;          // index into textureSets_, −1 without
+        int vertexCount;         // the clipped polygon's corners, drawn as a strip
+        gpu::GpuUberObject uber; // the uber baseline's push constants
     };
 
     // Members in creation order; destruction runs bottom-up.
@@ -92,6 +103,11 @@ class ForwardPass {
     ::vk::raii::DescriptorPool descriptorPool_{nullptr};
     std::vector<::vk::raii::DescriptorSet> frameSet_;
     std::vector<::vk::raii::DescriptorSet> textureSets_;
+    // The uber baseline samples in every draw (a runtime switch skips nothing on a CPU
+    // rasterizer), so untextured objects get a 1×1 white texture.
+    std::optional<vk::Image> blank_;
+    ::vk::raii::Sampler blankSampler_{nullptr};
+    bool uber_ = false;
     std::map<ForwardVariant, ::vk::raii::Pipeline> pipelines_;
     std::vector<Draw> draws_;
 };

@@ -62,63 +62,56 @@ glm::vec4 toVec4(const glm::dvec3& v, double w = 0.0) {
 }
 } // namespace
 
-GpuScene buildGpuScene(const scene::Scene& scene, int width, int height, double gammaValue) {
+GpuScene buildGpuScene(const scene::Scene& scene, int width, int height) {
     GpuScene result;
     const glm::dvec3 eye = scene.camera.position;
     result.frame.viewProjection = glm::mat4(viewProjection(scene.camera, width, height));
-    result.frame.background = toVec4(scene.background, 1.0);
-    result.frame.params = glm::vec4(float(scene.minLightDistance), float(gammaValue),
-                                    float(1.0 / scene.minLightDistance), 0.0f);
     for (std::size_t i = 0; i < scene.lights.size(); ++i)
         result.frame.lightColors[i] = toVec4(scene.lights[i].color, 1.0);
     for (std::size_t k = 0; k < scene.objects.size(); ++k) {
         const scene::Quad& quad = scene.objects[k];
         const scene::Material& material = quad.material;
         gpu::GpuObject object{};
-        object.center = toVec4(quad.center - eye, 1.0);
-        object.axisU = toVec4(quad.tangent * (quad.size.x / 2));
-        object.axisV = toVec4(glm::cross(quad.normal, quad.tangent) * (quad.size.y / 2));
-        object.normal = toVec4(quad.normal);
         object.albedo = toVec4(material.albedo, material.ambient);
         object.specular = toVec4(material.specular.color, material.specular.shininess);
-        object.params = glm::vec4(float(quad.uvRepeat.x), float(quad.uvRepeat.y),
-                                  material.specular.fromAlbedo ? 1.0f : 0.0f, 0.0f);
         // One-sided: seen from behind (n·(camera − P) ≤ 0, the same for every P of the plane).
-        const bool facing = glm::dot(quad.normal, eye - quad.center) > 0.0;
-        const glm::dvec3 c = quad.center - eye, t = quad.tangent, b = glm::cross(quad.normal, t);
-        const Polygon polygon =
-            facing ? clipToFrustum(scene::quadCorners(quad, eye), scene.camera, width, height)
-                   : Polygon{};
-        // The shading origin (camera-relative). Float positions relative to an origin carry
-        // errors of ~6e-8 times their distance from it, so the centre serves a quad whose
-        // visible part is small against the camera's distance from its plane (a tiny quad seen
-        // from afar), and the camera every other (a floor seen from close by, whose near pixels
-        // are near the camera).
+        const glm::dvec3 c = quad.center - eye, n = quad.normal, t = quad.tangent,
+                         b = glm::cross(n, t);
+        const double cameraHeight = -glm::dot(n, c);
+        const Polygon polygon = cameraHeight > 0.0 ? clipToFrustum(scene::quadCorners(quad, eye),
+                                                                   scene.camera, width, height)
+                                                   : Polygon{};
+        // The origin of the quad's frame (camera-relative), in its plane. Float positions
+        // relative to an origin carry errors of ~6e-8 times their distance from it, so the
+        // centre serves a quad whose visible part is small against the camera's distance from
+        // its plane (a tiny quad seen from afar), and the foot of the camera every other (a
+        // floor seen from close by, whose near pixels are near the camera).
         double extent = 0;
         for (const glm::dvec3& p : polygon)
             extent = std::max(extent, glm::length(p - c));
-        const double planeDistance = std::abs(glm::dot(quad.normal, c));
-        const glm::dvec3 origin = extent < planeDistance ? c : glm::dvec3(0);
+        const glm::dvec3 origin = extent < cameraHeight ? c : -cameraHeight * n;
+        auto inFrame = [&](const glm::dvec3& p) {
+            return glm::dvec2(glm::dot(p - origin, t), glm::dot(p - origin, b));
+        };
+        object.camera = glm::vec4(glm::dvec4(inFrame(glm::dvec3(0)), cameraHeight, 0.0));
         for (std::size_t i = 0; i < scene.lights.size(); ++i) {
             // Light i's height over the plane, in double: N·L = h/d stays exact on the plane.
-            const double h = glm::dot(quad.normal, scene.lights[i].position - quad.center);
-            object.lights[i] = glm::vec4(glm::dvec4(scene.lights[i].position - eye - origin, h));
+            const glm::dvec3 light = scene.lights[i].position - eye;
+            object.lights[i] = glm::vec4(glm::dvec4(inFrame(light), glm::dot(n, light - c), 0.0));
         }
         // Strip order of a convex polygon: 0, 1, n−1, 2, n−2, … keeps every triangle's winding.
-        const int n = int(polygon.size());
-        for (int i = 0, lo = 1, hi = n - 1; i < n; ++i) {
+        const int count = int(polygon.size());
+        for (int i = 0, lo = 1, hi = count - 1; i < count; ++i) {
             const int corner = i == 0 ? 0 : (i % 2 == 1 ? lo++ : hi--);
             const glm::dvec3& p = polygon[std::size_t(corner)];
             const glm::dvec2 uv{(glm::dot(p - c, t) / quad.size.x + 0.5) * quad.uvRepeat.x,
                                 (glm::dot(p - c, b) / quad.size.y + 0.5) * quad.uvRepeat.y};
             object.polygon[i] = toVec4(p, 1.0);
-            object.polygonLocal[i] = toVec4(p - origin);
-            object.polygonUv[i / 2][(i % 2) * 2] = float(uv.x);
-            object.polygonUv[i / 2][(i % 2) * 2 + 1] = float(uv.y);
+            object.polygonPlane[i] = glm::vec4(glm::dvec4(inFrame(p), uv));
         }
         result.objects.push_back(object);
-        result.vertexCount.push_back(n);
-        if (n >= 3) result.visible.push_back(int(k));
+        result.vertexCount.push_back(count);
+        if (count >= 3) result.visible.push_back(int(k));
     }
     return result;
 }

@@ -20,6 +20,6 @@ struct GpuScene {
 // far/near up to 1e10.
 glm::dmat4 viewProjection(const scene::Camera& camera, int width, int height);
 
-GpuScene buildGpuScene(const scene::Scene& scene, int width, int height, double gammaValue);
+GpuScene buildGpuScene(const scene::Scene& scene, int width, int height);
 
 } // namespace halfway::render

@@ -2,6 +2,7 @@
 #include "render/pipeline_interface.h"
 
 #include <algorithm>
+#include <cstring>
 
 #include "shading.h"
 
@@ -16,12 +17,24 @@ using shader::SpecConstant;
 using shader::Stage;
 
 // What forward.vert writes and forward.frag reads, in one place so the two cannot disagree.
-const std::vector<Located> kForwardVaryings = {
-    {0, Scalar::Float, 3}, // camera-relative position
-    {1, Scalar::Float, 2}, // uv
-    {2, Scalar::Int, 1},   // object index (flat)
-    {3, Scalar::Float, 3}, // position relative to the object's shading origin
-};
+std::vector<Located> forwardVaryings() {
+    std::vector<Located> varyings = {
+        {0, Scalar::Float, 4}, // xy: P in the quad's frame, zw: uv
+        {1, Scalar::Float, 4}, // albedo, ambient (flat)
+        {2, Scalar::Float, 4}, // specular colour, shininess (flat)
+        {3, Scalar::Float, 4}, // camera in the quad's frame, object index (flat)
+    };
+    for (std::uint32_t i = 0; i < HW_VARYING_LIGHT_VECS; ++i) // packed light data (flat)
+        varyings.push_back({4 + i, Scalar::Float, 4});
+    return varyings;
+}
+const std::vector<Located> kForwardVaryings = forwardVaryings();
+
+std::uint32_t floatBits(float value) {
+    std::uint32_t bits = 0;
+    std::memcpy(&bits, &value, sizeof(bits));
+    return bits;
+}
 
 std::vector<std::uint32_t> range(std::uint32_t first, std::uint32_t last) {
     std::vector<std::uint32_t> values;
@@ -38,7 +51,9 @@ std::vector<ModuleSlot> makeSlots() {
         {.name = "forward.vert",
          .expected = {.entryPoints = {{"main", Stage::Vertex}},
                       .bindings = {frame, objects},
-                      .outputs = kForwardVaryings}},
+                      .specConstants = {{HW_SPEC_LIGHT_COUNT, Scalar::Int, 1}},
+                      .outputs = kForwardVaryings},
+         .choices = {{HW_SPEC_LIGHT_COUNT, "light count", range(0, HW_MAX_LIGHTS)}}},
         {.name = "forward.frag",
          .expected = {.entryPoints = {{"main", Stage::Fragment}},
                       .bindings = {frame, objects, texture},
@@ -50,7 +65,12 @@ std::vector<ModuleSlot> makeSlots() {
                                         {HW_SPEC_TRANSFER, Scalar::Int, 0},
                                         {HW_SPEC_TEXTURE, Scalar::Int, 0},
                                         {HW_SPEC_WRITE_LINEAR, Scalar::Bool, 0},
-                                        {HW_SPEC_EXPONENT, Scalar::Int, 0}},
+                                        {HW_SPEC_EXPONENT, Scalar::Int, 0},
+                                        {HW_SPEC_SPECULAR_ALBEDO, Scalar::Bool, 0},
+                                        {HW_SPEC_MIN_DISTANCE2, Scalar::Float, floatBits(1e-4f)},
+                                        {HW_SPEC_INV_MIN_DISTANCE, Scalar::Float,
+                                         floatBits(100.0f)},
+                                        {HW_SPEC_GAMMA_VALUE, Scalar::Float, floatBits(2.2f)}},
                       .inputs = kForwardVaryings,
                       .outputs = {{0, Scalar::Float, 4}, {1, Scalar::Float, 4}}},
          .choices = {{HW_SPEC_SPECULAR_MODEL, "specular model", {0, 1}},
@@ -61,7 +81,23 @@ std::vector<ModuleSlot> makeSlots() {
                      {HW_SPEC_TEXTURE, "texture", {0, 1, 2}},
                      {HW_SPEC_WRITE_LINEAR, "write linear", {0, 1}},
                      // pow, and the squaring path (64: six squarings)
-                     {HW_SPEC_EXPONENT, "integer exponent", {0, 64}}}},
+                     {HW_SPEC_EXPONENT, "integer exponent", {0, 64}},
+                     {HW_SPEC_SPECULAR_ALBEDO, "specular colour from albedo", {0, 1}},
+                     {HW_SPEC_MIN_DISTANCE2, "min_light_distance²", {floatBits(1e-4f)}},
+                     {HW_SPEC_INV_MIN_DISTANCE, "1/min_light_distance", {floatBits(100.0f)}},
+                     {HW_SPEC_GAMMA_VALUE, "gamma value", {floatBits(2.2f)}}}},
+        {.name = "uber.vert",
+         .expected = {.entryPoints = {{"main", Stage::Vertex}},
+                      .bindings = {frame, objects},
+                      .outputs = {{0, Scalar::Float, 3}, {1, Scalar::Float, 2}}}},
+        {.name = "uber.frag",
+         .expected = {.entryPoints = {{"main", Stage::Fragment}},
+                      .bindings = {frame, texture},
+                      .pushConstantSize = 64, // GpuUberObject
+                      .specConstants = {{HW_SPEC_WRITE_LINEAR, Scalar::Bool, 0}},
+                      .inputs = {{0, Scalar::Float, 3}, {1, Scalar::Float, 2}},
+                      .outputs = {{0, Scalar::Float, 4}, {1, Scalar::Float, 4}}},
+         .choices = {{HW_SPEC_WRITE_LINEAR, "write linear", {0, 1}}}},
         {.name = "decode_table.comp",
          .expected = {.entryPoints = {{"main", Stage::Compute}},
                       .bindings = {{0, 0, DescriptorType::CombinedImageSampler},

@@ -87,17 +87,25 @@ PipelineProbe::PipelineProbe(const vk::Context& context, const shader::Words& ve
                                ::vk::BufferUsageFlagBits::eUniformBuffer, vk::MemoryUse::Upload);
     gpu::GpuFrame frame{};
     frame.viewProjection = gpu::mat4(1.0f);
+    for (auto& color : frame.lightColors)
+        color = {1, 1, 1, 1};
     std::memcpy(r.frame.mapped, &frame, sizeof(frame));
     r.objects = vk::createBuffer(context, 2 * sizeof(gpu::GpuObject),
                                  ::vk::BufferUsageFlagBits::eStorageBuffer, vk::MemoryUse::Upload);
+    // Two strips over the whole 1×1 target, one per winding, so the fragment shader runs
+    // whichever face culling keeps; lit from above, seen from above.
     gpu::GpuObject objects[2]{};
     for (int k = 0; k < 2; ++k) {
-        objects[k].center = {0, 0, 0.5f, 1};
-        objects[k].axisU = {2, 0, 0, 0};
-        objects[k].axisV = {0, k ? -2.0f : 2.0f, 0, 0};
-        objects[k].normal = {0, 0, -1, 0};
         objects[k].albedo = {0.5f, 0.5f, 0.5f, 0.1f};
-        objects[k].params = {1, 1, 0, 0};
+        objects[k].specular = {0.5f, 0.5f, 0.5f, 8.0f};
+        objects[k].camera = {0, 0, 1, 0};
+        for (auto& light : objects[k].lights)
+            light = {0.25f, 0.25f, 0.5f, 0};
+        for (int i = 0; i < 4; ++i) {
+            const float x = (i % 2 == 0) ? -1.0f : 1.0f, y = (i / 2 == k) ? -1.0f : 1.0f;
+            objects[k].polygon[i] = {2 * x, 2 * y, 0.5f, 1};
+            objects[k].polygonPlane[i] = {x, y, x * 0.5f + 0.5f, y * 0.5f + 0.5f};
+        }
     }
     std::memcpy(r.objects.mapped, objects, sizeof(objects));
     r.scratch = vk::createBuffer(context, kScratchSize, ::vk::BufferUsageFlagBits::eStorageBuffer,

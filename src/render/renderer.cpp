@@ -94,7 +94,7 @@ struct Renderer::Targets {
 Renderer::Renderer(const vk::Context& context, const scene::Scene& scene,
                    const RenderSettings& settings)
     : context_(context), settings_(settings),
-      gpuScene_(buildGpuScene(scene, settings.width, settings.height, settings.output.gammaValue)) {
+      gpuScene_(buildGpuScene(scene, settings.width, settings.height)) {
     using Usage = ::vk::ImageUsageFlagBits;
     const ::vk::Extent2D extent{std::uint32_t(settings.width), std::uint32_t(settings.height)};
     const bool compute = settings.output.gamma == scene::GammaMode::Compute;
@@ -110,13 +110,17 @@ Renderer::Renderer(const vk::Context& context, const scene::Scene& scene,
     ForwardTargets formats{.display = external && !compute ? settings.targetFormat
                                                            : displayFormat(settings.output),
                            .linear = settings.readLinear,
-                           // Overlap needs a depth test only where two quads can be seen.
-                           .depth = gpuScene_.visible.size() > 1};
+                           // Overlap needs a depth test only where two quads can be seen;
+                           // the uber baseline, like LearnOpenGL, always has one.
+                           .depth = settings.uber || gpuScene_.visible.size() > 1};
     ForwardOptions options{.attenuation = attenuationConstant(scene.attenuation),
                            .encode = settings.output.gamma == scene::GammaMode::Shader
                                          ? shading::kEncodeShader
                                          : shading::kEncodeNone,
-                           .transfer = transferConstant(settings.output.transfer)};
+                           .transfer = transferConstant(settings.output.transfer),
+                           .minLightDistance = scene.minLightDistance,
+                           .gammaValue = settings.output.gammaValue,
+                           .uber = settings.uber};
     TextureSet textures(context, scene, gpuScene_.visible, settings.output.textureDecode);
     ForwardPass forward(context, scene, gpuScene_, textures, formats, options);
     targets_.reset(new Targets{std::move(textures), std::move(forward), formats,

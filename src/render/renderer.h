@@ -22,6 +22,7 @@ struct RenderSettings {
     scene::ResolvedOutput output;
     bool readDisplay = false; // read the 8-bit display image back (--png)
     bool readLinear = false;  // render and read back float32 radiance (--exr)
+    bool uber = false;        // the uber baseline (--shader uber): one runtime-switched pipeline
     // Set (a swapchain's B8G8R8A8_SRGB or _UNORM): the frame draws into a caller's image of
     // this format through record(), and owns no display image of its own (except compute's
     // intermediate). It must be an sRGB format for `srgb` and UNORM for the others, so that the

@@ -30,6 +30,7 @@ class Controls {
     // The scene to render now (disabled lights removed) and its output settings.
     scene::Scene scene() const;
     const scene::ResolvedOutput& output() const { return current_.output; }
+    bool uber() const { return current_.uber; }
     std::string title(double frameMs) const;
     // The speed of WASD, in scene units per second: the camera's distance to its target.
     double moveSpeed() const { return speed_; }
