@@ -629,6 +629,21 @@ TEST_F(SceneFiles, RelativeTexturePathsResolveAgainstTheSceneFolder) {
     EXPECT_EQ(absolute.objects[0].material.texture->file, shared);
 }
 
+// What a command must not write over: the scene file, then each texture file once (builtin
+// textures are no file).
+TEST_F(SceneFiles, InputFilesAreTheSceneAndEachTextureFileOnce) {
+    const auto wood = write("wood.png", "x");
+    const auto tiles = write("tiles.png", "x");
+    const std::string objects =
+        "[" + quad({{"material", R"({"texture": {"file": "wood.png"}})"}}) + ", " +
+        quad({{"material", R"({"texture": {"builtin": "checker"}})"}}) + ", " +
+        quad({{"material", R"({"texture": {"file": "tiles.png"}})"}}) + ", " +
+        quad({{"material", R"({"texture": {"file": "wood.png"}})"}}) + ", " + quad() + "]";
+    const auto file = write("s.json", scene({{"objects", objects}}));
+    EXPECT_EQ(inputFiles(loadScene(file)), (std::vector<std::filesystem::path>{file, wood, tiles}));
+    EXPECT_EQ(inputFiles(parseScene(scene(), "")), std::vector<std::filesystem::path>{});
+}
+
 TEST_F(SceneFiles, RelativeSceneFileResolvesAgainstTheWorkingDirectory) {
     write("wood.png", "x");
     const auto previous = std::filesystem::current_path();

@@ -595,6 +595,18 @@ Scene loadScene(const std::filesystem::path& file) {
     return parseScene(text, file);
 }
 
+std::vector<std::filesystem::path> inputFiles(const Scene& scene) {
+    std::vector<std::filesystem::path> files;
+    auto add = [&](const std::filesystem::path& file) {
+        if (!file.empty() && std::find(files.begin(), files.end(), file) == files.end())
+            files.push_back(file);
+    };
+    add(scene.file);
+    for (const Quad& object : scene.objects)
+        if (object.material.texture) add(object.material.texture->file);
+    return files;
+}
+
 std::optional<SpecularModel> parseSpecularModel(std::string_view s) {
     return parseName<SpecularModel>(kSpecularModelNames, s);
 }

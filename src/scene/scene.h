@@ -96,6 +96,9 @@ inline constexpr int kMaxObjects = 256;
 Scene parseScene(std::string_view json, const std::filesystem::path& origin);
 // Reads the file (exit-2 error when it cannot be read) and parses it.
 Scene loadScene(const std::filesystem::path& file);
+// Every file the scene was made from: its own file (when it has one) and each texture file
+// its objects reference, once each, in order.
+std::vector<std::filesystem::path> inputFiles(const Scene& scene);
 
 // Parsing of the enumerations' contract names ("blinn-phong", "inverse-square", ...); nullopt
 // for an unknown name. Used by the scene loader and the command line alike.
