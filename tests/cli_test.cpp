@@ -30,6 +30,26 @@ class CliTest : public halfway::test::ScratchTest {
             EXPECT_NE(entry.path().filename().string()[0], '.')
                 << "temporary file left: " << entry.path();
     }
+    std::string read(const fs::path& file) const {
+        std::ifstream in(file, std::ios::binary);
+        return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+    }
+    // A scene whose one quad is textured with `texture` (a file in the scratch folder).
+    fs::path texturedScene(const std::string& name, const std::string& texture) {
+        std::string text = kValidScene;
+        text.replace(text.find("\"size\": [4, 4]"), 14,
+                     R"("size": [4, 4], "material": {"texture": {"file": ")" + texture + R"("}})");
+        return write(name, text);
+    }
+    // A usage error (exit 2) that names every word given, with every file in `kept` unchanged.
+    void expectRefused(const Outcome& run, std::initializer_list<std::string> words,
+                       std::initializer_list<std::pair<fs::path, std::string>> kept = {}) const {
+        EXPECT_EQ(run.code, 2) << run.err;
+        expectMessage(run, words);
+        for (const auto& [file, bytes] : kept)
+            EXPECT_EQ(read(file), bytes) << file << " was written over";
+    }
+    static const char* kValidScene;
     // A failure's message: one line, prefixed "halfway: ", containing every word given.
     static void expectMessage(const Outcome& run, std::initializer_list<std::string> words) {
         EXPECT_EQ(run.err.rfind("halfway: ", 0), 0u) << run.err;
@@ -41,7 +61,7 @@ class CliTest : public halfway::test::ScratchTest {
     }
 };
 
-const char* kValidScene = R"({
+const char* CliTest::kValidScene = R"({
   "camera": {"position": [0, 1, 3], "target": [0, -0.5, 0]},
   "lights": [{"position": [0, 1, 0], "color": [1, 1, 1]}],
   "objects": [{"type": "quad", "center": [0, -0.5, 0], "normal": [0, 1, 0], "tangent": [1, 0, 0], "size": [4, 4]}]
@@ -203,6 +223,132 @@ TEST_F(CliTest, EverySubcommandHasHelp) {
         EXPECT_EQ(run.code, 0) << command;
         EXPECT_NE(run.out.find("Usage"), std::string::npos) << command << ": " << run.out;
     }
+}
+
+// --- outputs never write over inputs, and their names say their format ---
+
+TEST_F(CliTest, RenderRefusesAnOutputThatIsTheSceneFile) {
+    const auto scene = write("s.json", kValidScene);
+    fs::create_symlink(scene, dir_ / "link.png");
+    expectRefused(halfway("render " + scene.string() + " --png " + (dir_ / "link.png").string()),
+                  {"--png", "link.png", "the scene file", "s.json"}, {{scene, kValidScene}});
+    // Through `..`: a scene whose name happens to end in .exr.
+    const auto named = write("scene.exr", kValidScene);
+    fs::create_directories(dir_ / "sub");
+    expectRefused(halfway("render " + named.string() + " --exr " +
+                          (dir_ / "sub" / ".." / "scene.exr").string()),
+                  {"--exr", "sub/../scene.exr", "the scene file"}, {{named, kValidScene}});
+}
+
+TEST_F(CliTest, RenderRefusesAnOutputThatIsATexture) {
+    // A real PNG as the texture, so that a render that did not check would replace it.
+    ASSERT_EQ(halfway("render " + write("plain.json", kValidScene).string() +
+                      " --width 8 --height 8 --png " + (dir_ / "wood.png").string())
+                  .code,
+              0);
+    const std::string wood = read(dir_ / "wood.png");
+    const auto scene = texturedScene("s.json", "wood.png");
+    fs::create_directories(dir_ / "sub");
+    expectRefused(halfway("render " + scene.string() + " --width 8 --height 8 --png " +
+                          (dir_ / "sub" / ".." / "wood.png").string()),
+                  {"--png", "a texture of s.json", (dir_ / "wood.png").string()},
+                  {{dir_ / "wood.png", wood}});
+}
+
+TEST_F(CliTest, RenderRefusesTwoOutputsThatAreOneFile) {
+    const auto scene = write("s.json", kValidScene);
+    write("out.png", "previous");
+    fs::create_symlink("out.png", dir_ / "out.exr"); // relative, as `ln -s` makes it
+    expectRefused(halfway("render " + scene.string() + " --width 8 --height 8 --png " + png() +
+                          " --exr " + (dir_ / "out.exr").string()),
+                  {"--exr", "out.exr", "--png", "out.png", "same file"},
+                  {{dir_ / "out.png", "previous"}});
+    EXPECT_TRUE(fs::is_symlink(dir_ / "out.exr"));
+}
+
+TEST_F(CliTest, CompareRefusesReportAndDiffOverItsInputsOrEachOther) {
+    const auto scene = write("s.json", kValidScene);
+    const std::string compare = "compare " + scene.string() + " --width 8 --height 8 ";
+    expectRefused(halfway(compare + "--report " + scene.string()),
+                  {"--report", "s.json", "the scene file"}, {{scene, kValidScene}});
+    fs::create_symlink(scene, dir_ / "link.png");
+    expectRefused(halfway(compare + "--diff " + (dir_ / "link.png").string()),
+                  {"--diff", "link.png", "the scene file", "s.json"}, {{scene, kValidScene}});
+    expectRefused(halfway(compare + "--report " + png() + " --diff " + png()),
+                  {"--diff", "--report", "out.png", "same file"});
+    expectNoOutput();
+}
+
+// Checked at start-up, before a window opens: these need no display.
+TEST_F(CliTest, WindowRefusesAScreenshotOverItsInputs) {
+    const auto scene = write("s.json", kValidScene);
+    fs::create_symlink(scene, dir_ / "shot.png");
+    expectRefused(halfway("window " + scene.string() + " --frames 1 --screenshot " +
+                          (dir_ / "shot.png").string()),
+                  {"--screenshot", "shot.png", "the scene file", "s.json"}, {{scene, kValidScene}});
+    // FILE.exr also writes FILE.png: here the scene's texture.
+    write("wood.png", "texture");
+    const auto textured = texturedScene("t.json", "wood.png");
+    expectRefused(halfway("window " + textured.string() + " --frames 1 --screenshot " +
+                          (dir_ / "wood.exr").string()),
+                  {"--screenshot", "wood.png", "a texture of t.json"},
+                  {{dir_ / "wood.png", "texture"}});
+    // And with --screenshot-exr, FILE.png's EXR.
+    write("wood.exr", "texture");
+    const auto exrScene = texturedScene("e.json", "wood.exr");
+    expectRefused(halfway("window " + exrScene.string() +
+                          " --frames 1 --screenshot-exr "
+                          "--screenshot " +
+                          (dir_ / "wood.png").string()),
+                  {"--screenshot", "wood.exr", "a texture of e.json"},
+                  {{dir_ / "wood.exr", "texture"}});
+}
+
+TEST_F(CliTest, GalleryRefusesAnOutThatIsAFileOrHoldsItsInputs) {
+    write("notes.txt", "mine");
+    expectRefused(halfway("gallery --out " + (dir_ / "notes.txt").string()),
+                  {"--out", "notes.txt", "not a folder"}, {{dir_ / "notes.txt", "mine"}});
+    // A scenes folder that is also the output folder, one of whose textures is named as a
+    // sheet's index: the gallery would write over it.
+    write("index.md", "texture");
+    write("gamma_correction.json", kValidScene);
+    texturedScene("advanced_lighting.json", "index.md");
+    expectRefused(halfway("gallery --scenes " + dir_.string() + " --out " + dir_.string()),
+                  {"--out", "index.md", "a texture of advanced_lighting.json"},
+                  {{dir_ / "index.md", "texture"}});
+}
+
+TEST_F(CliTest, BenchRefusesAnOutThatIsAFileOrHoldsItsInputs) {
+    write("notes.txt", "mine");
+    expectRefused(halfway("bench --quick --out " + (dir_ / "notes.txt").string()),
+                  {"--out", "notes.txt", "not a folder"}, {{dir_ / "notes.txt", "mine"}});
+    const auto scene = write("results.csv", kValidScene);
+    expectRefused(halfway("bench --quick --sizes 16x9 --frames 1 --scene " + scene.string() +
+                          " --out " + dir_.string()),
+                  {"--out", "results.csv", "the scene file"}, {{scene, kValidScene}});
+    EXPECT_FALSE(fs::exists(dir_ / "report.md"));
+}
+
+TEST_F(CliTest, OutputExtensionsNameTheirFormat) {
+    const auto scene = write("s.json", kValidScene);
+    const std::string render = "render " + scene.string() + " --width 8 --height 8 ";
+    expectRefused(halfway(render + "--png " + (dir_ / "out.jpg").string()),
+                  {"--png", "out.jpg", ".png"});
+    expectRefused(halfway(render + "--exr " + png()), {"--exr", "out.png", ".exr"});
+    expectRefused(halfway(render + "--png " + (dir_ / "out").string()), {"--png", ".png"});
+    expectRefused(halfway("compare " + scene.string() + " --diff " + (dir_ / "d.exr").string()),
+                  {"--diff", "d.exr", ".png"});
+    expectRefused(halfway("window " + scene.string() + " --frames 1 --screenshot " +
+                          (dir_ / "shot.jpg").string()),
+                  {"--screenshot", "shot.jpg", ".png or .exr"});
+    expectNoOutput();
+    EXPECT_FALSE(fs::exists(dir_ / "out.jpg"));
+    // Any case will do.
+    Outcome upper = halfway(render + "--png " + (dir_ / "OUT.PNG").string() + " --exr " +
+                            (dir_ / "out.Exr").string());
+    EXPECT_EQ(upper.code, 0) << upper.err;
+    EXPECT_EQ(read(dir_ / "OUT.PNG").substr(1, 3), "PNG");
+    EXPECT_EQ(read(dir_ / "out.Exr").substr(0, 4), "\x76\x2f\x31\x01"); // OpenEXR's magic
 }
 
 } // namespace

@@ -1,6 +1,7 @@
 # app: the `halfway` command line, the only place that maps errors to exit codes.
 add_executable(halfway main.cpp render_command.cpp devices_command.cpp cli_options.cpp
-  compare_command.cpp validate_command.cpp gallery_command.cpp gallery_sheet.cpp bench_command.cpp bench_copy.cpp)
+  output_paths.cpp compare_command.cpp validate_command.cpp gallery_command.cpp gallery_sheet.cpp
+  bench_command.cpp bench_copy.cpp)
 target_link_libraries(halfway PRIVATE halfway_render halfway_reference CLI11::CLI11 nlohmann_json::nlohmann_json)
 set_target_properties(halfway PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 # The device-against-reference comparison, shared by `halfway compare` and the device tests.

@@ -19,6 +19,7 @@
 #include "app/commands.h"
 #include "app/comparison.h"
 #include "app/frame_stats.h"
+#include "app/output_paths.h"
 #include "base/error.h"
 #include "image/image.h"
 #include "render/renderer.h"
@@ -515,10 +516,18 @@ int runBench(const BenchArgs& args) {
         args.scenes.empty()
             ? std::vector<std::string>{std::string(HALFWAY_SCENE_DIR) + "/gamma_correction.json"}
             : args.scenes;
-    std::vector<std::pair<std::string, scene::Scene>> scenes;
-    for (const auto& file : sceneFiles)
-        scenes.emplace_back(fs::path(file).stem().string(), scene::loadScene(file));
     const fs::path out(args.out);
+    checkOutputFolder("--out", out);
+    std::vector<std::pair<std::string, scene::Scene>> scenes;
+    std::vector<NamedFile> inputs;
+    for (const auto& file : sceneFiles) {
+        scenes.emplace_back(fs::path(file).stem().string(), scene::loadScene(file));
+        for (NamedFile& input : sceneInputs(scenes.back().second))
+            inputs.push_back(std::move(input));
+    }
+    const fs::path csvFile = out / "results.csv", pngFile = out / "speed_vs_error.png",
+                   reportFile = out / "report.md";
+    checkOutputs(inputs, {{"--out", csvFile}, {"--out", pngFile}, {"--out", reportFile}});
     std::error_code ec;
     fs::create_directories(out, ec);
     if (!fs::is_directory(out, ec)) throwIo(args.out + ": cannot create the --out folder");
@@ -592,7 +601,6 @@ int runBench(const BenchArgs& args) {
     markPareto(rows);
     in.loadAfter = loadAverage();
 
-    const fs::path csvFile = out / "results.csv", pngFile = out / "speed_vs_error.png";
     image::writeFile(csvFile, csv(rows));
     const int plot = runPlot(csvFile, pngFile);
     in.plotted = plot == 0;
@@ -604,9 +612,9 @@ int runBench(const BenchArgs& args) {
                      "halfway: warning: tools/plot_bench.py failed (status %d); "
                      "speed_vs_error.png not drawn\n",
                      plot);
-    image::writeFile(out / "report.md", report(rows, in));
-    std::fprintf(stderr, "halfway: bench wrote %s, %s%s\n", csvFile.c_str(),
-                 (out / "report.md").c_str(), in.plotted ? (", " + pngFile.string()).c_str() : "");
+    image::writeFile(reportFile, report(rows, in));
+    std::fprintf(stderr, "halfway: bench wrote %s, %s%s\n", csvFile.c_str(), reportFile.c_str(),
+                 in.plotted ? (", " + pngFile.string()).c_str() : "");
     return validationExit(context);
 }
 

@@ -11,6 +11,7 @@
 #include "app/cli_options.h"
 #include "app/commands.h"
 #include "app/comparison.h"
+#include "app/output_paths.h"
 #include "base/error.h"
 #include "image/image.h"
 
@@ -77,7 +78,14 @@ int runCompare(const CompareArgs& args) {
     checkTolerance("--tolerance-p999", args.tolerances.relativeP999);
     checkTolerance("--tolerance-max", args.tolerances.relativeMax);
     if (args.tolerances.codeMax < 0) throwInput("--tolerance-codes: must be at least 0");
+    std::vector<NamedFile> outputs;
+    if (!args.report.empty()) outputs.push_back({"--report", args.report});
+    if (!args.diff.empty()) {
+        checkExtension("--diff", args.diff, {".png"});
+        outputs.push_back({"--diff", args.diff});
+    }
     Prepared prepared = prepare(args.scene, args.options);
+    checkOutputs(sceneInputs(prepared.scene), outputs);
     vk::Context context = openDevice(args.options, prepared);
     Comparison c = compareWithReference(context, prepared.scene, prepared.output, prepared.width,
                                         prepared.height, args.tolerances);
@@ -103,9 +111,10 @@ void addCompareCommand(CLI::App& app, Action& action) {
     command->add_option("scene", args->scene, "Scene file (JSON)")->required();
     addRenderOptions(*command, args->options);
     command->add_option("--report", args->report, "Write the error figures as JSON");
-    command->add_option("--diff", args->diff,
-                        "Write the display-code error as a PNG heat map (black 0, blue 1, "
-                        "yellow 2, red more; edge pixels grey)");
+    command->add_option(
+        "--diff", args->diff,
+        "Write the display-code error as a PNG heat map, FILE.png (black 0, blue 1, "
+        "yellow 2, red more; edge pixels grey)");
     command->add_option("--tolerance-p999", args->tolerances.relativeP999,
                         "Relative radiance error allowed at the 99.9th percentile [2e-3]");
     command->add_option("--tolerance-max", args->tolerances.relativeMax,

@@ -16,6 +16,7 @@
 #include "app/cli_options.h"
 #include "app/commands.h"
 #include "app/gallery_sheet.h"
+#include "app/output_paths.h"
 #include "base/error.h"
 #include "image/image.h"
 #include "render/renderer.h"
@@ -34,6 +35,10 @@ constexpr int kSearchRenders = 14;
 // The ramp is one texel per pixel column, wide and low so its darkest tenth spans 128 pixels.
 constexpr int kRampWidth = 1280, kRampHeight = 160;
 constexpr double kDark = 0.1; // "darkest 10%": linear radiance below this
+
+// The scenes of the --scenes folder that the sheets render.
+constexpr const char* kAdvancedLighting = "advanced_lighting.json";
+constexpr const char* kGammaCorrection = "gamma_correction.json";
 
 struct GalleryArgs {
     std::string out = "gallery";
@@ -125,7 +130,7 @@ Sheet cutoffSheet(const Gallery& g) {
     for (double e : {0.5, 1.0})
         for (auto [model, name] : {std::pair{"phong", "Phong"}, {"blinn-phong", "Blinn-Phong"}})
             specs.push_back({std::string(name) + ", exponent " + fixed(e, 1), specular(model, e)});
-    return {composeSheet(renderTiles(g, "advanced_lighting.json", specs), 2),
+    return {composeSheet(renderTiles(g, kAdvancedLighting, specs), 2),
             "Phong against Blinn-Phong at low exponents: the cut-off",
             "The advanced_lighting floor (LearnOpenGL 5.1: one white light above a wood floor, "
             "gamma off) with Phong on the left and Blinn-Phong on the right, at exponents 0.5 "
@@ -160,8 +165,7 @@ constexpr View kViews[] = {{"lecture view", false}, {"overhead view", true}};
 // untextured scene makes each of the search's renders cheaper).
 Prepared floorRender(const Gallery& g, const View& view, const std::string& model, double shininess,
                      int width, int height, bool specularOnly) {
-    Prepared p =
-        setup(g.scenes / "advanced_lighting.json", specular(model, shininess), width, height);
+    Prepared p = setup(g.scenes / kAdvancedLighting, specular(model, shininess), width, height);
     if (view.overhead) {
         // Looking down at the floor at about 70 degrees, the light above it ahead of the camera:
         // the highlight is seen near the normal.
@@ -279,7 +283,7 @@ Sheet attenuationSheet(const Gallery& g) {
         {"gamma off, 1/d^2 (texture not decoded)", options("off", "inverse-square")},
         {"gamma srgb, 1/d", options("srgb", "inverse")},
         {"gamma srgb, 1/d^2", options("srgb", "inverse-square")}};
-    return {composeSheet(renderTiles(g, "gamma_correction.json", specs), 2),
+    return {composeSheet(renderTiles(g, kGammaCorrection, specs), 2),
             "Attenuation with and without gamma correction",
             "The gamma_correction scene (LearnOpenGL 5.2: four lights of grey 0.25, 0.5, 0.75 "
             "and 1.0 from left to right over the wood floor): the top row encodes nothing (gamma "
@@ -301,8 +305,7 @@ Sheet textureSheet(const Gallery& g) {
     std::vector<TileSpec> specs = {{"texture decode: hardware (sRGB image)", decode("hardware")},
                                    {"texture decode: shader (pow 2.2)", decode("shader")},
                                    {"texture decode: none", decode("none")}};
-    return {composeSheet(renderTiles(g, "gamma_correction.json", specs), 3),
-            "Decoding the sRGB texture",
+    return {composeSheet(renderTiles(g, kGammaCorrection, specs), 3), "Decoding the sRGB texture",
             "The gamma_correction scene with an sRGB framebuffer and the sRGB wood texture "
             "decoded three ways: by the hardware (an R8G8B8A8_SRGB image, decoded per texel "
             "before filtering), in the shader (the filtered value raised to 2.2) and not at all. "
@@ -325,7 +328,7 @@ Sheet displaySheet(const Gallery& g) {
                                    {"shader, power G = 2.2", curve("power", 2.2)},
                                    {"shader, power G = 2.8", curve("power", 2.8)},
                                    {"shader, exact sRGB", curve("srgb", 2.2)}};
-    return {composeSheet(renderTiles(g, "gamma_correction.json", specs), 2), "Output curves",
+    return {composeSheet(renderTiles(g, kGammaCorrection, specs), 2), "Output curves",
             "The gamma_correction scene encoded in the fragment shader with x^(1/G) for G = "
             "1.0, 2.2 and 2.8, and with the exact sRGB curve. G = 1 encodes nothing: the "
             "monitor's gamma darkens the image as with gamma off. The lecture's "
@@ -412,13 +415,6 @@ Sheet bandingSheet(const Gallery& g) {
 
 int runGallery(const GalleryArgs& args) {
     const fs::path out = args.out;
-    std::error_code ec;
-    fs::create_directories(out, ec);
-    if (!fs::is_directory(out, ec)) throwIo(out.string() + ": cannot create the gallery folder");
-    vk::Context context = vk::createContext({.validation = validationRequested()});
-    TempFolder temp;
-    const Gallery gallery{context, args.scenes, temp.path};
-
     struct Entry {
         const char* name;
         Sheet (*make)(const Gallery&);
@@ -429,6 +425,23 @@ int runGallery(const GalleryArgs& args) {
                                            {"texture_decode", textureSheet},
                                            {"display_curves", displaySheet},
                                            {"banding", bandingSheet}}};
+    checkOutputFolder("--out", out);
+    std::vector<NamedFile> inputs, outputs;
+    for (const char* name : {kAdvancedLighting, kGammaCorrection})
+        for (NamedFile& file : sceneInputs(scene::loadScene(fs::path(args.scenes) / name)))
+            inputs.push_back(std::move(file));
+    for (const Entry& entry : entries)
+        outputs.push_back({"--out", out / (std::string(entry.name) + ".png")});
+    outputs.push_back({"--out", out / "index.md"});
+    checkOutputs(inputs, outputs);
+
+    std::error_code ec;
+    fs::create_directories(out, ec);
+    if (!fs::is_directory(out, ec)) throwIo(out.string() + ": cannot create the gallery folder");
+    vk::Context context = vk::createContext({.validation = validationRequested()});
+    TempFolder temp;
+    const Gallery gallery{context, args.scenes, temp.path};
+
     std::string index = "# halfway gallery\n\nThe comparisons of LearnOpenGL's \"Advanced "
                         "Lighting\" and \"Gamma Correction\" chapters, rendered by halfway. "
                         "Regenerate with `halfway gallery --out DIR`.\n";

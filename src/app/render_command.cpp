@@ -9,6 +9,7 @@
 #include "app/cli_options.h"
 #include "app/commands.h"
 #include "app/frame_stats.h"
+#include "app/output_paths.h"
 #include "base/error.h"
 #include "image/image.h"
 #include "render/renderer.h"
@@ -47,9 +48,19 @@ int runRender(const RenderArgs& args) {
         throwInput("render: give at least one of --png, --exr, --timing");
     if (args.frames < 1)
         throwInput("--frames: must be at least 1 (got " + std::to_string(args.frames) + ")");
-    if (!args.png.empty()) checkOutputPath("--png", args.png);
-    if (!args.exr.empty()) checkOutputPath("--exr", args.exr);
+    std::vector<NamedFile> outputs;
+    if (!args.png.empty()) {
+        checkExtension("--png", args.png, {".png"});
+        checkOutputPath("--png", args.png);
+        outputs.push_back({"--png", args.png});
+    }
+    if (!args.exr.empty()) {
+        checkExtension("--exr", args.exr, {".exr"});
+        checkOutputPath("--exr", args.exr);
+        outputs.push_back({"--exr", args.exr});
+    }
     Prepared prepared = prepare(args.scene, args.options);
+    checkOutputs(sceneInputs(prepared.scene), outputs);
     vk::Context context = openDevice(args.options, prepared);
     if (args.timing && context.properties.limits.timestampComputeAndGraphics == VK_FALSE)
         throwDevice(std::string(context.properties.deviceName.data()) +
@@ -88,8 +99,10 @@ void addRenderCommand(CLI::App& app, Action& action) {
     CLI::App* command = app.add_subcommand("render", "Render one scene headless");
     command->add_option("scene", args->scene, "Scene file (JSON)")->required();
     addRenderOptions(*command, args->options);
-    command->add_option("--png", args->png, "Write the 8-bit display image (RGB PNG)");
-    command->add_option("--exr", args->exr, "Write the linear radiance (float32 OpenEXR)");
+    command->add_option("--png", args->png,
+                        "Write the 8-bit display image (RGB PNG; FILE ends in .png)");
+    command->add_option("--exr", args->exr,
+                        "Write the linear radiance (float32 OpenEXR; FILE ends in .exr)");
     command->add_option("--frames", args->frames, "Render N frames after one warm-up frame [1]");
     command->add_flag("--timing", args->timing, "Print frame times as one JSON line on stdout");
     command->callback([args, &action] { action = [args] { return runRender(*args); }; });

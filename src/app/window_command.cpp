@@ -10,6 +10,7 @@
 #include "app/cli_options.h"
 #include "app/commands.h"
 #include "app/frame_stats.h"
+#include "app/output_paths.h"
 #include "app/window/controls.h"
 #include "app/window/surface.h"
 #include "base/error.h"
@@ -59,24 +60,32 @@ struct FrameSync {
     ::vk::raii::Fence done;
 };
 
-// Where a screenshot goes: FILE.png, plus FILE.exr when asked for.
+// Where a screenshot goes: FILE.png, plus FILE.exr when asked for or when FILE ends in .exr
+// (then the PNG is FILE with .png); the extension in any case.
 struct ShotFiles {
     std::filesystem::path png, exr;
 };
 ShotFiles shotFiles(const std::filesystem::path& file, bool exr) {
+    const bool exrNamed = hasExtension(file, ".exr");
     std::filesystem::path base = file;
-    const auto ext = file.extension();
-    if (ext == ".png" || ext == ".exr") base.replace_extension();
-    const bool wantsExr = exr || ext == ".exr";
-    return {ext == ".exr" ? std::filesystem::path(base).concat(".png") : file,
-            wantsExr ? std::filesystem::path(base).concat(".exr") : std::filesystem::path()};
+    if (exrNamed || hasExtension(file, ".png")) base.replace_extension();
+    if (exrNamed) return {std::filesystem::path(base).concat(".png"), file};
+    return {file, exr ? std::filesystem::path(base).concat(".exr") : std::filesystem::path()};
 }
 
 int runWindow(const WindowArgs& args) {
     if (args.frames < 0) throwInput("--frames: must be at least 0");
     const auto script = parseKeyScript(args.keys);
     const auto resize = parseResize(args.resizeAt);
+    std::vector<NamedFile> shotOutputs;
+    if (!args.screenshot.empty()) {
+        checkExtension("--screenshot", args.screenshot, {".png", ".exr"});
+        const ShotFiles files = shotFiles(args.screenshot, args.screenshotExr);
+        shotOutputs.push_back({"--screenshot's PNG", files.png});
+        if (!files.exr.empty()) shotOutputs.push_back({"--screenshot's EXR", files.exr});
+    }
     Prepared prepared = prepare(args.scene, args.options);
+    checkOutputs(sceneInputs(prepared.scene), shotOutputs);
 
     GlfwSession glfw;
     Window window = createWindow(prepared.width, prepared.height, "halfway");
@@ -308,7 +317,7 @@ void addWindowCommand(CLI::App& app, Action& action) {
     command->add_option("--resize-at", args->resizeAt,
                         "Resize the window at a frame, FRAME:WxH (e.g. 10:640x480)");
     command->add_option("--screenshot", args->screenshot,
-                        "Save the last frame of --frames as PNG (and EXR if FILE ends in .exr)");
+                        "Save the last frame of --frames: FILE.png, or FILE.exr and its .png");
     command->add_flag("--screenshot-exr", args->screenshotExr,
                       "Also save the last frame's linear radiance as EXR next to the PNG");
     command->add_flag("--no-vsync", args->noVsync, "Present with IMMEDIATE or MAILBOX, not FIFO");
