@@ -4,7 +4,10 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <regex>
 #include <string>
+
+#include <vulkan/vulkan_core.h>
 
 #include <gtest/gtest.h>
 
@@ -349,6 +352,36 @@ TEST_F(CliTest, OutputExtensionsNameTheirFormat) {
     EXPECT_EQ(upper.code, 0) << upper.err;
     EXPECT_EQ(read(dir_ / "OUT.PNG").substr(1, 3), "PNG");
     EXPECT_EQ(read(dir_ / "out.Exr").substr(0, 4), "\x76\x2f\x31\x01"); // OpenEXR's magic
+}
+
+// --- the version and the bare command ---
+
+TEST_F(CliTest, VersionNamesTheCommitAndWhatItWasBuiltAgainst) {
+    Outcome run = halfway("--version");
+    ASSERT_EQ(run.code, 0) << run.err;
+    EXPECT_EQ(run.err, "");
+    EXPECT_TRUE(std::regex_search(
+        run.out, std::regex(R"(^halfway \d+\.\d+\.\d+ \(commit ([0-9a-f]{7,}|unknown)\)\n)")))
+        << run.out;
+    const std::uint32_t v = VK_HEADER_VERSION_COMPLETE;
+    EXPECT_NE(run.out.find("Vulkan headers " + std::to_string(VK_API_VERSION_MAJOR(v)) + "." +
+                           std::to_string(VK_API_VERSION_MINOR(v)) + "." +
+                           std::to_string(VK_API_VERSION_PATCH(v)) + "\n"),
+              std::string::npos)
+        << run.out;
+    EXPECT_TRUE(std::regex_search(run.out, std::regex(R"(\nSPIRV-Tools v?\d+\.\d+)"))) << run.out;
+    EXPECT_TRUE(std::regex_search(run.out, std::regex(R"(\nglslang \d+\.\d+\.\d+)"))) << run.out;
+}
+
+TEST_F(CliTest, BareCommandPrintsTheUsage) {
+    Outcome run = halfway("");
+    EXPECT_EQ(run.code, 2);
+    EXPECT_NE(run.out.find("Usage"), std::string::npos) << run.out;
+    for (const char* command :
+         {"render", "compare", "validate", "gallery", "bench", "window", "devices"})
+        EXPECT_NE(run.out.find(std::string("\n  ") + command), std::string::npos)
+            << command << " missing from:\n"
+            << run.out;
 }
 
 } // namespace

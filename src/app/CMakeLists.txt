@@ -1,8 +1,45 @@
 # app: the `halfway` command line, the only place that maps errors to exit codes.
 add_executable(halfway main.cpp render_command.cpp devices_command.cpp cli_options.cpp
   output_paths.cpp compare_command.cpp validate_command.cpp gallery_command.cpp gallery_sheet.cpp
-  bench_command.cpp bench_copy.cpp)
+  bench_command.cpp bench_copy.cpp version.cpp)
 target_link_libraries(halfway PRIVATE halfway_render halfway_reference CLI11::CLI11 nlohmann_json::nlohmann_json)
+
+# `halfway --version`: the commit and glslang's version, found at configure time into
+# build_info.h. CMake configures again when HEAD or the branch it names moves, so the commit
+# stays that of the sources built (uncommitted changes are not marked).
+find_package(Git QUIET)
+set(HALFWAY_GIT_COMMIT unknown)
+if(GIT_EXECUTABLE)
+  execute_process(COMMAND ${GIT_EXECUTABLE} rev-parse --short HEAD
+    WORKING_DIRECTORY ${CMAKE_SOURCE_DIR} RESULT_VARIABLE git_result
+    OUTPUT_VARIABLE git_commit OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+  if(git_result EQUAL 0 AND NOT git_commit STREQUAL "")
+    set(HALFWAY_GIT_COMMIT ${git_commit})
+    execute_process(COMMAND ${GIT_EXECUTABLE} symbolic-ref -q HEAD
+      WORKING_DIRECTORY ${CMAKE_SOURCE_DIR} OUTPUT_VARIABLE git_branch
+      OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+    foreach(ref HEAD packed-refs ${git_branch})
+      execute_process(COMMAND ${GIT_EXECUTABLE} rev-parse --git-path ${ref}
+        WORKING_DIRECTORY ${CMAKE_SOURCE_DIR} OUTPUT_VARIABLE ref_file
+        OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+      get_filename_component(ref_file "${ref_file}" ABSOLUTE BASE_DIR ${CMAKE_SOURCE_DIR})
+      if(EXISTS "${ref_file}")
+        set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS "${ref_file}")
+      endif()
+    endforeach()
+  endif()
+endif()
+# "Glslang Version: 11:12.0.0" is SPIR-V generator 11, glslang 12.0.0.
+execute_process(COMMAND ${GLSLANG_VALIDATOR} --version OUTPUT_VARIABLE glslang_text ERROR_QUIET)
+if(glslang_text MATCHES "Glslang Version: [0-9]+:([0-9][0-9A-Za-z.-]*)")
+  set(HALFWAY_GLSLANG_VERSION ${CMAKE_MATCH_1})
+else()
+  set(HALFWAY_GLSLANG_VERSION unknown)
+endif()
+configure_file(build_info.h.in ${CMAKE_CURRENT_BINARY_DIR}/build_info.h @ONLY)
+target_include_directories(halfway PRIVATE ${CMAKE_CURRENT_BINARY_DIR})
+find_package(SPIRV-Tools CONFIG REQUIRED)
+target_link_libraries(halfway PRIVATE SPIRV-Tools-static)
 set_target_properties(halfway PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 # The device-against-reference comparison, shared by `halfway compare` and the device tests.
 add_library(halfway_comparison STATIC comparison.cpp)

@@ -6,6 +6,7 @@
 #include <vulkan/vulkan_raii.hpp>
 
 #include "app/commands.h"
+#include "app/version.h"
 #include "base/error.h"
 
 int main(int argc, char** argv) {
@@ -14,6 +15,8 @@ int main(int argc, char** argv) {
                  "halfway"};
     app.require_subcommand(1);
     app.set_help_all_flag("--help-all", "Every subcommand's options");
+    app.set_version_flag("--version", halfway::app::versionText,
+                         "Print the version, the commit and the libraries built against");
     halfway::app::Action action;
     halfway::app::addRenderCommand(app, action);
     halfway::app::addDevicesCommand(app, action);
@@ -22,8 +25,14 @@ int main(int argc, char** argv) {
     halfway::app::addGalleryCommand(app, action);
     halfway::app::addWindowCommand(app, action);
     halfway::app::addBenchCommand(app, action);
+    if (argc < 2) { // no subcommand: the usage, not one line about what is missing
+        std::fputs(app.help().c_str(), stdout);
+        return int(ExitCode::BadInput);
+    }
     try {
         app.parse(argc, argv);
+    } catch (const CLI::CallForVersion& e) {
+        return app.exit(e);
     } catch (const CLI::CallForHelp& e) {
         return app.exit(e);
     } catch (const CLI::CallForAllHelp& e) {
