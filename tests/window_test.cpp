@@ -67,7 +67,7 @@ class Xvfb {
 
 struct Outcome {
     int code = -1;
-    std::string err;
+    std::string err, out;
 };
 
 std::string scene(const std::string& name) {
@@ -96,13 +96,16 @@ class WindowTest : public ::testing::Test {
 
     // Runs `halfway ARGS` (lavapipe and validation come from the test environment).
     Outcome halfway(const std::string& args, const std::string& env = "") {
-        fs::path errFile = dir_ / "stderr.txt";
-        std::string command =
-            env + " " + HALFWAY_BINARY + " " + args + " >/dev/null 2>" + errFile.string();
+        fs::path errFile = dir_ / "stderr.txt", outFile = dir_ / "stdout.txt";
+        std::string command = env + " " + HALFWAY_BINARY + " " + args + " >" + outFile.string() +
+                              " 2>" + errFile.string();
         int status = std::system(command.c_str());
-        std::ifstream in(errFile);
-        return {WIFEXITED(status) ? WEXITSTATUS(status) : -1,
-                std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>())};
+        auto read = [](const fs::path& path) {
+            std::ifstream in(path);
+            return std::string(std::istreambuf_iterator<char>(in),
+                               std::istreambuf_iterator<char>());
+        };
+        return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, read(errFile), read(outFile)};
     }
     Outcome window(const std::string& args) {
         return halfway("window " + args, "DISPLAY=" + xvfb_->display());
@@ -190,6 +193,35 @@ TEST_F(WindowTest, BSwitchesPhongToBlinnPhong) {
     // The floor's lower half holds the highlight: Phong's and Blinn-Phong's differ there.
     Difference d = difference(shot, phong, 4, 0, shot.height / 2, shot.width, shot.height);
     EXPECT_GT(d.pixelsOver, 1000) << "max difference " << d.max;
+}
+
+// --orbit turns the camera every frame as per-frame data: the renderer is built once, the last
+// frame is what a headless render from the turned camera shows, and --frames prints its line.
+TEST_F(WindowTest, OrbitTurnsTheCameraWithoutRebuilding) {
+    // 20 frames of 4.5° about +y: the camera at (0, 0, 3) ends at (3, 0, 0), looking at 0.
+    Outcome w =
+        window(scene("gamma_correction.json") + kSize +
+               " --orbit 4.5 --frames 20 --no-vsync --verbose --screenshot " + file("orbit.png"));
+    ASSERT_EQ(w.code, 0) << w.err;
+    std::size_t builds = 0;
+    for (std::size_t at = w.err.find("renderer built"); at != std::string::npos;
+         at = w.err.find("renderer built", at + 1))
+        ++builds;
+    EXPECT_EQ(builds, 1u) << w.err;
+    EXPECT_NE(w.out.find("{\"frames\":20,\"frame_ms\":{\"median\":"), std::string::npos) << w.out;
+
+    std::ifstream in(scene("gamma_correction.json"));
+    std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    const std::string from = "\"position\": [0, 0, 3]";
+    ASSERT_NE(text.find(from), std::string::npos);
+    text.replace(text.find(from), from.size(), "\"position\": [3, 0, 0]");
+    std::ofstream(file("turned.json")) << text;
+    ASSERT_EQ(
+        halfway("render " + file("turned.json") + kSize + " --png " + file("turned.png")).code, 0);
+    auto shot = halfway::image::readPng(file("orbit.png"));
+    auto turned = halfway::image::readPng(file("turned.png"));
+    ASSERT_EQ(shot.width, turned.width);
+    EXPECT_LE(difference(shot, turned, 1).max, 1);
 }
 
 // A resize through GLFW at frame 5: the swapchain is recreated (the screenshot has the new

@@ -31,6 +31,7 @@ struct WindowArgs {
     int frames = 0; // 0: until closed
     std::string keys, resizeAt, screenshot;
     bool screenshotExr = false, noVsync = false;
+    double orbit = 0; // degrees per frame about the target (--orbit)
 };
 
 // "FRAME:WxH" for --resize-at.
@@ -58,6 +59,17 @@ struct FrameSync {
     ::vk::raii::CommandBuffer cmd;
     ::vk::raii::Semaphore acquired;
     ::vk::raii::Fence done;
+};
+
+// Waits for the device when it goes out of scope.
+struct IdleOnExit {
+    const ::vk::raii::Device& device;
+    ~IdleOnExit() {
+        try {
+            device.waitIdle();
+        } catch (const ::vk::SystemError&) { // a lost device has nothing left to wait for
+        }
+    }
 };
 
 // Where a screenshot goes: FILE.png, plus FILE.exr when asked for or when FILE ends in .exr
@@ -121,12 +133,17 @@ int runWindow(const WindowArgs& args) {
     std::optional<vk::Buffer> shotBuffer;
     std::optional<render::Renderer> renderer;
     bool rendererLinear = false, swapchainStale = true;
+    // Declared after what the frames in flight use, so destroyed before it: however the loop
+    // ends (a throw from acquire, present or a PNG write included), the device is idle first.
+    const IdleOnExit idle{context.device};
 
     std::deque<double> frameMs;
     auto last = Clock::now();
     double lastX = 0, lastY = 0;
     bool looking = false;
-    int shots = 0;
+    int shots = 0, scriptedUpTo = -1;
+    bool pendingShot = false;        // P or F12 pressed, not yet saved
+    std::vector<double> timedFrames; // frame times of frames 2..N, for the exit line
     for (int frame = 0; args.frames == 0 || frame < args.frames;) {
         glfwPollEvents();
         if (glfwWindowShouldClose(window.get())) break;
@@ -137,8 +154,13 @@ int runWindow(const WindowArgs& args) {
         Reaction r;
         std::vector<int> keys = std::move(input.pressed);
         input.pressed.clear();
-        for (const auto& k : script)
-            if (k.frame == frame) keys.push_back(k.key);
+        // Scripted keys are pressed once per frame number, though an iteration that presents
+        // nothing (minimized, out of date) comes back to the same frame.
+        if (frame > scriptedUpTo) {
+            for (const auto& k : script)
+                if (k.frame == frame) keys.push_back(k.key);
+            scriptedUpTo = frame;
+        }
         const bool rightHeld =
             glfwGetMouseButton(window.get(), GLFW_MOUSE_BUTTON_RIGHT) == GLFW_PRESS;
         for (int key : keys) {
@@ -146,7 +168,7 @@ int runWindow(const WindowArgs& args) {
             Reaction k = controls.key(key);
             r.rebuild |= k.rebuild;
             r.swapchain |= k.swapchain;
-            r.screenshot |= k.screenshot;
+            pendingShot |= k.screenshot;
             r.quit |= k.quit;
         }
         if (r.quit) break;
@@ -156,17 +178,19 @@ int runWindow(const WindowArgs& args) {
         double x = 0, y = 0;
         glfwGetCursorPos(window.get(), &x, &y);
         if (rightHeld) {
-            if (looking) r.rebuild |= controls.look((x - lastX) * 0.1, (lastY - y) * 0.1);
+            if (looking) controls.look((x - lastX) * 0.1, (lastY - y) * 0.1);
             auto held = [&](int key) { return glfwGetKey(window.get(), key) == GLFW_PRESS; };
             const double step = controls.moveSpeed() * std::min(dt, 0.1);
-            r.rebuild |= controls.move(step * (held(GLFW_KEY_W) - held(GLFW_KEY_S)),
-                                       step * (held(GLFW_KEY_D) - held(GLFW_KEY_A)));
+            controls.move(step * (held(GLFW_KEY_W) - held(GLFW_KEY_S)),
+                          step * (held(GLFW_KEY_D) - held(GLFW_KEY_A)));
         }
         looking = rightHeld;
         lastX = x;
         lastY = y;
-        r.rebuild |= controls.zoom(input.scroll);
+        // The camera is per-frame data: looking, moving, zooming and orbiting rebuild nothing.
+        controls.zoom(input.scroll);
         input.scroll = 0;
+        if (args.orbit != 0) controls.orbit(args.orbit);
 
         int fbWidth = 0, fbHeight = 0;
         glfwGetFramebufferSize(window.get(), &fbWidth, &fbHeight);
@@ -176,11 +200,11 @@ int runWindow(const WindowArgs& args) {
         }
         const ::vk::Extent2D extent{std::uint32_t(fbWidth), std::uint32_t(fbHeight)};
         const bool lastFrame = args.frames != 0 && frame == args.frames - 1;
-        const bool shot = r.screenshot || (lastFrame && !args.screenshot.empty());
+        const bool shot = pendingShot || (lastFrame && !args.screenshot.empty());
         const ShotFiles files = shotFiles(
-            r.screenshot ? std::filesystem::path("halfway-window-" + std::to_string(shots) + ".png")
-                         : std::filesystem::path(args.screenshot),
-            args.screenshotExr || r.screenshot);
+            pendingShot ? std::filesystem::path("halfway-window-" + std::to_string(shots) + ".png")
+                        : std::filesystem::path(args.screenshot),
+            args.screenshotExr || pendingShot);
         const bool wantLinear = shot && !files.exr.empty();
 
         // Anything rebuilt waits for the frames in flight, which still use the old objects.
@@ -204,8 +228,11 @@ int runWindow(const WindowArgs& args) {
                                                     .output = controls.output(),
                                                     .readLinear = wantLinear,
                                                     .uber = controls.uber(),
-                                                    .targetFormat = swapchain.format});
+                                                    .targetFormat = swapchain.format,
+                                                    .framesInFlight = kFramesInFlight});
             rendererLinear = wantLinear;
+            if (args.options.verbose)
+                std::fprintf(stderr, "halfway: window: renderer built at frame %d\n", frame);
         }
         const std::size_t shotBytes =
             std::size_t(swapchain.extent.width) * swapchain.extent.height * 4;
@@ -230,12 +257,14 @@ int runWindow(const WindowArgs& args) {
         }
         context.device.resetFences(*f.done);
 
+        const int slot = frame % kFramesInFlight; // this frame's inputs: its fence has passed
+        renderer->setCamera(controls.scene().camera, slot);
         const auto& cmd = f.cmd;
         cmd.reset();
         cmd.begin({.flags = ::vk::CommandBufferUsageFlagBits::eOneTimeSubmit});
         const ::vk::Image image = swapchain.images[index];
         renderer->record(cmd, {image, *swapchain.views[index]},
-                         shot ? vk::ImageState::TransferSrc : vk::ImageState::Present);
+                         shot ? vk::ImageState::TransferSrc : vk::ImageState::Present, slot);
         if (shot) { // a copy, not a blit: the codes exactly as presented
             cmd.copyImageToBuffer(
                 image, ::vk::ImageLayout::eTransferSrcOptimal, *shotBuffer->buffer,
@@ -288,9 +317,12 @@ int runWindow(const WindowArgs& args) {
             if (!files.exr.empty()) image::writeExr(files.exr, renderer->linear());
             std::fprintf(stderr, "halfway: saved %s%s%s\n", files.png.string().c_str(),
                          files.exr.empty() ? "" : " and ", files.exr.string().c_str());
-            shots += r.screenshot;
+            shots += pendingShot;
+            pendingShot = false;
         }
 
+        // dt is the time since the previous frame began: the previous frame's length.
+        if (frame >= 2) timedFrames.push_back(dt * 1e3);
         frameMs.push_back(dt * 1e3);
         if (frameMs.size() > 60) frameMs.pop_front();
         glfwSetWindowTitle(
@@ -299,6 +331,16 @@ int runWindow(const WindowArgs& args) {
         ++frame;
     }
     context.device.waitIdle();
+    if (args.frames > 0) {
+        // Frames 2..N (the first compiles at first use); the last one ends here.
+        if (args.frames > 1)
+            timedFrames.push_back(
+                std::chrono::duration<double, std::milli>(Clock::now() - last).count());
+        const FrameStats stats = timedFrames.empty() ? FrameStats{} : frameStats(timedFrames);
+        std::printf("{\"frames\":%d,\"frame_ms\":{\"median\":%.4f,\"max\":%.4f}}\n", args.frames,
+                    stats.median, stats.max);
+        std::fflush(stdout);
+    }
     return validationExit(context);
 }
 
@@ -322,6 +364,10 @@ void addWindowCommand(CLI::App& app, Action& action) {
     command->add_flag("--screenshot-exr", args->screenshotExr,
                       "Also save the last frame's linear radiance as EXR next to the PNG");
     command->add_flag("--no-vsync", args->noVsync, "Present with IMMEDIATE or MAILBOX, not FIFO");
+    command->add_option("--orbit", args->orbit,
+                        "Turn the camera about its target by DEG degrees every frame (tests, "
+                        "benchmarks); with --frames, prints {\"frames\":N,\"frame_ms\":{...}} "
+                        "at exit");
     command->callback([args, &action] { action = [args] { return runWindow(*args); }; });
 }
 

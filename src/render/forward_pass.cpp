@@ -14,20 +14,6 @@
 namespace halfway::render {
 namespace {
 
-template <typename T>
-vk::Buffer uploadBuffer(const vk::Context& context, const T* data, std::size_t count,
-                        ::vk::BufferUsageFlags usage) {
-    std::size_t size = std::max<std::size_t>(sizeof(T) * count, sizeof(T));
-    vk::Buffer buffer = vk::createBuffer(context, size, usage, vk::MemoryUse::Upload);
-    std::memcpy(buffer.mapped, data, sizeof(T) * count);
-    return buffer;
-}
-
-template <typename T>
-vk::Buffer uploadValue(const vk::Context& context, const T& value, ::vk::BufferUsageFlags usage) {
-    return uploadBuffer(context, &value, 1, usage);
-}
-
 // A 1×1 white RGBA8 texture, ready to sample.
 vk::Image blankTexture(const vk::Context& context) {
     vk::Image image = vk::createImage(context, {.format = ::vk::Format::eR8G8B8A8Unorm,
@@ -228,50 +214,66 @@ ForwardVariant variantOf(const scene::Scene& scene, int object, int textureMode,
 ForwardPass::ForwardPass(const vk::Context& context, const scene::Scene& scene,
                          const GpuScene& gpuScene, const TextureSet& textures,
                          const ForwardTargets& targets, const ForwardOptions& options)
-    : frameUniform_(options.uber ? uploadValue(context, uberFrame(scene, gpuScene, options),
-                                               ::vk::BufferUsageFlagBits::eUniformBuffer)
-                                 : uploadValue(context, gpuScene.frame,
-                                               ::vk::BufferUsageFlagBits::eUniformBuffer)),
-      objectStorage_(uploadBuffer(context, gpuScene.objects.data(), gpuScene.objects.size(),
-                                  ::vk::BufferUsageFlagBits::eStorageBuffer)),
-      uber_(options.uber) {
+    : uber_(options.uber), options_(options) {
     layouts_ = createForwardLayouts(context, uber_);
+    // The objects that may be drawn: the visible ones, or with a moving camera every one, so
+    // that turning the camera never compiles a pipeline.
+    std::vector<int> drawable = gpuScene.visible;
+    if (options.everyObject) {
+        drawable.resize(scene.objects.size());
+        for (std::size_t k = 0; k < drawable.size(); ++k)
+            drawable[k] = int(k);
+    }
 
-    // One texture set per textured visible object (at most 256: small, and simple to index);
-    // the uber baseline gives every object one.
+    // One texture set per textured object (at most 256: small, and simple to index); the uber
+    // baseline gives every object one.
     std::vector<int> textured;
-    for (int k : gpuScene.visible)
+    for (int k : drawable)
         if (uber_ || textures.textureOf(k) >= 0) textured.push_back(k);
+    const auto slots = std::uint32_t(std::max(options.framesInFlight, 1));
     const ::vk::DescriptorPoolSize poolSizes[] = {
-        {::vk::DescriptorType::eUniformBuffer, 1},
-        {::vk::DescriptorType::eStorageBuffer, 1},
+        {::vk::DescriptorType::eUniformBuffer, slots},
+        {::vk::DescriptorType::eStorageBuffer, slots},
         {::vk::DescriptorType::eCombinedImageSampler,
          std::uint32_t(std::max<std::size_t>(textured.size(), 1))}};
     descriptorPool_ = context.device.createDescriptorPool(
         {.flags = ::vk::DescriptorPoolCreateFlagBits::eFreeDescriptorSet,
-         .maxSets = std::uint32_t(1 + textured.size()),
+         .maxSets = std::uint32_t(slots + textured.size()),
          .poolSizeCount = textured.empty() ? 2u : 3u,
          .pPoolSizes = poolSizes});
-    frameSet_ = context.device.allocateDescriptorSets({.descriptorPool = *descriptorPool_,
-                                                       .descriptorSetCount = 1,
-                                                       .pSetLayouts = &*layouts_.frame});
-    ::vk::DescriptorBufferInfo frameInfo{
-        .buffer = *frameUniform_.buffer, .offset = 0, .range = VK_WHOLE_SIZE};
-    ::vk::DescriptorBufferInfo objectInfo{
-        .buffer = *objectStorage_.buffer, .offset = 0, .range = VK_WHOLE_SIZE};
-    std::vector<::vk::WriteDescriptorSet> writes = {
-        {.dstSet = *frameSet_[0],
-         .dstBinding = HW_BINDING_FRAME,
-         .descriptorCount = 1,
-         .descriptorType = ::vk::DescriptorType::eUniformBuffer,
-         .pBufferInfo = &frameInfo},
-        {.dstSet = *frameSet_[0],
-         .dstBinding = HW_BINDING_OBJECTS,
-         .descriptorCount = 1,
-         .descriptorType = ::vk::DescriptorType::eStorageBuffer,
-         .pBufferInfo = &objectInfo}};
+
+    // The frame inputs, one copy per frame in flight, rewritten by update().
+    std::vector<::vk::WriteDescriptorSet> writes;
+    std::vector<::vk::DescriptorBufferInfo> bufferInfos(2 * slots);
+    for (std::uint32_t i = 0; i < slots; ++i) {
+        FrameInputs& in = frames_.emplace_back(FrameInputs{
+            .frame =
+                vk::createBuffer(context, uber_ ? sizeof(gpu::GpuUberFrame) : sizeof(gpu::GpuFrame),
+                                 ::vk::BufferUsageFlagBits::eUniformBuffer, vk::MemoryUse::Upload),
+            .objects = vk::createBuffer(
+                context, sizeof(gpu::GpuObject) * std::max<std::size_t>(scene.objects.size(), 1),
+                ::vk::BufferUsageFlagBits::eStorageBuffer, vk::MemoryUse::Upload)});
+        in.set = std::move(context.device
+                               .allocateDescriptorSets({.descriptorPool = *descriptorPool_,
+                                                        .descriptorSetCount = 1,
+                                                        .pSetLayouts = &*layouts_.frame})
+                               .front());
+        bufferInfos[2 * i] = ::vk::DescriptorBufferInfo{
+            .buffer = *in.frame.buffer, .offset = 0, .range = VK_WHOLE_SIZE};
+        bufferInfos[2 * i + 1] = ::vk::DescriptorBufferInfo{
+            .buffer = *in.objects.buffer, .offset = 0, .range = VK_WHOLE_SIZE};
+        writes.push_back({.dstSet = *in.set,
+                          .dstBinding = HW_BINDING_FRAME,
+                          .descriptorCount = 1,
+                          .descriptorType = ::vk::DescriptorType::eUniformBuffer,
+                          .pBufferInfo = &bufferInfos[2 * i]});
+        writes.push_back({.dstSet = *in.set,
+                          .dstBinding = HW_BINDING_OBJECTS,
+                          .descriptorCount = 1,
+                          .descriptorType = ::vk::DescriptorType::eStorageBuffer,
+                          .pBufferInfo = &bufferInfos[2 * i + 1]});
+    }
     std::vector<::vk::DescriptorImageInfo> imageInfos(textured.size());
-    std::map<int, int> setOfObject;
     if (!textured.empty()) {
         std::vector<::vk::DescriptorSetLayout> layouts(textured.size(), *layouts_.texture);
         textureSets_ = context.device.allocateDescriptorSets(
@@ -281,25 +283,25 @@ ForwardPass::ForwardPass(const vk::Context& context, const scene::Scene& scene,
         for (std::size_t i = 0; i < textured.size(); ++i) {
             int k = textured[i];
             if (textures.textureOf(k) >= 0) {
-                imageInfos[i] = {.sampler = *textures.samplerOf(k),
-                                 .imageView =
-                                     *textures.textures()[textures.textureOf(k)].image.view,
-                                 .imageLayout = ::vk::ImageLayout::eShaderReadOnlyOptimal};
+                imageInfos[i] = ::vk::DescriptorImageInfo{
+                    .sampler = *textures.samplerOf(k),
+                    .imageView = *textures.textures()[textures.textureOf(k)].image.view,
+                    .imageLayout = ::vk::ImageLayout::eShaderReadOnlyOptimal};
             } else {
                 if (!blank_) {
                     blank_ = blankTexture(context);
                     blankSampler_ = context.device.createSampler({});
                 }
-                imageInfos[i] = {.sampler = *blankSampler_,
-                                 .imageView = *blank_->view,
-                                 .imageLayout = ::vk::ImageLayout::eShaderReadOnlyOptimal};
+                imageInfos[i] = ::vk::DescriptorImageInfo{
+                    .sampler = *blankSampler_,
+                    .imageView = *blank_->view,
+                    .imageLayout = ::vk::ImageLayout::eShaderReadOnlyOptimal};
             }
             writes.push_back({.dstSet = *textureSets_[i],
                               .dstBinding = HW_BINDING_TEXTURE,
                               .descriptorCount = 1,
                               .descriptorType = ::vk::DescriptorType::eCombinedImageSampler,
                               .pImageInfo = &imageInfos[i]});
-            setOfObject[k] = int(i);
         }
     }
     context.device.updateDescriptorSets(writes, {});
@@ -308,11 +310,12 @@ ForwardPass::ForwardPass(const vk::Context& context, const scene::Scene& scene,
     const bool linear = targets.linear;
     const shader::Words vertexModule = vk::loadModule(uber_ ? "uber.vert" : "forward.vert");
     const shader::Words fragmentModule = vk::loadModule(uber_ ? "uber.frag" : "forward.frag");
-    for (int k : gpuScene.visible) {
+    objects_.resize(scene.objects.size());
+    for (int k : drawable) {
         // The uber baseline has one pipeline: its key says only whether it writes --exr.
-        ForwardVariant variant = uber_
-                                     ? ForwardVariant{.writeLinear = linear ? VK_TRUE : VK_FALSE}
-                                     : variantOf(scene, k, textures.shaderMode(k), options, linear);
+        const int textureMode = textures.shaderMode(k);
+        ForwardVariant variant = uber_ ? ForwardVariant{.writeLinear = linear ? VK_TRUE : VK_FALSE}
+                                       : variantOf(scene, k, textureMode, options, linear);
         auto found = pipelines_.find(variant);
         if (found == pipelines_.end()) {
             // Specialized in SPIR-V rather than through VkSpecializationInfo, so that dead code
@@ -335,15 +338,38 @@ ForwardPass::ForwardPass(const vk::Context& context, const scene::Scene& scene,
                                                             vertexShader, fragmentShader, targets))
                     .first;
         }
-        auto set = setOfObject.find(k);
-        draws_.push_back(
-            {k, &found->second, set == setOfObject.end() ? -1 : set->second,
-             gpuScene.vertexCount[std::size_t(k)],
-             uber_ ? uberObject(scene, k, textures.shaderMode(k)) : gpu::GpuUberObject{}});
+        const auto set = std::find(textured.begin(), textured.end(), k);
+        objects_[std::size_t(k)] = {.pipeline = &found->second,
+                                    .textureSet =
+                                        set == textured.end() ? -1 : int(set - textured.begin()),
+                                    .textureMode = textureMode};
+    }
+    for (std::uint32_t i = 0; i < slots; ++i)
+        update(int(i), scene, gpuScene);
+}
+
+void ForwardPass::update(int slot, const scene::Scene& scene, const GpuScene& gpuScene) {
+    FrameInputs& in = frames_[std::size_t(slot)];
+    if (uber_) {
+        const gpu::GpuUberFrame frame = uberFrame(scene, gpuScene, options_);
+        std::memcpy(in.frame.mapped, &frame, sizeof(frame));
+    } else {
+        std::memcpy(in.frame.mapped, &gpuScene.frame, sizeof(gpuScene.frame));
+    }
+    std::memcpy(in.objects.mapped, gpuScene.objects.data(),
+                sizeof(gpu::GpuObject) * gpuScene.objects.size());
+    in.draws.clear();
+    for (int k : gpuScene.visible) {
+        const ObjectDraw& o = objects_[std::size_t(k)];
+        if (!o.pipeline) throw std::logic_error("forward pass: an object without a pipeline");
+        in.draws.push_back({k, o.pipeline, o.textureSet, gpuScene.vertexCount[std::size_t(k)],
+                            uber_ ? uberObject(scene, k, o.textureMode) : gpu::GpuUberObject{}});
     }
 }
 
-void ForwardPass::record(const ::vk::raii::CommandBuffer& cmd, ::vk::Extent2D extent) const {
+void ForwardPass::record(const ::vk::raii::CommandBuffer& cmd, ::vk::Extent2D extent,
+                         int slot) const {
+    const FrameInputs& in = frames_[std::size_t(slot)];
     cmd.setViewport(0, ::vk::Viewport{.x = 0,
                                       .y = 0,
                                       .width = float(extent.width),
@@ -352,9 +378,9 @@ void ForwardPass::record(const ::vk::raii::CommandBuffer& cmd, ::vk::Extent2D ex
                                       .maxDepth = 1});
     cmd.setScissor(0, ::vk::Rect2D{.offset = {0, 0}, .extent = extent});
     cmd.bindDescriptorSets(::vk::PipelineBindPoint::eGraphics, *layouts_.pipeline, HW_SET_FRAME,
-                           *frameSet_[0], {});
+                           *in.set, {});
     const ::vk::raii::Pipeline* bound = nullptr;
-    for (const Draw& draw : draws_) {
+    for (const Draw& draw : in.draws) {
         if (draw.pipeline != bound) {
             cmd.bindPipeline(::vk::PipelineBindPoint::eGraphics, **draw.pipeline);
             bound = draw.pipeline;

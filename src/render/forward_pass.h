@@ -53,6 +53,10 @@ struct ForwardOptions {
     // The uber baseline: uber.vert/uber.frag, one pipeline whose switches are runtime values
     // (gpu_layout.h's GpuUberFrame), instead of a specialized pipeline per variant.
     bool uber = false;
+    // Pipelines for every object, not only the visible ones (a camera that moves), and the
+    // number of frame slots update() may rewrite while others are in flight.
+    bool everyObject = false;
+    int framesInFlight = 1;
 };
 
 // The forward pipeline's descriptor set layouts (HW_SET_FRAME, HW_SET_TEXTURE) and pipeline
@@ -80,8 +84,13 @@ class ForwardPass {
                 const TextureSet& textures, const ForwardTargets& targets,
                 const ForwardOptions& options);
 
-    // Binds and draws; the caller begins and ends rendering.
-    void record(const ::vk::raii::CommandBuffer& cmd, ::vk::Extent2D extent) const;
+    // Rewrites frame slot `slot`'s inputs (the frame block, the objects, the draws) for
+    // `gpuScene`, the same scene seen from another camera. The caller makes sure the device
+    // is done with the slot.
+    void update(int slot, const scene::Scene& scene, const GpuScene& gpuScene);
+
+    // Binds and draws slot `slot`; the caller begins and ends rendering.
+    void record(const ::vk::raii::CommandBuffer& cmd, ::vk::Extent2D extent, int slot) const;
 
     // One line per pipeline variant built.
     std::vector<std::string> describe() const;
@@ -95,21 +104,33 @@ class ForwardPass {
         int vertexCount;         // the clipped polygon's corners, drawn as a strip
         gpu::GpuUberObject uber; // the uber baseline's push constants
     };
+    // What a frame's draw of object k uses that no camera changes.
+    struct ObjectDraw {
+        const ::vk::raii::Pipeline* pipeline = nullptr; // null: never drawn
+        int textureSet = -1;
+        int textureMode = 0;
+    };
+    // One frame in flight's inputs: written by the host, read by the device.
+    struct FrameInputs {
+        vk::Buffer frame;   // GpuFrame (GpuUberFrame for the uber baseline)
+        vk::Buffer objects; // GpuObject per scene object
+        ::vk::raii::DescriptorSet set{nullptr};
+        std::vector<Draw> draws;
+    };
 
     // Members in creation order; destruction runs bottom-up.
-    vk::Buffer frameUniform_;
-    vk::Buffer objectStorage_;
+    bool uber_ = false;
+    ForwardOptions options_;
     ForwardLayouts layouts_;
     ::vk::raii::DescriptorPool descriptorPool_{nullptr};
-    std::vector<::vk::raii::DescriptorSet> frameSet_;
+    std::vector<FrameInputs> frames_;
     std::vector<::vk::raii::DescriptorSet> textureSets_;
     // The uber baseline samples in every draw (a runtime switch skips nothing on a CPU
     // rasterizer), so untextured objects get a 1×1 white texture.
     std::optional<vk::Image> blank_;
     ::vk::raii::Sampler blankSampler_{nullptr};
-    bool uber_ = false;
     std::map<ForwardVariant, ::vk::raii::Pipeline> pipelines_;
-    std::vector<Draw> draws_;
+    std::vector<ObjectDraw> objects_;
 };
 
 // The variant object k of the scene needs.

@@ -93,7 +93,7 @@ struct Renderer::Targets {
 
 Renderer::Renderer(const vk::Context& context, const scene::Scene& scene,
                    const RenderSettings& settings)
-    : context_(context), settings_(settings),
+    : context_(context), settings_(settings), scene_(scene),
       gpuScene_(buildGpuScene(scene, settings.width, settings.height)) {
     using Usage = ::vk::ImageUsageFlagBits;
     const ::vk::Extent2D extent{std::uint32_t(settings.width), std::uint32_t(settings.height)};
@@ -110,9 +110,11 @@ Renderer::Renderer(const vk::Context& context, const scene::Scene& scene,
     ForwardTargets formats{.display = external && !compute ? settings.targetFormat
                                                            : displayFormat(settings.output),
                            .linear = settings.readLinear,
-                           // Overlap needs a depth test only where two quads can be seen;
-                           // the uber baseline, like LearnOpenGL, always has one.
-                           .depth = settings.uber || gpuScene_.visible.size() > 1};
+                           // Overlap needs a depth test only where two quads can be seen
+                           // (with a camera that moves, where the scene has two); the uber
+                           // baseline, like LearnOpenGL, always has one.
+                           .depth = settings.uber || gpuScene_.visible.size() > 1 ||
+                                    (external && scene.objects.size() > 1)};
     ForwardOptions options{.attenuation = attenuationConstant(scene.attenuation),
                            .encode = settings.output.gamma == scene::GammaMode::Shader
                                          ? shading::kEncodeShader
@@ -120,8 +122,16 @@ Renderer::Renderer(const vk::Context& context, const scene::Scene& scene,
                            .transfer = transferConstant(settings.output.transfer),
                            .minLightDistance = scene.minLightDistance,
                            .gammaValue = settings.output.gammaValue,
-                           .uber = settings.uber};
-    TextureSet textures(context, scene, gpuScene_.visible, settings.output.textureDecode);
+                           .uber = settings.uber,
+                           .everyObject = external,
+                           .framesInFlight = settings.framesInFlight};
+    std::vector<int> drawable = gpuScene_.visible;
+    if (external) { // a moving camera may show any object
+        drawable.resize(scene.objects.size());
+        for (std::size_t k = 0; k < drawable.size(); ++k)
+            drawable[k] = int(k);
+    }
+    TextureSet textures(context, scene, drawable, settings.output.textureDecode);
     ForwardPass forward(context, scene, gpuScene_, textures, formats, options);
     targets_.reset(new Targets{std::move(textures), std::move(forward), formats,
                                displayClear(scene, settings.output),
@@ -196,17 +206,23 @@ Renderer::Renderer(const vk::Context& context, const scene::Scene& scene,
                                                         .commandBufferCount = 1});
     const auto& cmd = t.commands.front();
     cmd.begin({});
-    recordFrame(cmd, nullptr, t.displayRest, true);
+    recordFrame(cmd, nullptr, t.displayRest, true, 0);
     cmd.end();
 }
 
 void Renderer::record(const ::vk::raii::CommandBuffer& cmd, const ColorTarget& target,
-                      vk::ImageState after) const {
-    recordFrame(cmd, &target, after, false);
+                      vk::ImageState after, int slot) const {
+    recordFrame(cmd, &target, after, false, slot);
+}
+
+void Renderer::setCamera(const scene::Camera& camera, int slot) {
+    scene_.camera = camera;
+    gpuScene_ = buildGpuScene(scene_, settings_.width, settings_.height);
+    targets_->forward.update(slot, scene_, gpuScene_);
 }
 
 void Renderer::recordFrame(const ::vk::raii::CommandBuffer& cmd, const ColorTarget* target,
-                           vk::ImageState after, bool stamps) const {
+                           vk::ImageState after, bool stamps, int slot) const {
     const Targets& t = *targets_;
     const ::vk::Extent2D extent{std::uint32_t(settings_.width), std::uint32_t(settings_.height)};
     auto stamp = [&](::vk::PipelineStageFlagBits2 stage, Stamp slot) {
@@ -248,7 +264,7 @@ void Renderer::recordFrame(const ::vk::raii::CommandBuffer& cmd, const ColorTarg
                         .colorAttachmentCount = std::uint32_t(colors.size()),
                         .pColorAttachments = colors.data(),
                         .pDepthAttachment = t.depth ? &depthAttachment : nullptr});
-    t.forward.record(cmd, extent);
+    t.forward.record(cmd, extent, slot);
     cmd.endRendering();
     stamp(::vk::PipelineStageFlagBits2::eColorAttachmentOutput, kStampScene);
 

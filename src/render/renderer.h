@@ -28,6 +28,9 @@ struct RenderSettings {
     // intermediate). It must be an sRGB format for `srgb` and UNORM for the others, so that the
     // codes are encoded exactly once.
     ::vk::Format targetFormat = ::vk::Format::eUndefined;
+    // Frames record() may have in flight at once (the window's); each has its own frame
+    // inputs, which setCamera() rewrites.
+    int framesInFlight = 1;
 };
 
 // The caller's image the frame draws its display codes into (a swapchain image).
@@ -61,7 +64,11 @@ class Renderer {
     // this way may overlap on the queue: each orders itself after the previous frame's use of
     // the images the renderer owns.
     void record(const ::vk::raii::CommandBuffer& cmd, const ColorTarget& target,
-                vk::ImageState after) const;
+                vk::ImageState after, int slot = 0) const;
+    // The camera of the frames recorded into slot `slot` from now on: the per-frame data
+    // (view-projection, each quad's frame, clipping, visibility) is rewritten, nothing else.
+    // With targetFormat only; the caller makes sure the device is done with the slot.
+    void setCamera(const scene::Camera& camera, int slot);
     // The radiance of the last finished frame (readLinear only); the caller waits for it.
     image::ImageF linear() const;
 
@@ -72,9 +79,10 @@ class Renderer {
     struct Targets;
     // The passes; `target` null draws into the renderer's own display image (headless).
     void recordFrame(const ::vk::raii::CommandBuffer& cmd, const ColorTarget* target,
-                     vk::ImageState after, bool stamps) const;
+                     vk::ImageState after, bool stamps, int slot) const;
     const vk::Context& context_;
     RenderSettings settings_;
+    scene::Scene scene_;
     GpuScene gpuScene_;
     std::unique_ptr<Targets> targets_;
 };

@@ -144,6 +144,18 @@ bool Controls::zoom(double scrollY) {
     return true;
 }
 
+void Controls::orbit(double degrees) {
+    auto& c = current_.scene.camera;
+    const glm::dvec3 axis = glm::normalize(c.up), offset = c.position - c.target;
+    const double a = glm::radians(degrees);
+    // Rodrigues' rotation of the offset about the axis.
+    const glm::dvec3 turned = offset * std::cos(a) + glm::cross(axis, offset) * std::sin(a) +
+                              axis * glm::dot(axis, offset) * (1 - std::cos(a));
+    c.position = c.target + turned;
+    const glm::dvec3 f = glm::normalize(-turned); // keep mouse look continuous
+    yaw_ = glm::degrees(std::atan2(f.z, f.x));
+}
+
 scene::Scene Controls::scene() const {
     scene::Scene s = current_.scene;
     s.lights.clear();

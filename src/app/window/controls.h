@@ -26,6 +26,8 @@ class Controls {
     bool look(double yawDegrees, double pitchDegrees);
     bool move(double forward, double right);
     bool zoom(double scrollY);
+    // Turns the camera about its target, around its up vector, by `degrees` (--orbit).
+    void orbit(double degrees);
 
     // The scene to render now (disabled lights removed) and its output settings.
     scene::Scene scene() const;
