@@ -55,6 +55,7 @@ struct Config {
     scene::SpecularModel specular = scene::SpecularModel::BlinnPhong;
     int lights = -1;
     Size size;
+    bool uber = false; // --shader uber: the runtime-switched baseline
 };
 
 struct Row {
@@ -138,7 +139,8 @@ std::string lightsLabel(int lights) {
 // Identifies a configuration apart from its size (the error cache's key) or with it.
 std::string configKey(const Config& c, bool withSize) {
     std::string key = encodingLabel(c.output) + "|" + std::string(scene::name(c.decode)) + "|" +
-                      std::string(scene::name(c.specular)) + "|" + lightsLabel(c.lights);
+                      std::string(scene::name(c.specular)) + "|" + lightsLabel(c.lights) +
+                      (c.uber ? "|uber" : "");
     return withSize ? key + "|" + c.size.text() : key;
 }
 
@@ -216,6 +218,22 @@ Plan makePlan(const std::vector<Size>& sizes, const std::vector<Size>& scalingSi
         c.size = size;
         plan.add(c, "size");
     }
+    // What specialization buys: the default configuration through the uber baseline, at every
+    // size and light count, beside the specialized rows of the same settings.
+    for (const Size& size : sizes)
+        for (bool uber : {false, true}) {
+            Config c = base;
+            c.size = size;
+            c.uber = uber;
+            plan.add(c, "shader");
+        }
+    if (sceneLights > 0)
+        for (int count : {1, 4, 16, 64}) {
+            Config c = base;
+            c.lights = std::size_t(count) == sceneLights ? -1 : count;
+            c.uber = true;
+            plan.add(c, "shader-lights");
+        }
     return plan;
 }
 
@@ -287,7 +305,8 @@ std::string joinedSweeps(const std::vector<std::string>& sweeps) {
 
 constexpr const char* kCsvHeader =
     "scene,sweeps,encoding,gamma,transfer,gamma_value,intermediate,texture_decode,specular,"
-    "lights,width,height,frames,gpu_median_ms,gpu_min_ms,gpu_max_ms,wall_median_ms,wall_min_ms,"
+    "shader,lights,width,height,frames,gpu_median_ms,gpu_min_ms,gpu_max_ms,wall_median_ms,wall_min_"
+    "ms,"
     "wall_max_ms,scene_median_ms,scene_min_ms,scene_max_ms,gamma_median_ms,gamma_min_ms,"
     "gamma_max_ms,error_width,error_height,code_max,code_mean,psnr_db,share_over_1_code,pareto";
 
@@ -305,6 +324,7 @@ std::string csv(const std::vector<Row>& rows) {
                                            std::string(scene::name(o.intermediate)),
                                            std::string(scene::name(r.config.decode)),
                                            std::string(scene::name(r.config.specular)),
+                                           std::string(r.config.uber ? "uber" : "specialized"),
                                            std::to_string(r.lightCount),
                                            std::to_string(r.config.size.width),
                                            std::to_string(r.config.size.height),
@@ -372,7 +392,7 @@ std::string msCell(const FrameStats& s) {
 }
 
 std::string fitLines(const std::vector<Row>& rows, const std::string& sceneName) {
-    std::vector<std::pair<double, double>> perPixel, perLightPixel;
+    std::vector<std::pair<double, double>> perPixel, perLightPixel, uberPerLightPixel;
     for (const Row& r : rows) {
         if (r.scene != sceneName) continue;
         const auto has = [&](const char* s) {
@@ -381,6 +401,8 @@ std::string fitLines(const std::vector<Row>& rows, const std::string& sceneName)
         if (has("size")) perPixel.emplace_back(r.config.size.pixels(), r.gpu.median);
         if (has("lights"))
             perLightPixel.emplace_back(r.config.size.pixels() * r.lightCount, r.gpu.median);
+        if (has("shader-lights"))
+            uberPerLightPixel.emplace_back(r.config.size.pixels() * r.lightCount, r.gpu.median);
     }
     auto line = [](const char* what, const char* unit, const Fit& fit) {
         if (!fit.slope) return std::string("- ") + what + ": not enough distinct points to fit\n";
@@ -391,7 +413,9 @@ std::string fitLines(const std::vector<Row>& rows, const std::string& sceneName)
     };
     return line("GPU time against pixel count (the size sweep)", "per pixel", fitLine(perPixel)) +
            line("GPU time against light count × pixels (the lights sweep)", "per light-pixel",
-                fitLine(perLightPixel));
+                fitLine(perLightPixel)) +
+           line("The same for the uber baseline (the shader-lights sweep)", "per light-pixel",
+                fitLine(uberPerLightPixel));
 }
 
 std::string report(const std::vector<Row>& rows, const ReportInputs& in) {
@@ -423,22 +447,26 @@ std::string report(const std::vector<Row>& rows, const ReportInputs& in) {
           "changes one axis: **encoding** (every output encoding, at every size), **decode**, "
           "**specular**, **lights** (1, 4, 16, 64: the scene's lights replicated, each replica "
           "0.5 further along −z, colours scaled so the total light is the scene's), **size** "
-          "(the scaling sweep). A row in several sweeps is one measurement.\n\n";
+          "(the scaling sweep), **shader** (the default configuration through `--shader uber`, the "
+          "runtime-switched baseline, beside the specialized one, at every size) and "
+          "**shader-lights** (the uber baseline at 1, 4, 16, 64 lights). A row in several sweeps "
+          "is one measurement.\n\n";
 
     md << "## Results\n\n★ marks the Pareto front of GPU median time against mean code error "
           "(ties broken by max code error) within one scene and size.\n\n";
-    md << "| sweeps | scene | encoding | decode | specular | lights | size | GPU ms | scene pass "
+    md << "| sweeps | scene | encoding | decode | specular | shader | lights | size | GPU ms | "
+          "scene pass "
           "ms | gamma pass ms | wall ms | error at | max code | mean code | PSNR dB | > 1 code | "
           "front |\n";
-    md << "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+    md << "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
     for (const Row& r : rows) {
         const auto& f = r.figures;
         md << "| " << joinedSweeps(r.sweeps) << " | " << r.scene << " | "
            << encodingLabel(r.config.output) << " | " << scene::name(r.config.decode) << " | "
-           << scene::name(r.config.specular) << " | " << r.lightCount << " | "
-           << r.config.size.text() << " | " << msCell(r.gpu) << " | " << msCell(r.scenePass)
-           << " | " << (r.gammaPass ? msCell(*r.gammaPass) : "–") << " | " << msCell(r.wall)
-           << " | " << r.errorSize.text() << " | " << f.codeMax << " | "
+           << scene::name(r.config.specular) << " | " << (r.config.uber ? "uber" : "specialized")
+           << " | " << r.lightCount << " | " << r.config.size.text() << " | " << msCell(r.gpu)
+           << " | " << msCell(r.scenePass) << " | " << (r.gammaPass ? msCell(*r.gammaPass) : "–")
+           << " | " << msCell(r.wall) << " | " << r.errorSize.text() << " | " << f.codeMax << " | "
            << number(f.codeMean, "%.4f") << " | " << number(f.psnr, "%.2f") << " | "
            << number(100 * f.shareOverOneCode, "%.3f") << "% | " << (r.pareto ? "★" : "") << " |\n";
     }
@@ -562,9 +590,11 @@ int runBench(const BenchArgs& args) {
             row.lightCount = int(s.lights.size());
             row.frames = frames;
             {
-                render::Renderer renderer(
-                    context, s,
-                    {.width = c.size.width, .height = c.size.height, .output = c.output});
+                render::Renderer renderer(context, s,
+                                          {.width = c.size.width,
+                                           .height = c.size.height,
+                                           .output = c.output,
+                                           .uber = c.uber});
                 const render::FrameTimes times = renderer.render(frames).times;
                 row.gpu = frameStats(times.gpu);
                 row.wall = frameStats(times.wall);
@@ -576,7 +606,7 @@ int runBench(const BenchArgs& args) {
             auto cached = errors.find(key);
             if (cached == errors.end()) {
                 const Comparison comparison = compareWithReference(
-                    context, s, c.output, row.errorSize.width, row.errorSize.height, {});
+                    context, s, c.output, row.errorSize.width, row.errorSize.height, {}, c.uber);
                 cached = errors.emplace(key, std::pair{row.errorSize, comparison.figures}).first;
             }
             row.figures = cached->second.second;
