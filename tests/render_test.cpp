@@ -29,6 +29,37 @@ class RenderTest : public DeviceTest {
     }
 };
 
+// The uber baseline (--shader uber) shades through the same shading.h with runtime switches:
+// its images equal the specialized pipelines' within one code in every mode, textures and
+// mipmaps included, and it passes the reference comparison like every other mode.
+TEST_F(RenderTest, UberBaselineEqualsTheSpecializedPipelines) {
+    for (const char* file : {"advanced_lighting.json", "gamma_correction.json"}) {
+        const scene::Scene s = scene::loadScene(sourceDir() / "scenes" / file);
+        for (auto gamma : {scene::GammaMode::Off, scene::GammaMode::Srgb, scene::GammaMode::Shader,
+                           scene::GammaMode::Compute}) {
+            const auto output = scene::resolveOutput(s.output, {.gamma = gamma});
+            auto render = [&](bool uber) {
+                return render::Renderer(context(), s,
+                                        {.width = kWidth,
+                                         .height = kHeight,
+                                         .output = output,
+                                         .readDisplay = true,
+                                         .uber = uber})
+                    .render(1)
+                    .display;
+            };
+            const image::Image8 specialized = render(false), uber = render(true);
+            int worst = 0;
+            for (std::size_t i = 0; i < specialized.rgba.size(); ++i)
+                worst = std::max(worst, std::abs(int(specialized.rgba[i]) - int(uber.rgba[i])));
+            EXPECT_LE(worst, 1) << file << " gamma " << scene::name(gamma);
+            const Comparison c = app::compareWithReference(context(), seed(file), output, kWidth,
+                                                           kHeight, {}, /*uber=*/true);
+            EXPECT_TRUE(c.figures.within({})) << file << ": " << c.figures.json();
+        }
+    }
+}
+
 TEST_F(RenderTest, AdvancedLightingSeedMatchesReference) {
     check(seed("advanced_lighting.json"), "advanced_lighting");
 }
