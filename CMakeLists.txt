@@ -10,7 +10,13 @@ if(NOT CMAKE_BUILD_TYPE)
   set(CMAKE_BUILD_TYPE RelWithDebInfo CACHE STRING "" FORCE)
 endif()
 # Designated initializers leave defaulted fields out on purpose (Vulkan structs especially).
-add_compile_options(-Wall -Wextra -Werror -Wno-missing-field-initializers)
+add_compile_options(-Wall -Wextra -Wno-missing-field-initializers)
+# Warnings are errors where the project checks itself (tools/test, .ci/run), not in a user's
+# build: another compiler's or version's new warning must not stop an install.
+option(HALFWAY_WERROR "Treat compiler warnings as errors (tools/test and CI turn it on)" OFF)
+if(HALFWAY_WERROR)
+  add_compile_options(-Werror)
+endif()
 
 find_package(Vulkan REQUIRED)
 find_package(glm CONFIG REQUIRED)

@@ -292,9 +292,15 @@ void writeAtomically(const fs::path& file, std::span<const char> bytes) {
     fs::path temp;
     int fd = -1;
     for (int attempt = 0; fd < 0; ++attempt) {
-        temp = file.parent_path() /
-               ("." + file.filename().string() + ".tmp-" + std::to_string(::getpid()) + "-" +
-                std::to_string(counter.fetch_add(1)));
+        // Appended piece by piece: GCC 12 at -O3 sees a false -Wrestrict overlap in the
+        // operator+ chain (GCC bug 105329).
+        std::string tempName = ".";
+        tempName.append(file.filename().string())
+            .append(".tmp-")
+            .append(std::to_string(::getpid()))
+            .append("-")
+            .append(std::to_string(counter.fetch_add(1)));
+        temp = file.parent_path() / tempName;
         fd = ::open(temp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
         if (fd < 0 && (errno != EEXIST || attempt >= 100)) fail(std::strerror(errno));
     }

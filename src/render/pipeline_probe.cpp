@@ -117,7 +117,7 @@ PipelineProbe::PipelineProbe(const vk::Context& context, const shader::Words& ve
                          vk::ImageState::TransferDst);
         cmd.clearColorImage(
             *r.texture.image, ::vk::ImageLayout::eTransferDstOptimal,
-            ::vk::ClearColorValue(std::array<float, 4>{0.5f, 0.5f, 0.5f, 1}),
+            ::vk::ClearColorValue{.float32 = std::array<float, 4>{0.5f, 0.5f, 0.5f, 1}},
             ::vk::ImageSubresourceRange{
                 .aspectMask = ::vk::ImageAspectFlagBits::eColor, .levelCount = 1, .layerCount = 1});
         vk::imageBarrier(cmd, *r.texture.image, vk::ImageState::TransferDst,

@@ -44,7 +44,7 @@ std::int32_t attenuationConstant(scene::Attenuation a) {
             x = shading::encodeTransfer(transferConstant(output.transfer), x, output.gammaValue);
         value[c] = float(x);
     }
-    return ::vk::ClearColorValue(value);
+    return ::vk::ClearColorValue{.float32 = value};
 }
 
 } // namespace
@@ -119,11 +119,10 @@ Renderer::Renderer(const vk::Context& context, const scene::Scene& scene,
                            .transfer = transferConstant(settings.output.transfer)};
     TextureSet textures(context, scene, gpuScene_.visible, settings.output.textureDecode);
     ForwardPass forward(context, scene, gpuScene_, textures, formats, options);
-    targets_.reset(new Targets{std::move(textures), std::move(forward), formats,
-                               displayClear(scene, settings.output),
-                               ::vk::ClearColorValue(std::array<float, 4>{
-                                   float(scene.background.r), float(scene.background.g),
-                                   float(scene.background.b), 1.0f})});
+    targets_.reset(new Targets{
+        std::move(textures), std::move(forward), formats, displayClear(scene, settings.output),
+        ::vk::ClearColorValue{.float32 = {{float(scene.background.r), float(scene.background.g),
+                                           float(scene.background.b), 1.0f}}}});
     Targets& t = *targets_;
     if (!external || compute) {
         t.display =
@@ -225,13 +224,13 @@ void Renderer::recordFrame(const ::vk::raii::CommandBuffer& cmd, const ColorTarg
          .imageLayout = ::vk::ImageLayout::eColorAttachmentOptimal,
          .loadOp = ::vk::AttachmentLoadOp::eClear,
          .storeOp = ::vk::AttachmentStoreOp::eStore,
-         .clearValue = t.displayClear}};
+         .clearValue = {.color = t.displayClear}}};
     if (t.linear)
         colors.push_back({.imageView = *t.linear->view,
                           .imageLayout = ::vk::ImageLayout::eColorAttachmentOptimal,
                           .loadOp = ::vk::AttachmentLoadOp::eClear,
                           .storeOp = ::vk::AttachmentStoreOp::eStore,
-                          .clearValue = t.linearClear});
+                          .clearValue = {.color = t.linearClear}});
     ::vk::RenderingAttachmentInfo depthAttachment{
         .imageView = t.depth ? *t.depth->view : ::vk::ImageView{},
         .imageLayout = ::vk::ImageLayout::eDepthAttachmentOptimal,
@@ -317,7 +316,9 @@ RenderOutput Renderer::render(int frames) {
             0, kStampCount, kStampCount * sizeof(std::uint64_t), sizeof(std::uint64_t),
             ::vk::QueryResultFlagBits::e64 | ::vk::QueryResultFlagBits::eWait);
         if (frame == 0) continue; // warm-up: lavapipe compiles shaders at first use
-        auto ms = [&](Stamp a, Stamp b) { return double(stamps[b] - stamps[a]) * period; };
+        // Clang 14 lambdas cannot capture a structured binding (C++20 allows it).
+        const auto& values = stamps;
+        auto ms = [&](Stamp a, Stamp b) { return double(values[b] - values[a]) * period; };
         const Stamp lastPass = t.gamma ? kStampGamma : kStampScene;
         const bool copies = (t.displayReadback && !t.gamma) || t.linearReadback;
         out.times.wall.push_back(wall);
