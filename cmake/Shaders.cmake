@@ -24,3 +24,20 @@ function(halfway_add_shaders target)
   add_custom_target(${target} ALL DEPENDS ${outputs})
   set_property(GLOBAL PROPERTY HALFWAY_SPIRV_OUTPUTS ${outputs})
 endfunction()
+
+# A static library TARGET whose generated source holds every module halfway_add_shaders made,
+# as word arrays (src/shader/builtin.h): the binary needs no SPIR-V files at run time.
+function(halfway_embed_spirv target)
+  get_property(outputs GLOBAL PROPERTY HALFWAY_SPIRV_OUTPUTS)
+  string(REPLACE ";" "|" inputs "${outputs}") # one argument through the shell
+  set(source ${CMAKE_CURRENT_BINARY_DIR}/${target}.cpp)
+  set(script ${PROJECT_SOURCE_DIR}/cmake/EmbedSpirv.cmake)
+  add_custom_command(
+    OUTPUT ${source}
+    COMMAND ${CMAKE_COMMAND} "-DINPUTS=${inputs}" -DOUT=${source} -P ${script}
+    DEPENDS ${outputs} ${script}
+    COMMENT "Embedding the SPIR-V modules in ${target}"
+    VERBATIM)
+  add_library(${target} STATIC ${source})
+  target_link_libraries(${target} PUBLIC halfway_base)
+endfunction()

@@ -11,3 +11,5 @@ add_custom_target(update-spirv
   DEPENDS halfway_shaders
   COMMENT "Refreshing spirv/ from the build"
   VERBATIM)
+# The same modules built into the binary (the halfway_builtin_spirv library, linked by vk/).
+halfway_embed_spirv(halfway_builtin_spirv)

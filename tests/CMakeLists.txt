@@ -55,9 +55,24 @@ target_compile_definitions(compare_cli_test PRIVATE HALFWAY_BINARY="$<TARGET_FIL
   HALFWAY_SOURCE="${CMAKE_SOURCE_DIR}")
 add_dependencies(compare_cli_test halfway)
 
-# `halfway bench --quick` writes its three files with finite error figures (not a timing).
-add_test(NAME bench_smoke COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/bench_smoke.sh $<TARGET_FILE:halfway>)
-set_tests_properties(bench_smoke PROPERTIES ENVIRONMENT "${HALFWAY_TEST_ENV}" TIMEOUT 120)
+# The installed halfway on its own: `cmake --install` into a temporary prefix that is then moved,
+# run with the source and build trees hidden (tests/install_test.sh). bench_smoke is the
+# installed binary's `halfway bench --quick`: its three files with finite error figures (not a
+# timing), the plot drawn by the installed script.
+string(MD5 build_hash ${CMAKE_BINARY_DIR})
+set(HALFWAY_INSTALL_TEST_DIR /tmp/halfway_install_test_${build_hash})
+set(install_test ${CMAKE_CURRENT_SOURCE_DIR}/install_test.sh)
+add_test(NAME install_setup
+         COMMAND ${install_test} setup ${HALFWAY_INSTALL_TEST_DIR} ${CMAKE_COMMAND} ${CMAKE_BINARY_DIR})
+add_test(NAME install_cleanup COMMAND ${install_test} clean ${HALFWAY_INSTALL_TEST_DIR})
+add_test(NAME installed_runs
+         COMMAND ${install_test} run ${HALFWAY_INSTALL_TEST_DIR} ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR})
+add_test(NAME bench_smoke
+         COMMAND ${install_test} bench ${HALFWAY_INSTALL_TEST_DIR} ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR})
+set_tests_properties(install_setup PROPERTIES FIXTURES_SETUP halfway_installed)
+set_tests_properties(install_cleanup PROPERTIES FIXTURES_CLEANUP halfway_installed)
+set_tests_properties(installed_runs bench_smoke PROPERTIES FIXTURES_REQUIRED halfway_installed
+                     ENVIRONMENT "${HALFWAY_TEST_ENV}" TIMEOUT 120)
 
 # `halfway gallery`: every sheet at its size, index.md, the measured exponent ratios, banding.
 halfway_add_gtest(gallery_test SOURCES gallery_test.cpp LIBS halfway_image)

@@ -17,6 +17,7 @@
 #include "app/bench_copy.h"
 #include "app/cli_options.h"
 #include "app/commands.h"
+#include "app/data_dir.h"
 #include "app/comparison.h"
 #include "app/frame_stats.h"
 #include "base/error.h"
@@ -488,7 +489,7 @@ std::string report(const std::vector<Row>& rows, const ReportInputs& in) {
 // directly, no shell, so no path needs quoting. Returns the script's exit status, or −1.
 int runPlot(const fs::path& csvFile, const fs::path& pngFile) {
     std::string python = "/usr/bin/python3";
-    const std::string script = std::string(HALFWAY_TOOLS_DIR) + "/plot_bench.py";
+    const std::string script = plotScript().string();
     std::string csvArg = csvFile.string(), pngArg = pngFile.string();
     char* argv[] = {python.data(), const_cast<char*>(script.c_str()), csvArg.data(), pngArg.data(),
                     nullptr};
@@ -513,7 +514,7 @@ int runBench(const BenchArgs& args) {
     const double errorPixels = args.quick ? 160.0 * 90 : 320.0 * 180;
     const std::vector<std::string> sceneFiles =
         args.scenes.empty()
-            ? std::vector<std::string>{std::string(HALFWAY_SCENE_DIR) + "/gamma_correction.json"}
+            ? std::vector<std::string>{(sceneDirectory() / "gamma_correction.json").string()}
             : args.scenes;
     std::vector<std::pair<std::string, scene::Scene>> scenes;
     for (const auto& file : sceneFiles)

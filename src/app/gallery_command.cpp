@@ -15,6 +15,7 @@
 
 #include "app/cli_options.h"
 #include "app/commands.h"
+#include "app/data_dir.h"
 #include "app/gallery_sheet.h"
 #include "base/error.h"
 #include "image/image.h"
@@ -37,7 +38,7 @@ constexpr double kDark = 0.1; // "darkest 10%": linear radiance below this
 
 struct GalleryArgs {
     std::string out = "gallery";
-    std::string scenes = HALFWAY_SCENE_DIR;
+    std::string scenes = sceneDirectory().string();
 };
 
 // A private temporary folder (the ramp texture and its scene), removed when the gallery ends.

@@ -16,6 +16,7 @@
 
 #include "app/cli_options.h"
 #include "app/commands.h"
+#include "app/data_dir.h"
 #include "base/error.h"
 #include "render/pipeline_interface.h"
 #include "render/pipeline_probe.h"
@@ -30,17 +31,21 @@ namespace {
 namespace fs = std::filesystem;
 using Clock = std::chrono::steady_clock;
 
+// How the modules built into halfway are named in the report ("built-in forward.frag.spv").
+const std::string kBuiltin = "built-in ";
+
 struct ValidateArgs {
     std::vector<std::string> paths;
     bool variants = false;
     bool allLightCounts = false;
     bool optimize = false;
     bool json = false;
-    std::string sceneDir = HALFWAY_SCENE_DIR;
+    std::string sceneDir = sceneDirectory().string();
 };
 
 struct ModuleReport {
-    fs::path path;
+    fs::path path;                            // as given, or "built-in NAME.spv"
+    std::string fileName;                     // NAME.spv
     std::string slotName;                     // the file name without ".spv"
     const render::ModuleSlot* slot = nullptr; // nullptr: validated on its own
     shader::Words words;                      // empty when unreadable
@@ -79,8 +84,13 @@ std::vector<fs::path> modulesIn(const fs::path& folder) {
     return files;
 }
 
+// The files named on the command line, folders expanded; none: $HALFWAY_SPIRV_DIR's modules
+// when it is set, else none (the built-in modules are checked).
 std::vector<fs::path> inputs(const std::vector<std::string>& paths) {
-    if (paths.empty()) return modulesIn(vk::spirvDirectory());
+    if (paths.empty()) {
+        if (auto dir = vk::spirvOverride()) return modulesIn(*dir);
+        return {};
+    }
     std::vector<fs::path> files;
     for (const fs::path p : paths) {
         std::error_code ec;
@@ -94,14 +104,15 @@ std::vector<fs::path> inputs(const std::vector<std::string>& paths) {
     return files;
 }
 
-// Read, spirv-val, reflect, compare: the first failing step's message is the problem.
-ModuleReport checkModule(const fs::path& file) {
-    ModuleReport m{.path = file};
-    std::string name = file.filename().string();
+// Read, spirv-val, reflect, compare: the first failing step's message is the problem. `builtin`
+// holds the words of a module built into halfway (`file` then only names it).
+ModuleReport checkModule(const fs::path& file, const shader::Words* builtin = nullptr) {
+    std::string name = builtin ? file.string().substr(kBuiltin.size()) : file.filename().string();
+    ModuleReport m{.path = file, .fileName = name};
     m.slotName = name.ends_with(".spv") ? name.substr(0, name.size() - 4) : name;
     m.slot = render::findSlot(m.slotName);
     try {
-        m.words = shader::readSpirv(file);
+        m.words = builtin ? *builtin : shader::readSpirv(file);
         std::string invalid = shader::validate(m.words);
         if (!invalid.empty()) {
             m.problems.push_back("invalid SPIR-V: " + invalid);
@@ -268,22 +279,20 @@ void runOptimize(const ValidateArgs& args, Report& report) {
     fs::path plain = root / "plain", optimized = root / "optimized";
     fs::create_directories(plain);
     fs::create_directories(optimized);
-    for (const auto& entry : fs::directory_iterator(vk::spirvDirectory()))
-        if (entry.path().extension() == ".spv") {
-            fs::copy_file(entry.path(), plain / entry.path().filename(),
-                          fs::copy_options::overwrite_existing);
-            fs::copy_file(entry.path(), optimized / entry.path().filename(),
-                          fs::copy_options::overwrite_existing);
-        }
     auto writeWords = [](const fs::path& file, const shader::Words& words) {
         std::FILE* out = std::fopen(file.c_str(), "wb");
         if (!out) throwIo(file.string() + ": cannot write");
         std::fwrite(words.data(), sizeof(std::uint32_t), words.size(), out);
         std::fclose(out);
     };
+    for (const std::string& name : vk::moduleNames()) {
+        const shader::Words words = vk::loadModule(name);
+        writeWords(plain / (name + ".spv"), words);
+        writeWords(optimized / (name + ".spv"), words);
+    }
     for (auto& m : report.modules) {
         if (!m.ok()) continue;
-        std::string file = m.path.filename().string();
+        const std::string& file = m.fileName;
         auto start = Clock::now();
         shader::Words words = shader::optimize(m.words, file);
         std::string invalid = shader::validate(words);
@@ -337,6 +346,11 @@ int runValidate(const ValidateArgs& args) {
     Report report;
     for (const fs::path& file : inputs(args.paths))
         report.modules.push_back(checkModule(file));
+    if (args.paths.empty() && !vk::spirvOverride())
+        for (const std::string& name : vk::moduleNames()) {
+            const shader::Words words = vk::loadModule(name);
+            report.modules.push_back(checkModule(kBuiltin + name + ".spv", &words));
+        }
     if (args.variants) runVariants(args, report);
     if (args.optimize) runOptimize(args, report);
 

@@ -9,6 +9,7 @@
 
 #include "app/cli_options.h"
 #include "app/commands.h"
+#include "app/data_dir.h"
 #include "app/frame_stats.h"
 #include "app/window/controls.h"
 #include "app/window/surface.h"
@@ -25,7 +26,7 @@ using Clock = std::chrono::steady_clock;
 constexpr int kFramesInFlight = 2;
 
 struct WindowArgs {
-    std::string scene = HALFWAY_SCENE_DIR "/gamma_correction.json";
+    std::string scene = (sceneDirectory() / "gamma_correction.json").string();
     RenderOptions options;
     int frames = 0; // 0: until closed
     std::string keys, resizeAt, screenshot;

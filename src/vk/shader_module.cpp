@@ -2,17 +2,29 @@
 #include "vk/shader_module.h"
 
 #include <cstdlib>
-#include <string>
+
+#include "base/error.h"
+#include "shader/builtin.h"
 
 namespace halfway::vk {
 
-std::filesystem::path spirvDirectory() {
+std::optional<std::filesystem::path> spirvOverride() {
     if (const char* dir = std::getenv("HALFWAY_SPIRV_DIR"); dir && *dir) return dir;
-    return HALFWAY_SPIRV_DIR;
+    return std::nullopt;
+}
+
+std::vector<std::string> moduleNames() {
+    std::vector<std::string> names;
+    for (const auto& module : shader::builtinModules())
+        names.emplace_back(module.name);
+    return names;
 }
 
 shader::Words loadModule(std::string_view name) {
-    return shader::readSpirv(spirvDirectory() / (std::string(name) + ".spv"));
+    if (auto dir = spirvOverride()) return shader::readSpirv(*dir / (std::string(name) + ".spv"));
+    for (const auto& module : shader::builtinModules())
+        if (module.name == name) return {module.words.begin(), module.words.end()};
+    throwIo("halfway has no built-in SPIR-V module " + std::string(name));
 }
 
 ::vk::raii::ShaderModule createShaderModule(const Context& context, const shader::Words& words) {

@@ -2,17 +2,24 @@
 #pragma once
 
 #include <filesystem>
+#include <optional>
+#include <string>
 #include <string_view>
+#include <vector>
 
 #include "shader/spirv.h"
 #include "vk/context.h"
 
 namespace halfway::vk {
 
-// The folder of halfway's compiled modules: $HALFWAY_SPIRV_DIR, else the build tree's.
-std::filesystem::path spirvDirectory();
+// $HALFWAY_SPIRV_DIR when set: a folder of NAME.spv files used instead of the built-in modules.
+std::optional<std::filesystem::path> spirvOverride();
 
-// halfway's module NAME (e.g. "forward.frag") from spirvDirectory().
+// The names of halfway's modules (e.g. "forward.frag"): the built-in ones, in the order of the
+// shader list.
+std::vector<std::string> moduleNames();
+
+// halfway's module NAME: from spirvOverride() when set, else built into the binary.
 shader::Words loadModule(std::string_view name);
 
 ::vk::raii::ShaderModule createShaderModule(const Context& context, const shader::Words& words);
