@@ -1,9 +1,14 @@
 // `halfway validate`: the project's modules pass, bad inputs get one-line messages and exit 2,
 // fixtures that drift from render/pipeline_interface.h are caught, --variants covers its claims.
+#include <algorithm>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <set>
+#include <sstream>
 #include <string>
+#include <vector>
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -166,8 +171,249 @@ TEST_F(ValidateTest, WrongOutputIsCaught) {
                   {"output location 2 is uint, expected int"});
 }
 
+// Modules of another project, compiled here from GLSL written for the test.
+const char* const kForeignShaders[][2] = {
+    {"other.vert", R"(#version 450
+layout(push_constant) uniform Push { mat4 transform; vec4 tint; } push;
+layout(constant_id = 3) const int kCopies = 2;
+layout(location = 0) in vec3 position;
+layout(location = 0) out vec4 colour;
+void main() {
+    gl_Position = push.transform * vec4(position, 1.0) + vec4(float(kCopies));
+    colour = push.tint;
+})"},
+    {"other.frag", R"(#version 450
+layout(constant_id = 7) const float kScale = 0.5;
+layout(constant_id = 8) const bool kInvert = false;
+layout(set = 0, binding = 1) uniform sampler2D image;
+layout(set = 1, binding = 0) uniform Params { vec4 bias; } params;
+layout(location = 0) in vec4 colour;
+layout(location = 0) out vec4 result;
+void main() {
+    vec4 c = texture(image, colour.xy) * kScale + params.bias;
+    result = kInvert ? 1.0 - c : c;
+})"},
+    {"other.comp", R"(#version 450
+layout(local_size_x_id = 0) in;
+layout(constant_id = 1) const uint kStride = 4;
+layout(set = 0, binding = 0, std430) buffer Data { uint values[]; } data;
+layout(push_constant) uniform Push { uint count; } push;
+void main() {
+    uint i = gl_GlobalInvocationID.x * kStride;
+    if (i < push.count) data.values[i] += 1u;
+})"},
+    {"other.geom", R"(#version 450
+layout(triangles) in;
+layout(triangle_strip, max_vertices = 3) out;
+layout(location = 0) in vec4 inColour[];
+layout(location = 0) out vec4 outColour;
+void main() {
+    for (int i = 0; i < 3; ++i) {
+        gl_Position = gl_in[i].gl_Position;
+        outColour = inColour[i];
+        EmitVertex();
+    }
+    EndPrimitive();
+})"},
+};
+
+std::vector<std::uint32_t> words(const std::string& bytes) {
+    std::vector<std::uint32_t> out(bytes.size() / 4);
+    std::memcpy(out.data(), bytes.data(), out.size() * 4);
+    return out;
+}
+std::string bytes(const std::vector<std::uint32_t>& words) {
+    return std::string(reinterpret_cast<const char*>(words.data()), words.size() * 4);
+}
+
+class ForeignModulesTest : public ValidateTest {
+  protected:
+    // DIR/mods: the four shaders compiled, plus two copies of other.comp that the linked
+    // SPIRV-Tools cannot check: one declaring capability 4473, one an unknown extension.
+    fs::path compileForeign() {
+        fs::path mods = dir_ / "mods";
+        fs::create_directories(mods);
+        for (const auto& [name, source] : kForeignShaders) {
+            fs::path glsl = write(name, source);
+            std::string command =
+                std::string(HALFWAY_GLSLANG) + " --target-env vulkan1.3 --quiet -o " +
+                (mods / (std::string(name) + ".spv")).string() + " " + glsl.string();
+            EXPECT_EQ(std::system(command.c_str()), 0) << command;
+        }
+        std::vector<std::uint32_t> comp = words(slurp(mods / "other.comp.spv"));
+        EXPECT_GT(comp.size(), 5u);
+        std::vector<std::uint32_t> capability = comp;
+        capability.insert(capability.begin() + 5, {(2u << 16) | 17u, 4473u}); // OpCapability 4473
+        std::ofstream(mods / "future_capability.comp.spv", std::ios::binary) << bytes(capability);
+        // OpExtension (opcode 10) after the last OpCapability (17).
+        std::size_t at = 5;
+        while (at < comp.size() && (comp[at] & 0xffffu) == 17u)
+            at += comp[at] >> 16;
+        const std::string name = "SPV_HALFWAY_from_the_future";
+        std::vector<std::uint32_t> text(name.size() / 4 + 1, 0);
+        std::memcpy(text.data(), name.data(), name.size());
+        std::vector<std::uint32_t> extension = comp;
+        extension.insert(extension.begin() + std::ptrdiff_t(at), text.begin(), text.end());
+        extension.insert(extension.begin() + std::ptrdiff_t(at),
+                         (std::uint32_t(1 + text.size()) << 16) | 10u);
+        std::ofstream(mods / "future_extension.comp.spv", std::ios::binary) << bytes(extension);
+        return mods;
+    }
+};
+
+TEST_F(ForeignModulesTest, JsonDescribesEachModuleAndWhatCouldNotBeChecked) {
+    fs::path mods = compileForeign();
+    Outcome run = runHalfway("validate --json " + mods.string());
+    EXPECT_EQ(run.code, 5) << "not checked, nothing invalid: exit 5\n" << run.out << run.err;
+    auto report = nlohmann::json::parse(run.out);
+    EXPECT_FALSE(report["ok"].get<bool>());
+    EXPECT_EQ(report["exit_code"], 5);
+    const std::string version = report["spirv_tools"].get<std::string>();
+    EXPECT_EQ(version.rfind("v", 0), 0u) << version;
+    std::map<std::string, nlohmann::json> byName;
+    for (const auto& m : report["modules"])
+        byName[fs::path(m["path"].get<std::string>()).filename().string()] = m;
+    ASSERT_EQ(byName.size(), 6u) << run.out;
+    using nlohmann::json;
+    const json vert = byName["other.vert.spv"], frag = byName["other.frag.spv"],
+               comp = byName["other.comp.spv"], geom = byName["other.geom.spv"];
+    for (const json& m : {vert, frag, comp, geom}) {
+        EXPECT_EQ(m["status"], "ok") << m.dump();
+        EXPECT_TRUE(m["ok"].get<bool>()) << m.dump();
+        EXPECT_EQ(m["entry_points"].size(), 1u) << m.dump();
+        EXPECT_EQ(m["entry_points"][0]["name"], "main");
+    }
+    EXPECT_EQ(vert["stages"], json({"vertex"}));
+    EXPECT_EQ(frag["stages"], json({"fragment"}));
+    EXPECT_EQ(comp["stages"], json({"compute"}));
+    EXPECT_EQ(geom["stages"], json({"geometry"}));
+    EXPECT_EQ(vert["push_constant_bytes"], 80);
+    EXPECT_EQ(vert["bindings"], json::array());
+    EXPECT_EQ(vert["spec_constants"], json::parse(R"([{"id":3,"type":"int","default":2}])"));
+    EXPECT_EQ(frag["push_constant_bytes"], 0);
+    EXPECT_EQ(frag["bindings"],
+              json::parse(R"([{"set":0,"binding":1,"type":"combined image sampler"},
+                                               {"set":1,"binding":0,"type":"uniform buffer"}])"));
+    EXPECT_EQ(frag["spec_constants"], json::parse(R"([{"id":7,"type":"float","default":0.5},
+                                                     {"id":8,"type":"bool","default":false}])"));
+    EXPECT_EQ(comp["push_constant_bytes"], 4);
+    EXPECT_EQ(comp["bindings"], json::parse(R"([{"set":0,"binding":0,"type":"storage buffer"}])"));
+    EXPECT_EQ(comp["spec_constants"], json::parse(R"([{"id":0,"type":"uint","default":1},
+                                                     {"id":1,"type":"uint","default":4}])"));
+    EXPECT_EQ(geom["spec_constants"], json::array());
+
+    for (const char* name : {"future_capability.comp.spv", "future_extension.comp.spv"}) {
+        const json& m = byName[name];
+        EXPECT_EQ(m["status"], "not checked") << m.dump();
+        EXPECT_FALSE(m["ok"].get<bool>());
+        EXPECT_EQ(m["problems"], json::array()) << "reported as invalid: " << m.dump();
+        // What SPIRV-Tools knows of it is still read.
+        EXPECT_EQ(m["bindings"], comp["bindings"]) << m.dump();
+        EXPECT_EQ(m["spec_constants"], comp["spec_constants"]);
+    }
+    EXPECT_EQ(byName["future_capability.comp.spv"]["unknown"], json({"capability 4473"}));
+    EXPECT_EQ(byName["future_extension.comp.spv"]["unknown"],
+              json({"extension SPV_HALFWAY_from_the_future"}));
+}
+
+// The line output, stdout and stderr in one file as a CI log has them: every line whole, the
+// unknown capability named with the SPIRV-Tools version, each module's interface listed.
+TEST_F(ForeignModulesTest, LinesNameTheUnknownAndNeverInterleave) {
+    fs::path mods = compileForeign();
+    fs::path log = dir_ / "log.txt";
+    std::string command =
+        std::string(HALFWAY_BINARY) + " validate " + mods.string() + " >" + log.string() + " 2>&1";
+    int status = std::system(command.c_str());
+    ASSERT_TRUE(WIFEXITED(status));
+    EXPECT_EQ(WEXITSTATUS(status), 5);
+    std::istringstream lines(slurp(log));
+    std::vector<std::string> all;
+    for (std::string line; std::getline(lines, line);)
+        all.push_back(line);
+    ASSERT_EQ(all.size(), 6u * 2 + 1) << slurp(log);
+    for (std::size_t i = 0; i + 1 < all.size(); i += 2) {
+        const std::string& status = all[i];
+        EXPECT_TRUE(status.rfind(mods.string() + "/", 0) == 0 ||
+                    status.rfind("halfway: " + mods.string() + "/", 0) == 0)
+            << "line " << i << ": " << status;
+        EXPECT_EQ(all[i + 1].rfind("  entry points: main (", 0), 0u) << all[i + 1];
+    }
+    const std::string future = "halfway: " + (mods / "future_capability.comp.spv").string() +
+                               ": capability 4473 is unknown to SPIRV-Tools v";
+    EXPECT_TRUE(std::any_of(all.begin(), all.end(), [&](const std::string& line) {
+        return line.rfind(future, 0) == 0 && line.ends_with(": not checked");
+    })) << slurp(log);
+    const std::string text = slurp(log);
+    EXPECT_NE(text.find("other.comp.spv: OK"), std::string::npos);
+    EXPECT_NE(text.find("entry points: main (geometry)"), std::string::npos);
+    EXPECT_NE(text.find("descriptor bindings: set 0 binding 1 combined image sampler, set 1 "
+                        "binding 0 uniform buffer; push constants: none; specialization "
+                        "constants: 7 float = 0.5, 8 bool = false"),
+              std::string::npos)
+        << text;
+    EXPECT_NE(text.find("push constants: 80 bytes; specialization constants: 3 int = 2"),
+              std::string::npos)
+        << text;
+    EXPECT_EQ(all.back().rfind("validate: 6 modules, 4 OK, 2 not checked (SPIRV-Tools v", 0), 0u)
+        << all.back();
+    EXPECT_TRUE(all.back().ends_with("), 0 failed")) << all.back();
+}
+
+// Not checked and invalid together: the invalid module decides, exit 2.
+TEST_F(ForeignModulesTest, InvalidBeatsNotChecked) {
+    fs::path mods = compileForeign();
+    std::string comp = slurp(mods / "other.comp.spv");
+    std::ofstream(mods / "truncated.comp.spv", std::ios::binary)
+        << comp.substr(0, comp.size() / 2 / 4 * 4);
+    Outcome run = runHalfway("validate --json " + mods.string());
+    EXPECT_EQ(run.code, 2) << run.out << run.err;
+    auto report = nlohmann::json::parse(run.out);
+    EXPECT_EQ(report["exit_code"], 2);
+    for (const auto& m : report["modules"])
+        if (m["path"].get<std::string>().ends_with("truncated.comp.spv")) {
+            EXPECT_EQ(m["status"], "invalid") << m.dump();
+        }
+}
+
+// --variants --pairwise: every pair of values of two constants occurs in a variant that passes,
+// and the covered values are the full sweep's (the quick tier of the variants check).
+TEST_F(ValidateTest, VariantsPairwiseCoverEveryPair) {
+    Outcome run = runHalfway("validate --variants --pairwise --json");
+    ASSERT_EQ(run.code, 0) << run.err << run.out.substr(0, 2000);
+    auto report = nlohmann::json::parse(run.out);
+    const auto& covered = report["covered"];
+    ASSERT_TRUE(covered.contains("forward.frag"));
+    EXPECT_EQ(covered["forward.frag"]["light count"], nlohmann::json({0, 1, 2, 4, 16, 64}));
+    std::size_t full = 1, pairwise = 0;
+    for (const auto& [name, values] : covered["forward.frag"].items())
+        full *= values.size();
+    for (const auto& [module, choices] : covered.items()) {
+        std::vector<nlohmann::json> runs;
+        for (const auto& v : report["variants"])
+            if (v["module"] == module) {
+                EXPECT_TRUE(v["ok"].get<bool>()) << v.dump();
+                runs.push_back(v["constants"]);
+            }
+        if (module == "forward.frag") pairwise = runs.size();
+        std::vector<std::string> names;
+        for (const auto& [name, values] : choices.items())
+            names.push_back(name);
+        for (std::size_t a = 0; a < names.size(); ++a)
+            for (std::size_t b = a + 1; b < names.size(); ++b)
+                for (const auto& x : choices[names[a]])
+                    for (const auto& y : choices[names[b]])
+                        EXPECT_TRUE(std::any_of(
+                            runs.begin(), runs.end(),
+                            [&](const auto& c) { return c[names[a]] == x && c[names[b]] == y; }))
+                            << module << ": no variant with " << names[a] << "=" << x << " and "
+                            << names[b] << "=" << y;
+    }
+    EXPECT_LT(pairwise * 20, full) << "the pairwise set is hardly smaller than the full sweep";
+}
+
 // Every combination of the values --variants says it covered is run exactly once and passes;
-// this is the suite's `halfway validate --variants` run over the project's modules.
+// this is the suite's `halfway validate --variants` run over the project's modules (the label
+// `long`: minutes under the validation layer; .ci/run runs it).
 TEST_F(ValidateTest, VariantsCoverEveryClaimedCombination) {
     Outcome run = runHalfway("validate --variants --json");
     ASSERT_EQ(run.code, 0) << run.err << run.out.substr(0, 2000);

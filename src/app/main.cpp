@@ -10,6 +10,9 @@
 
 int main(int argc, char** argv) {
     using halfway::ExitCode;
+    // stdout line by line (stderr is unbuffered): in a log that holds both, a line of one never
+    // lands inside a line of the other.
+    std::setvbuf(stdout, nullptr, _IOLBF, 0);
     CLI::App app{"halfway: Blinn-Phong vs Phong and gamma-correct lighting, rendered with Vulkan",
                  "halfway"};
     app.require_subcommand(1);

@@ -3,10 +3,11 @@
 // --optimize checks that `spirv-opt -O` changes no rendered image.
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
-#include <iostream>
 #include <optional>
 #include <set>
 
@@ -38,10 +39,16 @@ struct ValidateArgs {
     std::vector<std::string> paths;
     bool variants = false;
     bool allLightCounts = false;
+    bool pairwise = false;
     bool optimize = false;
     bool json = false;
     std::string sceneDir = sceneDirectory().string();
 };
+
+// A module is OK, not checked (it uses what the linked SPIRV-Tools does not know, so the
+// validator's verdict says nothing: exit 5 unless another module is invalid), or invalid
+// (exit 2).
+enum class Status { Ok, NotChecked, Invalid };
 
 struct ModuleReport {
     fs::path path;                            // as given, or "built-in NAME.spv"
@@ -50,8 +57,113 @@ struct ModuleReport {
     const render::ModuleSlot* slot = nullptr; // nullptr: validated on its own
     shader::Words words;                      // empty when unreadable
     std::vector<std::string> problems;
-    bool ok() const { return problems.empty(); }
+    std::vector<std::string> unknown;           // to SPIRV-Tools: "capability 4473", ...
+    std::optional<shader::Interface> interface; // of the part SPIRV-Tools knows
+    Status status() const {
+        return !problems.empty()  ? Status::Invalid
+               : !unknown.empty() ? Status::NotChecked
+                                  : Status::Ok;
+    }
+    bool ok() const { return status() == Status::Ok; }
 };
+
+// One whole line, flushed at once: with stdout and stderr in one log, lines never interleave.
+void printLine(std::FILE* stream, const std::string& line) {
+    const std::string whole = line + "\n";
+    std::fputs(whole.c_str(), stream);
+    std::fflush(stream);
+}
+
+// "capability 4473 is unknown to SPIRV-Tools v2023.1: not checked".
+std::string describeUnknown(const std::vector<std::string>& unknown) {
+    std::string items;
+    for (std::size_t i = 0; i < unknown.size(); ++i)
+        items += (i == 0 ? "" : i + 1 == unknown.size() ? " and " : ", ") + unknown[i];
+    return items + (unknown.size() == 1 ? " is" : " are") + " unknown to SPIRV-Tools " +
+           shader::toolsVersion() + ": not checked";
+}
+
+std::string statusName(Status status) {
+    switch (status) {
+    case Status::Ok:
+        return "ok";
+    case Status::NotChecked:
+        return "not checked";
+    case Status::Invalid:
+        break;
+    }
+    return "invalid";
+}
+
+// A specialization constant's default as its type reads it.
+nlohmann::json defaultValue(const shader::SpecConstant& c) {
+    switch (c.type) {
+    case shader::Scalar::Bool:
+        return c.defaultBits != 0;
+    case shader::Scalar::Int:
+        return std::int32_t(c.defaultBits);
+    case shader::Scalar::Float: {
+        float value = 0;
+        std::memcpy(&value, &c.defaultBits, sizeof value);
+        return value;
+    }
+    case shader::Scalar::UInt:
+    case shader::Scalar::Other:
+        break;
+    }
+    return c.defaultBits;
+}
+
+std::vector<std::string> stagesOf(const shader::Interface& interface) {
+    std::vector<std::string> stages;
+    for (const auto& e : interface.entryPoints)
+        if (std::find(stages.begin(), stages.end(), toString(e.stage)) == stages.end())
+            stages.push_back(toString(e.stage));
+    return stages;
+}
+
+// The module's interface as JSON fields: stages, entry points, descriptor bindings, the
+// push-constant block's size and the specialization constants with their defaults.
+void addInterface(nlohmann::json& out, const shader::Interface& interface) {
+    out["stages"] = stagesOf(interface);
+    out["entry_points"] = nlohmann::json::array();
+    for (const auto& e : interface.entryPoints)
+        out["entry_points"].push_back({{"name", e.name}, {"stage", toString(e.stage)}});
+    out["bindings"] = nlohmann::json::array();
+    for (const auto& b : interface.bindings)
+        out["bindings"].push_back(
+            {{"set", b.set}, {"binding", b.binding}, {"type", toString(b.type)}});
+    out["push_constant_bytes"] = interface.pushConstantSize;
+    out["spec_constants"] = nlohmann::json::array();
+    for (const auto& c : interface.specConstants)
+        out["spec_constants"].push_back(
+            {{"id", c.id}, {"type", typeName(c.type, 1)}, {"default", defaultValue(c)}});
+}
+
+// The same as one indented line: "  entry points: main (fragment); descriptor bindings: set 0
+// binding 0 uniform buffer; push constants: 12 bytes; specialization constants: 0 int = 2".
+std::string describeInterface(const shader::Interface& interface) {
+    auto list = [](const std::vector<std::string>& items) {
+        std::string out;
+        for (const auto& item : items)
+            out += (out.empty() ? "" : ", ") + item;
+        return out.empty() ? std::string("none") : out;
+    };
+    std::vector<std::string> entries, bindings, constants;
+    for (const auto& e : interface.entryPoints)
+        entries.push_back(e.name + " (" + toString(e.stage) + ")");
+    for (const auto& b : interface.bindings)
+        bindings.push_back("set " + std::to_string(b.set) + " binding " +
+                           std::to_string(b.binding) + " " + toString(b.type));
+    for (const auto& c : interface.specConstants)
+        constants.push_back(std::to_string(c.id) + " " + typeName(c.type, 1) + " = " +
+                            defaultValue(c).dump());
+    return "  entry points: " + list(entries) + "; descriptor bindings: " + list(bindings) +
+           "; push constants: " +
+           (interface.pushConstantSize ? std::to_string(interface.pushConstantSize) + " bytes"
+                                       : std::string("none")) +
+           "; specialization constants: " + list(constants);
+}
 
 struct Report {
     std::vector<ModuleReport> modules;
@@ -63,6 +175,10 @@ struct Report {
 
 double millisecondsSince(Clock::time_point start) {
     return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
+}
+
+std::string milliseconds(double ms) {
+    return std::to_string(std::llround(ms)) + " ms";
 }
 
 std::string joined(const std::vector<std::string>& parts) {
@@ -113,13 +229,20 @@ ModuleReport checkModule(const fs::path& file, const shader::Words* builtin = nu
     m.slot = render::findSlot(m.slotName);
     try {
         m.words = builtin ? *builtin : shader::readSpirv(file);
-        std::string invalid = shader::validate(m.words);
-        if (!invalid.empty()) {
-            m.problems.push_back("invalid SPIR-V: " + invalid);
-            return m;
+        // What SPIRV-Tools does not know is named, not called invalid; the validator runs
+        // when its parser knows every instruction, the interface is read from what it knows.
+        shader::KnownPart known = shader::knownPart(m.words);
+        m.unknown = known.unknown;
+        if (!known.stripped) {
+            std::string invalid = shader::validate(m.words);
+            if (!invalid.empty()) {
+                m.problems.push_back("invalid SPIR-V: " + invalid);
+                return m;
+            }
         }
+        m.interface = shader::reflect(known.words, name);
         if (m.slot) {
-            auto problems = render::compareInterface(*m.slot, shader::reflect(m.words, name));
+            auto problems = render::compareInterface(*m.slot, *m.interface);
             if (!problems.empty())
                 m.problems.push_back("interface differs from halfway's " + m.slotName + ": " +
                                      joined(problems));
@@ -143,6 +266,78 @@ std::vector<std::uint32_t> coveredValues(const render::SpecChoice& choice, bool 
         if (v == choice.values.front() || v == choice.values.back() || v == 1 || v == 2 || v == 4 ||
             v == 16)
             out.push_back(v);
+    return out;
+}
+
+// A combination picks one value of each axis, by index.
+using Combination = std::vector<std::size_t>;
+
+// Every combination, the last axis varying fastest.
+std::vector<Combination> allCombinations(const std::vector<std::vector<std::uint32_t>>& axes) {
+    std::vector<Combination> out;
+    Combination index(axes.size(), 0);
+    for (bool more = true; more;) {
+        out.push_back(index);
+        more = false;
+        for (std::size_t a = axes.size(); a-- > 0;) {
+            if (++index[a] < axes[a].size()) {
+                more = true;
+                break;
+            }
+            index[a] = 0;
+        }
+    }
+    return out;
+}
+
+// Combinations in which every pair of values of two axes occurs at least once (a pairwise
+// covering set, greedy and deterministic): each starts from the first pair not yet covered and
+// gives every other axis the value that covers the most new pairs. For halfway's forward.frag,
+// about 40 combinations instead of 3456.
+std::vector<Combination> pairwiseCombinations(const std::vector<std::vector<std::uint32_t>>& axes) {
+    const std::size_t n = axes.size();
+    if (n < 2) return allCombinations(axes);
+    // uncovered[a][b][va * size(b) + vb] for a < b
+    std::vector<std::vector<std::vector<bool>>> uncovered(n, std::vector<std::vector<bool>>(n));
+    std::size_t left = 0;
+    for (std::size_t a = 0; a < n; ++a)
+        for (std::size_t b = a + 1; b < n; ++b) {
+            uncovered[a][b].assign(axes[a].size() * axes[b].size(), true);
+            left += uncovered[a][b].size();
+        }
+    auto isNew = [&](std::size_t a, std::size_t va, std::size_t b, std::size_t vb) {
+        if (a > b) std::swap(a, b), std::swap(va, vb);
+        return bool(uncovered[a][b][va * axes[b].size() + vb]);
+    };
+    std::vector<Combination> out;
+    while (left > 0) {
+        constexpr std::size_t kUnset = ~std::size_t(0);
+        Combination row(n, kUnset);
+        for (std::size_t a = 0; a < n && row[a] == kUnset; ++a)
+            for (std::size_t b = a + 1; b < n && row[a] == kUnset; ++b)
+                for (std::size_t i = 0; i < uncovered[a][b].size(); ++i)
+                    if (uncovered[a][b][i]) {
+                        row[a] = i / axes[b].size(), row[b] = i % axes[b].size();
+                        break;
+                    }
+        for (std::size_t c = 0; c < n; ++c) {
+            if (row[c] != kUnset) continue;
+            std::size_t best = 0, bestGain = 0;
+            for (std::size_t v = 0; v < axes[c].size(); ++v) {
+                std::size_t gain = 0;
+                for (std::size_t d = 0; d < n; ++d)
+                    if (d != c && row[d] != kUnset) gain += isNew(c, v, d, row[d]);
+                if (gain > bestGain) best = v, bestGain = gain;
+            }
+            row[c] = best;
+        }
+        for (std::size_t a = 0; a < n; ++a)
+            for (std::size_t b = a + 1; b < n; ++b) {
+                auto cell = uncovered[a][b][row[a] * axes[b].size() + row[b]];
+                if (cell) cell = false, --left;
+            }
+        out.push_back(row);
+    }
     return out;
 }
 
@@ -213,9 +408,8 @@ void runVariants(const ValidateArgs& args, Report& report) {
             covered[choice.name] = axes.back();
         }
         report.covered[m.slotName] = covered;
-        // Every combination of the covered values, the last constant varying fastest.
-        std::vector<std::size_t> index(axes.size(), 0);
-        for (bool more = true; more;) {
+        for (const std::vector<std::size_t>& index :
+             args.pairwise ? pairwiseCombinations(axes) : allCombinations(axes)) {
             std::vector<shader::SpecValue> values;
             nlohmann::json constants = nlohmann::json::object();
             for (std::size_t a = 0; a < axes.size(); ++a) {
@@ -235,19 +429,12 @@ void runVariants(const ValidateArgs& args, Report& report) {
                 for (const auto& [name, value] : constants.items())
                     line += " " + name + "=" + value.dump();
                 if (outcome.problems.empty())
-                    std::printf("%s: OK (%.0f ms%s)\n", line.c_str(), outcome.ms,
-                                outcome.sameAsEarlier ? ", same module as an earlier variant" : "");
+                    printLine(
+                        stdout,
+                        line + ": OK (" + milliseconds(outcome.ms) +
+                            (outcome.sameAsEarlier ? ", same module as an earlier variant)" : ")"));
                 else
-                    std::fprintf(stderr, "halfway: %s: %s\n", line.c_str(),
-                                 joined(outcome.problems).c_str());
-            }
-            more = false;
-            for (std::size_t a = axes.size(); a-- > 0;) {
-                if (++index[a] < axes[a].size()) {
-                    more = true;
-                    break;
-                }
-                index[a] = 0;
+                    printLine(stderr, "halfway: " + line + ": " + joined(outcome.problems));
             }
         }
     }
@@ -330,10 +517,12 @@ void runOptimize(const ValidateArgs& args, Report& report) {
                                     {"ms_optimized", optimizedMs},
                                     {"ok", ok}});
         if (!args.json)
-            std::printf("optimized %s at 320x180: max difference %d code%s (%d channels differ), "
-                        "%.0f ms unoptimized, %.0f ms optimized%s\n",
-                        name, maxDiff, maxDiff == 1 ? "" : "s", differing, plainMs, optimizedMs,
-                        ok ? "" : " -- over 1 code");
+            printLine(stdout,
+                      std::string("optimized ") + name + " at 320x180: max difference " +
+                          std::to_string(maxDiff) + (maxDiff == 1 ? " code (" : " codes (") +
+                          std::to_string(differing) + " channels differ), " +
+                          milliseconds(plainMs) + " unoptimized, " + milliseconds(optimizedMs) +
+                          " optimized" + (ok ? "" : " -- over 1 code"));
     }
     if (saved)
         ::setenv("HALFWAY_SPIRV_DIR", restore.c_str(), 1);
@@ -354,44 +543,65 @@ int runValidate(const ValidateArgs& args) {
     if (args.variants) runVariants(args, report);
     if (args.optimize) runOptimize(args, report);
 
-    int bad = 0;
+    int bad = 0, notChecked = 0;
     nlohmann::json modules = nlohmann::json::array();
     for (const auto& m : report.modules) {
-        bad += !m.ok();
+        const Status status = m.status();
+        bad += status == Status::Invalid;
+        notChecked += status == Status::NotChecked;
         std::string interface = !m.slot ? "not checked: no module slot named " + m.slotName
                                         : "matches halfway's " + m.slotName;
-        modules.push_back({{"path", m.path.string()},
-                           {"slot", m.slot ? nlohmann::json(m.slotName) : nlohmann::json()},
-                           {"ok", m.ok()},
-                           {"problems", m.problems}});
+        nlohmann::json entry = {{"path", m.path.string()},
+                                {"builtin", m.path.string().starts_with(kBuiltin)},
+                                {"slot", m.slot ? nlohmann::json(m.slotName) : nlohmann::json()},
+                                {"status", statusName(status)},
+                                {"ok", status == Status::Ok},
+                                {"unknown", m.unknown},
+                                {"problems", m.problems}};
+        if (m.interface) addInterface(entry, *m.interface);
+        modules.push_back(entry);
         if (args.json) continue;
-        if (m.ok())
-            std::printf("%s: OK (valid for Vulkan 1.3; interface %s)\n", m.path.c_str(),
-                        interface.c_str());
+        std::vector<std::string> problems = m.problems;
+        if (!m.unknown.empty()) problems.push_back(describeUnknown(m.unknown));
+        if (status == Status::Ok)
+            printLine(stdout,
+                      m.path.string() + ": OK (valid for Vulkan 1.3; interface " + interface + ")");
         else
-            std::fprintf(stderr, "halfway: %s: %s\n", m.path.c_str(), joined(m.problems).c_str());
+            printLine(stderr, "halfway: " + m.path.string() + ": " + joined(problems));
+        if (m.interface) printLine(stdout, describeInterface(*m.interface));
     }
     int variantFailures = 0;
     for (const auto& v : report.variants)
         variantFailures += !v["ok"].get<bool>();
-    bool ok = bad == 0 && report.failures == 0;
+    bool ok = bad == 0 && notChecked == 0 && report.failures == 0;
     std::string summary = "validate: " + std::to_string(report.modules.size()) + " module" +
                           (report.modules.size() == 1 ? "" : "s") + ", " +
-                          std::to_string(report.modules.size() - bad) + " OK, " +
+                          std::to_string(report.modules.size() - bad - notChecked) + " OK, " +
+                          (notChecked ? std::to_string(notChecked) + " not checked (SPIRV-Tools " +
+                                            shader::toolsVersion() + "), "
+                                      : std::string()) +
                           std::to_string(bad) + " failed";
     if (args.variants)
         summary += "; " + std::to_string(report.variants.size()) + " variants, " +
                    std::to_string(variantFailures) + " failed (covered: " + report.covered.dump() +
                    ")";
+    // Exit 2 when something is invalid; else 5 when a module could not be checked.
+    const ExitCode exit = ok                               ? ExitCode::Ok
+                          : bad > 0 || report.failures > 0 ? ExitCode::BadInput
+                                                           : ExitCode::NotChecked;
     if (args.json) {
-        nlohmann::json out = {{"modules", modules}, {"ok", ok}, {"summary", summary}};
+        nlohmann::json out = {{"modules", modules},
+                              {"ok", ok},
+                              {"exit_code", int(exit)},
+                              {"spirv_tools", shader::toolsVersion()},
+                              {"summary", summary}};
         if (args.variants) out["variants"] = report.variants, out["covered"] = report.covered;
         if (args.optimize) out["optimize"] = report.optimized;
-        std::cout << out.dump() << std::endl;
+        printLine(stdout, out.dump());
     } else {
-        std::printf("%s\n", summary.c_str());
+        printLine(stdout, summary);
     }
-    return ok ? 0 : int(ExitCode::BadInput);
+    return int(exit);
 }
 
 } // namespace
@@ -405,6 +615,9 @@ void addValidateCommand(CLI::App& app, Action& action) {
                       "Also specialize, validate, build and run every variant halfway can select");
     command->add_flag("--all-light-counts", args->allLightCounts,
                       "With --variants: every light count 0..64, not only 0, 1, 2, 4, 16, 64");
+    command->add_flag("--pairwise", args->pairwise,
+                      "With --variants: only enough combinations that every pair of values of "
+                      "two constants occurs (a quick check; all combinations by default)");
     command->add_flag("--optimize", args->optimize,
                       "Also check spirv-opt -O output renders the seed scenes within 1 code");
     command->add_option("--scenes", args->sceneDir, "Folder of the seed scenes (--optimize)");

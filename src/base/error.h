@@ -13,6 +13,7 @@ enum class ExitCode : int {
     BadInput = 2, // bad usage, scene, texture or SPIR-V input
     NoDevice = 3, // no usable Vulkan device, no display, a missing feature
     OverTolerance = 4,
+    NotChecked = 5, // validate: a module uses what the linked SPIRV-Tools does not know
 };
 
 class Error : public std::runtime_error {

@@ -164,7 +164,7 @@ const ModuleSlot* findSlot(std::string_view name) {
         return ::vk::ShaderStageFlagBits::eFragment;
     case Stage::Compute:
         return ::vk::ShaderStageFlagBits::eCompute;
-    case Stage::Other:
+    default: // the stages halfway's pipelines do not use
         break;
     }
     throw std::logic_error("pipeline description holds a stage Vulkan lacks");

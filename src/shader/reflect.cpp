@@ -36,10 +36,29 @@ Stage stageOf(std::uint32_t model) {
     switch (spv::ExecutionModel(model)) {
     case spv::ExecutionModelVertex:
         return Stage::Vertex;
+    case spv::ExecutionModelTessellationControl:
+        return Stage::TessellationControl;
+    case spv::ExecutionModelTessellationEvaluation:
+        return Stage::TessellationEvaluation;
+    case spv::ExecutionModelGeometry:
+        return Stage::Geometry;
     case spv::ExecutionModelFragment:
         return Stage::Fragment;
     case spv::ExecutionModelGLCompute:
         return Stage::Compute;
+    case spv::ExecutionModelTaskEXT:
+    case spv::ExecutionModelTaskNV:
+        return Stage::Task;
+    case spv::ExecutionModelMeshEXT:
+    case spv::ExecutionModelMeshNV:
+        return Stage::Mesh;
+    case spv::ExecutionModelRayGenerationKHR:
+    case spv::ExecutionModelIntersectionKHR:
+    case spv::ExecutionModelAnyHitKHR:
+    case spv::ExecutionModelClosestHitKHR:
+    case spv::ExecutionModelMissKHR:
+    case spv::ExecutionModelCallableKHR:
+        return Stage::RayTracing;
     default:
         return Stage::Other;
     }
@@ -134,8 +153,9 @@ class Module {
     // A descriptor variable's type after arrays of descriptors are unwrapped.
     DescriptorType descriptorType(std::uint32_t typeId, spv::StorageClass storage) const {
         const Instruction* t = type(typeId);
-        while (t && (t->op == spv::OpTypeArray || t->op == spv::OpTypeRuntimeArray))
-            t = type(t->words[2]);
+        for (int depth = 0; t && (t->op == spv::OpTypeArray || t->op == spv::OpTypeRuntimeArray);
+             ++depth)
+            t = depth < 64 && t->words.size() >= 3 ? type(t->words[2]) : nullptr;
         if (!t) return DescriptorType::Other;
         if (storage == spv::StorageClassStorageBuffer) return DescriptorType::StorageBuffer;
         if (storage == spv::StorageClassUniform) {
@@ -162,10 +182,15 @@ class Module {
 
     // Bytes a value of the type occupies under its explicit layout decorations; `matrixStride`
     // comes from the enclosing struct member.
-    std::uint32_t size(std::uint32_t typeId, std::uint32_t matrixStride = 0) const {
+    // Types nest at most `depth` deep: a module that was not validated may hold a cycle.
+    std::uint32_t size(std::uint32_t typeId, std::uint32_t matrixStride = 0, int depth = 64) const {
         const Instruction* t = type(typeId);
-        if (!t) return 0;
+        if (!t || depth == 0) return 0;
         const auto& w = t->words;
+        const std::size_t needed = t->op == spv::OpTypeBool                               ? 2
+                                   : t->op == spv::OpTypeInt || t->op == spv::OpTypeFloat ? 3
+                                                                                          : 4;
+        if (t->op != spv::OpTypeStruct && w.size() < needed) return 0;
         switch (t->op) {
         case spv::OpTypeBool:
             return 4;
@@ -173,13 +198,13 @@ class Module {
         case spv::OpTypeFloat:
             return w[2] / 8;
         case spv::OpTypeVector:
-            return w[3] * size(w[2]);
+            return w[3] * size(w[2], 0, depth - 1);
         case spv::OpTypeMatrix:
-            return w[3] * (matrixStride ? matrixStride : size(w[2]));
+            return w[3] * (matrixStride ? matrixStride : size(w[2], 0, depth - 1));
         case spv::OpTypeArray: {
             auto length = constants_.find(w[3]);
-            std::uint32_t stride =
-                decoration(w[1], spv::DecorationArrayStride).value_or(size(w[2], matrixStride));
+            std::uint32_t stride = decoration(w[1], spv::DecorationArrayStride)
+                                       .value_or(size(w[2], matrixStride, depth - 1));
             return length == constants_.end() ? 0 : length->second * stride;
         }
         case spv::OpTypeStruct: {
@@ -189,7 +214,7 @@ class Module {
                     memberDecoration(w[1], m, spv::DecorationOffset).value_or(end);
                 std::uint32_t stride =
                     memberDecoration(w[1], m, spv::DecorationMatrixStride).value_or(0);
-                end = std::max(end, offset + size(w[m + 2], stride));
+                end = std::max(end, offset + size(w[m + 2], stride, depth - 1));
             }
             return end;
         }
@@ -279,6 +304,9 @@ Interface reflect(const Words& module, const std::string& name) {
     std::sort(out.entryPoints.begin(), out.entryPoints.end());
     std::sort(out.bindings.begin(), out.bindings.end());
     std::sort(out.specConstants.begin(), out.specConstants.end());
+    // glslang declares a local_size_*_id constant twice with the same SpecId: one constant.
+    out.specConstants.erase(std::unique(out.specConstants.begin(), out.specConstants.end()),
+                            out.specConstants.end());
     std::sort(out.inputs.begin(), out.inputs.end());
     std::sort(out.outputs.begin(), out.outputs.end());
     return out;
@@ -288,10 +316,22 @@ std::string toString(Stage stage) {
     switch (stage) {
     case Stage::Vertex:
         return "vertex";
+    case Stage::TessellationControl:
+        return "tessellation control";
+    case Stage::TessellationEvaluation:
+        return "tessellation evaluation";
+    case Stage::Geometry:
+        return "geometry";
     case Stage::Fragment:
         return "fragment";
     case Stage::Compute:
         return "compute";
+    case Stage::Task:
+        return "task";
+    case Stage::Mesh:
+        return "mesh";
+    case Stage::RayTracing:
+        return "ray tracing";
     case Stage::Other:
         break;
     }

@@ -11,7 +11,18 @@
 
 namespace halfway::shader {
 
-enum class Stage { Vertex, Fragment, Compute, Other };
+enum class Stage {
+    Vertex,
+    Fragment,
+    Compute,
+    TessellationControl,
+    TessellationEvaluation,
+    Geometry,
+    Task,
+    Mesh,
+    RayTracing, // ray generation, intersection, any-hit, closest-hit, miss, callable
+    Other,
+};
 
 enum class DescriptorType {
     UniformBuffer,

@@ -35,4 +35,20 @@ Words optimize(const Words& module, const std::string& name);
 // validator's message.
 std::string validate(const Words& module);
 
+// The linked SPIRV-Tools' version, e.g. "v2023.1".
+std::string toolsVersion();
+
+// A module as far as the linked SPIRV-Tools knows it: `words` without the instructions its
+// parser refuses for an opcode or an operand value it does not know (a capability, a
+// decoration, ... newer than it), and `unknown` naming what it did not know: "capability 4473",
+// "opcode 5999", "decoration 9999", "extension SPV_X_y" (an OpExtension it does not recognize
+// is kept: it parses, but its rules are not checked). `unknown` is empty when SPIRV-Tools knows
+// everything, or when the words do not split into instructions (validate() says why).
+struct KnownPart {
+    Words words;
+    std::vector<std::string> unknown;
+    bool stripped = false; // some instructions were removed: only `words` parses
+};
+KnownPart knownPart(const Words& module);
+
 } // namespace halfway::shader
