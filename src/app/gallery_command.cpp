@@ -15,6 +15,7 @@
 
 #include "app/cli_options.h"
 #include "app/commands.h"
+#include "app/data_dir.h"
 #include "app/gallery_sheet.h"
 #include "app/output_paths.h"
 #include "base/error.h"
@@ -42,7 +43,7 @@ constexpr const char* kGammaCorrection = "gamma_correction.json";
 
 struct GalleryArgs {
     std::string out = "gallery";
-    std::string scenes = HALFWAY_SCENE_DIR;
+    std::string scenes = sceneDirectory().string();
 };
 
 // A private temporary folder (the ramp texture and its scene), removed when the gallery ends.
