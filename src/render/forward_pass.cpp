@@ -24,7 +24,7 @@ vk::Image blankTexture(const vk::Context& context) {
         vk::imageBarrier(cmd, *image.image, vk::ImageState::Undefined, vk::ImageState::TransferDst);
         cmd.clearColorImage(
             *image.image, ::vk::ImageLayout::eTransferDstOptimal,
-            ::vk::ClearColorValue(std::array<float, 4>{1, 1, 1, 1}),
+            ::vk::ClearColorValue{.float32 = std::array<float, 4>{1, 1, 1, 1}},
             ::vk::ImageSubresourceRange{
                 .aspectMask = ::vk::ImageAspectFlagBits::eColor, .levelCount = 1, .layerCount = 1});
         vk::imageBarrier(cmd, *image.image, vk::ImageState::TransferDst,
