@@ -166,9 +166,10 @@ TEST_F(ValidateTest, WrongPushConstantSizeIsCaught) {
 }
 
 TEST_F(ValidateTest, WrongOutputIsCaught) {
-    auto file = compileEdited("forward.vert", "flat out int outObject", "flat out uint outObject");
+    auto file = compileEdited("forward.vert", "flat out vec4 outAlbedo;",
+                              "flat out vec4 outAlbedo; layout(location = 30) out uint outStray;");
     expectMessage(runHalfway("validate " + file.string()), file,
-                  {"output location 2 is uint, expected int"});
+                  {"output location 30 (uint) is not in halfway's layout"});
 }
 
 // Modules of another project, compiled here from GLSL written for the test.

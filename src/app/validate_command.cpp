@@ -373,8 +373,10 @@ VariantOutcome runVariant(const vk::Context& context, render::PipelineProbe& pro
                 out.sameAsEarlier = true;
             else if (m.slot->expected.entryPoints.front().stage == shader::Stage::Compute)
                 probe.dispatch(*m.slot, words);
-            else
-                probe.drawForward(words, linear);
+            else if (m.slot->expected.entryPoints.front().stage == shader::Stage::Fragment)
+                probe.drawForward(words, linear, m.slotName == "uber.frag");
+            // A vertex variant (forward.vert's light count) is validated and reflected; the
+            // fragment variants are drawn with the default one.
         }
     } catch (const Error& e) {
         out.problems.push_back(e.what());

@@ -1,6 +1,7 @@
 // Dummy resources for every descriptor type of halfway's layouts, and one submission per probe.
 #include "render/pipeline_probe.h"
 
+#include <algorithm>
 #include <cstring>
 
 #include "render/forward_pass.h"
@@ -27,6 +28,9 @@ struct PipelineProbe::Resources {
     ForwardLayouts forward;
     ::vk::raii::DescriptorPool pool{nullptr};
     std::vector<::vk::raii::DescriptorSet> forwardSets;
+    ForwardLayouts uber; // the uber baseline's (push constants, its own stages)
+    std::vector<::vk::raii::DescriptorSet> uberSets;
+    ::vk::raii::ShaderModule uberVertex{nullptr};
     ::vk::raii::ShaderModule vertex{nullptr};
 };
 
@@ -83,7 +87,8 @@ void fillSet(const vk::Context& context, const ::vk::raii::DescriptorSet& set,
 PipelineProbe::PipelineProbe(const vk::Context& context, const shader::Words& vertex)
     : context_(context), resources_(std::make_unique<Resources>()) {
     Resources& r = *resources_;
-    r.frame = vk::createBuffer(context, sizeof(gpu::GpuFrame),
+    // Large enough for either frame block; the uber baseline's reads zeros past GpuFrame.
+    r.frame = vk::createBuffer(context, std::max(sizeof(gpu::GpuFrame), sizeof(gpu::GpuUberFrame)),
                                ::vk::BufferUsageFlagBits::eUniformBuffer, vk::MemoryUse::Upload);
     gpu::GpuFrame frame{};
     frame.viewProjection = gpu::mat4(1.0f);
@@ -133,7 +138,7 @@ PipelineProbe::PipelineProbe(const vk::Context& context, const shader::Words& ve
     });
 
     r.forward = createForwardLayouts(context);
-    r.pool = createPool(context, 2);
+    r.pool = createPool(context, 4);
     const ::vk::DescriptorSetLayout layouts[] = {*r.forward.frame, *r.forward.texture};
     r.forwardSets = context.device.allocateDescriptorSets(
         {.descriptorPool = *r.pool, .descriptorSetCount = 2, .pSetLayouts = layouts});
@@ -144,15 +149,26 @@ PipelineProbe::PipelineProbe(const vk::Context& context, const shader::Words& ve
             layoutBindings({"forward.vert", "forward.frag"}, HW_SET_TEXTURE), r.frame, r.objects,
             r.texture, r.sampler);
     r.vertex = vk::createShaderModule(context, vertex);
+    r.uber = createForwardLayouts(context, true);
+    const ::vk::DescriptorSetLayout uberLayouts[] = {*r.uber.frame, *r.uber.texture};
+    r.uberSets = context.device.allocateDescriptorSets(
+        {.descriptorPool = *r.pool, .descriptorSetCount = 2, .pSetLayouts = uberLayouts});
+    fillSet(context, r.uberSets[0], layoutBindings({"uber.vert", "uber.frag"}, HW_SET_FRAME),
+            r.frame, r.objects, r.texture, r.sampler);
+    fillSet(context, r.uberSets[1], layoutBindings({"uber.vert", "uber.frag"}, HW_SET_TEXTURE),
+            r.frame, r.objects, r.texture, r.sampler);
+    r.uberVertex = vk::createShaderModule(context, vk::loadModule("uber.vert"));
 }
 
 PipelineProbe::~PipelineProbe() = default;
 
-void PipelineProbe::drawForward(const shader::Words& fragment, bool writeLinear) {
+void PipelineProbe::drawForward(const shader::Words& fragment, bool writeLinear, bool uber) {
     Resources& r = *resources_;
+    const ForwardLayouts& layouts = uber ? r.uber : r.forward;
+    const auto& sets = uber ? r.uberSets : r.forwardSets;
     const auto module = vk::createShaderModule(context_, fragment);
     const auto pipeline =
-        createForwardPipeline(context_, r.forward.pipeline, r.vertex, module,
+        createForwardPipeline(context_, layouts.pipeline, uber ? r.uberVertex : r.vertex, module,
                               {.display = kProbeDisplay, .linear = writeLinear, .depth = false});
     vk::submitAndWait(context_, [&](const ::vk::raii::CommandBuffer& cmd) {
         std::vector<::vk::RenderingAttachmentInfo> colors;
@@ -173,8 +189,15 @@ void PipelineProbe::drawForward(const shader::Words& fragment, bool writeLinear)
         cmd.setViewport(0, ::vk::Viewport{.width = 1, .height = 1, .minDepth = 0, .maxDepth = 1});
         cmd.setScissor(0, ::vk::Rect2D{.offset = {0, 0}, .extent = extent});
         cmd.bindPipeline(::vk::PipelineBindPoint::eGraphics, *pipeline);
-        cmd.bindDescriptorSets(::vk::PipelineBindPoint::eGraphics, *r.forward.pipeline, 0,
-                               {*r.forwardSets[0], *r.forwardSets[1]}, {});
+        cmd.bindDescriptorSets(::vk::PipelineBindPoint::eGraphics, *layouts.pipeline, 0,
+                               {*sets[0], *sets[1]}, {});
+        if (uber) { // an object lit from above: modes 0 (Phong, no texture)
+            gpu::GpuUberObject object{.normal = {0, 0, -1, -0.5f},
+                                      .albedo = {0.5f, 0.5f, 0.5f, 0.1f},
+                                      .specular = {0.5f, 0.5f, 0.5f, 8.0f}};
+            cmd.pushConstants<gpu::GpuUberObject>(*layouts.pipeline,
+                                                  ::vk::ShaderStageFlagBits::eFragment, 0, object);
+        }
         cmd.draw(4, 2, 0, 0);
         cmd.endRendering();
     });

@@ -18,7 +18,8 @@ class PipelineProbe {
 
     // A forward pipeline of the vertex module and this (specialized) fragment module, drawn
     // over one pixel, with the float32 attachment when `writeLinear`. Throws on failure.
-    void drawForward(const shader::Words& fragment, bool writeLinear);
+    // `uber`: an uber.frag module, drawn with uber.vert and the uber baseline's layout.
+    void drawForward(const shader::Words& fragment, bool writeLinear, bool uber = false);
 
     // A compute pipeline of the slot's layout and this module, dispatched once with zero push
     // constants. Throws on failure.

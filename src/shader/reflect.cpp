@@ -150,6 +150,22 @@ class Module {
         return {location, scalarOf(typeId), 1};
     }
 
+    // A located variable, or each element of a located array of scalars or vectors (one
+    // location each; an array whose length is not a plain constant counts as one).
+    std::vector<Located> locatedArray(std::uint32_t location, std::uint32_t typeId) const {
+        const Instruction* t = type(typeId);
+        if (t && t->op == spv::OpTypeArray && t->words.size() >= 4) {
+            auto length = constants_.find(t->words[3]);
+            if (length != constants_.end() && length->second <= 64) {
+                std::vector<Located> elements;
+                for (std::uint32_t i = 0; i < length->second; ++i)
+                    elements.push_back(located(location + i, t->words[2]));
+                return elements;
+            }
+        }
+        return {located(location, typeId)};
+    }
+
     // A descriptor variable's type after arrays of descriptors are unwrapped.
     DescriptorType descriptorType(std::uint32_t typeId, spv::StorageClass storage) const {
         const Instruction* t = type(typeId);
@@ -285,7 +301,9 @@ Interface reflect(const Words& module, const std::string& name) {
                 auto location = types.decoration(w[2], spv::DecorationLocation);
                 if (!location) break; // built-ins and blocks of built-ins
                 auto& list = storage == spv::StorageClassInput ? out.inputs : out.outputs;
-                list.push_back(types.located(*location, pointee));
+                // An array of scalars or vectors takes one location per element.
+                for (const Located& element : types.locatedArray(*location, pointee))
+                    list.push_back(element);
             } else if (storage == spv::StorageClassUniformConstant ||
                        storage == spv::StorageClassUniform ||
                        storage == spv::StorageClassStorageBuffer) {
