@@ -10,22 +10,31 @@ set(HALFWAY_TEST_ENV
     HALFWAY_SOURCE_DIR=${CMAKE_SOURCE_DIR}
     HALFWAY_BUILD_DIR=${CMAKE_BINARY_DIR})
 
+# Tests that keep every core busy (the CPU reference at large sizes, lavapipe's threads,
+# libFuzzer) claim all of the machine's cores (PROCESSORS): under ctest -j they run alone
+# rather than at half speed beside others (tools/test runs as many tests as there are cores).
+cmake_host_system_information(RESULT HALFWAY_CORES QUERY NUMBER_OF_LOGICAL_CORES)
+set(HALFWAY_ALL_CORES PROCESSORS ${HALFWAY_CORES})
+
 # LONG: a gtest filter of the tests that take minutes; they carry the CTest label `long`
-# (`ctest -LE long` skips them, .ci/run runs them). The environment is set after discovery
+# (`ctest -LE long` skips them, .ci/run runs them). PROPERTIES: more CTest properties of every
+# test of the executable (single values). The environment is set after discovery
 # (gtest_environment.cmake below): gtest_discover_tests' PROPERTIES keep only the first item of
 # a list value, so HALFWAY_VALIDATION=1 and the rest never reached these tests.
 function(halfway_add_gtest name)
-  cmake_parse_arguments(arg "" "LONG" "SOURCES;LIBS" ${ARGN})
+  cmake_parse_arguments(arg "" "LONG" "SOURCES;LIBS;PROPERTIES" ${ARGN})
   add_executable(${name} ${arg_SOURCES})
   target_link_libraries(${name} PRIVATE ${arg_LIBS} GTest::gtest GTest::gtest_main)
   if(arg_LONG)
     gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 TEST_FILTER "-${arg_LONG}"
-                         TEST_LIST ${name}_TESTS)
+                         TEST_LIST ${name}_TESTS PROPERTIES ${arg_PROPERTIES})
     gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 TEST_FILTER "${arg_LONG}"
-                         TEST_LIST ${name}_LONG_TESTS PROPERTIES LABELS long TIMEOUT 3000)
+                         TEST_LIST ${name}_LONG_TESTS
+                         PROPERTIES ${arg_PROPERTIES} LABELS long TIMEOUT 3000)
     set_property(GLOBAL APPEND PROPERTY HALFWAY_GTEST_LISTS ${name}_TESTS ${name}_LONG_TESTS)
   else()
-    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 TEST_LIST ${name}_TESTS)
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 TEST_LIST ${name}_TESTS
+                         PROPERTIES ${arg_PROPERTIES})
     set_property(GLOBAL APPEND PROPERTY HALFWAY_GTEST_LISTS ${name}_TESTS)
   endif()
 endfunction()
@@ -86,9 +95,11 @@ set_tests_properties(install_setup PROPERTIES FIXTURES_SETUP halfway_installed)
 set_tests_properties(install_cleanup PROPERTIES FIXTURES_CLEANUP halfway_installed)
 set_tests_properties(installed_runs bench_smoke PROPERTIES FIXTURES_REQUIRED halfway_installed
                      ENVIRONMENT "${HALFWAY_TEST_ENV}" TIMEOUT 120)
+set_tests_properties(bench_smoke PROPERTIES ${HALFWAY_ALL_CORES})
 
 # `halfway gallery`: every sheet at its size, index.md, the measured exponent ratios, banding.
-halfway_add_gtest(gallery_test SOURCES gallery_test.cpp LIBS halfway_image)
+halfway_add_gtest(gallery_test SOURCES gallery_test.cpp LIBS halfway_image
+                  PROPERTIES ${HALFWAY_ALL_CORES})
 target_compile_definitions(gallery_test PRIVATE HALFWAY_BINARY="$<TARGET_FILE:halfway>")
 add_dependencies(gallery_test halfway)
 
@@ -133,7 +144,7 @@ if(HALFWAY_FUZZ AND HALFWAY_CLANGXX)
            ${HALFWAY_FUZZ_DIR}/artifacts/scene ${CMAKE_SOURCE_DIR}/scenes ${CMAKE_SOURCE_DIR}/scenes/hard)
   add_test(NAME fuzz_texture COMMAND ${run_fuzzer} ${HALFWAY_FUZZ_DIR}/texture_fuzzer 1000
            ${HALFWAY_FUZZ_DIR}/artifacts/texture ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/corpus/texture)
-  set_tests_properties(fuzz_scene fuzz_texture PROPERTIES TIMEOUT 300)
+  set_tests_properties(fuzz_scene fuzz_texture PROPERTIES TIMEOUT 300 ${HALFWAY_ALL_CORES})
 else()
   message(STATUS "halfway: no clang++, so no libFuzzer targets (tests/fuzz/README.md)")
 endif()

@@ -1,7 +1,8 @@
 // Randomized property test: seeded random quad scenes with extreme but valid parameters must
 // render finite, within the tolerances of the CPU reference, with the validation layer silent.
 // HALFWAY_PROPERTY_CASES=N runs N cases (default 300); HALFWAY_PROPERTY_SEED=S reruns case S;
-// HALFWAY_PROPERTY_SCENE=FILE renders a scene file it wrote on a failure.
+// HALFWAY_PROPERTY_SCENE=FILE renders a scene file it wrote on a failure. The cases are split
+// into kShards tests (case i in shard i mod kShards), so that ctest -j runs them side by side.
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
@@ -21,6 +22,7 @@ using nlohmann::json;
 
 constexpr int kWidth = 64, kHeight = 36;
 constexpr std::uint64_t kDefaultCases = 300;
+constexpr int kShards = 4;
 // Case i uses seed kFirstSeed + i, so that a failure's seed alone reproduces it.
 constexpr std::uint64_t kFirstSeed = 1;
 // The accuracy tolerances hold for coordinates up to 1e5 (beyond, only finiteness).
@@ -289,7 +291,7 @@ std::string worstPixel(const Comparison& c) {
     return out;
 }
 
-class PropertyTest : public DeviceTest {
+class PropertyTest : public DeviceTest, public ::testing::WithParamInterface<int> {
   protected:
     // `rerun` says how to run this case alone.
     void runCase(const json& description, const std::string& name, const std::string& rerun) {
@@ -323,8 +325,13 @@ class PropertyTest : public DeviceTest {
     }
 };
 
-// HALFWAY_PROPERTY_SCENE=FILE reruns a scene this test wrote (and someone may have reduced).
-TEST_F(PropertyTest, RandomScenesMatchTheReference) {
+// HALFWAY_PROPERTY_SCENE=FILE reruns a scene this test wrote (and someone may have reduced);
+// it and HALFWAY_PROPERTY_SEED run in shard 0 only.
+TEST_P(PropertyTest, RandomScenesMatchTheReference) {
+    const int shard = GetParam();
+    const bool single = std::getenv("HALFWAY_PROPERTY_SCENE") ||
+                        environmentNumber("HALFWAY_PROPERTY_SEED").has_value();
+    if (single && shard != 0) GTEST_SKIP() << "HALFWAY_PROPERTY_SCENE or _SEED: shard 0 runs it";
     if (const char* file = std::getenv("HALFWAY_PROPERTY_SCENE")) {
         std::ifstream in(file);
         runCase(json::parse(in), "property_scene", std::string("HALFWAY_PROPERTY_SCENE=") + file);
@@ -335,9 +342,11 @@ TEST_F(PropertyTest, RandomScenesMatchTheReference) {
         return;
     }
     const std::uint64_t cases = environmentNumber("HALFWAY_PROPERTY_CASES").value_or(kDefaultCases);
-    for (std::uint64_t i = 0; i < cases; ++i)
+    for (std::uint64_t i = std::uint64_t(shard); i < cases; i += kShards)
         runSeed(kFirstSeed + i);
 }
+
+INSTANTIATE_TEST_SUITE_P(Shards, PropertyTest, ::testing::Range(0, kShards));
 
 } // namespace
 } // namespace halfway::test

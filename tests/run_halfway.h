@@ -19,9 +19,10 @@ struct Outcome {
 // ctest runs tests in parallel processes: each test's streams go to a folder of its own.
 inline Outcome runHalfway(const std::string& args) {
     namespace fs = std::filesystem;
-    fs::path dir = fs::temp_directory_path() /
-                   ("halfway_cli_streams_" +
-                    std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
+    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+    fs::path dir =
+        fs::temp_directory_path() /
+        ("halfway_cli_streams_" + std::string(info->test_suite_name()) + "_" + info->name());
     fs::create_directories(dir);
     fs::path outFile = dir / "stdout.txt", errFile = dir / "stderr.txt";
     std::string command = std::string(HALFWAY_BINARY) + " " + args + " >" + outFile.string() +
