@@ -12,11 +12,12 @@ endif()
 # Designated initializers leave defaulted fields out on purpose (Vulkan structs especially).
 add_compile_options(-Wall -Wextra -Wno-missing-field-initializers)
 # GCC 12 at -O3 reports overlapping or oversized copies inside libstdc++'s own string code
-# for `"text" + std::string` (GCC bugs 105329, 105651, fixed in 13): false positives about the
+# for `"text" + std::string` (GCC bugs 105329, 105651, fixed in 13; -Warray-bounds on the same
+# memcpy in vk/context.cpp): false positives about the
 # library, not about halfway, so they are off for GCC 12 only.
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_GREATER_EQUAL 12
    AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
-  add_compile_options(-Wno-restrict -Wno-stringop-overflow)
+  add_compile_options(-Wno-restrict -Wno-stringop-overflow -Wno-array-bounds)
 endif()
 # Warnings are errors where the project checks itself (tools/test, .ci/run), not in a user's
 # build: another compiler's or version's new warning must not stop an install.
