@@ -150,19 +150,23 @@ HW_FN real phongCosine(vec3 N, vec3 V, vec3 toLight, LightGeometry g) {
     return real(2) * g.nl * dot(N, V) - g.invD * dot(toLight, V);
 }
 
-// The specular factor of one light. V is a unit vector.
+// The specular factor of one light. V is a unit vector. Both models end in one pow of a base
+// and an exponent chosen by the model, so that a runtime model (the uber baseline, where both
+// sides of an `if` run) pays for one pow, and a specialized one folds to its own formula.
 HW_FN real specularFactor(int model, vec3 N, vec3 V, vec3 toLight, LightGeometry g,
                           real shininess, int integerExponent) {
-    if (model == kSpecularPhong)
-        return powSafe(max(phongCosine(N, V, toLight, g), real(0)), shininess, integerExponent);
-    // N·H = N·(L + V) / |L + V|, raised to the exponent as (N·H)² = (N·(L + V))² / |L + V|².
-    // L = −V has no halfway vector; it only happens for lights behind the surface, which never
-    // reach here, but a zero vector must not become NaN.
+    bool phong = model == kSpecularPhong;
+    // Blinn-Phong: N·H = N·(L + V) / |L + V|, raised to the exponent as (N·H)² = (N·(L + V))² /
+    // |L + V|². L = −V has no halfway vector; it only happens for lights behind the surface,
+    // which never reach here, but a zero vector must not become NaN.
     vec3 h = toLight * g.invD + V;
     real len2 = dot(h, h);
     real c = dot(N, h);
-    if (len2 <= real(1e-12) || c <= real(0)) return real(0);
-    return powHalf(c * c / len2, shininess, integerExponent);
+    if (!phong && (len2 <= real(1e-12) || c <= real(0))) return real(0);
+    real base = phong ? max(phongCosine(N, V, toLight, g), real(0)) : c * c / len2;
+    if (integerExponent > 0)
+        return phong ? powInteger(base, integerExponent) : powHalf(base, shininess, integerExponent);
+    return powSafe(base, phong ? shininess : shininess * real(0.5), 0);
 }
 
 // One light's radiance at a surface point (contract §3). toLight = light − P and
@@ -217,13 +221,19 @@ HW_FN real srgbEncodePoly(real x) {
 }
 
 // The display value in [0, 1] of a linear channel under a transfer curve (contract §4);
-// the code is round(255 · this).
+// the code is round(255 · this). sRGB and the power curve share one form, k·s below a threshold
+// and a·s^e − b above it, so that a runtime transfer (the uber baseline) costs one pow.
 HW_FN real encodeTransfer(int transfer, real x, real gammaValue) {
     real s = saturateDisplay(x);
-    if (transfer == kTransferPower) return s > real(0) ? pow(s, real(1) / gammaValue) : real(0);
     if (transfer == kTransferSrgbSqrt) return srgbEncodeSqrt(s);
     if (transfer == kTransferSrgbPoly) return srgbEncodePoly(s);
-    return srgbEncode(s);
+    bool power = transfer == kTransferPower;
+    real threshold = power ? real(0) : real(0.0031308);
+    real slope = power ? real(0) : real(12.92);
+    real scale = power ? real(1) : real(1.055);
+    real exponent = power ? real(1) / gammaValue : real(1) / real(2.4);
+    real offset = power ? real(0) : real(0.055);
+    return s <= threshold ? slope * s : scale * pow(s, exponent) - offset;
 }
 
 #ifdef __cplusplus

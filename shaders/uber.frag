@@ -33,13 +33,22 @@ void main() {
     vec3 V = normalize(-inPosition);
     vec3 specularColor = object.modes.z != 0 ? albedo : object.specular.rgb;
 
+    // The switches are read once, before the loop: llvmpipe does not hoist loads out of a loop
+    // it cannot unroll, and a fragment shader's uniform load is a gather per lane.
+    int model = object.modes.x;
+    int attenuation = frame.switches.x;
+    int lightCount = frame.switches.w;
+    float planeOffset = object.normal.w;
+    float shininess = object.specular.w;
+    float minDistance2 = frame.params.x;
+    float invMinDistance = frame.params.y;
     vec3 radiance = object.albedo.w * albedo;
-    for (int i = 0; i < frame.switches.w; ++i) {
+    for (int i = 0; i < lightCount; ++i) {
         vec3 light = frame.lightPositions[i].xyz;
-        float height = dot(N, light) - object.normal.w;
-        radiance += lightRadiance(object.modes.x, frame.switches.x, N, V, light - inPosition,
-                                  height, frame.lightColors[i].rgb, albedo, specularColor,
-                                  object.specular.w, 0, frame.params.x, frame.params.y);
+        float height = dot(N, light) - planeOffset;
+        radiance += lightRadiance(model, attenuation, N, V, light - inPosition, height,
+                                  frame.lightColors[i].rgb, albedo, specularColor, shininess, 0,
+                                  minDistance2, invMinDistance);
     }
 
     if (kWriteLinear)
