@@ -4,6 +4,7 @@
 // the work its objects need. Per-object data arrives as flat varyings: no buffer is read for
 // the first HW_VARYING_LIGHTS lights.
 #extension GL_GOOGLE_include_directive : require
+#extension GL_EXT_control_flow_attributes : require
 #include "gpu_layout.h"
 
 layout(constant_id = HW_SPEC_SPECULAR_MODEL) const int kModel = 1;
@@ -20,9 +21,8 @@ layout(constant_id = HW_SPEC_INV_MIN_DISTANCE) const float kInvMinDistance = 100
 layout(constant_id = HW_SPEC_GAMMA_VALUE) const float kGammaValue = 2.2;
 
 layout(set = HW_SET_FRAME, binding = HW_BINDING_FRAME, std140) uniform Frame { GpuFrame frame; };
-layout(set = HW_SET_FRAME, binding = HW_BINDING_OBJECTS, std430) readonly buffer Objects {
-    GpuObject objects[];
-};
+// The draw's own object (a dynamic offset), for lights past HW_VARYING_LIGHTS.
+layout(set = HW_SET_OBJECT, binding = HW_BINDING_OBJECT, std140) uniform Object { GpuObject object; };
 layout(set = HW_SET_TEXTURE, binding = HW_BINDING_TEXTURE) uniform sampler2D albedoTexture;
 
 layout(location = 0) in vec4 inPlane;
@@ -52,8 +52,11 @@ void main() {
     vec3 V = toCamera * inversesqrt(dot(toCamera, toCamera));
     vec3 specularColor = kSpecularAlbedo ? albedo : inSpecular.rgb;
 
+    // The light loops are unrolled in SPIR-V once the light count is specialized ([[unroll]]:
+    // llvmpipe unrolls only small loops, and a loop that is left indexes the varyings and
+    // buffers per lane), so every light's data sits at a constant offset.
     vec3 radiance = inAlbedo.w * albedo;
-    for (int i = 0; i < min(kLightCount, HW_VARYING_LIGHTS); ++i) {
+    [[unroll]] for (int i = 0; i < min(kLightCount, HW_VARYING_LIGHTS); ++i) {
         vec2 light = vec2(lightFloat(6 * i), lightFloat(6 * i + 1));
         float height = lightFloat(6 * i + 2);
         vec3 color = vec3(lightFloat(6 * i + 3), lightFloat(6 * i + 4), lightFloat(6 * i + 5));
@@ -61,8 +64,8 @@ void main() {
                                   height, color, albedo, specularColor, inSpecular.w, kExponent,
                                   kMinDistance2, kInvMinDistance);
     }
-    for (int i = HW_VARYING_LIGHTS; i < kLightCount; ++i) {
-        vec3 light = objects[int(inCamera.w)].lights[i].xyz;
+    [[unroll]] for (int i = HW_VARYING_LIGHTS; i < kLightCount; ++i) {
+        vec3 light = object.lights[i].xyz;
         radiance += lightRadiance(kModel, kAttenuation, N, V, vec3(light.xy - inPlane.xy, light.z),
                                   light.z, frame.lightColors[i].rgb, albedo, specularColor,
                                   inSpecular.w, kExponent, kMinDistance2, kInvMinDistance);

@@ -2,6 +2,7 @@
 // The forward pass's vertices: each quad's frustum-clipped corners from its GpuObject, no
 // vertex buffer. Everything per object reaches the fragment shader as flat varyings.
 #extension GL_GOOGLE_include_directive : require
+#extension GL_EXT_control_flow_attributes : require
 #include "gpu_layout.h"
 
 layout(constant_id = HW_SPEC_LIGHT_COUNT) const int kLightCount = 1;
@@ -14,7 +15,7 @@ layout(set = HW_SET_FRAME, binding = HW_BINDING_OBJECTS, std430) readonly buffer
 layout(location = 0) out vec4 outPlane;          // xy: P in the quad's frame, zw: uv
 layout(location = 1) flat out vec4 outAlbedo;    // rgb, w: ambient
 layout(location = 2) flat out vec4 outSpecular;  // rgb, w: shininess
-layout(location = 3) flat out vec4 outCamera;    // xyz: camera in the quad's frame, w: object
+layout(location = 3) flat out vec4 outCamera;    // xyz: camera in the quad's frame
 layout(location = 4) flat out vec4 outLights[HW_VARYING_LIGHT_VECS]; // six floats a light
 
 void main() {
@@ -24,8 +25,8 @@ void main() {
     outPlane = objects[k].polygonPlane[gl_VertexIndex];
     outAlbedo = objects[k].albedo;
     outSpecular = objects[k].specular;
-    outCamera = vec4(objects[k].camera.xyz, float(k));
-    for (int i = 0; i < min(kLightCount, HW_VARYING_LIGHTS); ++i) {
+    outCamera = vec4(objects[k].camera.xyz, 0.0);
+    [[unroll]] for (int i = 0; i < min(kLightCount, HW_VARYING_LIGHTS); ++i) {
         vec3 light = objects[k].lights[i].xyz;
         vec3 color = frame.lightColors[i].rgb;
         float data[6] = float[6](light.x, light.y, light.z, color.r, color.g, color.b);

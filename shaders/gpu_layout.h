@@ -13,8 +13,8 @@ using ivec4 = glm::ivec4;
 using mat4 = glm::mat4;
 #endif
 
-// Per frame, read by the vertex shader (and by the fragment shader only for lights past
-// HW_VARYING_LIGHTS). Computed in double on the CPU, rewritten whenever the camera moves.
+// Per frame, read by the vertex shader (and by the fragment shader only for the colours of
+// lights past HW_VARYING_LIGHTS). Computed in double on the CPU, rewritten whenever the camera moves.
 struct GpuFrame {
     mat4 viewProjection; // camera-relative world → clip (Vulkan depth 0..1, y down)
     vec4 lightColors[HW_MAX_LIGHTS]; // rgb linear
@@ -40,6 +40,9 @@ struct GpuObject {
     // quad's frame (xy) with their texture coordinates (zw).
     vec4 polygon[HW_MAX_POLYGON];
     vec4 polygonPlane[HW_MAX_POLYGON];
+    // Up to a multiple of HW_MAX_UNIFORM_OFFSET_ALIGNMENT: the fragment shader binds its draw's
+    // object as a uniform block at offset k · sizeof(GpuObject).
+    vec4 padding[9];
 };
 
 // The uber baseline (`--shader uber`, uber.vert/uber.frag): one module for every setting, the
@@ -65,7 +68,8 @@ struct GpuUberObject {
 static_assert(sizeof(GpuUberFrame) == 64 + 32 * HW_MAX_LIGHTS + 32);
 static_assert(sizeof(GpuUberObject) == 64);
 static_assert(sizeof(GpuFrame) == 64 + 16 * HW_MAX_LIGHTS);
-static_assert(sizeof(GpuObject) == 3 * 16 + 16 * HW_MAX_LIGHTS + 2 * 16 * HW_MAX_POLYGON);
+static_assert(sizeof(GpuObject) == 3 * 16 + 16 * HW_MAX_LIGHTS + 2 * 16 * HW_MAX_POLYGON + 9 * 16);
+static_assert(sizeof(GpuObject) % HW_MAX_UNIFORM_OFFSET_ALIGNMENT == 0);
 static_assert(HW_VARYING_LIGHT_VECS * 4 >= HW_VARYING_LIGHTS * 6);
 } // namespace halfway::gpu
 #endif

@@ -53,6 +53,12 @@ using glm::sqrt;
 #define HW_BINDING_OBJECTS 1 // readonly buffer GpuObject[]
 #define HW_SET_TEXTURE 1
 #define HW_BINDING_TEXTURE 0 // sampler2D of a textured object
+#define HW_SET_OBJECT 2
+#define HW_BINDING_OBJECT 0 // uniform GpuObject at the draw's dynamic offset (lights past
+                             // HW_VARYING_LIGHTS)
+// The largest minUniformBufferOffsetAlignment Vulkan allows: GpuObject is a multiple of it, so
+// that every object of the object buffer can be bound as one uniform block.
+#define HW_MAX_UNIFORM_OFFSET_ALIGNMENT 256
 
 #define HW_MAX_LIGHTS 64
 #define HW_MAX_OBJECTS 256
@@ -60,8 +66,9 @@ using glm::sqrt;
 // Lights 0 .. HW_VARYING_LIGHTS−1 reach the fragment shader as flat varyings, six floats each
 // (x, y, height in the quad's frame; colour), packed into HW_VARYING_LIGHT_VECS vec4s: together
 // with the four other varyings and gl_Position that fills the 128 components a device must
-// offer. Further lights
-// are read from the object buffer (slower: see docs/performance.md).
+// offer. Further lights are read from the draw's object as a uniform block at constant offsets
+// (HW_SET_OBJECT): a load and a broadcast each, where a storage-buffer read in a fragment shader
+// is a loop over the lanes (docs/performance.md).
 #define HW_VARYING_LIGHTS 17
 #define HW_VARYING_LIGHT_VECS 26
 

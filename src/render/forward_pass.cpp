@@ -172,14 +172,25 @@ ForwardLayouts createForwardLayouts(const vk::Context& context, bool uber) {
     out.texture = context.device.createDescriptorSetLayout(
         {.bindingCount = std::uint32_t(textureBindings.size()),
          .pBindings = textureBindings.data()});
-    const ::vk::DescriptorSetLayout setLayouts[] = {*out.frame, *out.texture};
+    std::vector<::vk::DescriptorSetLayout> setLayouts = {*out.frame, *out.texture};
+    if (!uber) {
+        // The same buffer at each draw's offset: a dynamic uniform block.
+        auto objectBindings = bindings(HW_SET_OBJECT);
+        for (auto& b : objectBindings)
+            b.descriptorType = ::vk::DescriptorType::eUniformBufferDynamic;
+        out.object = context.device.createDescriptorSetLayout(
+            {.bindingCount = std::uint32_t(objectBindings.size()),
+             .pBindings = objectBindings.data()});
+        setLayouts.push_back(*out.object);
+    }
     const ::vk::PushConstantRange push{.stageFlags = ::vk::ShaderStageFlagBits::eFragment,
                                        .offset = 0,
                                        .size = sizeof(gpu::GpuUberObject)};
-    out.pipeline = context.device.createPipelineLayout({.setLayoutCount = 2,
-                                                        .pSetLayouts = setLayouts,
-                                                        .pushConstantRangeCount = uber ? 1u : 0u,
-                                                        .pPushConstantRanges = &push});
+    out.pipeline =
+        context.device.createPipelineLayout({.setLayoutCount = std::uint32_t(setLayouts.size()),
+                                             .pSetLayouts = setLayouts.data(),
+                                             .pushConstantRangeCount = uber ? 1u : 0u,
+                                             .pPushConstantRanges = &push});
     return out;
 }
 
@@ -234,17 +245,18 @@ ForwardPass::ForwardPass(const vk::Context& context, const scene::Scene& scene,
     const ::vk::DescriptorPoolSize poolSizes[] = {
         {::vk::DescriptorType::eUniformBuffer, slots},
         {::vk::DescriptorType::eStorageBuffer, slots},
+        {::vk::DescriptorType::eUniformBufferDynamic, slots},
         {::vk::DescriptorType::eCombinedImageSampler,
          std::uint32_t(std::max<std::size_t>(textured.size(), 1))}};
     descriptorPool_ = context.device.createDescriptorPool(
         {.flags = ::vk::DescriptorPoolCreateFlagBits::eFreeDescriptorSet,
-         .maxSets = std::uint32_t(slots + textured.size()),
-         .poolSizeCount = textured.empty() ? 2u : 3u,
+         .maxSets = std::uint32_t(2 * slots + textured.size()),
+         .poolSizeCount = textured.empty() ? 3u : 4u,
          .pPoolSizes = poolSizes});
 
     // The frame inputs, one copy per frame in flight, rewritten by update().
     std::vector<::vk::WriteDescriptorSet> writes;
-    std::vector<::vk::DescriptorBufferInfo> bufferInfos(2 * slots);
+    std::vector<::vk::DescriptorBufferInfo> bufferInfos(3 * slots);
     for (std::uint32_t i = 0; i < slots; ++i) {
         FrameInputs& in = frames_.emplace_back(FrameInputs{
             .frame =
@@ -252,26 +264,43 @@ ForwardPass::ForwardPass(const vk::Context& context, const scene::Scene& scene,
                                  ::vk::BufferUsageFlagBits::eUniformBuffer, vk::MemoryUse::Upload),
             .objects = vk::createBuffer(
                 context, sizeof(gpu::GpuObject) * std::max<std::size_t>(scene.objects.size(), 1),
-                ::vk::BufferUsageFlagBits::eStorageBuffer, vk::MemoryUse::Upload)});
+                ::vk::BufferUsageFlagBits::eStorageBuffer |
+                    ::vk::BufferUsageFlagBits::eUniformBuffer,
+                vk::MemoryUse::Upload)});
         in.set = std::move(context.device
                                .allocateDescriptorSets({.descriptorPool = *descriptorPool_,
                                                         .descriptorSetCount = 1,
                                                         .pSetLayouts = &*layouts_.frame})
                                .front());
-        bufferInfos[2 * i] = ::vk::DescriptorBufferInfo{
+        bufferInfos[3 * i] = ::vk::DescriptorBufferInfo{
             .buffer = *in.frame.buffer, .offset = 0, .range = VK_WHOLE_SIZE};
-        bufferInfos[2 * i + 1] = ::vk::DescriptorBufferInfo{
+        bufferInfos[3 * i + 1] = ::vk::DescriptorBufferInfo{
             .buffer = *in.objects.buffer, .offset = 0, .range = VK_WHOLE_SIZE};
+        bufferInfos[3 * i + 2] = ::vk::DescriptorBufferInfo{
+            .buffer = *in.objects.buffer, .offset = 0, .range = sizeof(gpu::GpuObject)};
         writes.push_back({.dstSet = *in.set,
                           .dstBinding = HW_BINDING_FRAME,
                           .descriptorCount = 1,
                           .descriptorType = ::vk::DescriptorType::eUniformBuffer,
-                          .pBufferInfo = &bufferInfos[2 * i]});
+                          .pBufferInfo = &bufferInfos[3 * i]});
         writes.push_back({.dstSet = *in.set,
                           .dstBinding = HW_BINDING_OBJECTS,
                           .descriptorCount = 1,
                           .descriptorType = ::vk::DescriptorType::eStorageBuffer,
-                          .pBufferInfo = &bufferInfos[2 * i + 1]});
+                          .pBufferInfo = &bufferInfos[3 * i + 1]});
+        if (!uber_) {
+            in.objectSet =
+                std::move(context.device
+                              .allocateDescriptorSets({.descriptorPool = *descriptorPool_,
+                                                       .descriptorSetCount = 1,
+                                                       .pSetLayouts = &*layouts_.object})
+                              .front());
+            writes.push_back({.dstSet = *in.objectSet,
+                              .dstBinding = HW_BINDING_OBJECT,
+                              .descriptorCount = 1,
+                              .descriptorType = ::vk::DescriptorType::eUniformBufferDynamic,
+                              .pBufferInfo = &bufferInfos[3 * i + 2]});
+        }
     }
     std::vector<::vk::DescriptorImageInfo> imageInfos(textured.size());
     if (!textured.empty()) {
@@ -362,7 +391,9 @@ void ForwardPass::update(int slot, const scene::Scene& scene, const GpuScene& gp
     for (int k : gpuScene.visible) {
         const ObjectDraw& o = objects_[std::size_t(k)];
         if (!o.pipeline) throw std::logic_error("forward pass: an object without a pipeline");
-        in.draws.push_back({k, o.pipeline, o.textureSet, gpuScene.vertexCount[std::size_t(k)],
+        const bool objectBlock = !uber_ && scene.lights.size() > HW_VARYING_LIGHTS;
+        in.draws.push_back({k, o.pipeline, o.textureSet, objectBlock,
+                            gpuScene.vertexCount[std::size_t(k)],
                             uber_ ? uberObject(scene, k, o.textureMode) : gpu::GpuUberObject{}});
     }
 }
@@ -388,6 +419,10 @@ void ForwardPass::record(const ::vk::raii::CommandBuffer& cmd, ::vk::Extent2D ex
         if (draw.textureSet >= 0)
             cmd.bindDescriptorSets(::vk::PipelineBindPoint::eGraphics, *layouts_.pipeline,
                                    HW_SET_TEXTURE, *textureSets_[draw.textureSet], {});
+        if (draw.objectBlock)
+            cmd.bindDescriptorSets(::vk::PipelineBindPoint::eGraphics, *layouts_.pipeline,
+                                   HW_SET_OBJECT, *in.objectSet,
+                                   std::uint32_t(draw.object * sizeof(gpu::GpuObject)));
         if (uber_)
             cmd.pushConstants<gpu::GpuUberObject>(
                 *layouts_.pipeline, ::vk::ShaderStageFlagBits::eFragment, 0, draw.uber);

@@ -59,11 +59,15 @@ struct ForwardOptions {
     int framesInFlight = 1;
 };
 
-// The forward pipeline's descriptor set layouts (HW_SET_FRAME, HW_SET_TEXTURE) and pipeline
-// layout, built from the module slots of render/pipeline_interface.h.
+// The forward pipeline's descriptor set layouts (HW_SET_FRAME, HW_SET_TEXTURE and, but for the
+// uber baseline, HW_SET_OBJECT) and pipeline layout, built from the module slots of
+// render/pipeline_interface.h.
 struct ForwardLayouts {
     ::vk::raii::DescriptorSetLayout frame{nullptr};
     ::vk::raii::DescriptorSetLayout texture{nullptr};
+    // The draw's GpuObject as a uniform block, a dynamic offset per draw (lights past
+    // HW_VARYING_LIGHTS); used only by variants with that many lights.
+    ::vk::raii::DescriptorSetLayout object{nullptr};
     ::vk::raii::PipelineLayout pipeline{nullptr};
 };
 ForwardLayouts createForwardLayouts(const vk::Context& context, bool uber = false);
@@ -101,6 +105,7 @@ class ForwardPass {
         int object;
         const ::vk::raii::Pipeline* pipeline;
         int textureSet;          // index into textureSets_, −1 without
+        bool objectBlock;        // binds HW_SET_OBJECT at the object's offset
         int vertexCount;         // the clipped polygon's corners, drawn as a strip
         gpu::GpuUberObject uber; // the uber baseline's push constants
     };
@@ -115,6 +120,7 @@ class ForwardPass {
         vk::Buffer frame;   // GpuFrame (GpuUberFrame for the uber baseline)
         vk::Buffer objects; // GpuObject per scene object
         ::vk::raii::DescriptorSet set{nullptr};
+        ::vk::raii::DescriptorSet objectSet{nullptr}; // `objects` as a dynamic uniform block
         std::vector<Draw> draws;
     };
 

@@ -47,6 +47,7 @@ std::vector<ModuleSlot> makeSlots() {
     const Binding frame{HW_SET_FRAME, HW_BINDING_FRAME, DescriptorType::UniformBuffer};
     const Binding objects{HW_SET_FRAME, HW_BINDING_OBJECTS, DescriptorType::StorageBuffer};
     const Binding texture{HW_SET_TEXTURE, HW_BINDING_TEXTURE, DescriptorType::CombinedImageSampler};
+    const Binding object{HW_SET_OBJECT, HW_BINDING_OBJECT, DescriptorType::UniformBuffer};
     std::vector<ModuleSlot> slots = {
         {.name = "forward.vert",
          .expected = {.entryPoints = {{"main", Stage::Vertex}},
@@ -56,7 +57,7 @@ std::vector<ModuleSlot> makeSlots() {
          .choices = {{HW_SPEC_LIGHT_COUNT, "light count", range(0, HW_MAX_LIGHTS)}}},
         {.name = "forward.frag",
          .expected = {.entryPoints = {{"main", Stage::Fragment}},
-                      .bindings = {frame, objects, texture},
+                      .bindings = {frame, texture, object},
                       // The GLSL defaults: what an unspecialized pipeline would run.
                       .specConstants = {{HW_SPEC_SPECULAR_MODEL, Scalar::Int, 1},
                                         {HW_SPEC_LIGHT_COUNT, Scalar::Int, 1},

@@ -43,6 +43,8 @@ void fillSet(const vk::Context& context, const ::vk::raii::DescriptorSet& set,
              const ::vk::raii::Sampler& sampler) {
     ::vk::DescriptorBufferInfo uniformInfo{.buffer = *uniform.buffer, .range = VK_WHOLE_SIZE};
     ::vk::DescriptorBufferInfo storageInfo{.buffer = *storage.buffer, .range = VK_WHOLE_SIZE};
+    ::vk::DescriptorBufferInfo objectInfo{.buffer = *storage.buffer,
+                                          .range = sizeof(gpu::GpuObject)};
     ::vk::DescriptorImageInfo imageInfo{.sampler = *sampler,
                                         .imageView = *image.view,
                                         .imageLayout = ::vk::ImageLayout::eShaderReadOnlyOptimal};
@@ -59,6 +61,9 @@ void fillSet(const vk::Context& context, const ::vk::raii::DescriptorSet& set,
         case ::vk::DescriptorType::eStorageBuffer:
             write.pBufferInfo = &storageInfo;
             break;
+        case ::vk::DescriptorType::eUniformBufferDynamic: // the forward pass's object block
+            write.pBufferInfo = &objectInfo;
+            break;
         case ::vk::DescriptorType::eCombinedImageSampler:
             write.pImageInfo = &imageInfo;
             break;
@@ -74,11 +79,12 @@ void fillSet(const vk::Context& context, const ::vk::raii::DescriptorSet& set,
     const ::vk::DescriptorPoolSize sizes[] = {
         {::vk::DescriptorType::eUniformBuffer, 4 * sets},
         {::vk::DescriptorType::eStorageBuffer, 4 * sets},
+        {::vk::DescriptorType::eUniformBufferDynamic, 4 * sets},
         {::vk::DescriptorType::eCombinedImageSampler, 4 * sets}};
     return context.device.createDescriptorPool(
         {.flags = ::vk::DescriptorPoolCreateFlagBits::eFreeDescriptorSet,
          .maxSets = sets,
-         .poolSizeCount = 3,
+         .poolSizeCount = 4,
          .pPoolSizes = sizes});
 }
 
@@ -96,7 +102,9 @@ PipelineProbe::PipelineProbe(const vk::Context& context, const shader::Words& ve
         color = {1, 1, 1, 1};
     std::memcpy(r.frame.mapped, &frame, sizeof(frame));
     r.objects = vk::createBuffer(context, 2 * sizeof(gpu::GpuObject),
-                                 ::vk::BufferUsageFlagBits::eStorageBuffer, vk::MemoryUse::Upload);
+                                 ::vk::BufferUsageFlagBits::eStorageBuffer |
+                                     ::vk::BufferUsageFlagBits::eUniformBuffer,
+                                 vk::MemoryUse::Upload);
     // Two strips over the whole 1×1 target, one per winding, so the fragment shader runs
     // whichever face culling keeps; lit from above, seen from above.
     gpu::GpuObject objects[2]{};
@@ -138,16 +146,21 @@ PipelineProbe::PipelineProbe(const vk::Context& context, const shader::Words& ve
     });
 
     r.forward = createForwardLayouts(context);
-    r.pool = createPool(context, 4);
-    const ::vk::DescriptorSetLayout layouts[] = {*r.forward.frame, *r.forward.texture};
+    r.pool = createPool(context, 5);
+    const ::vk::DescriptorSetLayout layouts[] = {*r.forward.frame, *r.forward.texture,
+                                                 *r.forward.object};
     r.forwardSets = context.device.allocateDescriptorSets(
-        {.descriptorPool = *r.pool, .descriptorSetCount = 2, .pSetLayouts = layouts});
+        {.descriptorPool = *r.pool, .descriptorSetCount = 3, .pSetLayouts = layouts});
     fillSet(context, r.forwardSets[0],
             layoutBindings({"forward.vert", "forward.frag"}, HW_SET_FRAME), r.frame, r.objects,
             r.texture, r.sampler);
     fillSet(context, r.forwardSets[1],
             layoutBindings({"forward.vert", "forward.frag"}, HW_SET_TEXTURE), r.frame, r.objects,
             r.texture, r.sampler);
+    auto objectBindings = layoutBindings({"forward.vert", "forward.frag"}, HW_SET_OBJECT);
+    for (auto& b : objectBindings)
+        b.descriptorType = ::vk::DescriptorType::eUniformBufferDynamic;
+    fillSet(context, r.forwardSets[2], objectBindings, r.frame, r.objects, r.texture, r.sampler);
     r.vertex = vk::createShaderModule(context, vertex);
     r.uber = createForwardLayouts(context, true);
     const ::vk::DescriptorSetLayout uberLayouts[] = {*r.uber.frame, *r.uber.texture};
@@ -189,8 +202,12 @@ void PipelineProbe::drawForward(const shader::Words& fragment, bool writeLinear,
         cmd.setViewport(0, ::vk::Viewport{.width = 1, .height = 1, .minDepth = 0, .maxDepth = 1});
         cmd.setScissor(0, ::vk::Rect2D{.offset = {0, 0}, .extent = extent});
         cmd.bindPipeline(::vk::PipelineBindPoint::eGraphics, *pipeline);
-        cmd.bindDescriptorSets(::vk::PipelineBindPoint::eGraphics, *layouts.pipeline, 0,
-                               {*sets[0], *sets[1]}, {});
+        if (uber)
+            cmd.bindDescriptorSets(::vk::PipelineBindPoint::eGraphics, *layouts.pipeline, 0,
+                                   {*sets[0], *sets[1]}, {});
+        else // both strips read object 0's block: the same lights
+            cmd.bindDescriptorSets(::vk::PipelineBindPoint::eGraphics, *layouts.pipeline, 0,
+                                   {*sets[0], *sets[1], *sets[2]}, {0u});
         if (uber) { // an object lit from above: modes 0 (Phong, no texture)
             gpu::GpuUberObject object{.normal = {0, 0, -1, -0.5f},
                                       .albedo = {0.5f, 0.5f, 0.5f, 0.1f},
