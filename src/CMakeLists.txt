@@ -1,6 +1,7 @@
 # One library per module; a module links only what is below it, so the direction is enforced:
 #   base  ←  scene, image  ←  reference           (no Vulkan)
-#   base  ←  shader (SPIR-V, no Vulkan)  ←  vk  ←  render (+ scene, image)  ←  app
+#   base  ←  shader (SPIR-V, no Vulkan)  ←  vk  ←  render (+ scene, image)  ←  present  ←  app
+# (present: swapchain, frames in flight, submit/present; GLFW stays in app).
 add_subdirectory(base)
 add_subdirectory(shading)
 add_subdirectory(scene)
@@ -9,4 +10,5 @@ add_subdirectory(reference)
 add_subdirectory(shader)
 add_subdirectory(vk)
 add_subdirectory(render)
+add_subdirectory(present)
 add_subdirectory(app)

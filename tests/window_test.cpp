@@ -10,6 +10,8 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <map>
+#include <sstream>
 #include <string>
 
 #include <gtest/gtest.h>
@@ -222,6 +224,50 @@ TEST_F(WindowTest, OrbitTurnsTheCameraWithoutRebuilding) {
     auto turned = halfway::image::readPng(file("turned.png"));
     ASSERT_EQ(shot.width, turned.width);
     EXPECT_LE(difference(shot, turned, 1).max, 1);
+}
+
+// Per settings change of a --verbose window run (keyed by its frame; 0: start-up), how many
+// of its lines until the next change contain `what` (−1: lines before the first change).
+std::map<int, int> countPerChange(const std::string& err, const std::string& what) {
+    std::map<int, int> counts;
+    int change = -1;
+    std::istringstream lines(err);
+    const std::string applied = "settings applied at frame ";
+    for (std::string line; std::getline(lines, line);) {
+        if (auto at = line.find(applied); at != std::string::npos) {
+            change = std::stoi(line.substr(at + applied.size()));
+            counts[change] = 0;
+        } else if (line.find(what) != std::string::npos) {
+            ++counts[change];
+        }
+    }
+    return counts;
+}
+
+// Settings changes keep the scene resources: B compiles the Phong variant once and the presses
+// after it compile nothing; a light toggled off and on, the exponent doubled and halved, T's
+// decodes and G's encodings compile only the variants not seen before; only T's first press
+// (hardware → shader: the texture stored as UNORM) uploads a texture after start-up.
+TEST_F(WindowTest, SettingsChangesReuseTexturesAndPipelines) {
+    Outcome w = window(scene("advanced_lighting.json") + kSize +
+                       " --gamma shader --texture-decode hardware --keys "
+                       "b:2,b:4,b:6,1:8,1:10,]:12,[:14,t:16,t:18,t:20,g:22,g:24,g:26,g:28 "
+                       "--frames 30 --no-vsync --verbose");
+    ASSERT_EQ(w.code, 0) << w.err;
+    // One quad: one variant and one texture (the wood floor) at start-up.
+    const std::map<int, int> compiles = {{0, 1},  {2, 1},  {4, 0},  {6, 0},  {8, 1},
+                                         {10, 0}, {12, 1}, {14, 0}, {16, 1}, {18, 0},
+                                         {20, 0}, {22, 1}, {24, 1}, {26, 1}, {28, 0}};
+    EXPECT_EQ(countPerChange(w.err, "pipeline compiled"), compiles) << w.err;
+    const std::map<int, int> uploads = {{0, 1},  {2, 0},  {4, 0},  {6, 0},  {8, 0},
+                                        {10, 0}, {12, 0}, {14, 0}, {16, 1}, {18, 0},
+                                        {20, 0}, {22, 0}, {24, 0}, {26, 0}, {28, 0}};
+    EXPECT_EQ(countPerChange(w.err, "texture uploaded"), uploads) << w.err;
+    std::size_t builds = 0;
+    for (std::size_t at = w.err.find("renderer built"); at != std::string::npos;
+         at = w.err.find("renderer built", at + 1))
+        ++builds;
+    EXPECT_EQ(builds, 1u) << w.err;
 }
 
 // A resize through GLFW at frame 5: the swapchain is recreated (the screenshot has the new

@@ -48,7 +48,7 @@ target_link_libraries(halfway PRIVATE halfway_comparison)
 # GLFW only here: the window is an app concern, render/ and vk/ never see it.
 find_package(glfw3 CONFIG REQUIRED)
 target_sources(halfway PRIVATE window_command.cpp window/surface.cpp window/controls.cpp)
-target_link_libraries(halfway PRIVATE glfw)
+target_link_libraries(halfway PRIVATE glfw halfway_present)
 
 # Installed: bin/halfway (SPIR-V built in) and share/halfway/ with the seed scenes and the plot
 # script, found relative to the executable (app/data_dir.h); the build tree's binary uses the

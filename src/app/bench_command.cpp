@@ -565,16 +565,13 @@ int runBench(const BenchArgs& args) {
                     .frames = frames,
                     .quick = args.quick,
                     .errorPixels = errorPixels};
-    vk::Context context =
-        vk::createContext({.deviceName = args.device, .validation = validationRequested()});
-    if (context.properties.limits.timestampComputeAndGraphics == VK_FALSE)
-        throwDevice(std::string(context.properties.deviceName.data()) + " has no timestamps");
-    const std::uint32_t limit = context.properties.limits.maxImageDimension2D;
+    std::vector<SizeCheck> sizeChecks;
     for (const auto* list : {&sizes, &scalingSizes})
         for (const Size& s : *list)
-            if (std::uint32_t(std::max(s.width, s.height)) > limit)
-                throwInput("--sizes: " + s.text() + " exceeds the device's maxImageDimension2D (" +
-                           std::to_string(limit) + ")");
+            sizeChecks.push_back({"--sizes: " + s.text(), std::max(s.width, s.height)});
+    vk::Context context = openDevice(args.device, sizeChecks);
+    if (context.properties.limits.timestampComputeAndGraphics == VK_FALSE)
+        throwDevice(std::string(context.properties.deviceName.data()) + " has no timestamps");
     in.device = deviceDescription(context);
     std::fprintf(stderr, "halfway: bench on %s\n", in.device.c_str());
 

@@ -102,16 +102,24 @@ bool validationRequested() {
     return value && std::string(value) == "1";
 }
 
-vk::Context openDevice(const RenderOptions& o, const Prepared& p, vk::ContextOptions extra) {
-    extra.deviceName = o.device;
+vk::Context openDevice(const std::string& deviceName, const std::vector<SizeCheck>& sizes,
+                       vk::ContextOptions extra) {
+    extra.deviceName = deviceName;
     extra.validation = validationRequested();
     vk::Context context = vk::createContext(extra);
-    std::uint32_t limit = context.properties.limits.maxImageDimension2D;
-    for (auto [name, value] : {std::pair{"--width", p.width}, std::pair{"--height", p.height}})
-        if (std::uint32_t(value) > limit)
-            throwInput(std::string(name) + ": " + std::to_string(value) +
-                       " exceeds the device's maxImageDimension2D (" + std::to_string(limit) + ")");
+    const std::uint32_t limit = context.properties.limits.maxImageDimension2D;
+    for (const SizeCheck& size : sizes)
+        if (std::uint32_t(size.pixels) > limit)
+            throwInput(size.what + " exceeds the device's maxImageDimension2D (" +
+                       std::to_string(limit) + ")");
     return context;
+}
+
+vk::Context openDevice(const RenderOptions& o, const Prepared& p, vk::ContextOptions extra) {
+    return openDevice(o.device,
+                      {{"--width: " + std::to_string(p.width), p.width},
+                       {"--height: " + std::to_string(p.height), p.height}},
+                      std::move(extra));
 }
 
 int validationExit(const vk::Context& context) {

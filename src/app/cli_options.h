@@ -4,6 +4,7 @@
 
 #include <optional>
 #include <string>
+#include <vector>
 
 #include <CLI/CLI.hpp>
 
@@ -31,9 +32,19 @@ struct Prepared {
 };
 Prepared prepare(const std::string& sceneFile, const RenderOptions& options);
 
-// The device context of a subcommand that renders: validation from HALFWAY_VALIDATION=1,
-// and the image size checked against the device's limit. `extra` carries what a window adds
-// (surface extensions, the swapchain); its device name and validation are set here.
+// An image size a command will render at, checked against the device's maxImageDimension2D;
+// `what` starts the message ("--width: 9000").
+struct SizeCheck {
+    std::string what;
+    int pixels;
+};
+
+// The one way a subcommand opens its device: validation from HALFWAY_VALIDATION=1, the first
+// device whose name contains `deviceName`, and each size checked against the device's limit.
+// `extra` carries what a window adds (surface extensions, the swapchain).
+vk::Context openDevice(const std::string& deviceName, const std::vector<SizeCheck>& sizes,
+                       vk::ContextOptions extra = {});
+// The same for the render options' --device, --width and --height.
 vk::Context openDevice(const RenderOptions& options, const Prepared& prepared,
                        vk::ContextOptions extra = {});
 

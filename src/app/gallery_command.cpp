@@ -440,7 +440,7 @@ int runGallery(const GalleryArgs& args) {
     std::error_code ec;
     fs::create_directories(out, ec);
     if (!fs::is_directory(out, ec)) throwIo(out.string() + ": cannot create the gallery folder");
-    vk::Context context = vk::createContext({.validation = validationRequested()});
+    vk::Context context = openDevice(std::string(), {}); // the sheets' tiles are small
     TempFolder temp;
     const Gallery gallery{context, args.scenes, temp.path};
 

@@ -8,10 +8,9 @@
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
+#include <map>
 #include <optional>
 #include <set>
-
-#include <unistd.h>
 
 #include <nlohmann/json.hpp>
 
@@ -391,7 +390,7 @@ VariantOutcome runVariant(const vk::Context& context, render::PipelineProbe& pro
 }
 
 void runVariants(const ValidateArgs& args, Report& report) {
-    vk::Context context = vk::createContext({.validation = validationRequested()});
+    vk::Context context = openDevice(std::string(), {}); // the probe draws 1×1
     // Forward variants are drawn with the forward.vert under validation when it passed.
     shader::Words vertex;
     for (const auto& m : report.modules)
@@ -442,9 +441,11 @@ void runVariants(const ValidateArgs& args, Report& report) {
     }
 }
 
-// Renders `scene` at 320×180 with the modules of `dir`; the display codes and the wall time.
-std::pair<image::Image8, double> renderWith(const fs::path& dir, const fs::path& scene) {
-    ::setenv("HALFWAY_SPIRV_DIR", dir.c_str(), 1);
+// A module set by name ("forward.frag"): halfway's own, with the given modules over them.
+using ModuleSet = std::map<std::string, shader::Words>;
+
+// Renders `scene` at 320×180 with `modules`; the display codes and the wall time.
+std::pair<image::Image8, double> renderWith(const ModuleSet& modules, const fs::path& scene) {
     RenderOptions options{.width = 320, .height = 180};
     Prepared prepared = prepare(scene.string(), options);
     vk::Context context = openDevice(options, prepared);
@@ -453,7 +454,13 @@ std::pair<image::Image8, double> renderWith(const fs::path& dir, const fs::path&
                                     .height = prepared.height,
                                     .output = prepared.output,
                                     .readDisplay = true};
-    render::Renderer renderer(context, prepared.scene, settings);
+    render::Renderer renderer(context, prepared.scene, settings,
+                              [&modules](const std::string& name) {
+                                  auto found = modules.find(name);
+                                  if (found == modules.end())
+                                      throwIo("validate --optimize: no module " + name);
+                                  return found->second;
+                              });
     image::Image8 display = renderer.render(1).display;
     double ms = millisecondsSince(start);
     if (validationExit(context) != 0)
@@ -462,22 +469,12 @@ std::pair<image::Image8, double> renderWith(const fs::path& dir, const fs::path&
 }
 
 void runOptimize(const ValidateArgs& args, Report& report) {
-    // Both module sets in temporary folders, so the baseline is exactly the input modules;
-    // modules halfway needs that were not given come from its own folder.
-    fs::path root = fs::temp_directory_path() / ("halfway_validate_" + std::to_string(::getpid()));
-    fs::path plain = root / "plain", optimized = root / "optimized";
-    fs::create_directories(plain);
-    fs::create_directories(optimized);
-    auto writeWords = [](const fs::path& file, const shader::Words& words) {
-        std::FILE* out = std::fopen(file.c_str(), "wb");
-        if (!out) throwIo(file.string() + ": cannot write");
-        std::fwrite(words.data(), sizeof(std::uint32_t), words.size(), out);
-        std::fclose(out);
-    };
+    // Both module sets in memory, so the baseline is exactly the input modules; modules
+    // halfway needs that were not given are its own.
+    ModuleSet plain, optimized;
     for (const std::string& name : vk::moduleNames()) {
-        const shader::Words words = vk::loadModule(name);
-        writeWords(plain / (name + ".spv"), words);
-        writeWords(optimized / (name + ".spv"), words);
+        plain[name] = vk::loadModule(name);
+        optimized[name] = plain[name];
     }
     for (auto& m : report.modules) {
         if (!m.ok()) continue;
@@ -495,11 +492,9 @@ void runOptimize(const ValidateArgs& args, Report& report) {
             m.problems.push_back(entry["problem"]);
         }
         report.optimized.push_back(entry);
-        writeWords(plain / file, m.words);
-        writeWords(optimized / file, words);
+        plain[m.slotName] = m.words; // NAME.spv is module NAME
+        optimized[m.slotName] = std::move(words);
     }
-    const char* saved = std::getenv("HALFWAY_SPIRV_DIR");
-    std::string restore = saved ? saved : "";
     for (const char* name : {"advanced_lighting.json", "gamma_correction.json"}) {
         fs::path scene = fs::path(args.sceneDir) / name;
         auto [before, plainMs] = renderWith(plain, scene);
@@ -526,11 +521,6 @@ void runOptimize(const ValidateArgs& args, Report& report) {
                           milliseconds(plainMs) + " unoptimized, " + milliseconds(optimizedMs) +
                           " optimized" + (ok ? "" : " -- over 1 code"));
     }
-    if (saved)
-        ::setenv("HALFWAY_SPIRV_DIR", restore.c_str(), 1);
-    else
-        ::unsetenv("HALFWAY_SPIRV_DIR");
-    fs::remove_all(root);
 }
 
 int runValidate(const ValidateArgs& args) {

@@ -1,5 +1,5 @@
-// `halfway window`: the interactive demo. The renderer draws each frame into a swapchain image;
-// the loop here only acquires, submits, presents and reacts to input.
+// `halfway window`: the interactive demo. The live renderer draws each frame into a swapchain
+// image that present::Presenter acquires and presents; the loop here reacts to input.
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -16,9 +16,8 @@
 #include "app/window/surface.h"
 #include "base/error.h"
 #include "image/image.h"
+#include "present/presenter.h"
 #include "render/renderer.h"
-#include "vk/commands.h"
-#include "vk/resources.h"
 
 namespace halfway::app {
 namespace {
@@ -55,24 +54,6 @@ struct Input {
     double scroll = 0;
 };
 
-// Per frame in flight: its commands, the wait for its swapchain image, and its end.
-struct FrameSync {
-    ::vk::raii::CommandBuffer cmd;
-    ::vk::raii::Semaphore acquired;
-    ::vk::raii::Fence done;
-};
-
-// Waits for the device when it goes out of scope.
-struct IdleOnExit {
-    const ::vk::raii::Device& device;
-    ~IdleOnExit() {
-        try {
-            device.waitIdle();
-        } catch (const ::vk::SystemError&) { // a lost device has nothing left to wait for
-        }
-    }
-};
-
 // Where a screenshot goes: FILE.png, plus FILE.exr when asked for or when FILE ends in .exr
 // (then the PNG is FILE with .png); the extension in any case.
 struct ShotFiles {
@@ -105,7 +86,6 @@ int runWindow(const WindowArgs& args) {
     vk::Context context =
         openDevice(args.options, prepared,
                    {.instanceExtensions = glfw.instanceExtensions(), .swapchain = true});
-    const ::vk::raii::SurfaceKHR surface = createSurface(context, window.get());
     Controls controls(std::move(prepared));
 
     Input input;
@@ -118,25 +98,20 @@ int runWindow(const WindowArgs& args) {
         static_cast<Input*>(glfwGetWindowUserPointer(w))->scroll += y;
     });
 
-    // Destruction bottom-up: the renderer and screenshot buffer before the swapchain they use.
-    std::vector<FrameSync> sync;
-    {
-        auto cmds =
-            context.device.allocateCommandBuffers({.commandPool = *context.commandPool,
-                                                   .level = ::vk::CommandBufferLevel::ePrimary,
-                                                   .commandBufferCount = kFramesInFlight});
-        for (auto& cmd : cmds)
-            sync.push_back(
-                {std::move(cmd), context.device.createSemaphore({}),
-                 context.device.createFence({.flags = ::vk::FenceCreateFlagBits::eSignaled})});
-    }
-    Swapchain swapchain;
-    std::optional<vk::Buffer> shotBuffer;
-    std::optional<render::Renderer> renderer;
-    bool rendererLinear = false, swapchainStale = true;
+    present::Presenter presenter(context, createSurface(context, window.get()), kFramesInFlight,
+                                 !args.noVsync);
+    // Built once for the scene file: settings changes reuse its textures and pipelines.
+    render::LiveRenderer renderer(context, controls.scene(), controls.uber(), kFramesInFlight, {},
+                                  [&](const std::string& line) {
+                                      if (args.options.verbose)
+                                          std::fprintf(stderr, "halfway: window: %s\n",
+                                                       line.c_str());
+                                  });
+    if (args.options.verbose) std::fprintf(stderr, "halfway: window: renderer built at frame 0\n");
+    bool configured = false, rendererLinear = false;
     // Declared after what the frames in flight use, so destroyed before it: however the loop
     // ends (a throw from acquire, present or a PNG write included), the device is idle first.
-    const IdleOnExit idle{context.device};
+    const present::IdleGuard idle{context.device};
 
     std::deque<double> frameMs;
     auto last = Clock::now();
@@ -208,114 +183,33 @@ int runWindow(const WindowArgs& args) {
             args.screenshotExr || pendingShot);
         const bool wantLinear = shot && !files.exr.empty();
 
-        // Anything rebuilt waits for the frames in flight, which still use the old objects.
-        if (swapchainStale || r.swapchain || extent != swapchain.extent) {
-            context.device.waitIdle();
-            renderer.reset();
-            Swapchain old = std::move(swapchain);
-            swapchain = createSwapchain(context, surface,
-                                        {.extent = extent,
-                                         .srgb = controls.output().gamma == scene::GammaMode::Srgb,
-                                         .vsync = !args.noVsync},
-                                        &old);
-            swapchainStale = false;
-        }
-        if (!renderer || r.rebuild || wantLinear != rendererLinear) {
-            context.device.waitIdle();
-            renderer.reset();
-            renderer.emplace(context, controls.scene(),
-                             render::RenderSettings{.width = int(swapchain.extent.width),
-                                                    .height = int(swapchain.extent.height),
-                                                    .output = controls.output(),
-                                                    .readLinear = wantLinear,
-                                                    .uber = controls.uber(),
-                                                    .targetFormat = swapchain.format,
-                                                    .framesInFlight = kFramesInFlight});
-            rendererLinear = wantLinear;
+        // Only what changed is rebuilt: the swapchain for a new size or encoding, the targets
+        // with it; new settings look their pipelines up in the renderer's scene resources.
+        const bool swapchainNew = presenter.prepare(
+            extent, controls.output().gamma == scene::GammaMode::Srgb, r.swapchain);
+        if (!configured || swapchainNew || r.rebuild || wantLinear != rendererLinear) {
+            // Said before: what the new settings build (--verbose) follows it.
             if (args.options.verbose)
-                std::fprintf(stderr, "halfway: window: renderer built at frame %d\n", frame);
-        }
-        const std::size_t shotBytes =
-            std::size_t(swapchain.extent.width) * swapchain.extent.height * 4;
-        if (shot && (!shotBuffer || shotBuffer->size != shotBytes)) {
-            context.device.waitIdle();
-            shotBuffer =
-                vk::createBuffer(context, shotBytes, ::vk::BufferUsageFlagBits::eTransferDst,
-                                 vk::MemoryUse::Readback);
+                std::fprintf(stderr, "halfway: window: settings applied at frame %d\n", frame);
+            const bool targetsNew =
+                renderer.configure(controls.scene(), {.extent = presenter.extent(),
+                                                      .targetFormat = presenter.format(),
+                                                      .output = controls.output(),
+                                                      .readLinear = wantLinear});
+            if (args.options.verbose && targetsNew)
+                std::fprintf(stderr, "halfway: window: targets built at frame %d\n", frame);
+            configured = true;
+            rendererLinear = wantLinear;
         }
 
-        FrameSync& f = sync[frame % kFramesInFlight];
-        if (context.device.waitForFences(*f.done, true, UINT64_MAX) != ::vk::Result::eSuccess)
-            throwIo("vkWaitForFences: a frame did not finish");
-        std::uint32_t index = 0;
-        try {
-            auto [result, acquired] = swapchain.swapchain.acquireNextImage(UINT64_MAX, *f.acquired);
-            index = acquired;
-            if (result == ::vk::Result::eSuboptimalKHR) swapchainStale = true; // after this frame
-        } catch (const ::vk::OutOfDateKHRError&) {
-            swapchainStale = true;
-            continue;
-        }
-        context.device.resetFences(*f.done);
-
-        const int slot = frame % kFramesInFlight; // this frame's inputs: its fence has passed
-        renderer->setCamera(controls.scene().camera, slot);
-        const auto& cmd = f.cmd;
-        cmd.reset();
-        cmd.begin({.flags = ::vk::CommandBufferUsageFlagBits::eOneTimeSubmit});
-        const ::vk::Image image = swapchain.images[index];
-        renderer->record(cmd, {image, *swapchain.views[index]},
-                         shot ? vk::ImageState::TransferSrc : vk::ImageState::Present, slot);
-        if (shot) { // a copy, not a blit: the codes exactly as presented
-            cmd.copyImageToBuffer(
-                image, ::vk::ImageLayout::eTransferSrcOptimal, *shotBuffer->buffer,
-                ::vk::BufferImageCopy{
-                    .imageSubresource = {.aspectMask = ::vk::ImageAspectFlagBits::eColor,
-                                         .layerCount = 1},
-                    .imageExtent = {swapchain.extent.width, swapchain.extent.height, 1}});
-            vk::imageBarrier(cmd, image, vk::ImageState::TransferSrc, vk::ImageState::Present);
-            vk::memoryBarrier(cmd, vk::MemoryState::TransferWrite, vk::MemoryState::HostRead);
-        }
-        cmd.end();
-        const ::vk::SemaphoreSubmitInfo wait{.semaphore = *f.acquired,
-                                             .stageMask = vk::kAcquireWaitStages};
-        // Signalled once everything, the transition to the present layout included, is done.
-        const ::vk::SemaphoreSubmitInfo signal{.semaphore = *swapchain.rendered[index],
-                                               .stageMask =
-                                                   ::vk::PipelineStageFlagBits2::eAllCommands};
-        const ::vk::CommandBufferSubmitInfo cmdInfo{.commandBuffer = *cmd};
-        context.queue.submit2(::vk::SubmitInfo2{.waitSemaphoreInfoCount = 1,
-                                                .pWaitSemaphoreInfos = &wait,
-                                                .commandBufferInfoCount = 1,
-                                                .pCommandBufferInfos = &cmdInfo,
-                                                .signalSemaphoreInfoCount = 1,
-                                                .pSignalSemaphoreInfos = &signal},
-                              *f.done);
-        try {
-            const ::vk::SwapchainKHR handle = *swapchain.swapchain;
-            const ::vk::Semaphore rendered = *swapchain.rendered[index];
-            if (context.queue.presentKHR({.waitSemaphoreCount = 1,
-                                          .pWaitSemaphores = &rendered,
-                                          .swapchainCount = 1,
-                                          .pSwapchains = &handle,
-                                          .pImageIndices = &index}) == ::vk::Result::eSuboptimalKHR)
-                swapchainStale = true;
-        } catch (const ::vk::OutOfDateKHRError&) {
-            swapchainStale = true;
-        }
+        const std::optional<present::Frame> f = presenter.begin(frame, shot);
+        if (!f) continue; // out of date: the next pass recreates the swapchain
+        renderer.record(f->cmd, controls.scene(), f->slot, f->target, f->after);
+        presenter.present(*f);
 
         if (shot) {
-            if (context.device.waitForFences(*f.done, true, UINT64_MAX) != ::vk::Result::eSuccess)
-                throwIo("vkWaitForFences: the screenshot frame did not finish");
-            const int w = int(swapchain.extent.width), h = int(swapchain.extent.height);
-            image::Image8 codes{w, h, std::vector<std::uint8_t>(shotBytes)};
-            const auto* bytes = static_cast<const std::uint8_t*>(shotBuffer->mapped);
-            const bool bgra = isBgra(swapchain.format);
-            for (std::size_t p = 0; p < std::size_t(w) * h; ++p)
-                for (int c = 0; c < 4; ++c)
-                    codes.rgba[p * 4 + c] = bytes[p * 4 + (bgra && c < 3 ? 2 - c : c)];
-            image::writePng(files.png, codes);
-            if (!files.exr.empty()) image::writeExr(files.exr, renderer->linear());
+            image::writePng(files.png, presenter.screenshot());
+            if (!files.exr.empty()) image::writeExr(files.exr, renderer.linear());
             std::fprintf(stderr, "halfway: saved %s%s%s\n", files.png.string().c_str(),
                          files.exr.empty() ? "" : " and ", files.exr.string().c_str());
             shots += pendingShot;

@@ -1,37 +1,17 @@
-// Forward pass set-up: descriptor layouts, the variants' pipelines (one per specialization),
-// descriptor sets, and the draws.
+// The forward pass: descriptor layouts, pipeline creation, each object's variant, and the draws.
 #include "render/forward_pass.h"
 
 #include <cmath>
 #include <cstddef>
 #include <cstring>
 
+#include "render/frame_inputs.h"
 #include "render/pipeline_interface.h"
+#include "render/scene_resources.h"
 #include "shading.h"
-#include "vk/commands.h"
-#include "vk/shader_module.h"
 
 namespace halfway::render {
 namespace {
-
-// A 1×1 white RGBA8 texture, ready to sample.
-vk::Image blankTexture(const vk::Context& context) {
-    vk::Image image = vk::createImage(context, {.format = ::vk::Format::eR8G8B8A8Unorm,
-                                                .extent = {1, 1},
-                                                .usage = ::vk::ImageUsageFlagBits::eSampled |
-                                                         ::vk::ImageUsageFlagBits::eTransferDst});
-    vk::submitAndWait(context, [&](const ::vk::raii::CommandBuffer& cmd) {
-        vk::imageBarrier(cmd, *image.image, vk::ImageState::Undefined, vk::ImageState::TransferDst);
-        cmd.clearColorImage(
-            *image.image, ::vk::ImageLayout::eTransferDstOptimal,
-            ::vk::ClearColorValue{.float32 = std::array<float, 4>{1, 1, 1, 1}},
-            ::vk::ImageSubresourceRange{
-                .aspectMask = ::vk::ImageAspectFlagBits::eColor, .levelCount = 1, .layerCount = 1});
-        vk::imageBarrier(cmd, *image.image, vk::ImageState::TransferDst,
-                         vk::ImageState::FragmentSampled);
-    });
-    return image;
-}
 
 // Map entries from offsetof, so the struct and the shader's constant_ids cannot disagree silently.
 constexpr ::vk::SpecializationMapEntry kVariantEntries[] = {
@@ -211,146 +191,32 @@ ForwardVariant variantOf(const scene::Scene& scene, int object, int textureMode,
             .gammaValue = float(options.gammaValue)};
 }
 
-ForwardPass::ForwardPass(const vk::Context& context, const scene::Scene& scene,
-                         const GpuScene& gpuScene, const TextureSet& textures,
-                         const ForwardTargets& targets, const ForwardOptions& options)
-    : uber_(options.uber), options_(options) {
-    layouts_ = createForwardLayouts(context, uber_);
-    // The objects that may be drawn: the visible ones, or with a moving camera every one, so
-    // that turning the camera never compiles a pipeline.
-    std::vector<int> drawable = gpuScene.visible;
-    if (options.everyObject) {
-        drawable.resize(scene.objects.size());
-        for (std::size_t k = 0; k < drawable.size(); ++k)
-            drawable[k] = int(k);
-    }
-
-    // One texture set per textured object (at most 256: small, and simple to index); the uber
-    // baseline gives every object one.
-    std::vector<int> textured;
-    for (int k : drawable)
-        if (uber_ || textures.textureOf(k) >= 0) textured.push_back(k);
-    const auto slots = std::uint32_t(std::max(options.framesInFlight, 1));
-    const ::vk::DescriptorPoolSize poolSizes[] = {
-        {::vk::DescriptorType::eUniformBuffer, slots},
-        {::vk::DescriptorType::eStorageBuffer, slots},
-        {::vk::DescriptorType::eCombinedImageSampler,
-         std::uint32_t(std::max<std::size_t>(textured.size(), 1))}};
-    descriptorPool_ = context.device.createDescriptorPool(
-        {.flags = ::vk::DescriptorPoolCreateFlagBits::eFreeDescriptorSet,
-         .maxSets = std::uint32_t(slots + textured.size()),
-         .poolSizeCount = textured.empty() ? 2u : 3u,
-         .pPoolSizes = poolSizes});
-
-    // The frame inputs, one copy per frame in flight, rewritten by update().
-    std::vector<::vk::WriteDescriptorSet> writes;
-    std::vector<::vk::DescriptorBufferInfo> bufferInfos(2 * slots);
-    for (std::uint32_t i = 0; i < slots; ++i) {
-        FrameInputs& in = frames_.emplace_back(FrameInputs{
-            .frame =
-                vk::createBuffer(context, uber_ ? sizeof(gpu::GpuUberFrame) : sizeof(gpu::GpuFrame),
-                                 ::vk::BufferUsageFlagBits::eUniformBuffer, vk::MemoryUse::Upload),
-            .objects = vk::createBuffer(
-                context, sizeof(gpu::GpuObject) * std::max<std::size_t>(scene.objects.size(), 1),
-                ::vk::BufferUsageFlagBits::eStorageBuffer, vk::MemoryUse::Upload)});
-        in.set = std::move(context.device
-                               .allocateDescriptorSets({.descriptorPool = *descriptorPool_,
-                                                        .descriptorSetCount = 1,
-                                                        .pSetLayouts = &*layouts_.frame})
-                               .front());
-        bufferInfos[2 * i] = ::vk::DescriptorBufferInfo{
-            .buffer = *in.frame.buffer, .offset = 0, .range = VK_WHOLE_SIZE};
-        bufferInfos[2 * i + 1] = ::vk::DescriptorBufferInfo{
-            .buffer = *in.objects.buffer, .offset = 0, .range = VK_WHOLE_SIZE};
-        writes.push_back({.dstSet = *in.set,
-                          .dstBinding = HW_BINDING_FRAME,
-                          .descriptorCount = 1,
-                          .descriptorType = ::vk::DescriptorType::eUniformBuffer,
-                          .pBufferInfo = &bufferInfos[2 * i]});
-        writes.push_back({.dstSet = *in.set,
-                          .dstBinding = HW_BINDING_OBJECTS,
-                          .descriptorCount = 1,
-                          .descriptorType = ::vk::DescriptorType::eStorageBuffer,
-                          .pBufferInfo = &bufferInfos[2 * i + 1]});
-    }
-    std::vector<::vk::DescriptorImageInfo> imageInfos(textured.size());
-    if (!textured.empty()) {
-        std::vector<::vk::DescriptorSetLayout> layouts(textured.size(), *layouts_.texture);
-        textureSets_ = context.device.allocateDescriptorSets(
-            {.descriptorPool = *descriptorPool_,
-             .descriptorSetCount = std::uint32_t(layouts.size()),
-             .pSetLayouts = layouts.data()});
-        for (std::size_t i = 0; i < textured.size(); ++i) {
-            int k = textured[i];
-            if (textures.textureOf(k) >= 0) {
-                imageInfos[i] = ::vk::DescriptorImageInfo{
-                    .sampler = *textures.samplerOf(k),
-                    .imageView = *textures.textures()[textures.textureOf(k)].image.view,
-                    .imageLayout = ::vk::ImageLayout::eShaderReadOnlyOptimal};
-            } else {
-                if (!blank_) {
-                    blank_ = blankTexture(context);
-                    blankSampler_ = context.device.createSampler({});
-                }
-                imageInfos[i] = ::vk::DescriptorImageInfo{
-                    .sampler = *blankSampler_,
-                    .imageView = *blank_->view,
-                    .imageLayout = ::vk::ImageLayout::eShaderReadOnlyOptimal};
-            }
-            writes.push_back({.dstSet = *textureSets_[i],
-                              .dstBinding = HW_BINDING_TEXTURE,
-                              .descriptorCount = 1,
-                              .descriptorType = ::vk::DescriptorType::eCombinedImageSampler,
-                              .pImageInfo = &imageInfos[i]});
-        }
-    }
-    context.device.updateDescriptorSets(writes, {});
-
-    // Modules are needed only while pipelines are created.
-    const bool linear = targets.linear;
-    const shader::Words vertexModule = vk::loadModule(uber_ ? "uber.vert" : "forward.vert");
-    const shader::Words fragmentModule = vk::loadModule(uber_ ? "uber.frag" : "forward.frag");
+ForwardPass::ForwardPass(SceneResources& resources, const scene::Scene& scene,
+                         const ForwardTargets& targets, const ForwardOptions& options,
+                         scene::TextureDecode decode)
+    : layouts_(&resources.layouts(options.uber)), options_(options) {
     objects_.resize(scene.objects.size());
-    for (int k : drawable) {
+    for (int k : resources.drawable()) {
+        const int textureMode = resources.textureMode(decode, k);
         // The uber baseline has one pipeline: its key says only whether it writes --exr.
-        const int textureMode = textures.shaderMode(k);
-        ForwardVariant variant = uber_ ? ForwardVariant{.writeLinear = linear ? VK_TRUE : VK_FALSE}
-                                       : variantOf(scene, k, textureMode, options, linear);
-        auto found = pipelines_.find(variant);
-        if (found == pipelines_.end()) {
-            // Specialized in SPIR-V rather than through VkSpecializationInfo, so that dead code
-            // (the sampler of an untextured variant) is gone before the driver or the
-            // validation layer sees the module.
-            const shader::SpecValue uberValues[] = {
-                {HW_SPEC_WRITE_LINEAR, std::uint32_t(variant.writeLinear)}};
-            const shader::SpecValue vertexValues[] = {
-                {HW_SPEC_LIGHT_COUNT, std::uint32_t(variant.lightCount)}};
-            const auto fragmentShader = vk::createShaderModule(
-                context,
-                uber_ ? shader::specialize(fragmentModule, uberValues, "uber.frag")
-                      : shader::specialize(fragmentModule, specValues(variant), "forward.frag"));
-            const auto vertexShader = vk::createShaderModule(
-                context, uber_ ? vertexModule
-                               : shader::specialize(vertexModule, vertexValues, "forward.vert"));
-            found =
-                pipelines_
-                    .emplace(variant, createForwardPipeline(context, layouts_.pipeline,
-                                                            vertexShader, fragmentShader, targets))
-                    .first;
-        }
-        const auto set = std::find(textured.begin(), textured.end(), k);
-        objects_[std::size_t(k)] = {.pipeline = &found->second,
-                                    .textureSet =
-                                        set == textured.end() ? -1 : int(set - textured.begin()),
+        const PipelineKey key{
+            .uber = options.uber,
+            .variant = options.uber
+                           ? ForwardVariant{.writeLinear = targets.linear ? VK_TRUE : VK_FALSE}
+                           : variantOf(scene, k, textureMode, options, targets.linear),
+            .targets = targets};
+        const ::vk::raii::Pipeline& pipeline = resources.pipeline(key);
+        variants_.emplace(key.variant, &pipeline);
+        objects_[std::size_t(k)] = {.pipeline = &pipeline,
+                                    .textureSet = resources.textureSet(decode, options.uber, k),
                                     .textureMode = textureMode};
     }
-    for (std::uint32_t i = 0; i < slots; ++i)
-        update(int(i), scene, gpuScene);
 }
 
-void ForwardPass::update(int slot, const scene::Scene& scene, const GpuScene& gpuScene) {
-    FrameInputs& in = frames_[std::size_t(slot)];
-    if (uber_) {
+void ForwardPass::update(FrameInputs& inputs, int slot, const scene::Scene& scene,
+                         const GpuScene& gpuScene) const {
+    FrameInputs::Slot& in = inputs.slot(slot);
+    if (options_.uber) {
         const gpu::GpuUberFrame frame = uberFrame(scene, gpuScene, options_);
         std::memcpy(in.frame.mapped, &frame, sizeof(frame));
     } else {
@@ -362,14 +228,15 @@ void ForwardPass::update(int slot, const scene::Scene& scene, const GpuScene& gp
     for (int k : gpuScene.visible) {
         const ObjectDraw& o = objects_[std::size_t(k)];
         if (!o.pipeline) throw std::logic_error("forward pass: an object without a pipeline");
-        in.draws.push_back({k, o.pipeline, o.textureSet, gpuScene.vertexCount[std::size_t(k)],
-                            uber_ ? uberObject(scene, k, o.textureMode) : gpu::GpuUberObject{}});
+        in.draws.push_back(
+            {k, o.pipeline, o.textureSet, gpuScene.vertexCount[std::size_t(k)],
+             options_.uber ? uberObject(scene, k, o.textureMode) : gpu::GpuUberObject{}});
     }
 }
 
-void ForwardPass::record(const ::vk::raii::CommandBuffer& cmd, ::vk::Extent2D extent,
-                         int slot) const {
-    const FrameInputs& in = frames_[std::size_t(slot)];
+void ForwardPass::record(const ::vk::raii::CommandBuffer& cmd, const FrameInputs& inputs, int slot,
+                         ::vk::Extent2D extent) const {
+    const FrameInputs::Slot& in = inputs.slot(slot);
     cmd.setViewport(0, ::vk::Viewport{.x = 0,
                                       .y = 0,
                                       .width = float(extent.width),
@@ -377,20 +244,20 @@ void ForwardPass::record(const ::vk::raii::CommandBuffer& cmd, ::vk::Extent2D ex
                                       .minDepth = 0,
                                       .maxDepth = 1});
     cmd.setScissor(0, ::vk::Rect2D{.offset = {0, 0}, .extent = extent});
-    cmd.bindDescriptorSets(::vk::PipelineBindPoint::eGraphics, *layouts_.pipeline, HW_SET_FRAME,
+    cmd.bindDescriptorSets(::vk::PipelineBindPoint::eGraphics, *layouts_->pipeline, HW_SET_FRAME,
                            *in.set, {});
     const ::vk::raii::Pipeline* bound = nullptr;
-    for (const Draw& draw : in.draws) {
+    for (const ForwardDraw& draw : in.draws) {
         if (draw.pipeline != bound) {
             cmd.bindPipeline(::vk::PipelineBindPoint::eGraphics, **draw.pipeline);
             bound = draw.pipeline;
         }
-        if (draw.textureSet >= 0)
-            cmd.bindDescriptorSets(::vk::PipelineBindPoint::eGraphics, *layouts_.pipeline,
-                                   HW_SET_TEXTURE, *textureSets_[draw.textureSet], {});
-        if (uber_)
+        if (draw.textureSet)
+            cmd.bindDescriptorSets(::vk::PipelineBindPoint::eGraphics, *layouts_->pipeline,
+                                   HW_SET_TEXTURE, **draw.textureSet, {});
+        if (options_.uber)
             cmd.pushConstants<gpu::GpuUberObject>(
-                *layouts_.pipeline, ::vk::ShaderStageFlagBits::eFragment, 0, draw.uber);
+                *layouts_->pipeline, ::vk::ShaderStageFlagBits::eFragment, 0, draw.uber);
         cmd.draw(std::uint32_t(draw.vertexCount), 1, 0,
                  std::uint32_t(draw.object)); // firstInstance indexes the objects
     }
@@ -398,8 +265,8 @@ void ForwardPass::record(const ::vk::raii::CommandBuffer& cmd, ::vk::Extent2D ex
 
 std::vector<std::string> ForwardPass::describe() const {
     std::vector<std::string> lines;
-    for (const auto& [v, pipeline] : pipelines_) {
-        if (uber_) {
+    for (const auto& [v, pipeline] : variants_) {
+        if (options_.uber) {
             lines.push_back(std::string("pipeline forward: uber (runtime switches)") +
                             (v.writeLinear ? " +linear" : ""));
             continue;

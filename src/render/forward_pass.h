@@ -1,4 +1,4 @@
-// The forward pass: one draw per visible quad, through the pipeline variants the scene needs.
+// The forward pass: one draw per visible quad, through the pipeline variants the settings need.
 #pragma once
 
 #include <compare>
@@ -38,6 +38,7 @@ struct ForwardTargets {
     ::vk::Format display = ::vk::Format::eUndefined;
     bool linear = false; // a float32 radiance attachment at location 1
     bool depth = false;  // D32_SFLOAT, reversed (greater is nearer)
+    auto operator<=>(const ForwardTargets&) const = default;
 };
 
 inline constexpr ::vk::Format kLinearFormat = ::vk::Format::eR32G32B32A32Sfloat;
@@ -53,10 +54,6 @@ struct ForwardOptions {
     // The uber baseline: uber.vert/uber.frag, one pipeline whose switches are runtime values
     // (gpu_layout.h's GpuUberFrame), instead of a specialized pipeline per variant.
     bool uber = false;
-    // Pipelines for every object, not only the visible ones (a camera that moves), and the
-    // number of frame slots update() may rewrite while others are in flight.
-    bool everyObject = false;
-    int framesInFlight = 1;
 };
 
 // The forward pipeline's descriptor set layouts (HW_SET_FRAME, HW_SET_TEXTURE) and pipeline
@@ -78,59 +75,51 @@ ForwardLayouts createForwardLayouts(const vk::Context& context, bool uber = fals
 // The variant's constants as SPIR-V bit patterns, one per constant_id of forward.frag.
 std::vector<shader::SpecValue> specValues(const ForwardVariant& variant);
 
+class SceneResources;
+class FrameInputs;
+
+// One draw of a frame: recorded as it stands, so that it never outlives what it points to
+// (the pipelines and texture sets of SceneResources).
+struct ForwardDraw {
+    int object;
+    const ::vk::raii::Pipeline* pipeline;
+    const ::vk::raii::DescriptorSet* textureSet; // null without
+    int vertexCount;                             // the clipped polygon's corners, drawn as a strip
+    gpu::GpuUberObject uber;                     // the uber baseline's push constants
+};
+
+// The forward pass for one set of settings (materials, lights, encoding, attachment formats):
+// which pipeline and texture set each object draws with. It owns no device objects: building
+// one looks its pipelines up in the scene resources, which compile a variant only on first use.
 class ForwardPass {
   public:
-    ForwardPass(const vk::Context& context, const scene::Scene& scene, const GpuScene& gpuScene,
-                const TextureSet& textures, const ForwardTargets& targets,
-                const ForwardOptions& options);
+    ForwardPass(SceneResources& resources, const scene::Scene& scene, const ForwardTargets& targets,
+                const ForwardOptions& options, scene::TextureDecode decode);
 
-    // Rewrites frame slot `slot`'s inputs (the frame block, the objects, the draws) for
-    // `gpuScene`, the same scene seen from another camera. The caller makes sure the device
-    // is done with the slot.
-    void update(int slot, const scene::Scene& scene, const GpuScene& gpuScene);
+    // Rewrites slot `slot` of `inputs` (the frame block, the objects, the draws) for `gpuScene`,
+    // `scene` seen from its camera. The caller makes sure the device is done with the slot.
+    void update(FrameInputs& inputs, int slot, const scene::Scene& scene,
+                const GpuScene& gpuScene) const;
 
-    // Binds and draws slot `slot`; the caller begins and ends rendering.
-    void record(const ::vk::raii::CommandBuffer& cmd, ::vk::Extent2D extent, int slot) const;
+    // Binds and draws slot `slot` of `inputs`; the caller begins and ends rendering.
+    void record(const ::vk::raii::CommandBuffer& cmd, const FrameInputs& inputs, int slot,
+                ::vk::Extent2D extent) const;
 
-    // One line per pipeline variant built.
+    // One line per pipeline variant this pass draws with.
     std::vector<std::string> describe() const;
-    std::size_t pipelineCount() const { return pipelines_.size(); }
+    std::size_t pipelineCount() const { return variants_.size(); }
 
   private:
-    struct Draw {
-        int object;
-        const ::vk::raii::Pipeline* pipeline;
-        int textureSet;          // index into textureSets_, −1 without
-        int vertexCount;         // the clipped polygon's corners, drawn as a strip
-        gpu::GpuUberObject uber; // the uber baseline's push constants
-    };
     // What a frame's draw of object k uses that no camera changes.
     struct ObjectDraw {
         const ::vk::raii::Pipeline* pipeline = nullptr; // null: never drawn
-        int textureSet = -1;
+        const ::vk::raii::DescriptorSet* textureSet = nullptr;
         int textureMode = 0;
     };
-    // One frame in flight's inputs: written by the host, read by the device.
-    struct FrameInputs {
-        vk::Buffer frame;   // GpuFrame (GpuUberFrame for the uber baseline)
-        vk::Buffer objects; // GpuObject per scene object
-        ::vk::raii::DescriptorSet set{nullptr};
-        std::vector<Draw> draws;
-    };
-
-    // Members in creation order; destruction runs bottom-up.
-    bool uber_ = false;
+    const ForwardLayouts* layouts_;
     ForwardOptions options_;
-    ForwardLayouts layouts_;
-    ::vk::raii::DescriptorPool descriptorPool_{nullptr};
-    std::vector<FrameInputs> frames_;
-    std::vector<::vk::raii::DescriptorSet> textureSets_;
-    // The uber baseline samples in every draw (a runtime switch skips nothing on a CPU
-    // rasterizer), so untextured objects get a 1×1 white texture.
-    std::optional<vk::Image> blank_;
-    ::vk::raii::Sampler blankSampler_{nullptr};
-    std::map<ForwardVariant, ::vk::raii::Pipeline> pipelines_;
     std::vector<ObjectDraw> objects_;
+    std::map<ForwardVariant, const ::vk::raii::Pipeline*> variants_; // for describe()
 };
 
 // The variant object k of the scene needs.

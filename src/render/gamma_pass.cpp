@@ -25,7 +25,7 @@ constexpr ::vk::SpecializationMapEntry kGammaEntries[] = {
 } // namespace
 
 GammaPass::GammaPass(const vk::Context& context, const vk::Image& linear, const vk::Buffer& codes,
-                     const GammaVariant& variant, float gammaValue)
+                     const GammaVariant& variant, float gammaValue, const shader::Words* module)
     : variant_(variant), extent_(linear.desc.extent), gammaValue_(gammaValue) {
     using Stage = ::vk::ShaderStageFlagBits;
     sampler_ = context.device.createSampler(
@@ -66,14 +66,15 @@ GammaPass::GammaPass(const vk::Context& context, const vk::Image& linear, const 
                                   .descriptorType = ::vk::DescriptorType::eStorageBuffer,
                                   .pBufferInfo = &bufferInfo}},
         {});
-    const auto module = vk::createShaderModule(context, vk::loadModule("gamma.comp"));
+    const auto shaderModule =
+        vk::createShaderModule(context, module ? *module : vk::loadModule("gamma.comp"));
     ::vk::SpecializationInfo specialization{.mapEntryCount = std::size(kGammaEntries),
                                             .pMapEntries = kGammaEntries,
                                             .dataSize = sizeof(GammaVariant),
                                             .pData = &variant_};
     pipeline_ = context.device.createComputePipeline(
         context.pipelineCache, {.stage = {.stage = Stage::eCompute,
-                                          .module = *module,
+                                          .module = *shaderModule,
                                           .pName = "main",
                                           .pSpecializationInfo = &specialization},
                                 .layout = *layout_});

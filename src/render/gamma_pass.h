@@ -4,6 +4,7 @@
 
 #include <string>
 
+#include "shader/spirv.h"
 #include "vk/resources.h"
 
 namespace halfway::render {
@@ -19,7 +20,8 @@ struct GammaVariant {
 class GammaPass {
   public:
     GammaPass(const vk::Context& context, const vk::Image& linear, const vk::Buffer& codes,
-              const GammaVariant& variant, float gammaValue);
+              const GammaVariant& variant, float gammaValue,
+              const shader::Words* module = nullptr); // null: vk::loadModule("gamma.comp")
     // Dispatches over the image; the caller puts `linear` in ComputeSampled first.
     void record(const ::vk::raii::CommandBuffer& cmd) const;
     std::string describe() const;

@@ -1,4 +1,5 @@
-// The frame: clear, forward pass, readback copies, timestamps between the passes.
+// The frame over the three lifetimes: targets, recording (clear, forward pass, gamma pass,
+// readback copies, timestamps), and the headless and live renderers.
 #include "render/renderer.h"
 
 #include <chrono>
@@ -36,12 +37,12 @@ std::int32_t attenuationConstant(scene::Attenuation a) {
 }
 
 // The clear value of the display attachment: the background as the attachment stores it.
-::vk::ClearColorValue displayClear(const scene::Scene& scene, const scene::ResolvedOutput& output) {
+::vk::ClearColorValue displayClearValue(const scene::Scene& scene, scene::GammaMode gamma,
+                                        std::int32_t transfer, double gammaValue) {
     std::array<float, 4> value{0, 0, 0, 1};
     for (int c = 0; c < 3; ++c) {
         double x = scene.background[c];
-        if (output.gamma == scene::GammaMode::Shader)
-            x = shading::encodeTransfer(transferConstant(output.transfer), x, output.gammaValue);
+        if (gamma == scene::GammaMode::Shader) x = shading::encodeTransfer(transfer, x, gammaValue);
         value[c] = float(x);
     }
     return ::vk::ClearColorValue{.float32 = value};
@@ -70,164 +71,124 @@ std::int32_t attenuationConstant(scene::Attenuation a) {
     return ::vk::Format::eR16G16B16A16Sfloat;
 }
 
-// Everything the frame owns on the device. Members in creation order; destruction bottom-up.
-struct Renderer::Targets {
-    TextureSet textures;
-    ForwardPass forward;
-    ForwardTargets formats;
-    ::vk::ClearColorValue displayClear;
-    ::vk::ClearColorValue linearClear;
-    // The forward pass's location 0 when it is not the caller's target: the headless display
-    // image, or compute's linear intermediate.
-    std::optional<vk::Image> display;
-    vk::ImageState displayRest = vk::ImageState::ColorAttachment; // where a frame leaves it
-    std::optional<vk::Image> linear;
-    std::optional<vk::Image> depth;
-    std::optional<vk::Buffer> displayReadback; // copied into, or written by the gamma pass
-    std::optional<vk::Buffer> linearReadback;
-    std::optional<GammaPass> gamma;
-    ::vk::raii::QueryPool timestamps{nullptr};
-    std::vector<::vk::raii::CommandBuffer> commands;
-    ::vk::raii::Fence fence{nullptr};
-};
+namespace {
 
-Renderer::Renderer(const vk::Context& context, const scene::Scene& scene,
-                   const RenderSettings& settings)
-    : context_(context), settings_(settings), scene_(scene),
-      gpuScene_(buildGpuScene(scene, settings.width, settings.height)) {
+// The forward pass's options for a scene and output.
+ForwardOptions forwardOptions(const scene::Scene& scene, const scene::ResolvedOutput& output,
+                              bool uber) {
+    return {.attenuation = attenuationConstant(scene.attenuation),
+            .encode = output.gamma == scene::GammaMode::Shader ? shading::kEncodeShader
+                                                               : shading::kEncodeNone,
+            .transfer = transferConstant(output.transfer),
+            .minLightDistance = scene.minLightDistance,
+            .gammaValue = output.gammaValue,
+            .uber = uber};
+}
+
+TargetSpec targetSpec(const scene::ResolvedOutput& output, ::vk::Extent2D extent,
+                      const ForwardTargets& formats, bool readDisplay, ::vk::Format targetFormat) {
+    return {.extent = extent,
+            .formats = formats,
+            .gamma = output.gamma,
+            .transfer = transferConstant(output.transfer),
+            .gammaValue = output.gammaValue,
+            .readDisplay = readDisplay,
+            .targetFormat = targetFormat};
+}
+
+std::vector<int> allObjects(const scene::Scene& scene) {
+    std::vector<int> all(scene.objects.size());
+    for (std::size_t k = 0; k < all.size(); ++k)
+        all[k] = int(k);
+    return all;
+}
+
+image::ImageF readLinear(const FrameTargets& t) {
+    const int w = int(t.spec.extent.width), h = int(t.spec.extent.height);
+    image::ImageF out{w, h, std::vector<float>(std::size_t(w) * h * 4)};
+    if (t.linearReadback)
+        std::memcpy(out.rgba.data(), t.linearReadback->mapped, out.rgba.size() * sizeof(float));
+    return out;
+}
+
+} // namespace
+
+FrameTargets::FrameTargets(const vk::Context& context, const SceneResources& resources,
+                           const scene::Scene& scene, const TargetSpec& spec)
+    : spec(spec),
+      displayClear(displayClearValue(scene, spec.gamma, spec.transfer, spec.gammaValue)),
+      linearClear{.float32 = {{float(scene.background.r), float(scene.background.g),
+                               float(scene.background.b), 1.0f}}} {
     using Usage = ::vk::ImageUsageFlagBits;
-    const ::vk::Extent2D extent{std::uint32_t(settings.width), std::uint32_t(settings.height)};
-    const bool compute = settings.output.gamma == scene::GammaMode::Compute;
-    const bool external = settings.targetFormat != ::vk::Format::eUndefined;
-    if (external) {
-        // Encoding twice (or never) would be silent: refuse a target of the wrong kind.
-        const bool srgbTarget = settings.targetFormat == ::vk::Format::eB8G8R8A8Srgb ||
-                                settings.targetFormat == ::vk::Format::eR8G8B8A8Srgb;
-        if (srgbTarget != (settings.output.gamma == scene::GammaMode::Srgb))
-            throwIo("render target " + ::vk::to_string(settings.targetFormat) +
-                    " does not suit --gamma " + std::string(scene::name(settings.output.gamma)));
-    }
-    ForwardTargets formats{.display = external && !compute ? settings.targetFormat
-                                                           : displayFormat(settings.output),
-                           .linear = settings.readLinear,
-                           // Overlap needs a depth test only where two quads can be seen
-                           // (with a camera that moves, where the scene has two); the uber
-                           // baseline, like LearnOpenGL, always has one.
-                           .depth = settings.uber || gpuScene_.visible.size() > 1 ||
-                                    (external && scene.objects.size() > 1)};
-    ForwardOptions options{.attenuation = attenuationConstant(scene.attenuation),
-                           .encode = settings.output.gamma == scene::GammaMode::Shader
-                                         ? shading::kEncodeShader
-                                         : shading::kEncodeNone,
-                           .transfer = transferConstant(settings.output.transfer),
-                           .minLightDistance = scene.minLightDistance,
-                           .gammaValue = settings.output.gammaValue,
-                           .uber = settings.uber,
-                           .everyObject = external,
-                           .framesInFlight = settings.framesInFlight};
-    std::vector<int> drawable = gpuScene_.visible;
-    if (external) { // a moving camera may show any object
-        drawable.resize(scene.objects.size());
-        for (std::size_t k = 0; k < drawable.size(); ++k)
-            drawable[k] = int(k);
-    }
-    TextureSet textures(context, scene, drawable, settings.output.textureDecode);
-    ForwardPass forward(context, scene, gpuScene_, textures, formats, options);
-    targets_.reset(new Targets{
-        std::move(textures), std::move(forward), formats, displayClear(scene, settings.output),
-        ::vk::ClearColorValue{.float32 = {{float(scene.background.r), float(scene.background.g),
-                                           float(scene.background.b), 1.0f}}}});
-    Targets& t = *targets_;
+    const bool compute = spec.gamma == scene::GammaMode::Compute;
+    const bool external = spec.targetFormat != ::vk::Format::eUndefined;
+    const ForwardTargets& formats = spec.formats;
     if (!external || compute) {
-        t.display =
+        display =
             vk::createImage(context, {.format = formats.display,
-                                      .extent = extent,
+                                      .extent = spec.extent,
                                       .usage = Usage::eColorAttachment |
                                                (compute ? Usage::eSampled : Usage::eTransferSrc)});
-        t.displayRest = compute                ? vk::ImageState::ComputeSampled
-                        : settings.readDisplay ? vk::ImageState::TransferSrc
-                                               : vk::ImageState::ColorAttachment;
+        displayRest = compute            ? vk::ImageState::ComputeSampled
+                      : spec.readDisplay ? vk::ImageState::TransferSrc
+                                         : vk::ImageState::ColorAttachment;
     }
     if (formats.linear)
-        t.linear =
-            vk::createImage(context, {.format = kLinearFormat,
-                                      .extent = extent,
-                                      .usage = Usage::eColorAttachment | Usage::eTransferSrc});
+        linear = vk::createImage(context, {.format = kLinearFormat,
+                                           .extent = spec.extent,
+                                           .usage = Usage::eColorAttachment | Usage::eTransferSrc});
     if (formats.depth)
-        t.depth = vk::createImage(context, {.format = kDepthFormat,
-                                            .extent = extent,
-                                            .usage = Usage::eDepthStencilAttachment,
-                                            .aspect = ::vk::ImageAspectFlagBits::eDepth});
-    const std::size_t pixels = std::size_t(settings.width) * settings.height;
-    if (compute) // the gamma pass writes codes straight into host-visible memory
-        t.displayReadback = vk::createBuffer(context, pixels * 4,
-                                             ::vk::BufferUsageFlagBits::eStorageBuffer |
-                                                 ::vk::BufferUsageFlagBits::eTransferSrc,
-                                             vk::MemoryUse::Readback);
-    else if (settings.readDisplay && !external)
-        t.displayReadback =
-            vk::createBuffer(context, pixels * vk::bytesPerTexel(formats.display),
-                             ::vk::BufferUsageFlagBits::eTransferDst, vk::MemoryUse::Readback);
+        depth = vk::createImage(context, {.format = kDepthFormat,
+                                          .extent = spec.extent,
+                                          .usage = Usage::eDepthStencilAttachment,
+                                          .aspect = ::vk::ImageAspectFlagBits::eDepth});
+    const std::size_t pixels = std::size_t(spec.extent.width) * spec.extent.height;
     if (compute) {
+        // Headless, the gamma pass writes the codes straight into host-visible memory; into a
+        // caller's image they stay on the device and are copied in.
+        codes = vk::createBuffer(context, pixels * 4,
+                                 ::vk::BufferUsageFlagBits::eStorageBuffer |
+                                     ::vk::BufferUsageFlagBits::eTransferSrc,
+                                 external ? vk::MemoryUse::Device : vk::MemoryUse::Readback);
         // A B8G8R8A8 target receives the codes by a plain copy: the shader writes them in its
         // byte order.
-        const bool bgra = settings.targetFormat == ::vk::Format::eB8G8R8A8Unorm;
-        t.gamma.emplace(context, *t.display, *t.displayReadback,
-                        GammaVariant{.transfer = transferConstant(settings.output.transfer),
-                                     .bgra = bgra ? VK_TRUE : VK_FALSE},
-                        float(settings.output.gammaValue));
+        const bool bgra = spec.targetFormat == ::vk::Format::eB8G8R8A8Unorm;
+        const shader::Words module = resources.module("gamma.comp");
+        gamma.emplace(context, *display, *codes,
+                      GammaVariant{.transfer = spec.transfer, .bgra = bgra ? VK_TRUE : VK_FALSE},
+                      float(spec.gammaValue), &module);
+    } else if (spec.readDisplay && !external) {
+        displayReadback =
+            vk::createBuffer(context, pixels * vk::bytesPerTexel(formats.display),
+                             ::vk::BufferUsageFlagBits::eTransferDst, vk::MemoryUse::Readback);
     }
-    if (settings.readLinear)
-        t.linearReadback =
+    if (formats.linear)
+        linearReadback =
             vk::createBuffer(context, pixels * vk::bytesPerTexel(kLinearFormat),
                              ::vk::BufferUsageFlagBits::eTransferDst, vk::MemoryUse::Readback);
-    t.timestamps = context.device.createQueryPool(
-        {.queryType = ::vk::QueryType::eTimestamp, .queryCount = kStampCount});
-    t.fence = context.device.createFence({});
 
     // Every owned image starts where a frame leaves it, so that each frame's first barrier
     // orders it after the previous frame's use, whichever frame that was.
     vk::submitAndWait(context, [&](const ::vk::raii::CommandBuffer& cmd) {
-        if (t.display)
-            vk::imageBarrier(cmd, *t.display->image, vk::ImageState::Undefined, t.displayRest);
-        if (t.linear)
-            vk::imageBarrier(cmd, *t.linear->image, vk::ImageState::Undefined,
+        if (display) vk::imageBarrier(cmd, *display->image, vk::ImageState::Undefined, displayRest);
+        if (linear)
+            vk::imageBarrier(cmd, *linear->image, vk::ImageState::Undefined,
                              vk::ImageState::TransferSrc);
-        if (t.depth)
-            vk::imageBarrier(cmd, *t.depth->image, vk::ImageState::Undefined,
+        if (depth)
+            vk::imageBarrier(cmd, *depth->image, vk::ImageState::Undefined,
                              vk::ImageState::DepthAttachment, ::vk::ImageAspectFlagBits::eDepth);
     });
-    if (external) return;
-
-    // The headless frame is the same every time: record it once.
-    t.commands = context.device.allocateCommandBuffers({.commandPool = *context.commandPool,
-                                                        .level = ::vk::CommandBufferLevel::ePrimary,
-                                                        .commandBufferCount = 1});
-    const auto& cmd = t.commands.front();
-    cmd.begin({});
-    recordFrame(cmd, nullptr, t.displayRest, true, 0);
-    cmd.end();
 }
 
-void Renderer::record(const ::vk::raii::CommandBuffer& cmd, const ColorTarget& target,
-                      vk::ImageState after, int slot) const {
-    recordFrame(cmd, &target, after, false, slot);
-}
-
-void Renderer::setCamera(const scene::Camera& camera, int slot) {
-    scene_.camera = camera;
-    gpuScene_ = buildGpuScene(scene_, settings_.width, settings_.height);
-    targets_->forward.update(slot, scene_, gpuScene_);
-}
-
-void Renderer::recordFrame(const ::vk::raii::CommandBuffer& cmd, const ColorTarget* target,
-                           vk::ImageState after, bool stamps, int slot) const {
-    const Targets& t = *targets_;
-    const ::vk::Extent2D extent{std::uint32_t(settings_.width), std::uint32_t(settings_.height)};
-    auto stamp = [&](::vk::PipelineStageFlagBits2 stage, Stamp slot) {
-        if (stamps) cmd.writeTimestamp2(stage, *t.timestamps, slot);
+void recordFrame(const ::vk::raii::CommandBuffer& cmd, const FrameTargets& t,
+                 const ForwardPass& pass, const FrameInputs& inputs, int slot,
+                 const ColorTarget* target, vk::ImageState after,
+                 const ::vk::raii::QueryPool* stamps) {
+    const ::vk::Extent2D extent = t.spec.extent;
+    auto stamp = [&](::vk::PipelineStageFlagBits2 stage, Stamp point) {
+        if (stamps) cmd.writeTimestamp2(stage, **stamps, point);
     };
-    if (stamps) cmd.resetQueryPool(*t.timestamps, 0, kStampCount);
+    if (stamps) cmd.resetQueryPool(**stamps, 0, kStampCount);
     stamp(::vk::PipelineStageFlagBits2::eTopOfPipe, kStampStart);
     const bool intoTarget = target && !t.gamma;
     const ::vk::Image sceneImage = intoTarget ? target->image : *t.display->image;
@@ -263,7 +224,7 @@ void Renderer::recordFrame(const ::vk::raii::CommandBuffer& cmd, const ColorTarg
                         .colorAttachmentCount = std::uint32_t(colors.size()),
                         .pColorAttachments = colors.data(),
                         .pDepthAttachment = t.depth ? &depthAttachment : nullptr});
-    t.forward.record(cmd, extent, slot);
+    pass.record(cmd, inputs, slot, extent);
     cmd.endRendering();
     stamp(::vk::PipelineStageFlagBits2::eColorAttachmentOutput, kStampScene);
 
@@ -291,7 +252,7 @@ void Renderer::recordFrame(const ::vk::raii::CommandBuffer& cmd, const ColorTarg
             vk::memoryBarrier(cmd, vk::MemoryState::ComputeWrite, vk::MemoryState::TransferRead);
             vk::imageBarrier(cmd, target->image, vk::ImageState::Acquired,
                              vk::ImageState::TransferDst);
-            cmd.copyBufferToImage(*t.displayReadback->buffer, target->image,
+            cmd.copyBufferToImage(*t.codes->buffer, target->image,
                                   ::vk::ImageLayout::eTransferDstOptimal, region);
             vk::imageBarrier(cmd, target->image, vk::ImageState::TransferDst, after);
         } else {
@@ -307,32 +268,58 @@ void Renderer::recordFrame(const ::vk::raii::CommandBuffer& cmd, const ColorTarg
     vk::memoryBarrier(cmd, vk::MemoryState::TransferWrite, vk::MemoryState::HostRead);
 }
 
-image::ImageF Renderer::linear() const {
-    const Targets& t = *targets_;
-    const int w = settings_.width, h = settings_.height;
-    image::ImageF out{w, h, std::vector<float>(std::size_t(w) * h * 4)};
-    if (t.linearReadback)
-        std::memcpy(out.rgba.data(), t.linearReadback->mapped, out.rgba.size() * sizeof(float));
-    return out;
+Renderer::Renderer(const vk::Context& context, const scene::Scene& scene,
+                   const RenderSettings& settings, ModuleSource modules)
+    : context_(context), settings_(settings), scene_(scene),
+      gpuScene_(buildGpuScene(scene, settings.width, settings.height)) {
+    const ::vk::Extent2D extent{std::uint32_t(settings.width), std::uint32_t(settings.height)};
+    // Overlap needs a depth test only where two quads can be seen; the uber baseline, like
+    // LearnOpenGL, always has one.
+    const ForwardTargets formats{.display = displayFormat(settings.output),
+                                 .linear = settings.readLinear,
+                                 .depth = settings.uber || gpuScene_.visible.size() > 1};
+    resources_ =
+        std::make_unique<SceneResources>(context, scene, gpuScene_.visible, std::move(modules));
+    pass_.emplace(*resources_, scene, formats,
+                  forwardOptions(scene, settings.output, settings.uber),
+                  settings.output.textureDecode);
+    inputs_.emplace(context, resources_->layouts(settings.uber), scene.objects.size(),
+                    settings.uber, 1);
+    pass_->update(*inputs_, 0, scene_, gpuScene_);
+    targets_.emplace(context, *resources_, scene,
+                     targetSpec(settings.output, extent, formats, settings.readDisplay,
+                                ::vk::Format::eUndefined));
+    timestamps_ = context.device.createQueryPool(
+        {.queryType = ::vk::QueryType::eTimestamp, .queryCount = kStampCount});
+    fence_ = context.device.createFence({});
+
+    // The headless frame is the same every time: record it once.
+    commands_ = context.device.allocateCommandBuffers({.commandPool = *context.commandPool,
+                                                       .level = ::vk::CommandBufferLevel::ePrimary,
+                                                       .commandBufferCount = 1});
+    const auto& cmd = commands_.front();
+    cmd.begin({});
+    recordFrame(cmd, *targets_, *pass_, *inputs_, 0, nullptr, targets_->displayRest, &timestamps_);
+    cmd.end();
 }
 
 Renderer::~Renderer() = default;
 
 RenderOutput Renderer::render(int frames) {
-    Targets& t = *targets_;
+    const FrameTargets& t = *targets_;
     RenderOutput out;
     const double period = context_.properties.limits.timestampPeriod * 1e-6; // ns → ms
-    ::vk::CommandBufferSubmitInfo cmdInfo{.commandBuffer = *t.commands.front()};
+    ::vk::CommandBufferSubmitInfo cmdInfo{.commandBuffer = *commands_.front()};
     for (int frame = 0; frame <= frames; ++frame) {
-        context_.device.resetFences(*t.fence);
+        context_.device.resetFences(*fence_);
         auto start = Clock::now();
         context_.queue.submit2(
             ::vk::SubmitInfo2{.commandBufferInfoCount = 1, .pCommandBufferInfos = &cmdInfo},
-            *t.fence);
-        if (context_.device.waitForFences(*t.fence, true, UINT64_MAX) != ::vk::Result::eSuccess)
+            *fence_);
+        if (context_.device.waitForFences(*fence_, true, UINT64_MAX) != ::vk::Result::eSuccess)
             throwIo("vkWaitForFences: the frame did not finish");
         double wall = std::chrono::duration<double, std::milli>(Clock::now() - start).count();
-        auto [result, stamps] = t.timestamps.getResults<std::uint64_t>(
+        auto [result, stamps] = timestamps_.getResults<std::uint64_t>(
             0, kStampCount, kStampCount * sizeof(std::uint64_t), sizeof(std::uint64_t),
             ::vk::QueryResultFlagBits::e64 | ::vk::QueryResultFlagBits::eWait);
         if (frame == 0) continue; // warm-up: lavapipe compiles shaders at first use
@@ -340,7 +327,7 @@ RenderOutput Renderer::render(int frames) {
         const auto& values = stamps;
         auto ms = [&](Stamp a, Stamp b) { return double(values[b] - values[a]) * period; };
         const Stamp lastPass = t.gamma ? kStampGamma : kStampScene;
-        const bool copies = (t.displayReadback && !t.gamma) || t.linearReadback;
+        const bool copies = t.displayReadback || t.linearReadback;
         out.times.wall.push_back(wall);
         out.times.scene.push_back(ms(kStampStart, kStampScene));
         if (t.gamma) out.times.gamma.push_back(ms(kStampScene, kStampGamma));
@@ -348,34 +335,87 @@ RenderOutput Renderer::render(int frames) {
         if (copies) out.times.readback.push_back(ms(lastPass, kStampReadback));
     }
     const int w = settings_.width, h = settings_.height;
-    if (t.displayReadback && settings_.readDisplay) {
+    const std::optional<vk::Buffer>& codes = t.gamma ? t.codes : t.displayReadback;
+    if (codes && settings_.readDisplay) {
         out.display = {w, h, std::vector<std::uint8_t>(std::size_t(w) * h * 4)};
-        std::memcpy(out.display.rgba.data(), t.displayReadback->mapped, out.display.rgba.size());
+        std::memcpy(out.display.rgba.data(), codes->mapped, out.display.rgba.size());
     }
-    if (t.linearReadback) out.linear = linear();
+    if (t.linearReadback) out.linear = readLinear(t);
     return out;
 }
 
 std::vector<std::string> Renderer::describe() const {
-    const Targets& t = *targets_;
-    std::vector<std::string> lines = t.forward.describe();
+    const FrameTargets& t = *targets_;
+    std::vector<std::string> lines = pass_->describe();
     auto size = std::to_string(settings_.width) + "x" + std::to_string(settings_.height);
-    lines.push_back(std::string(t.display ? "image display: " : "target display: ") +
-                    ::vk::to_string(t.formats.display) + " " + size);
+    lines.push_back("image display: " + ::vk::to_string(t.spec.formats.display) + " " + size);
     if (t.linear)
         lines.push_back("image linear radiance: " + ::vk::to_string(kLinearFormat) + " " + size);
     lines.push_back(t.depth ? "image depth: " + ::vk::to_string(kDepthFormat) + " " + size
                             : "image depth: none (no two visible quads can overlap)");
-    for (const auto& texture : t.textures.textures())
+    const TextureSet& textures = resources_->textures(settings_.output.textureDecode);
+    for (const auto& texture : textures.textures())
         lines.push_back("texture: " + texture.label + ", " +
                         std::to_string(texture.image.desc.mipLevels) + " mip levels");
-    lines.push_back("samplers: " + std::to_string(t.textures.samplerCount()));
+    lines.push_back("samplers: " + std::to_string(textures.samplerCount()));
     lines.push_back(std::string("pass scene: ") + std::to_string(gpuScene_.visible.size()) +
                     " draws");
     if (t.gamma) lines.push_back(t.gamma->describe());
-    if ((t.displayReadback && !t.gamma) || t.linearReadback)
-        lines.push_back("pass readback: copy to host");
+    if (t.displayReadback || t.linearReadback) lines.push_back("pass readback: copy to host");
     return lines;
+}
+
+LiveRenderer::LiveRenderer(const vk::Context& context, const scene::Scene& sceneFile, bool uber,
+                           int framesInFlight, ModuleSource modules,
+                           std::function<void(const std::string&)> log)
+    : context_(context), uber_(uber),
+      // A camera that moves may show any object: all of them are drawable from the start, so
+      // that turning the camera never uploads or compiles anything.
+      resources_(std::make_unique<SceneResources>(context, sceneFile, allObjects(sceneFile),
+                                                  std::move(modules), std::move(log))),
+      inputs_(context, resources_->layouts(uber), sceneFile.objects.size(), uber, framesInFlight) {}
+
+LiveRenderer::~LiveRenderer() = default;
+
+bool LiveRenderer::configure(const scene::Scene& scene, const LiveSettings& settings) {
+    if (scene.objects.size() != resources_->objectCount())
+        throw std::logic_error("live renderer: the scene's objects changed");
+    const bool compute = settings.output.gamma == scene::GammaMode::Compute;
+    // Encoding twice (or never) would be silent: refuse a target of the wrong kind.
+    const bool srgbTarget = settings.targetFormat == ::vk::Format::eB8G8R8A8Srgb ||
+                            settings.targetFormat == ::vk::Format::eR8G8B8A8Srgb;
+    if (srgbTarget != (settings.output.gamma == scene::GammaMode::Srgb))
+        throwIo("render target " + ::vk::to_string(settings.targetFormat) +
+                " does not suit --gamma " + std::string(scene::name(settings.output.gamma)));
+    const ForwardTargets formats{.display = compute ? displayFormat(settings.output)
+                                                    : settings.targetFormat,
+                                 .linear = settings.readLinear,
+                                 .depth = uber_ || scene.objects.size() > 1};
+    const TargetSpec spec =
+        targetSpec(settings.output, settings.extent, formats, false, settings.targetFormat);
+    // Pipelines and textures come from the resources: only the first use of a variant or a
+    // texture decode builds anything, and nothing they built is ever destroyed here.
+    pass_.emplace(*resources_, scene, formats, forwardOptions(scene, settings.output, uber_),
+                  settings.output.textureDecode);
+    if (targets_ && targets_->spec == spec) return false;
+    // The frames in flight still use the old targets.
+    context_.device.waitIdle();
+    targets_.reset();
+    targets_.emplace(context_, *resources_, scene, spec);
+    return true;
+}
+
+void LiveRenderer::record(const ::vk::raii::CommandBuffer& cmd, const scene::Scene& scene, int slot,
+                          const ColorTarget& target, vk::ImageState after) {
+    if (!pass_ || !targets_) throw std::logic_error("live renderer: record() before configure()");
+    const ::vk::Extent2D extent = targets_->spec.extent;
+    pass_->update(inputs_, slot, scene,
+                  buildGpuScene(scene, int(extent.width), int(extent.height)));
+    recordFrame(cmd, *targets_, *pass_, inputs_, slot, &target, after);
+}
+
+image::ImageF LiveRenderer::linear() const {
+    return targets_ ? readLinear(*targets_) : image::ImageF{};
 }
 
 } // namespace halfway::render

@@ -1,5 +1,7 @@
-// A scene made ready to render headless: its textures, passes, attachments and readback, and
-// the frame loop with GPU timestamps. The window presents what this produces.
+// A scene rendered over three lifetimes: SceneResources (once per scene file), FrameInputs
+// (rewritten every frame) and FrameTargets (once per extent and formats). Renderer is the
+// headless frame (own display image, pre-recorded commands, timestamps); LiveRenderer records
+// into a caller's image (a swapchain's) and takes new settings and cameras in place.
 #pragma once
 
 #include <memory>
@@ -9,8 +11,10 @@
 
 #include "image/image.h"
 #include "render/forward_pass.h"
+#include "render/frame_inputs.h"
+#include "render/gamma_pass.h"
 #include "render/gpu_scene.h"
-#include "render/textures.h"
+#include "render/scene_resources.h"
 #include "scene/scene.h"
 #include "vk/commands.h"
 #include "vk/context.h"
@@ -23,14 +27,6 @@ struct RenderSettings {
     bool readDisplay = false; // read the 8-bit display image back (--png)
     bool readLinear = false;  // render and read back float32 radiance (--exr)
     bool uber = false;        // the uber baseline (--shader uber): one runtime-switched pipeline
-    // Set (a swapchain's B8G8R8A8_SRGB or _UNORM): the frame draws into a caller's image of
-    // this format through record(), and owns no display image of its own (except compute's
-    // intermediate). It must be an sRGB format for `srgb` and UNORM for the others, so that the
-    // codes are encoded exactly once.
-    ::vk::Format targetFormat = ::vk::Format::eUndefined;
-    // Frames record() may have in flight at once (the window's); each has its own frame
-    // inputs, which setCamera() rewrites.
-    int framesInFlight = 1;
 };
 
 // The caller's image the frame draws its display codes into (a swapchain image).
@@ -50,41 +46,115 @@ struct RenderOutput {
     FrameTimes times;
 };
 
+// What the targets are built for; a change of any of it rebuilds them, nothing else does.
+struct TargetSpec {
+    ::vk::Extent2D extent{};
+    ForwardTargets formats;
+    scene::GammaMode gamma = scene::GammaMode::Srgb; // compute adds the intermediate and pass
+    std::int32_t transfer = 0;                       // the display encoding's curve
+    double gammaValue = 2.2;
+    bool readDisplay = false;
+    // Set (a swapchain's format): the frame ends in a caller's image; compute's codes then go
+    // through a device-local buffer, not a host-visible one.
+    ::vk::Format targetFormat = ::vk::Format::eUndefined;
+    bool operator==(const TargetSpec&) const = default;
+};
+
+// The attachments, compute's intermediate and pass, and the readback buffers of one spec.
+struct FrameTargets {
+    FrameTargets(const vk::Context& context, const SceneResources& resources,
+                 const scene::Scene& scene, const TargetSpec& spec);
+    TargetSpec spec;
+    ::vk::ClearColorValue displayClear;
+    ::vk::ClearColorValue linearClear;
+    // Members in creation order; destruction runs bottom-up.
+    // The forward pass's location 0 when it is not the caller's target: the headless display
+    // image, or compute's linear intermediate.
+    std::optional<vk::Image> display;
+    vk::ImageState displayRest = vk::ImageState::ColorAttachment; // where a frame leaves it
+    std::optional<vk::Image> linear;
+    std::optional<vk::Image> depth;
+    std::optional<vk::Buffer> codes; // compute's codes, written by the gamma pass
+    std::optional<vk::Buffer> displayReadback;
+    std::optional<vk::Buffer> linearReadback;
+    std::optional<GammaPass> gamma;
+};
+
+// Records one frame: clear, forward pass, compute's gamma pass, readback copies. `target` null
+// draws into the targets' own display image; else `target` starts in vk::ImageState::Acquired
+// and is left in `after`. With `stamps`, writes the timestamps Renderer reads.
+void recordFrame(const ::vk::raii::CommandBuffer& cmd, const FrameTargets& targets,
+                 const ForwardPass& pass, const FrameInputs& inputs, int slot,
+                 const ColorTarget* target, vk::ImageState after,
+                 const ::vk::raii::QueryPool* stamps = nullptr);
+
+// The headless frame of one scene and settings.
 class Renderer {
   public:
-    Renderer(const vk::Context& context, const scene::Scene& scene, const RenderSettings& settings);
+    Renderer(const vk::Context& context, const scene::Scene& scene, const RenderSettings& settings,
+             ModuleSource modules = {});
     ~Renderer();
 
-    // Headless (no targetFormat): one warm-up frame, then `frames` timed frames; the images
-    // are the last frame's.
+    // One warm-up frame, then `frames` timed frames; the images are the last frame's.
     RenderOutput render(int frames);
-
-    // With targetFormat: records one frame into the caller's command buffer. `target` starts
-    // in vk::ImageState::Acquired (contents discarded) and is left in `after`. Frames recorded
-    // this way may overlap on the queue: each orders itself after the previous frame's use of
-    // the images the renderer owns.
-    void record(const ::vk::raii::CommandBuffer& cmd, const ColorTarget& target,
-                vk::ImageState after, int slot = 0) const;
-    // The camera of the frames recorded into slot `slot` from now on: the per-frame data
-    // (view-projection, each quad's frame, clipping, visibility) is rewritten, nothing else.
-    // With targetFormat only; the caller makes sure the device is done with the slot.
-    void setCamera(const scene::Camera& camera, int slot);
-    // The radiance of the last finished frame (readLinear only); the caller waits for it.
-    image::ImageF linear() const;
-
     // What the scene needed: pipeline variants, images, passes (for --verbose).
     std::vector<std::string> describe() const;
 
   private:
-    struct Targets;
-    // The passes; `target` null draws into the renderer's own display image (headless).
-    void recordFrame(const ::vk::raii::CommandBuffer& cmd, const ColorTarget* target,
-                     vk::ImageState after, bool stamps, int slot) const;
     const vk::Context& context_;
     RenderSettings settings_;
     scene::Scene scene_;
     GpuScene gpuScene_;
-    std::unique_ptr<Targets> targets_;
+    // Members in creation order; destruction runs bottom-up.
+    std::unique_ptr<SceneResources> resources_;
+    std::optional<ForwardPass> pass_;
+    std::optional<FrameInputs> inputs_;
+    std::optional<FrameTargets> targets_;
+    ::vk::raii::QueryPool timestamps_{nullptr};
+    std::vector<::vk::raii::CommandBuffer> commands_;
+    ::vk::raii::Fence fence_{nullptr};
+};
+
+// How a LiveRenderer shows the scene: everything but the scene itself.
+struct LiveSettings {
+    ::vk::Extent2D extent{};
+    ::vk::Format targetFormat = ::vk::Format::eUndefined; // the caller's images' (swapchain)
+    scene::ResolvedOutput output;
+    bool readLinear = false; // keep the linear radiance for linear() (a screenshot's EXR)
+};
+
+// A scene drawn into a caller's images, frames in flight overlapping on the queue. The scene
+// resources are built once; new settings reuse them (a new variant compiles once and is kept);
+// the targets are rebuilt only when the extent or formats change.
+class LiveRenderer {
+  public:
+    // `sceneFile`: the scene as loaded, whose objects every later scene() keeps (the controls
+    // change materials, lights, the camera and the output, never the objects' textures).
+    LiveRenderer(const vk::Context& context, const scene::Scene& sceneFile, bool uber,
+                 int framesInFlight, ModuleSource modules = {},
+                 std::function<void(const std::string&)> log = {});
+    ~LiveRenderer();
+
+    // The materials, lights and output of the frames recorded from now on. Waits for the
+    // device only when the targets must be rebuilt; returns whether they were.
+    bool configure(const scene::Scene& scene, const LiveSettings& settings);
+    // Rewrites slot `slot`'s inputs for `scene`'s camera (the caller makes sure the device is
+    // done with the slot) and records the frame into `target` (see recordFrame).
+    void record(const ::vk::raii::CommandBuffer& cmd, const scene::Scene& scene, int slot,
+                const ColorTarget& target, vk::ImageState after);
+    // The radiance of the last finished frame (readLinear only); the caller waits for it.
+    image::ImageF linear() const;
+
+    const SceneResources& resources() const { return *resources_; }
+
+  private:
+    const vk::Context& context_;
+    bool uber_;
+    // Members in creation order; destruction runs bottom-up.
+    std::unique_ptr<SceneResources> resources_;
+    FrameInputs inputs_;
+    std::optional<ForwardPass> pass_;
+    std::optional<FrameTargets> targets_;
 };
 
 // The format of the display attachment of a gamma mode (compute: the intermediate's).

@@ -10,7 +10,7 @@ namespace halfway::app {
 
 // What the frame loop must do after an input.
 struct Reaction {
-    bool rebuild = false;    // the scene or its encoding changed: a new Renderer
+    bool rebuild = false;    // the scene or its encoding changed: new renderer settings
     bool swapchain = false;  // the encoding changed between sRGB and UNORM: a new swapchain too
     bool screenshot = false; // save this frame (P, F12)
     bool quit = false;

@@ -1,4 +1,4 @@
-// The GLFW window, its Vulkan surface and the swapchain that presents the renderer's frames.
+// The GLFW window and its Vulkan surface (handed to present::Presenter).
 #pragma once
 
 #include <memory>
@@ -31,30 +31,5 @@ Window createWindow(int width, int height, const char* title);
 
 // Throws (exit 3) when the device's queue cannot present to it.
 ::vk::raii::SurfaceKHR createSurface(const vk::Context& context, GLFWwindow* window);
-
-struct Swapchain {
-    ::vk::raii::SwapchainKHR swapchain{nullptr};
-    ::vk::Format format = ::vk::Format::eUndefined;
-    ::vk::Extent2D extent{};
-    std::vector<::vk::Image> images;
-    std::vector<::vk::raii::ImageView> views;
-    // One per image: a present waits on it, and only the next acquire of the same image proves
-    // that wait is over, so it cannot belong to a frame in flight.
-    std::vector<::vk::raii::Semaphore> rendered;
-};
-
-struct SwapchainRequest {
-    ::vk::Extent2D extent; // the framebuffer's, used when the surface leaves it to us
-    bool srgb = false;     // an sRGB format (the hardware encodes) or UNORM (codes as written)
-    bool vsync = true;     // FIFO, else MAILBOX or IMMEDIATE
-};
-
-// A new swapchain; `old` (may be empty) is retired into it. The caller waits for the device to
-// be idle first.
-Swapchain createSwapchain(const vk::Context& context, const ::vk::raii::SurfaceKHR& surface,
-                          const SwapchainRequest& request, Swapchain* old);
-
-// Whether a swapchain format stores B, G, R, A bytes (screenshots swap them back).
-bool isBgra(::vk::Format format);
 
 } // namespace halfway::app

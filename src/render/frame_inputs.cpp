@@ -1,0 +1,54 @@
+// The frame inputs: one frame block, object buffer and descriptor set per frame in flight.
+#include "render/frame_inputs.h"
+
+#include <algorithm>
+
+#include "shading.h"
+
+namespace halfway::render {
+
+FrameInputs::FrameInputs(const vk::Context& context, const ForwardLayouts& layouts,
+                         std::size_t objectCount, bool uber, int slots)
+    : uber_(uber) {
+    const auto count = std::uint32_t(std::max(slots, 1));
+    const ::vk::DescriptorPoolSize poolSizes[] = {{::vk::DescriptorType::eUniformBuffer, count},
+                                                  {::vk::DescriptorType::eStorageBuffer, count}};
+    pool_ = context.device.createDescriptorPool(
+        {.flags = ::vk::DescriptorPoolCreateFlagBits::eFreeDescriptorSet,
+         .maxSets = count,
+         .poolSizeCount = 2,
+         .pPoolSizes = poolSizes});
+    std::vector<::vk::WriteDescriptorSet> writes;
+    std::vector<::vk::DescriptorBufferInfo> bufferInfos(2 * count);
+    for (std::uint32_t i = 0; i < count; ++i) {
+        Slot& in = slots_.emplace_back(Slot{
+            .frame =
+                vk::createBuffer(context, uber ? sizeof(gpu::GpuUberFrame) : sizeof(gpu::GpuFrame),
+                                 ::vk::BufferUsageFlagBits::eUniformBuffer, vk::MemoryUse::Upload),
+            .objects = vk::createBuffer(
+                context, sizeof(gpu::GpuObject) * std::max<std::size_t>(objectCount, 1),
+                ::vk::BufferUsageFlagBits::eStorageBuffer, vk::MemoryUse::Upload)});
+        in.set = std::move(context.device
+                               .allocateDescriptorSets({.descriptorPool = *pool_,
+                                                        .descriptorSetCount = 1,
+                                                        .pSetLayouts = &*layouts.frame})
+                               .front());
+        bufferInfos[2 * i] = ::vk::DescriptorBufferInfo{
+            .buffer = *in.frame.buffer, .offset = 0, .range = VK_WHOLE_SIZE};
+        bufferInfos[2 * i + 1] = ::vk::DescriptorBufferInfo{
+            .buffer = *in.objects.buffer, .offset = 0, .range = VK_WHOLE_SIZE};
+        writes.push_back({.dstSet = *in.set,
+                          .dstBinding = HW_BINDING_FRAME,
+                          .descriptorCount = 1,
+                          .descriptorType = ::vk::DescriptorType::eUniformBuffer,
+                          .pBufferInfo = &bufferInfos[2 * i]});
+        writes.push_back({.dstSet = *in.set,
+                          .dstBinding = HW_BINDING_OBJECTS,
+                          .descriptorCount = 1,
+                          .descriptorType = ::vk::DescriptorType::eStorageBuffer,
+                          .pBufferInfo = &bufferInfos[2 * i + 1]});
+    }
+    context.device.updateDescriptorSets(writes, {});
+}
+
+} // namespace halfway::render

@@ -1,0 +1,38 @@
+// What a frame rewrites: per frame in flight, the frame block, the per-object data, their
+// descriptor set and the draw list. The camera lives here, so moving it rebuilds nothing.
+#pragma once
+
+#include <vector>
+
+#include "render/forward_pass.h"
+#include "vk/resources.h"
+
+namespace halfway::render {
+
+class FrameInputs {
+  public:
+    // One slot per frame in flight, sized for `objectCount` objects; `layouts` gives the frame
+    // set's layout (the uber baseline's or the specialized pipelines').
+    FrameInputs(const vk::Context& context, const ForwardLayouts& layouts, std::size_t objectCount,
+                bool uber, int slots);
+
+    // Host-written, device-read: the caller rewrites a slot only once the device is done with it.
+    struct Slot {
+        vk::Buffer frame;   // GpuFrame (GpuUberFrame for the uber baseline)
+        vk::Buffer objects; // GpuObject per scene object
+        ::vk::raii::DescriptorSet set{nullptr};
+        std::vector<ForwardDraw> draws;
+    };
+    Slot& slot(int index) { return slots_[std::size_t(index)]; }
+    const Slot& slot(int index) const { return slots_[std::size_t(index)]; }
+    int slots() const { return int(slots_.size()); }
+    bool uber() const { return uber_; }
+
+  private:
+    // Members in creation order; destruction runs bottom-up.
+    bool uber_ = false;
+    ::vk::raii::DescriptorPool pool_{nullptr};
+    std::vector<Slot> slots_;
+};
+
+} // namespace halfway::render

@@ -1,0 +1,192 @@
+// The scene resources: textures per decode mode, layouts, texture sets and the pipeline cache,
+// each built at its first request.
+#include "render/scene_resources.h"
+
+#include <algorithm>
+
+#include "render/pipeline_interface.h"
+#include "shading.h"
+#include "vk/commands.h"
+#include "vk/shader_module.h"
+
+namespace halfway::render {
+namespace {
+
+// A 1×1 white RGBA8 texture, ready to sample.
+vk::Image blankTexture(const vk::Context& context) {
+    vk::Image image = vk::createImage(context, {.format = ::vk::Format::eR8G8B8A8Unorm,
+                                                .extent = {1, 1},
+                                                .usage = ::vk::ImageUsageFlagBits::eSampled |
+                                                         ::vk::ImageUsageFlagBits::eTransferDst});
+    vk::submitAndWait(context, [&](const ::vk::raii::CommandBuffer& cmd) {
+        vk::imageBarrier(cmd, *image.image, vk::ImageState::Undefined, vk::ImageState::TransferDst);
+        cmd.clearColorImage(
+            *image.image, ::vk::ImageLayout::eTransferDstOptimal,
+            ::vk::ClearColorValue{.float32 = std::array<float, 4>{1, 1, 1, 1}},
+            ::vk::ImageSubresourceRange{
+                .aspectMask = ::vk::ImageAspectFlagBits::eColor, .levelCount = 1, .layerCount = 1});
+        vk::imageBarrier(cmd, *image.image, vk::ImageState::TransferDst,
+                         vk::ImageState::FragmentSampled);
+    });
+    return image;
+}
+
+std::string describeKey(const PipelineKey& key) {
+    const ForwardVariant& v = key.variant;
+    if (key.uber) return std::string("uber") + (v.writeLinear ? " +linear" : "");
+    return "specular=" + std::to_string(v.specularModel) +
+           " lights=" + std::to_string(v.lightCount) +
+           " attenuation=" + std::to_string(v.attenuation) + " encode=" + std::to_string(v.encode) +
+           " transfer=" + std::to_string(v.transfer) + " texture=" + std::to_string(v.texture) +
+           " exponent=" + std::to_string(v.exponent) + (v.writeLinear ? " +linear" : "") +
+           " display=" + ::vk::to_string(key.targets.display) +
+           (key.targets.depth ? " +depth" : "");
+}
+
+} // namespace
+
+ModuleSource builtinModules() {
+    return [](const std::string& name) { return vk::loadModule(name); };
+}
+
+// One (decode, uber)'s texture sets: one per textured drawable object (the uber baseline gives
+// every object one).
+struct SceneResources::TextureSets {
+    ::vk::raii::DescriptorPool pool{nullptr};
+    std::vector<::vk::raii::DescriptorSet> sets;
+    std::vector<int> setOf; // per object: index into sets, −1 without
+};
+
+SceneResources::SceneResources(const vk::Context& context, const scene::Scene& scene,
+                               std::vector<int> drawable, ModuleSource modules,
+                               std::function<void(const std::string&)> log)
+    : context_(context), scene_(scene), drawable_(std::move(drawable)),
+      objectCount_(scene.objects.size()), modules_(modules ? std::move(modules) : builtinModules()),
+      log_(std::move(log)) {}
+
+SceneResources::~SceneResources() = default;
+
+const TextureSet& SceneResources::textures(scene::TextureDecode decode) {
+    // `none` stores every texture as `shader` does (textureBinding: UNORM, the same mips); only
+    // the shader's reading differs (textureMode), so the two share one upload.
+    if (decode == scene::TextureDecode::None) decode = scene::TextureDecode::Shader;
+    auto found = textures_.find(decode);
+    if (found == textures_.end()) {
+        found = textures_.emplace(decode, TextureSet(context_, scene_, drawable_, decode)).first;
+        for (const auto& texture : found->second.textures()) {
+            ++uploads_;
+            if (log_) log_("texture uploaded: " + texture.label);
+        }
+    }
+    return found->second;
+}
+
+int SceneResources::textureMode(scene::TextureDecode decode, int object) {
+    const TextureSet& set = textures(decode);
+    const int index = set.textureOf(object);
+    const auto& texture = scene_.objects[std::size_t(object)].material.texture;
+    if (index < 0 || !texture) return shading::kTextureNone;
+    const bool isFloat =
+        set.textures()[std::size_t(index)].image.desc.format == ::vk::Format::eR32G32B32A32Sfloat;
+    return textureBinding(*texture, isFloat, decode).shaderMode;
+}
+
+const ForwardLayouts& SceneResources::layouts(bool uber) {
+    auto found = layouts_.find(uber);
+    if (found == layouts_.end())
+        found = layouts_.emplace(uber, createForwardLayouts(context_, uber)).first;
+    return found->second;
+}
+
+const ::vk::raii::DescriptorSet* SceneResources::textureSet(scene::TextureDecode decode, bool uber,
+                                                            int object) {
+    if (decode == scene::TextureDecode::None)
+        decode = scene::TextureDecode::Shader; // as textures()
+    auto& entry = textureSets_[{decode, uber}];
+    if (!entry) {
+        const TextureSet& textures = this->textures(decode);
+        const ForwardLayouts& layouts = this->layouts(uber);
+        entry = std::make_unique<TextureSets>();
+        entry->setOf.assign(objectCount_, -1);
+        std::vector<int> textured;
+        for (int k : drawable_)
+            if (uber || textures.textureOf(k) >= 0) textured.push_back(k);
+        if (!textured.empty()) {
+            const ::vk::DescriptorPoolSize size{::vk::DescriptorType::eCombinedImageSampler,
+                                                std::uint32_t(textured.size())};
+            entry->pool = context_.device.createDescriptorPool(
+                {.flags = ::vk::DescriptorPoolCreateFlagBits::eFreeDescriptorSet,
+                 .maxSets = std::uint32_t(textured.size()),
+                 .poolSizeCount = 1,
+                 .pPoolSizes = &size});
+            std::vector<::vk::DescriptorSetLayout> setLayouts(textured.size(), *layouts.texture);
+            entry->sets = context_.device.allocateDescriptorSets(
+                {.descriptorPool = *entry->pool,
+                 .descriptorSetCount = std::uint32_t(setLayouts.size()),
+                 .pSetLayouts = setLayouts.data()});
+            std::vector<::vk::DescriptorImageInfo> imageInfos(textured.size());
+            std::vector<::vk::WriteDescriptorSet> writes;
+            for (std::size_t i = 0; i < textured.size(); ++i) {
+                const int k = textured[i];
+                entry->setOf[std::size_t(k)] = int(i);
+                if (textures.textureOf(k) >= 0) {
+                    imageInfos[i] = ::vk::DescriptorImageInfo{
+                        .sampler = *textures.samplerOf(k),
+                        .imageView = *textures.textures()[textures.textureOf(k)].image.view,
+                        .imageLayout = ::vk::ImageLayout::eShaderReadOnlyOptimal};
+                } else {
+                    if (!blank_) {
+                        blank_ = blankTexture(context_);
+                        blankSampler_ = context_.device.createSampler({});
+                    }
+                    imageInfos[i] = ::vk::DescriptorImageInfo{
+                        .sampler = *blankSampler_,
+                        .imageView = *blank_->view,
+                        .imageLayout = ::vk::ImageLayout::eShaderReadOnlyOptimal};
+                }
+                writes.push_back({.dstSet = *entry->sets[i],
+                                  .dstBinding = HW_BINDING_TEXTURE,
+                                  .descriptorCount = 1,
+                                  .descriptorType = ::vk::DescriptorType::eCombinedImageSampler,
+                                  .pImageInfo = &imageInfos[i]});
+            }
+            context_.device.updateDescriptorSets(writes, {});
+        }
+    }
+    const int index = entry->setOf[std::size_t(object)];
+    return index < 0 ? nullptr : &entry->sets[std::size_t(index)];
+}
+
+const ::vk::raii::Pipeline& SceneResources::pipeline(const PipelineKey& key) {
+    auto found = pipelines_.find(key);
+    if (found != pipelines_.end()) return found->second;
+    const ForwardLayouts& layouts = this->layouts(key.uber);
+    const ForwardVariant& variant = key.variant;
+    // Specialized in SPIR-V rather than through VkSpecializationInfo, so that dead code (the
+    // sampler of an untextured variant) is gone before the driver or the validation layer sees
+    // the module.
+    ::vk::raii::ShaderModule vertex{nullptr}, fragment{nullptr};
+    if (key.uber) {
+        const shader::SpecValue values[] = {
+            {HW_SPEC_WRITE_LINEAR, std::uint32_t(variant.writeLinear)}};
+        vertex = vk::createShaderModule(context_, modules_("uber.vert"));
+        fragment = vk::createShaderModule(
+            context_, shader::specialize(modules_("uber.frag"), values, "uber.frag"));
+    } else {
+        const shader::SpecValue values[] = {
+            {HW_SPEC_LIGHT_COUNT, std::uint32_t(variant.lightCount)}};
+        vertex = vk::createShaderModule(
+            context_, shader::specialize(modules_("forward.vert"), values, "forward.vert"));
+        fragment = vk::createShaderModule(
+            context_,
+            shader::specialize(modules_("forward.frag"), specValues(variant), "forward.frag"));
+    }
+    found = pipelines_
+                .emplace(key, createForwardPipeline(context_, layouts.pipeline, vertex, fragment,
+                                                    key.targets))
+                .first;
+    if (log_) log_("pipeline compiled: " + describeKey(key));
+    return found->second;
+}
+
+} // namespace halfway::render

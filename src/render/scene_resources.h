@@ -1,0 +1,84 @@
+// What a scene file needs on the device whatever its settings: textures, samplers, layouts,
+// texture descriptor sets and a cache of specialized pipelines. Built once per scene file;
+// a setting that needs something new (a variant, a texture decode) builds it once and keeps it.
+#pragma once
+
+#include <functional>
+#include <map>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "render/forward_pass.h"
+#include "render/textures.h"
+#include "scene/scene.h"
+#include "shader/spirv.h"
+#include "vk/context.h"
+
+namespace halfway::render {
+
+// Where the renderer's SPIR-V modules come from, by name (e.g. "forward.frag").
+using ModuleSource = std::function<shader::Words(const std::string& name)>;
+// halfway's own modules (vk::loadModule: built in, or $HALFWAY_SPIRV_DIR).
+ModuleSource builtinModules();
+
+// What a forward pipeline is specialized for; the uber baseline's key says only whether it
+// writes the linear attachment (variant.writeLinear).
+struct PipelineKey {
+    bool uber = false;
+    ForwardVariant variant;
+    ForwardTargets targets;
+    auto operator<=>(const PipelineKey&) const = default;
+};
+
+class SceneResources {
+  public:
+    // `drawable`: the objects that may ever be drawn (headless: the visible ones; a camera that
+    // moves: every one). `log`, when set, hears one line per texture uploaded and per pipeline
+    // compiled (the window's --verbose).
+    SceneResources(const vk::Context& context, const scene::Scene& scene, std::vector<int> drawable,
+                   ModuleSource modules = {}, std::function<void(const std::string&)> log = {});
+    ~SceneResources();
+    SceneResources(const SceneResources&) = delete;
+    SceneResources& operator=(const SceneResources&) = delete;
+
+    const std::vector<int>& drawable() const { return drawable_; }
+    std::size_t objectCount() const { return objectCount_; }
+
+    // The drawable objects' textures stored for `decode`, uploaded at the first request.
+    const TextureSet& textures(scene::TextureDecode decode);
+    // How object k's texture is read under `decode` (shading::kTexture*).
+    int textureMode(scene::TextureDecode decode, int object);
+    const ForwardLayouts& layouts(bool uber);
+    // Object k's texture set (HW_SET_TEXTURE) for `decode`; null when it samples nothing.
+    const ::vk::raii::DescriptorSet* textureSet(scene::TextureDecode decode, bool uber, int object);
+    // The pipeline of `key`, compiled at the first request and kept.
+    const ::vk::raii::Pipeline& pipeline(const PipelineKey& key);
+    // Module `name` from the source the resources were given.
+    shader::Words module(const std::string& name) const { return modules_(name); }
+
+    int pipelinesCompiled() const { return int(pipelines_.size()); }
+    int texturesUploaded() const { return uploads_; }
+
+  private:
+    struct TextureSets; // the descriptor sets of one (decode, uber)
+    const vk::Context& context_;
+    scene::Scene scene_; // its objects' textures, read at the first request of a decode
+    std::vector<int> drawable_;
+    std::size_t objectCount_ = 0;
+    ModuleSource modules_;
+    std::function<void(const std::string&)> log_;
+    int uploads_ = 0;
+    // Members in creation order; destruction runs bottom-up.
+    std::map<scene::TextureDecode, TextureSet> textures_;
+    std::map<bool, ForwardLayouts> layouts_;
+    // The uber baseline samples in every draw (a runtime switch skips nothing on a CPU
+    // rasterizer), so untextured objects get a 1×1 white texture.
+    std::optional<vk::Image> blank_;
+    ::vk::raii::Sampler blankSampler_{nullptr};
+    std::map<std::pair<scene::TextureDecode, bool>, std::unique_ptr<TextureSets>> textureSets_;
+    std::map<PipelineKey, ::vk::raii::Pipeline> pipelines_;
+};
+
+} // namespace halfway::render
