@@ -176,6 +176,35 @@ TEST_F(RenderTest, TranslatedFarFromTheOriginRendersTheSameImage) {
     check(scene::translated(sceneFrom(json), glm::dvec3(1e5, -1e5, 1e5)), "translated_1e5");
 }
 
+// The scene resources compile a variant at its first use only: passes built for settings seen
+// before (the specular model switched back, an untextured object under another decode) reuse
+// the cached pipeline, and a second set of frame inputs draws with it.
+TEST_F(RenderTest, SceneResourcesCompileEachVariantOnce) {
+    scene::Scene s = sceneFrom(baseScene());
+    render::SceneResources resources(context(), s, {0});
+    const render::ForwardTargets targets{.display = ::vk::Format::eR8G8B8A8Unorm};
+    auto pass = [&](const scene::Scene& settings, scene::TextureDecode decode) {
+        return render::ForwardPass(resources, settings, targets, {}, decode);
+    };
+    pass(s, scene::TextureDecode::Hardware);
+    EXPECT_EQ(resources.pipelinesCompiled(), 1);
+    pass(s, scene::TextureDecode::None); // no texture: the same variant
+    EXPECT_EQ(resources.pipelinesCompiled(), 1);
+    scene::Scene phong = s;
+    phong.objects[0].material.specular.model = scene::SpecularModel::Phong;
+    pass(phong, scene::TextureDecode::Hardware);
+    EXPECT_EQ(resources.pipelinesCompiled(), 2);
+    const render::ForwardPass back = pass(s, scene::TextureDecode::Hardware);
+    EXPECT_EQ(resources.pipelinesCompiled(), 2);
+    EXPECT_EQ(resources.texturesUploaded(), 0);
+
+    render::FrameInputs inputs(context(), resources.layouts(false), s.objects.size(), false, 2);
+    back.update(inputs, 1, s, render::buildGpuScene(s, 64, 36));
+    ASSERT_EQ(inputs.slot(1).draws.size(), 1u);
+    EXPECT_TRUE(inputs.slot(0).draws.empty());
+    EXPECT_EQ(resources.pipelinesCompiled(), 2);
+}
+
 TEST_F(RenderTest, VerboseDescribesOnlyWhatTheSceneNeeds) {
     scene::Scene s = sceneFrom(baseScene());
     render::Renderer renderer(context(), s,
