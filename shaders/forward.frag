@@ -1,5 +1,5 @@
 #version 460
-// The forward pass's shading: contract §3 per pixel through shading.h, in each quad's own frame
+// The forward pass's shading: docs/shading.md per pixel through shading.h, in each quad's own frame
 // (N = (0, 0, 1)), variants chosen by specialization constants so each pipeline carries only
 // the work its objects need. Per-object data arrives as flat varyings: no buffer is read for
 // the first HW_VARYING_LIGHTS lights.
@@ -31,7 +31,7 @@ layout(location = 2) flat in vec4 inSpecular;
 layout(location = 3) flat in vec4 inCamera;
 layout(location = 4) flat in vec4 inLights[HW_VARYING_LIGHT_VECS];
 
-layout(location = 0) out vec4 outDisplay; // what the display attachment stores (§4)
+layout(location = 0) out vec4 outDisplay; // what the display attachment stores (docs/shading.md)
 layout(location = 1) out vec4 outLinear;  // float32 radiance, for --exr
 
 // Float f of the packed light data; constant after the light loop unrolls.

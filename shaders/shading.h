@@ -127,9 +127,9 @@ HW_FN real powHalf(real x, real e, int integerExponent) {
     return pow(x, e * real(0.5));
 }
 
-// One light's distance terms as §3 forms them from toLight = light − P and the light's height
-// over the plane: d², 1/d and N·L = h/d (≤ 1 where rounding makes d < h). One square root and
-// one division serve all three. d² is kept from 0 (and from the fragment shader's flushed
+// One light's distance terms as docs/shading.md forms them from toLight = light − P and the light's
+// height over the plane: d², 1/d and N·L = h/d (≤ 1 where rounding makes d < h). One square root
+// and one division serve all three. d² is kept from 0 (and from the fragment shader's flushed
 // denormals) so that a light at P gives finite numbers; it lights nothing (h = 0 there).
 struct LightGeometry {
     real d2;
@@ -165,9 +165,9 @@ HW_FN real specularFactor(int model, vec3 N, vec3 V, vec3 toLight, LightGeometry
     return powHalf(c * c / len2, shininess, integerExponent);
 }
 
-// One light's radiance at a surface point (contract §3). toLight = light − P and
-// height = n·(light − quad centre), the light's height over the quad's plane, so that N·L is
-// exact on the plane and a light in or under the plane lights nothing. The shaders light in
+// One light's radiance at a surface point (docs/shading.md, "What every pixel equals"). toLight =
+// light − P and height = n·(light − quad centre), the light's height over the quad's plane, so that
+// N·L is exact on the plane and a light in or under the plane lights nothing. The shaders light in
 // each quad's own frame, where N = (0, 0, 1) and the dot products with N fold to one component.
 // minDistance2 is min_light_distance², invMinDistance its reciprocal, both from the caller.
 HW_FN vec3 lightRadiance(int model, int attenuationMode, vec3 N, vec3 V, vec3 toLight, real height,
@@ -216,8 +216,8 @@ HW_FN real srgbEncodePoly(real x) {
     return clamp(p, real(0), real(1));
 }
 
-// The display value in [0, 1] of a linear channel under a transfer curve (contract §4);
-// the code is round(255 · this).
+// The display value in [0, 1] of a linear channel under a transfer curve (docs/shading.md, "Output
+// encoding"); the code is round(255 · this).
 HW_FN real encodeTransfer(int transfer, real x, real gammaValue) {
     real s = saturateDisplay(x);
     if (transfer == kTransferPower) return s > real(0) ? pow(s, real(1) / gammaValue) : real(0);

@@ -1,5 +1,5 @@
 // The command line as a user meets it: exit codes, one-line messages that name the problem,
-// and no output file left behind on failure (contract §5).
+// and no output file left behind on failure (README's exit codes).
 #include <array>
 #include <cstdio>
 #include <filesystem>

@@ -1,4 +1,4 @@
-// Output encodings (contract §4): each mode's display codes against the exact encode of its own
+// Output encodings (docs/shading.md): each mode's display codes against the exact encode of its own
 // linear radiance, the compute pass on a synthetic float image with the hard values, and the
 // lecture's numbers.
 #include <cmath>
@@ -192,7 +192,9 @@ TEST_F(GammaTest, ComputePassEncodesSyntheticImageExactly) {
         for (std::size_t i = 0; i < values.size(); ++i) {
             double x = values[i];
             int expected =
-                std::isnan(x) ? 0 : reference::encodeCode(x, output); // NaN → 0 (§4 clamps first)
+                std::isnan(x)
+                    ? 0
+                    : reference::encodeCode(x, output); // NaN → 0 (the encode clamps first)
             if (!std::isnan(x) && nearTie(x, output)) {
                 ++ties;
                 continue;

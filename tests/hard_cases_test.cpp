@@ -1,4 +1,4 @@
-// The hard cases of contract §3 on lavapipe against the reference: degenerate shininess, lights
+// The hard cases of docs/shading.md on lavapipe against the reference: degenerate shininess, lights
 // on, under and grazing the surface, L = −V, extreme intensities, far translations, extreme
 // cameras, many lights and quads, and degenerate image sizes. Every case must be finite
 // everywhere with the validation layer silent; all but the ones the contract only asks to be

@@ -23,10 +23,10 @@ struct Comparison {
     std::optional<reference::DecodeError> decode;
 };
 
-// Renders `scene` at width×height on the device and with the reference, and compares them.
-// Textured scenes are compared as contract §3 asks: mipmaps off on both sides (the reference
-// filters level 0 only), texels decoded through the device's own sRGB decode, and the
-// filtering slack of the device's subTexelPrecisionBits.
+// Renders `scene` at width×height on the device and with the reference, and compares them. Textured
+// scenes are compared as docs/shading.md's "Accuracy tolerances" asks: mipmaps off on both sides
+// (the reference filters level 0 only), texels decoded through the device's own sRGB decode, and
+// the filtering slack of the device's subTexelPrecisionBits.
 Comparison compareWithReference(const vk::Context& context, scene::Scene scene,
                                 const scene::ResolvedOutput& output, int width, int height,
                                 const reference::Tolerances& tolerances, bool uber = false);

@@ -10,7 +10,7 @@
 
 namespace halfway::reference {
 
-// The contract's §3 tolerances; compare's options may change them.
+// The tolerances of docs/shading.md ("Accuracy tolerances"); compare's options may change them.
 struct Tolerances {
     double relativeP999 = 2e-3;  // linear radiance, 99.9th percentile
     double relativeMax = 2e-2;   // linear radiance, worst pixel

@@ -1,4 +1,4 @@
-// The CPU reference renderer: every pixel of contract §3 and the encodings of §4, in double.
+// The CPU reference renderer: every pixel and encoding of docs/shading.md, in double.
 #include "reference/reference.h"
 
 #include <algorithm>
@@ -49,7 +49,8 @@ int wrap(double x, int size) {
     return static_cast<int>(k < 0 ? k + size : k);
 }
 
-// A texture as the device's sampler sees it: no mipmaps, wrap repeat, §4's decode.
+// A texture as the device's sampler sees it: no mipmaps, wrap repeat, the --texture-decode of
+// docs/shading.md.
 struct Sampler {
     const image::TextureData* data = nullptr;
     bool nearest = false;
@@ -322,8 +323,8 @@ double displayValue(double linear, const scene::ResolvedOutput& output) {
     case scene::GammaMode::Srgb:
         return shading::srgbEncode(shading::saturateDisplay(linear));
     case scene::GammaMode::Compute:
-        // The rgba8 intermediate (a UNORM attachment) stores round(255·x)/255 before the
-        // compute pass encodes: §4's x̃. Quantizing twice changes nothing, so callers that
+        // The rgba8 intermediate (a UNORM attachment) stores round(255·x)/255 before the compute
+        // pass encodes: docs/shading.md's x̃. Quantizing twice changes nothing, so callers that
         // already hold x̃ get the same code.
         if (output.intermediate == scene::Intermediate::Rgba8)
             linear = std::nearbyint(shading::saturateDisplay(linear) * 255.0) / 255.0;

@@ -1,4 +1,4 @@
-// The CPU reference renderer: contract §3 and §4 evaluated in double precision for quad scenes,
+// The CPU reference renderer: docs/shading.md evaluated in double precision for quad scenes,
 // through the same shading description the shaders use (shaders/shading.h). Knows no Vulkan.
 #pragma once
 
@@ -14,14 +14,15 @@ namespace halfway::reference {
 struct Options {
     int width = 1280, height = 720;
     scene::ResolvedOutput output;
-    // Linear value of each 8-bit sRGB code as the device's sampler decodes it (contract §3:
-    // textured comparisons use the device's own decode). Default: the exact curve.
+    // Linear value of each 8-bit sRGB code as the device's sampler decodes it (docs/shading.md,
+    // "Accuracy tolerances": textured comparisons use the device's own decode). Default: the exact
+    // curve.
     std::array<double, 256> srgbDecode = exactSrgbDecodeTable();
-    // The device's filtering slack (contract §3). uvSlackTexels: how far, in texels of level 0,
-    // the device's sample position may lie from the exact one (attribute interpolation); > 0
-    // makes render() fill Result's envelope. subTexelBits: 0 exact bilinear weights, else the
-    // fractional position is rounded to the nearest 2^-bits, as a device with that
-    // subTexelPrecisionBits does.
+    // The device's filtering slack (docs/shading.md, "Accuracy tolerances"). uvSlackTexels: how
+    // far, in texels of level 0, the device's sample position may lie from the exact one (attribute
+    // interpolation); > 0 makes render() fill Result's envelope. subTexelBits: 0 exact bilinear
+    // weights, else the fractional position is rounded to the nearest 2^-bits, as a device with
+    // that subTexelPrecisionBits does.
     double uvSlackTexels = 0;
     int subTexelBits = 0;
     // With the envelope: how far a device's filtered value of an 8-bit UNORM texture may be
@@ -46,11 +47,11 @@ struct Result {
 };
 
 // Renders the scene. Textures are loaded (file) or generated (builtin) here; they are sampled
-// without mipmaps, nearest or bilinear with wrap-repeat, decoded per §4's texture_decode, with
-// the options' sub-texel rounding and envelope.
+// without mipmaps, nearest or bilinear with wrap-repeat, decoded per texture_decode
+// (docs/shading.md), with the options' sub-texel rounding and envelope.
 Result render(const scene::Scene& scene, const Options& options);
 
-// §4's exact display encoding of the reference radiance (round to nearest).
+// docs/shading.md's exact display encoding of the reference radiance (round to nearest).
 image::Image8 encodeDisplay(const Result& result, const scene::ResolvedOutput& output);
 // The same for one linear value: the exact 8-bit code of mode `gamma` (off: 255·x).
 std::uint8_t encodeCode(double linear, const scene::ResolvedOutput& output);

@@ -184,7 +184,7 @@ ForwardLayouts createForwardLayouts(const vk::Context& context, bool uber) {
 }
 
 // A shininess that is a whole number in [1, kMaxIntegerExponent] is baked into the pipeline
-// and raised by squaring (11–15% of a lavapipe frame in the prototype); others use pow.
+// and raised by squaring, cheaper than pow (docs/performance.md); others use pow.
 std::int32_t integerExponent(double shininess) {
     if (shininess >= 1 && shininess <= shading::kMaxIntegerExponent &&
         shininess == std::floor(shininess))

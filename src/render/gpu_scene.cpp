@@ -39,8 +39,8 @@ using scene::Polygon;
 // the view frustum: the near and far planes pulled in by a hair, so that float rounding cannot
 // push a vertex back out, and the sides widened 16 times. That bounds a huge quad's coordinates
 // for the rasterizer yet leaves an ordinary quad uncut at the sides: a cut near the view makes
-// thin triangles whose float attribute planes put textured pixels off (the lecture scenes'
-// p99.9 radiance error: 3.4e-4 with the sides at 1.05×, 5.4e-4 at 4×, 2.7e-6 at 16×).
+// thin triangles whose float attribute planes put textured pixels off (figures in
+// docs/accuracy.md, "Huge quads and the near plane").
 Polygon clipToFrustum(const Polygon& corners, const scene::Camera& camera, int width, int height) {
     const scene::CameraFrame axes = scene::cameraFrame(camera);
     const double ty = std::tan(glm::radians(camera.fovY) / 2.0) * 16.0;

@@ -12,7 +12,7 @@
 
 namespace halfway::render {
 
-// How a material's texture is stored and read, per contract §4.
+// How a material's texture is stored and read, (docs/shading.md, "Texture decode").
 struct TextureBinding {
     int shaderMode = 0; // shading::kTexture*
     ::vk::Format format = ::vk::Format::eUndefined;

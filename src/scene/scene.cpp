@@ -1,5 +1,5 @@
-// The scene file: parsing and validating its JSON (contract §2), the enumerations' names, the
-// output settings in force and the camera frame.
+// The scene file: parsing and validating its JSON (docs/scene-format.md), the enumerations' names,
+// the output settings in force and the camera frame.
 #include "scene/scene.h"
 
 #include "base/error.h"

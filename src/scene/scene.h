@@ -115,7 +115,8 @@ std::string_view name(Transfer);
 std::string_view name(TextureDecode);
 std::string_view name(Intermediate);
 
-// The output settings in force: command line over scene over defaults (contract §1, §4).
+// The output settings in force: command line over scene over defaults (README's "The command line",
+// docs/shading.md).
 struct ResolvedOutput {
     GammaMode gamma = GammaMode::Srgb;
     Transfer transfer = Transfer::Srgb;
@@ -129,7 +130,8 @@ ResolvedOutput resolveOutput(const OutputOptions& scene, const OutputOptions& co
 // not change; tests use it to check camera-relative precision).
 Scene translated(Scene scene, const glm::dvec3& offset);
 
-// The camera frame of the contract §3 (glm::lookAt's): f forward, r right, u up.
+// The camera frame of docs/shading.md's "What every pixel equals" (glm::lookAt's): f forward, r
+// right, u up.
 struct CameraFrame {
     glm::dvec3 forward, right, up;
 };

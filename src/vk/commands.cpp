@@ -34,10 +34,6 @@ Usage usageOf(ImageState state) {
         return {Stage::eFragmentShader, Access::eShaderSampledRead, Layout::eShaderReadOnlyOptimal};
     case ImageState::ComputeSampled:
         return {Stage::eComputeShader, Access::eShaderSampledRead, Layout::eShaderReadOnlyOptimal};
-    case ImageState::ComputeStorageRead:
-        return {Stage::eComputeShader, Access::eShaderStorageRead, Layout::eGeneral};
-    case ImageState::ComputeStorageWrite:
-        return {Stage::eComputeShader, Access::eShaderStorageWrite, Layout::eGeneral};
     case ImageState::Present:
         return {Stage::eNone, Access::eNone, Layout::ePresentSrcKHR};
     case ImageState::Acquired:
@@ -48,8 +44,6 @@ Usage usageOf(ImageState state) {
 
 Usage usageOf(MemoryState state) {
     switch (state) {
-    case MemoryState::HostWrite:
-        return {Stage::eHost, Access::eHostWrite, Layout::eUndefined};
     case MemoryState::TransferWrite:
         return {Stage::eAllTransfer, Access::eTransferWrite, Layout::eUndefined};
     case MemoryState::TransferRead:
@@ -60,9 +54,6 @@ Usage usageOf(MemoryState state) {
         return {Stage::eComputeShader, Access::eShaderStorageRead, Layout::eUndefined};
     case MemoryState::HostRead:
         return {Stage::eHost, Access::eHostRead, Layout::eUndefined};
-    case MemoryState::UniformRead:
-        return {Stage::eVertexShader | Stage::eFragmentShader,
-                Access::eUniformRead | Access::eShaderStorageRead, Layout::eUndefined};
     }
     return {};
 }

@@ -20,8 +20,6 @@ enum class ImageState {
     DepthAttachment,
     FragmentSampled,
     ComputeSampled,
-    ComputeStorageRead,
-    ComputeStorageWrite,
     Present,
     // A swapchain image just acquired, contents discarded: its stages are the ones the acquire
     // semaphore is waited at (kAcquireWaitStages), so a transition from it waits for the image.
@@ -44,15 +42,7 @@ void imageBarrier(const ::vk::raii::CommandBuffer& cmd, ::vk::Image image, Image
                   MipRange mips = {});
 
 // What a buffer's memory is used for, for global memory barriers.
-enum class MemoryState {
-    HostWrite,
-    TransferWrite,
-    TransferRead,
-    ComputeWrite,
-    ComputeRead,
-    HostRead,
-    UniformRead
-};
+enum class MemoryState { TransferWrite, TransferRead, ComputeWrite, ComputeRead, HostRead };
 
 void memoryBarrier(const ::vk::raii::CommandBuffer& cmd, MemoryState from, MemoryState to);
 
