@@ -1,5 +1,5 @@
 # render: the passes, pipelines and frame over vk/; turns a scene into images.
 add_library(halfway_render STATIC gpu_scene.cpp textures.cpp forward_pass.cpp renderer.cpp decode_table.cpp gamma_pass.cpp
-  pipeline_interface.cpp pipeline_probe.cpp)
+  compute_pass.cpp bench_copy.cpp pipeline_interface.cpp pipeline_probe.cpp)
 target_link_libraries(halfway_render PUBLIC halfway_vk halfway_scene halfway_image halfway_shading)
 add_dependencies(halfway_render halfway_shaders)

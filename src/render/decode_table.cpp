@@ -3,7 +3,7 @@
 
 #include <cstring>
 
-#include "render/pipeline_interface.h"
+#include "render/compute_pass.h"
 #include "vk/commands.h"
 #include "vk/resources.h"
 #include "vk/shader_module.h"
@@ -25,45 +25,16 @@ std::array<double, 256> readSrgbDecodeTable(const vk::Context& context) {
         vk::createBuffer(context, 256 * sizeof(float), ::vk::BufferUsageFlagBits::eStorageBuffer,
                          vk::MemoryUse::Readback);
 
-    auto sampler = context.device.createSampler(
+    const auto sampler = context.device.createSampler(
         {.magFilter = ::vk::Filter::eNearest, .minFilter = ::vk::Filter::eNearest});
-    const auto bindings = render::layoutBindings({"decode_table.comp"}, 0);
-    auto setLayout = context.device.createDescriptorSetLayout(
-        {.bindingCount = std::uint32_t(bindings.size()), .pBindings = bindings.data()});
-    auto layout =
-        context.device.createPipelineLayout({.setLayoutCount = 1, .pSetLayouts = &*setLayout});
-    const ::vk::DescriptorPoolSize sizes[] = {{::vk::DescriptorType::eCombinedImageSampler, 1},
-                                              {::vk::DescriptorType::eStorageBuffer, 1}};
-    auto pool = context.device.createDescriptorPool(
-        {.flags = ::vk::DescriptorPoolCreateFlagBits::eFreeDescriptorSet,
-         .maxSets = 1,
-         .poolSizeCount = 2,
-         .pPoolSizes = sizes});
-    auto sets = context.device.allocateDescriptorSets(
-        {.descriptorPool = *pool, .descriptorSetCount = 1, .pSetLayouts = &*setLayout});
-    ::vk::DescriptorImageInfo imageInfo{.sampler = *sampler,
-                                        .imageView = *codes.view,
-                                        .imageLayout = ::vk::ImageLayout::eShaderReadOnlyOptimal};
-    ::vk::DescriptorBufferInfo bufferInfo{
-        .buffer = *decoded.buffer, .offset = 0, .range = VK_WHOLE_SIZE};
-    context.device.updateDescriptorSets(
-        {::vk::WriteDescriptorSet{.dstSet = *sets[0],
-                                  .dstBinding = 0,
-                                  .descriptorCount = 1,
-                                  .descriptorType = ::vk::DescriptorType::eCombinedImageSampler,
-                                  .pImageInfo = &imageInfo},
-         ::vk::WriteDescriptorSet{.dstSet = *sets[0],
-                                  .dstBinding = 1,
-                                  .descriptorCount = 1,
-                                  .descriptorType = ::vk::DescriptorType::eStorageBuffer,
-                                  .pBufferInfo = &bufferInfo}},
-        {});
-    auto module = vk::createShaderModule(context, vk::loadModule("decode_table.comp"));
-    auto pipeline = context.device.createComputePipeline(
-        context.pipelineCache, {.stage = {.stage = ::vk::ShaderStageFlagBits::eCompute,
-                                          .module = *module,
-                                          .pName = "main"},
-                                .layout = *layout});
+    const ComputeResource resources[] = {
+        {.binding = 0,
+         .image = {.sampler = *sampler,
+                   .imageView = *codes.view,
+                   .imageLayout = ::vk::ImageLayout::eShaderReadOnlyOptimal}},
+        {.binding = 1, .buffer = {.buffer = *decoded.buffer, .offset = 0, .range = VK_WHOLE_SIZE}}};
+    const ComputePass pass(context, "decode_table.comp", vk::loadModule("decode_table.comp"),
+                           resources);
 
     vk::submitAndWait(context, [&](const ::vk::raii::CommandBuffer& cmd) {
         vk::imageBarrier(cmd, *codes.image, vk::ImageState::Undefined, vk::ImageState::TransferDst);
@@ -77,9 +48,7 @@ std::array<double, 256> readSrgbDecodeTable(const vk::Context& context) {
                               region);
         vk::imageBarrier(cmd, *codes.image, vk::ImageState::TransferDst,
                          vk::ImageState::ComputeSampled);
-        cmd.bindPipeline(::vk::PipelineBindPoint::eCompute, *pipeline);
-        cmd.bindDescriptorSets(::vk::PipelineBindPoint::eCompute, *layout, 0, *sets[0], {});
-        cmd.dispatch(1, 1, 1);
+        pass.dispatch(cmd, 1, 1, 1);
         vk::memoryBarrier(cmd, vk::MemoryState::ComputeWrite, vk::MemoryState::HostRead);
     });
     std::array<float, 256> values{};

@@ -4,6 +4,7 @@
 
 #include <string>
 
+#include "render/compute_pass.h"
 #include "vk/resources.h"
 
 namespace halfway::render {
@@ -26,12 +27,8 @@ class GammaPass {
 
   private:
     // Members in creation order; destruction runs bottom-up.
-    ::vk::raii::Sampler sampler_{nullptr};
-    ::vk::raii::DescriptorSetLayout setLayout_{nullptr};
-    ::vk::raii::PipelineLayout layout_{nullptr};
-    ::vk::raii::DescriptorPool pool_{nullptr};
-    std::vector<::vk::raii::DescriptorSet> set_;
-    ::vk::raii::Pipeline pipeline_{nullptr};
+    ::vk::raii::Sampler sampler_;
+    ComputePass pass_;
     GammaVariant variant_;
     ::vk::Extent2D extent_;
     float gammaValue_;

@@ -102,6 +102,11 @@ std::vector<ModuleSlot> makeSlots() {
          .expected = {.entryPoints = {{"main", Stage::Compute}},
                       .bindings = {{0, 0, DescriptorType::CombinedImageSampler},
                                    {0, 1, DescriptorType::StorageBuffer}}}},
+        {.name = "bench_copy.comp", // halfway bench's yardstick copy
+         .expected = {.entryPoints = {{"main", Stage::Compute}},
+                      .bindings = {{0, 0, DescriptorType::StorageBuffer},
+                                   {0, 1, DescriptorType::StorageBuffer}},
+                      .pushConstantSize = 4}}, // uint pixels
         {.name = "gamma.comp",
          .expected = {.entryPoints = {{"main", Stage::Compute}},
                       .bindings = {{0, HW_BINDING_GAMMA_LINEAR,

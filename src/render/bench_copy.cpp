@@ -1,14 +1,15 @@
 // The yardstick copy: two buffers, one compute pipeline, timestamps around each dispatch.
-#include "app/bench_copy.h"
+#include "render/bench_copy.h"
 
 #include <chrono>
 
 #include "base/error.h"
+#include "render/compute_pass.h"
 #include "vk/commands.h"
 #include "vk/resources.h"
 #include "vk/shader_module.h"
 
-namespace halfway::app {
+namespace halfway::render {
 namespace {
 
 constexpr std::uint32_t kGroupWidth = 1024;     // bench_copy.comp's local_size_x
@@ -18,7 +19,6 @@ constexpr std::uint32_t kPixelsPerGroup = 4096; // four pixels an invocation
 
 CopyTimes timeBenchCopy(const vk::Context& context, std::uint32_t pixels, int frames) {
     using Usage = ::vk::BufferUsageFlagBits;
-    using Stage = ::vk::ShaderStageFlagBits;
     const auto& limits = context.properties.limits;
     if (limits.maxComputeWorkGroupInvocations < kGroupWidth ||
         limits.maxComputeWorkGroupSize[0] < kGroupWidth)
@@ -32,51 +32,12 @@ CopyTimes timeBenchCopy(const vk::Context& context, std::uint32_t pixels, int fr
     vk::Buffer destination = vk::createBuffer(context, ::vk::DeviceSize(pixels) * 4,
                                               Usage::eStorageBuffer, vk::MemoryUse::Readback);
 
-    const ::vk::DescriptorSetLayoutBinding bindings[] = {
-        {.binding = 0,
-         .descriptorType = ::vk::DescriptorType::eStorageBuffer,
-         .descriptorCount = 1,
-         .stageFlags = Stage::eCompute},
+    const ComputeResource resources[] = {
+        {.binding = 0, .buffer = {.buffer = *source.buffer, .offset = 0, .range = VK_WHOLE_SIZE}},
         {.binding = 1,
-         .descriptorType = ::vk::DescriptorType::eStorageBuffer,
-         .descriptorCount = 1,
-         .stageFlags = Stage::eCompute}};
-    auto setLayout =
-        context.device.createDescriptorSetLayout({.bindingCount = 2, .pBindings = bindings});
-    const ::vk::PushConstantRange push{
-        .stageFlags = Stage::eCompute, .offset = 0, .size = sizeof(std::uint32_t)};
-    auto layout = context.device.createPipelineLayout({.setLayoutCount = 1,
-                                                       .pSetLayouts = &*setLayout,
-                                                       .pushConstantRangeCount = 1,
-                                                       .pPushConstantRanges = &push});
-    const ::vk::DescriptorPoolSize size{::vk::DescriptorType::eStorageBuffer, 2};
-    auto pool = context.device.createDescriptorPool(
-        {.flags = ::vk::DescriptorPoolCreateFlagBits::eFreeDescriptorSet,
-         .maxSets = 1,
-         .poolSizeCount = 1,
-         .pPoolSizes = &size});
-    auto sets = context.device.allocateDescriptorSets(
-        {.descriptorPool = *pool, .descriptorSetCount = 1, .pSetLayouts = &*setLayout});
-    const ::vk::DescriptorBufferInfo infos[] = {
-        {.buffer = *source.buffer, .offset = 0, .range = VK_WHOLE_SIZE},
-        {.buffer = *destination.buffer, .offset = 0, .range = VK_WHOLE_SIZE}};
-    context.device.updateDescriptorSets(
-        {::vk::WriteDescriptorSet{.dstSet = *sets[0],
-                                  .dstBinding = 0,
-                                  .descriptorCount = 1,
-                                  .descriptorType = ::vk::DescriptorType::eStorageBuffer,
-                                  .pBufferInfo = &infos[0]},
-         ::vk::WriteDescriptorSet{.dstSet = *sets[0],
-                                  .dstBinding = 1,
-                                  .descriptorCount = 1,
-                                  .descriptorType = ::vk::DescriptorType::eStorageBuffer,
-                                  .pBufferInfo = &infos[1]}},
-        {});
-    auto module = vk::createShaderModule(context, vk::loadModule("bench_copy.comp"));
-    auto pipeline = context.device.createComputePipeline(
-        context.pipelineCache,
-        {.stage = {.stage = Stage::eCompute, .module = *module, .pName = "main"},
-         .layout = *layout});
+         .buffer = {.buffer = *destination.buffer, .offset = 0, .range = VK_WHOLE_SIZE}}};
+    const ComputePass pass(context, "bench_copy.comp", vk::loadModule("bench_copy.comp"),
+                           resources);
     auto timestamps =
         context.device.createQueryPool({.queryType = ::vk::QueryType::eTimestamp, .queryCount = 2});
 
@@ -91,11 +52,8 @@ CopyTimes timeBenchCopy(const vk::Context& context, std::uint32_t pixels, int fr
         const auto start = std::chrono::steady_clock::now();
         vk::submitAndWait(context, [&](const ::vk::raii::CommandBuffer& cmd) {
             cmd.resetQueryPool(*timestamps, 0, 2);
-            cmd.bindPipeline(::vk::PipelineBindPoint::eCompute, *pipeline);
-            cmd.bindDescriptorSets(::vk::PipelineBindPoint::eCompute, *layout, 0, *sets[0], {});
-            cmd.pushConstants<std::uint32_t>(*layout, Stage::eCompute, 0, pixels);
             cmd.writeTimestamp2(::vk::PipelineStageFlagBits2::eTopOfPipe, *timestamps, 0);
-            cmd.dispatch((pixels + kPixelsPerGroup - 1) / kPixelsPerGroup, 1, 1);
+            pass.dispatch(cmd, (pixels + kPixelsPerGroup - 1) / kPixelsPerGroup, 1, 1, pixels);
             cmd.writeTimestamp2(::vk::PipelineStageFlagBits2::eComputeShader, *timestamps, 1);
             vk::memoryBarrier(cmd, vk::MemoryState::ComputeWrite, vk::MemoryState::HostRead);
         });
@@ -111,4 +69,4 @@ CopyTimes timeBenchCopy(const vk::Context& context, std::uint32_t pixels, int fr
     return times;
 }
 
-} // namespace halfway::app
+} // namespace halfway::render

@@ -5,7 +5,7 @@
 
 #include "vk/context.h"
 
-namespace halfway::app {
+namespace halfway::render {
 
 // Milliseconds of bench_copy.comp over `pixels` pixels (8 B read, 4 B written each), one value
 // per dispatch after one warm-up dispatch: `gpu` from timestamps around the dispatch, `wall`
@@ -16,4 +16,4 @@ struct CopyTimes {
 };
 CopyTimes timeBenchCopy(const vk::Context& context, std::uint32_t pixels, int frames);
 
-} // namespace halfway::app
+} // namespace halfway::render

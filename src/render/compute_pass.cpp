@@ -1,0 +1,129 @@
+// Compute-pass set-up from the slot's description: the layouts, pool, sets and pipeline.
+#include "render/compute_pass.h"
+
+#include <algorithm>
+#include <map>
+#include <stdexcept>
+
+#include "base/error.h"
+#include "render/pipeline_interface.h"
+#include "shader/reflect.h"
+#include "vk/shader_module.h"
+
+namespace halfway::render {
+namespace {
+
+std::string joined(const std::vector<std::string>& parts) {
+    std::string out;
+    for (const auto& part : parts)
+        out += (out.empty() ? "" : "; ") + part;
+    return out;
+}
+
+} // namespace
+
+ComputePass::ComputePass(const vk::Context& context, std::string_view slotName,
+                         const shader::Words& module, std::span<const ComputeResource> resources,
+                         const ::vk::SpecializationInfo* specialization)
+    : slot_(slotName) {
+    const ModuleSlot* slot = findSlot(slotName);
+    if (!slot || slot->expected.entryPoints.front().stage != shader::Stage::Compute)
+        throw std::logic_error("no compute module slot " + slot_);
+    // A module from HALFWAY_SPIRV_DIR may not be the one the slot describes: say so before
+    // Vulkan meets a layout the module does not fit. Bindings a specialized module dropped may
+    // be absent (subset).
+    const std::string file = slot_ + ".spv";
+    const auto problems = compareInterface(*slot, shader::reflect(module, file), true);
+    if (!problems.empty())
+        throwInput(file + ": does not fit halfway's layout: " + joined(problems));
+    pushSize_ = slot->expected.pushConstantSize;
+
+    std::vector<std::vector<::vk::DescriptorSetLayoutBinding>> bindings;
+    std::map<::vk::DescriptorType, std::uint32_t> counts;
+    for (std::uint32_t set = 0; set < setCount({slotName}); ++set) {
+        bindings.push_back(layoutBindings({slotName}, set));
+        for (const auto& b : bindings.back())
+            counts[b.descriptorType] += b.descriptorCount;
+        setLayouts_.push_back(context.device.createDescriptorSetLayout(
+            {.bindingCount = std::uint32_t(bindings.back().size()),
+             .pBindings = bindings.back().data()}));
+    }
+    std::vector<::vk::DescriptorSetLayout> handles;
+    for (const auto& layout : setLayouts_)
+        handles.push_back(*layout);
+    const ::vk::PushConstantRange push{
+        .stageFlags = ::vk::ShaderStageFlagBits::eCompute, .offset = 0, .size = pushSize_};
+    layout_ = context.device.createPipelineLayout({.setLayoutCount = std::uint32_t(handles.size()),
+                                                   .pSetLayouts = handles.data(),
+                                                   .pushConstantRangeCount = pushSize_ ? 1u : 0u,
+                                                   .pPushConstantRanges = &push});
+
+    if (!handles.empty()) {
+        std::vector<::vk::DescriptorPoolSize> sizes;
+        for (const auto& [type, count] : counts)
+            sizes.push_back({type, count});
+        pool_ = context.device.createDescriptorPool(
+            {.flags = ::vk::DescriptorPoolCreateFlagBits::eFreeDescriptorSet,
+             .maxSets = std::uint32_t(handles.size()),
+             .poolSizeCount = std::uint32_t(sizes.size()),
+             .pPoolSizes = sizes.data()});
+        sets_ = context.device.allocateDescriptorSets(
+            {.descriptorPool = *pool_,
+             .descriptorSetCount = std::uint32_t(handles.size()),
+             .pSetLayouts = handles.data()});
+    }
+    std::vector<::vk::WriteDescriptorSet> writes;
+    for (std::uint32_t set = 0; set < bindings.size(); ++set)
+        for (const auto& b : bindings[set]) {
+            auto resource = std::find_if(resources.begin(), resources.end(), [&](const auto& r) {
+                return r.set == set && r.binding == b.binding;
+            });
+            if (resource == resources.end())
+                throw std::logic_error(slot_ + ": no resource for set " + std::to_string(set) +
+                                       " binding " + std::to_string(b.binding));
+            ::vk::WriteDescriptorSet write{.dstSet = *sets_[set],
+                                           .dstBinding = b.binding,
+                                           .descriptorCount = 1,
+                                           .descriptorType = b.descriptorType};
+            if (b.descriptorType == ::vk::DescriptorType::eCombinedImageSampler)
+                write.pImageInfo = &resource->image;
+            else if (b.descriptorType == ::vk::DescriptorType::eUniformBuffer ||
+                     b.descriptorType == ::vk::DescriptorType::eStorageBuffer)
+                write.pBufferInfo = &resource->buffer;
+            else
+                throw std::logic_error(slot_ + ": no compute resource for descriptor type " +
+                                       ::vk::to_string(b.descriptorType));
+            writes.push_back(write);
+        }
+    context.device.updateDescriptorSets(writes, {});
+
+    const auto shader = vk::createShaderModule(context, module);
+    pipeline_ = context.device.createComputePipeline(
+        context.pipelineCache, {.stage = {.stage = ::vk::ShaderStageFlagBits::eCompute,
+                                          .module = *shader,
+                                          .pName = "main",
+                                          .pSpecializationInfo = specialization},
+                                .layout = *layout_});
+}
+
+void ComputePass::dispatch(const ::vk::raii::CommandBuffer& cmd, std::uint32_t groupsX,
+                           std::uint32_t groupsY, std::uint32_t groupsZ,
+                           std::span<const std::byte> push) const {
+    if (push.size() != pushSize_)
+        throw std::logic_error(slot_ + ": " + std::to_string(push.size()) +
+                               " bytes of push constants, the slot has " +
+                               std::to_string(pushSize_));
+    cmd.bindPipeline(::vk::PipelineBindPoint::eCompute, *pipeline_);
+    std::vector<::vk::DescriptorSet> sets;
+    for (const auto& set : sets_)
+        sets.push_back(*set);
+    if (!sets.empty())
+        cmd.bindDescriptorSets(::vk::PipelineBindPoint::eCompute, *layout_, 0, sets, {});
+    if (!push.empty())
+        cmd.pushConstants<std::byte>(
+            *layout_, ::vk::ShaderStageFlagBits::eCompute, 0,
+            ::vk::ArrayProxy<const std::byte>(std::uint32_t(push.size()), push.data()));
+    cmd.dispatch(groupsX, groupsY, groupsZ);
+}
+
+} // namespace halfway::render
