@@ -21,28 +21,6 @@ namespace {
 using glm::dvec2;
 using glm::dvec3;
 
-int specularModel(scene::SpecularModel model) {
-    return model == scene::SpecularModel::Phong ? shading::kSpecularPhong
-                                                : shading::kSpecularBlinnPhong;
-}
-
-int attenuationMode(scene::Attenuation attenuation) {
-    switch (attenuation) {
-    case scene::Attenuation::None:
-        return shading::kAttenuationNone;
-    case scene::Attenuation::Inverse:
-        return shading::kAttenuationInverse;
-    case scene::Attenuation::InverseSquare:
-        return shading::kAttenuationInverseSquare;
-    }
-    return shading::kAttenuationInverseSquare;
-}
-
-// The fast sRGB approximations are measured against the curve they approximate.
-int transferCurve(scene::Transfer transfer) {
-    return shading::targetTransferConstant(transfer);
-}
-
 // Texel index of coordinate x (in texels) under wrap mode repeat.
 int wrap(double x, int size) {
     auto k = static_cast<long long>(std::floor(x)) % size;
@@ -261,8 +239,8 @@ class Tracer {
         const scene::Specular& specular = material.specular;
         const dvec3 specularColor = specular.fromAlbedo ? albedo : specular.color;
         const dvec3 v = glm::normalize(-hit.point);
-        const int model = specularModel(specular.model);
-        const int attenuation = attenuationMode(scene_.attenuation);
+        const int model = shading::specularConstant(specular.model);
+        const int attenuation = shading::attenuationConstant(scene_.attenuation);
         dvec3 radiance = material.ambient * albedo;
         for (std::size_t i = 0; i < lights_.size(); ++i)
             radiance += shading::lightRadiance(
@@ -330,7 +308,8 @@ double displayValue(double linear, const scene::ResolvedOutput& output) {
             linear = std::nearbyint(shading::saturateDisplay(linear) * 255.0) / 255.0;
         [[fallthrough]];
     case scene::GammaMode::Shader:
-        return shading::encodeTransfer(transferCurve(output.transfer), linear, output.gammaValue);
+        return shading::encodeTransfer(shading::targetTransferConstant(output.transfer), linear,
+                                       output.gammaValue);
     }
     return 0;
 }

@@ -7,7 +7,7 @@
 #include <cstring>
 
 #include "render/pipeline_interface.h"
-#include "shading.h"
+#include "shading/shading_constants.h"
 #include "vk/commands.h"
 #include "vk/shader_module.h"
 
@@ -87,10 +87,8 @@ gpu::GpuUberObject uberObject(const scene::Scene& scene, int k, int textureMode)
     return {.normal = glm::vec4(glm::dvec4(quad.normal, glm::dot(quad.normal, center))),
             .albedo = glm::vec4(glm::dvec4(m.albedo, m.ambient)),
             .specular = glm::vec4(glm::dvec4(m.specular.color, m.specular.shininess)),
-            .modes = {m.specular.model == scene::SpecularModel::Phong
-                          ? shading::kSpecularPhong
-                          : shading::kSpecularBlinnPhong,
-                      textureMode, m.specular.fromAlbedo ? 1 : 0, 0}};
+            .modes = {shading::specularConstant(m.specular.model), textureMode,
+                      m.specular.fromAlbedo ? 1 : 0, 0}};
 }
 
 } // namespace
@@ -195,9 +193,7 @@ std::int32_t integerExponent(double shininess) {
 ForwardVariant variantOf(const scene::Scene& scene, int object, int textureMode,
                          const ForwardOptions& options, bool writeLinear) {
     const auto& material = scene.objects[object].material;
-    return {.specularModel = material.specular.model == scene::SpecularModel::Phong
-                                 ? shading::kSpecularPhong
-                                 : shading::kSpecularBlinnPhong,
+    return {.specularModel = shading::specularConstant(material.specular.model),
             .lightCount = std::int32_t(scene.lights.size()),
             .attenuation = options.attenuation,
             .encode = options.encode,

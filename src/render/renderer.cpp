@@ -19,21 +19,8 @@ using Clock = std::chrono::steady_clock;
 // only), after the readback copies.
 enum Stamp : std::uint32_t { kStampStart, kStampScene, kStampGamma, kStampReadback, kStampCount };
 
-std::int32_t transferConstant(scene::Transfer t) {
-    return shading::transferConstant(t);
-}
-
-std::int32_t attenuationConstant(scene::Attenuation a) {
-    switch (a) {
-    case scene::Attenuation::None:
-        return shading::kAttenuationNone;
-    case scene::Attenuation::Inverse:
-        return shading::kAttenuationInverse;
-    case scene::Attenuation::InverseSquare:
-        break;
-    }
-    return shading::kAttenuationInverseSquare;
-}
+using shading::attenuationConstant;
+using shading::transferConstant;
 
 // The clear value of the display attachment: the background as the attachment stores it.
 ::vk::ClearColorValue displayClear(const scene::Scene& scene, const scene::ResolvedOutput& output) {
@@ -116,9 +103,7 @@ Renderer::Renderer(const vk::Context& context, const scene::Scene& scene,
                            .depth = settings.uber || gpuScene_.visible.size() > 1 ||
                                     (external && scene.objects.size() > 1)};
     ForwardOptions options{.attenuation = attenuationConstant(scene.attenuation),
-                           .encode = settings.output.gamma == scene::GammaMode::Shader
-                                         ? shading::kEncodeShader
-                                         : shading::kEncodeNone,
+                           .encode = shading::encodeConstant(settings.output.gamma),
                            .transfer = transferConstant(settings.output.transfer),
                            .minLightDistance = scene.minLightDistance,
                            .gammaValue = settings.output.gammaValue,
@@ -366,6 +351,8 @@ std::vector<std::string> Renderer::describe() const {
         lines.push_back("image linear radiance: " + ::vk::to_string(kLinearFormat) + " " + size);
     lines.push_back(t.depth ? "image depth: " + ::vk::to_string(kDepthFormat) + " " + size
                             : "image depth: none (no two visible quads can overlap)");
+    for (const auto& source : t.textures.decodedSources())
+        lines.push_back("texture decoded: " + source);
     for (const auto& texture : t.textures.textures())
         lines.push_back("texture: " + texture.label + ", " +
                         std::to_string(texture.image.desc.mipLevels) + " mip levels");

@@ -1,10 +1,33 @@
-// The scene's enumerations as shaders/shading.h's constants, for the renderer and the reference.
+// The one mapping from the scene's settings to shaders/shading.h's constants: the renderer's
+// specialization constants and the CPU reference's shading both come from here.
 #pragma once
 
 #include "scene/scene.h"
 #include "shading.h"
 
 namespace halfway::shading {
+
+inline int specularConstant(scene::SpecularModel model) {
+    return model == scene::SpecularModel::Phong ? kSpecularPhong : kSpecularBlinnPhong;
+}
+
+inline int attenuationConstant(scene::Attenuation attenuation) {
+    switch (attenuation) {
+    case scene::Attenuation::None:
+        return kAttenuationNone;
+    case scene::Attenuation::Inverse:
+        return kAttenuationInverse;
+    case scene::Attenuation::InverseSquare:
+        break;
+    }
+    return kAttenuationInverseSquare;
+}
+
+// What the fragment shader writes: only `shader` encodes there (srgb: the attachment does,
+// compute: the gamma pass does, off: nothing does).
+inline int encodeConstant(scene::GammaMode gamma) {
+    return gamma == scene::GammaMode::Shader ? kEncodeShader : kEncodeNone;
+}
 
 inline int transferConstant(scene::Transfer transfer) {
     switch (transfer) {
