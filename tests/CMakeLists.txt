@@ -49,6 +49,8 @@ if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/reference_test.cpp)
   halfway_add_gtest(reference_test SOURCES reference_test.cpp LIBS halfway_reference halfway_shading)
 endif()
 
+halfway_add_gtest(spirv_test SOURCES spirv_test.cpp LIBS halfway_shader)
+
 # SPIR-V: the committed modules are current and valid.
 add_test(NAME spirv_stale COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/spirv_stale.sh ${CMAKE_SOURCE_DIR}
          ${HALFWAY_SPIRV_DIR} ${GLSLANG_VALIDATOR})

@@ -154,6 +154,41 @@ TEST_F(CliTest, CorruptTexture) {
     expectNoOutput();
 }
 
+// Quads that share a texture file decode it once (the file was decoded per quad before the
+// de-duplication lookup): --verbose names each decoded source once, and a second encoding of
+// the same file is a second upload of the one decode.
+TEST_F(CliTest, SharedTextureIsDecodedOnce) {
+    auto plain = write("plain.json", kValidScene);
+    ASSERT_EQ(halfway("render " + plain.string() + " --width 8 --height 8 --png " +
+                      (dir_ / "shared.png").string())
+                  .code,
+              0);
+    std::string objects;
+    for (int k = 0; k < 3; ++k)
+        objects += std::string(k ? "," : "") + R"({"type": "quad", "center": [)" +
+                   std::to_string(0.6 * (k - 1)) +
+                   R"(, -0.5, 0], "normal": [0, 1, 0], "tangent": [1, 0, 0], "size": [0.5, 0.5],
+          "material": {"texture": {"file": "shared.png", "encoding": ")" +
+                   (k == 2 ? "linear" : "srgb") + R"("}}})";
+    auto scene = write("s.json", R"({
+  "camera": {"position": [0, 1, 3], "target": [0, -0.5, 0]},
+  "lights": [{"position": [0, 1, 0], "color": [1, 1, 1]}],
+  "objects": [)" + objects + "]}");
+    Outcome run =
+        halfway("render " + scene.string() + " --width 64 --height 36 --verbose --png " + png());
+    ASSERT_EQ(run.code, 0) << run.err;
+    EXPECT_NE(run.err.find("pass scene: 3 draws"), std::string::npos) << run.err;
+    auto count = [&](const std::string& what) {
+        int n = 0;
+        for (auto at = run.err.find(what); at != std::string::npos; at = run.err.find(what, at + 1))
+            ++n;
+        return n;
+    };
+    EXPECT_EQ(count("texture decoded: "), 1) << run.err;
+    EXPECT_EQ(count("texture decoded: " + (dir_ / "shared.png").string() + "\n"), 1) << run.err;
+    EXPECT_EQ(count("texture: " + (dir_ / "shared.png").string() + " as "), 2) << run.err;
+}
+
 TEST_F(CliTest, MissingSceneFile) {
     Outcome run = halfway("render " + (dir_ / "absent.json").string() + " --png " + png());
     EXPECT_EQ(run.code, 2);

@@ -195,5 +195,35 @@ TEST_F(RenderTest, VerboseDescribesOnlyWhatTheSceneNeeds) {
                                                               << all;
 }
 
+// Every format feature an image or texture uses is checked before use, with a message naming
+// the device, the format, the use and the missing feature. lavapipe has them all, so the check
+// is fed a device without linear filtering or blits for RGBA32F (as many mobile GPUs are).
+TEST_F(RenderTest, MissingFormatFeatureIsNamed) {
+    using Feature = ::vk::FormatFeatureFlagBits;
+    const ::vk::FormatFeatureFlags sampledOnly = Feature::eSampledImage | Feature::eTransferDst;
+    try {
+        vk::requireFormatFeatures("Some GPU", ::vk::Format::eR32G32B32A32Sfloat, sampledOnly,
+                                  Feature::eSampledImage | Feature::eSampledImageFilterLinear |
+                                      Feature::eBlitSrc,
+                                  "texture sky.exr (filter linear, mipmaps)");
+        ADD_FAILURE() << "no error";
+    } catch (const Error& e) {
+        EXPECT_EQ(e.code(), ExitCode::NoDevice);
+        const std::string message = e.what();
+        for (const char* word :
+             {"Some GPU", "R32G32B32A32Sfloat", "sky.exr", "SampledImageFilterLinear", "BlitSrc"})
+            EXPECT_NE(message.find(word), std::string::npos) << word << ": " << message;
+        EXPECT_EQ(message.find("| SampledImage |"), std::string::npos) << message;
+    }
+    EXPECT_NO_THROW(vk::requireFormatFeatures("Some GPU", ::vk::Format::eR32G32B32A32Sfloat,
+                                              sampledOnly, Feature::eSampledImage, "an image"));
+    // The device's own features: what halfway's RGBA32F textures use is there on lavapipe.
+    EXPECT_NO_THROW(vk::requireFormatFeatures(context(), ::vk::Format::eR32G32B32A32Sfloat,
+                                              Feature::eSampledImage |
+                                                  Feature::eSampledImageFilterLinear |
+                                                  Feature::eBlitSrc | Feature::eBlitDst,
+                                              "texture"));
+}
+
 } // namespace
 } // namespace halfway::test

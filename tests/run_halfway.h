@@ -15,9 +15,10 @@ struct Outcome {
     std::string out, err;
 };
 
-// Runs `halfway ARGS` (HALFWAY_BINARY) in the test's environment; captures stdout and stderr.
-// ctest runs tests in parallel processes: each test's streams go to a folder of its own.
-inline Outcome runHalfway(const std::string& args) {
+// Runs `halfway ARGS` (HALFWAY_BINARY) in the test's environment, with `env` ("NAME=VALUE ...")
+// added; captures stdout and stderr. ctest runs tests in parallel processes: each test's
+// streams go to a folder of its own.
+inline Outcome runHalfway(const std::string& args, const std::string& env = "") {
     namespace fs = std::filesystem;
     const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
     fs::path dir =
@@ -25,8 +26,8 @@ inline Outcome runHalfway(const std::string& args) {
         ("halfway_cli_streams_" + std::string(info->test_suite_name()) + "_" + info->name());
     fs::create_directories(dir);
     fs::path outFile = dir / "stdout.txt", errFile = dir / "stderr.txt";
-    std::string command = std::string(HALFWAY_BINARY) + " " + args + " >" + outFile.string() +
-                          " 2>" + errFile.string();
+    std::string command = (env.empty() ? "" : "env " + env + " ") + std::string(HALFWAY_BINARY) +
+                          " " + args + " >" + outFile.string() + " 2>" + errFile.string();
     int status = std::system(command.c_str());
     auto slurp = [](const fs::path& p) {
         std::ifstream in(p);

@@ -412,6 +412,57 @@ TEST_F(ValidateTest, VariantsPairwiseCoverEveryPair) {
     EXPECT_LT(pairwise * 20, full) << "the pairwise set is hardly smaller than the full sweep";
 }
 
+// A fragment variant that fails only when it runs: attenuation 1 (inverse) discards every
+// fragment, attenuation 0 (none) writes NaN radiance. Both validate, specialize and match the
+// interface, so only drawing them shows it: the probe must draw a pixel (the probe before
+// 971f495 drew a zero-area strip, so no fragment shader ran and this module passed) and read
+// it back (no check before this one looked at what a variant wrote).
+TEST_F(ValidateTest, VariantsRunTheFragmentShader) {
+    auto file = compileEdited("forward.frag", "    if (kWriteLinear)\n",
+                              "    if (kAttenuation == kAttenuationInverse) discard;\n"
+                              "    if (kAttenuation == kAttenuationNone)\n"
+                              "        radiance = vec3(uintBitsToFloat(0x7fc00000u));\n"
+                              "    if (kWriteLinear)\n");
+    Outcome run = runHalfway("validate --variants --pairwise --json " + file.string());
+    EXPECT_EQ(run.code, 2) << run.err;
+    auto report = nlohmann::json::parse(run.out);
+    int discarded = 0, nan = 0, passed = 0;
+    for (const auto& v : report["variants"]) {
+        const int attenuation = v["constants"]["attenuation"];
+        const bool linear = v["constants"]["write linear"] != 0;
+        const std::string problems = v["problems"].dump();
+        if (attenuation == 1) { // every one, those that specialize to one module included
+            EXPECT_FALSE(v["ok"].get<bool>()) << v.dump();
+            EXPECT_NE(problems.find("the fragment shader wrote no pixel"), std::string::npos)
+                << v.dump();
+            ++discarded;
+        } else if (attenuation == 0 && linear) {
+            EXPECT_FALSE(v["ok"].get<bool>()) << v.dump();
+            EXPECT_NE(problems.find("non-finite radiance"), std::string::npos) << v.dump();
+            ++nan;
+        } else {
+            EXPECT_TRUE(v["ok"].get<bool>()) << v.dump();
+            ++passed;
+        }
+    }
+    EXPECT_GT(discarded, 0);
+    EXPECT_GT(nan, 0);
+    EXPECT_GT(passed, 0);
+}
+
+// --optimize renders with modules in a temporary folder through HALFWAY_SPIRV_DIR: a run that
+// fails (here: no seed scenes) leaves no folder behind.
+TEST_F(ValidateTest, FailedOptimizeLeavesNoTemporaryFolder) {
+    const fs::path tmp = dir_ / "tmp";
+    fs::create_directories(tmp);
+    Outcome run = runHalfway("validate --optimize --scenes " + (dir_ / "none").string(),
+                             "TMPDIR=" + tmp.string());
+    EXPECT_EQ(run.code, 2) << run.out << run.err;
+    EXPECT_NE(run.err.find("none"), std::string::npos) << run.err;
+    for (const auto& entry : fs::directory_iterator(tmp))
+        ADD_FAILURE() << "left behind: " << entry.path();
+}
+
 // Every combination of the values --variants says it covered is run exactly once and passes;
 // this is the suite's `halfway validate --variants` run over the project's modules (the label
 // `long`: minutes under the validation layer; .ci/run runs it).

@@ -8,8 +8,8 @@
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
+#include <map>
 #include <optional>
-#include <set>
 
 #include <unistd.h>
 
@@ -347,16 +347,42 @@ struct VariantOutcome {
     bool sameAsEarlier = false; // specialized to the words of a variant already run
 };
 
+// What running one specialized module on the device found: the probe's error or the number of
+// validation-layer messages. Empty when it ran cleanly.
+std::vector<std::string> runOnDevice(const vk::Context& context, render::PipelineProbe& probe,
+                                     const ModuleReport& m, const shader::Words& words,
+                                     bool linear) {
+    std::vector<std::string> problems;
+    const int before = context.validationMessages();
+    try {
+        const auto stage = m.slot->expected.entryPoints.front().stage;
+        if (stage == shader::Stage::Compute)
+            probe.dispatch(*m.slot, words);
+        else if (stage == shader::Stage::Fragment)
+            probe.drawForward(words, linear, m.slotName == "uber.frag");
+        // A vertex variant (forward.vert's light count) is validated and reflected; the
+        // fragment variants are drawn with the default one.
+    } catch (const Error& e) {
+        problems.push_back(e.what());
+    } catch (const ::vk::SystemError& e) {
+        problems.push_back(std::string("Vulkan call failed: ") + e.what());
+    }
+    if (int messages = context.validationMessages() - before)
+        problems.push_back("the validation layer reported " + std::to_string(messages) +
+                           " message(s)");
+    return problems;
+}
+
 // Specialize, validate, check the interface (what is left must match), create and run.
-// `drawn` holds the specialized modules already run on the device: a combination that
-// specializes to the same words (a transfer curve without shader encoding, an exponent
-// without lights) is the same pipeline, so it is validated and checked but not run twice.
+// `drawn` holds the specialized modules already run on the device and what their run found: a
+// combination that specializes to the same words (a transfer curve without shader encoding, an
+// exponent without lights) is the same pipeline, so it is validated and checked but not run
+// twice, and it shares the first run's verdict.
 VariantOutcome runVariant(const vk::Context& context, render::PipelineProbe& probe,
                           const ModuleReport& m, const std::vector<shader::SpecValue>& values,
-                          std::set<shader::Words>& drawn) {
+                          std::map<shader::Words, std::vector<std::string>>& drawn) {
     VariantOutcome out;
     auto start = Clock::now();
-    int before = context.validationMessages();
     try {
         auto words = shader::specialize(m.words, values, m.slotName);
         std::string invalid = shader::validate(words);
@@ -366,26 +392,19 @@ VariantOutcome runVariant(const vk::Context& context, render::PipelineProbe& pro
             auto problems =
                 render::compareInterface(*m.slot, shader::reflect(words, m.slotName), true);
             out.problems.insert(out.problems.end(), problems.begin(), problems.end());
-            bool linear = std::any_of(values.begin(), values.end(), [](const auto& v) {
+            const bool linear = std::any_of(values.begin(), values.end(), [](const auto& v) {
                 return v.id == HW_SPEC_WRITE_LINEAR && v.bits != 0;
             });
-            if (!drawn.insert(words).second)
+            auto [run, fresh] = drawn.try_emplace(words);
+            if (fresh)
+                run->second = runOnDevice(context, probe, m, words, linear);
+            else
                 out.sameAsEarlier = true;
-            else if (m.slot->expected.entryPoints.front().stage == shader::Stage::Compute)
-                probe.dispatch(*m.slot, words);
-            else if (m.slot->expected.entryPoints.front().stage == shader::Stage::Fragment)
-                probe.drawForward(words, linear, m.slotName == "uber.frag");
-            // A vertex variant (forward.vert's light count) is validated and reflected; the
-            // fragment variants are drawn with the default one.
+            out.problems.insert(out.problems.end(), run->second.begin(), run->second.end());
         }
     } catch (const Error& e) {
         out.problems.push_back(e.what());
-    } catch (const ::vk::SystemError& e) {
-        out.problems.push_back(std::string("Vulkan call failed: ") + e.what());
     }
-    if (int messages = context.validationMessages() - before)
-        out.problems.push_back("the validation layer reported " + std::to_string(messages) +
-                               " message(s)");
     out.ms = millisecondsSince(start);
     return out;
 }
@@ -398,7 +417,7 @@ void runVariants(const ValidateArgs& args, Report& report) {
         if (m.slotName == "forward.vert" && m.ok()) vertex = m.words;
     if (vertex.empty()) vertex = vk::loadModule("forward.vert");
     render::PipelineProbe probe(context, vertex);
-    std::set<shader::Words> drawn;
+    std::map<shader::Words, std::vector<std::string>> drawn;
     for (const auto& m : report.modules) {
         if (!m.ok() || !m.slot) continue;
         auto stage = m.slot->expected.entryPoints.front().stage;
@@ -461,23 +480,58 @@ std::pair<image::Image8, double> renderWith(const fs::path& dir, const fs::path&
     return {std::move(display), ms};
 }
 
+// --optimize's two module folders under one temporary root, and HALFWAY_SPIRV_DIR as it was
+// before renderWith set it: on every way out the variable is restored and the root removed.
+class OptimizeFolders {
+  public:
+    OptimizeFolders() {
+        fs::create_directories(plain());
+        fs::create_directories(optimized());
+    }
+    fs::path plain() const { return root_.path / "plain"; }
+    fs::path optimized() const { return root_.path / "optimized"; }
+
+  private:
+    struct RestoredVariable {
+        const char* name;
+        std::optional<std::string> value;
+        explicit RestoredVariable(const char* n) : name(n) {
+            if (const char* v = std::getenv(n)) value = v;
+        }
+        RestoredVariable(const RestoredVariable&) = delete;
+        RestoredVariable& operator=(const RestoredVariable&) = delete;
+        ~RestoredVariable() {
+            if (value)
+                ::setenv(name, value->c_str(), 1);
+            else
+                ::unsetenv(name);
+        }
+    };
+    struct RemovedFolder {
+        fs::path path;
+        explicit RemovedFolder(fs::path p) : path(std::move(p)) {}
+        RemovedFolder(const RemovedFolder&) = delete;
+        RemovedFolder& operator=(const RemovedFolder&) = delete;
+        ~RemovedFolder() {
+            std::error_code ignored; // a destructor cannot report; the run's own error stands
+            fs::remove_all(path, ignored);
+        }
+    };
+    // Members undo themselves, so a throw from the constructor's body cleans up too.
+    RestoredVariable variable_{"HALFWAY_SPIRV_DIR"};
+    RemovedFolder root_{fs::temp_directory_path() /
+                        ("halfway_validate_" + std::to_string(::getpid()))};
+};
+
 void runOptimize(const ValidateArgs& args, Report& report) {
     // Both module sets in temporary folders, so the baseline is exactly the input modules;
     // modules halfway needs that were not given come from its own folder.
-    fs::path root = fs::temp_directory_path() / ("halfway_validate_" + std::to_string(::getpid()));
-    fs::path plain = root / "plain", optimized = root / "optimized";
-    fs::create_directories(plain);
-    fs::create_directories(optimized);
-    auto writeWords = [](const fs::path& file, const shader::Words& words) {
-        std::FILE* out = std::fopen(file.c_str(), "wb");
-        if (!out) throwIo(file.string() + ": cannot write");
-        std::fwrite(words.data(), sizeof(std::uint32_t), words.size(), out);
-        std::fclose(out);
-    };
+    const OptimizeFolders folders;
+    const fs::path plain = folders.plain(), optimized = folders.optimized();
     for (const std::string& name : vk::moduleNames()) {
         const shader::Words words = vk::loadModule(name);
-        writeWords(plain / (name + ".spv"), words);
-        writeWords(optimized / (name + ".spv"), words);
+        shader::writeSpirv(plain / (name + ".spv"), words);
+        shader::writeSpirv(optimized / (name + ".spv"), words);
     }
     for (auto& m : report.modules) {
         if (!m.ok()) continue;
@@ -495,11 +549,9 @@ void runOptimize(const ValidateArgs& args, Report& report) {
             m.problems.push_back(entry["problem"]);
         }
         report.optimized.push_back(entry);
-        writeWords(plain / file, m.words);
-        writeWords(optimized / file, words);
+        shader::writeSpirv(plain / file, m.words);
+        shader::writeSpirv(optimized / file, words);
     }
-    const char* saved = std::getenv("HALFWAY_SPIRV_DIR");
-    std::string restore = saved ? saved : "";
     for (const char* name : {"advanced_lighting.json", "gamma_correction.json"}) {
         fs::path scene = fs::path(args.sceneDir) / name;
         auto [before, plainMs] = renderWith(plain, scene);
@@ -526,11 +578,6 @@ void runOptimize(const ValidateArgs& args, Report& report) {
                           milliseconds(plainMs) + " unoptimized, " + milliseconds(optimizedMs) +
                           " optimized" + (ok ? "" : " -- over 1 code"));
     }
-    if (saved)
-        ::setenv("HALFWAY_SPIRV_DIR", restore.c_str(), 1);
-    else
-        ::unsetenv("HALFWAY_SPIRV_DIR");
-    fs::remove_all(root);
 }
 
 int runValidate(const ValidateArgs& args) {

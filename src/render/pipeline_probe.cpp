@@ -2,8 +2,11 @@
 #include "render/pipeline_probe.h"
 
 #include <algorithm>
+#include <cmath>
 #include <cstring>
 
+#include "base/error.h"
+#include "render/compute_pass.h"
 #include "render/forward_pass.h"
 #include "render/gpu_scene.h"
 #include "vk/commands.h"
@@ -15,14 +18,16 @@ namespace {
 
 constexpr ::vk::Format kProbeDisplay = ::vk::Format::eR8G8B8A8Unorm;
 constexpr ::vk::DeviceSize kScratchSize = 64 * 1024; // covers decode_table's 256 floats
+constexpr ::vk::DeviceSize kLinearOffset = 16, kReadbackSize = 32;
 
 } // namespace
 
 // Members in creation order; destruction runs bottom-up.
 struct PipelineProbe::Resources {
-    vk::Buffer frame;   // GpuFrame: identity view-projection
-    vk::Buffer objects; // two GpuObjects over the pixel, one per winding (either may be culled)
-    vk::Buffer scratch; // what compute modules write
+    vk::Buffer frame;    // GpuFrame: identity view-projection
+    vk::Buffer objects;  // two GpuObjects over the pixel, one per winding (either may be culled)
+    vk::Buffer scratch;  // what compute modules write
+    vk::Buffer readback; // the pixel drawn: display RGBA8 at 0, linear RGBA32F at 16
     vk::Image texture, display, linear;
     ::vk::raii::Sampler sampler{nullptr};
     ForwardLayouts forward;
@@ -82,6 +87,23 @@ void fillSet(const vk::Context& context, const ::vk::raii::DescriptorSet& set,
          .pPoolSizes = sizes});
 }
 
+// The probed pixel as the variant left it: both strips cover it and the attachments are
+// cleared to alpha 0, so a display alpha other than 1 means no fragment shader wrote it (it
+// did not run, or discarded); the float32 radiance must be finite.
+void checkPixel(const vk::Buffer& readback, bool writeLinear) {
+    const auto* bytes = static_cast<const std::uint8_t*>(readback.mapped);
+    if (bytes[3] != 255)
+        throwInput("the fragment shader wrote no pixel (display alpha " + std::to_string(bytes[3]) +
+                   "/255)");
+    if (!writeLinear) return;
+    float linear[4];
+    std::memcpy(linear, bytes + kLinearOffset, sizeof(linear));
+    if (std::any_of(std::begin(linear), std::end(linear),
+                    [](float x) { return !std::isfinite(x); }))
+        throwInput("the fragment shader wrote a non-finite radiance (" + std::to_string(linear[0]) +
+                   ", " + std::to_string(linear[1]) + ", " + std::to_string(linear[2]) + ")");
+}
+
 } // namespace
 
 PipelineProbe::PipelineProbe(const vk::Context& context, const shader::Words& vertex)
@@ -119,10 +141,14 @@ PipelineProbe::PipelineProbe(const vk::Context& context, const shader::Words& ve
     r.texture = vk::createImage(context, {.format = kProbeDisplay,
                                           .extent = {1, 1},
                                           .usage = Usage::eSampled | Usage::eTransferDst});
-    r.display = vk::createImage(
-        context, {.format = kProbeDisplay, .extent = {1, 1}, .usage = Usage::eColorAttachment});
-    r.linear = vk::createImage(
-        context, {.format = kLinearFormat, .extent = {1, 1}, .usage = Usage::eColorAttachment});
+    r.display = vk::createImage(context, {.format = kProbeDisplay,
+                                          .extent = {1, 1},
+                                          .usage = Usage::eColorAttachment | Usage::eTransferSrc});
+    r.linear = vk::createImage(context, {.format = kLinearFormat,
+                                         .extent = {1, 1},
+                                         .usage = Usage::eColorAttachment | Usage::eTransferSrc});
+    r.readback = vk::createBuffer(context, kReadbackSize, ::vk::BufferUsageFlagBits::eTransferDst,
+                                  vk::MemoryUse::Readback);
     r.sampler = context.device.createSampler(
         {.magFilter = ::vk::Filter::eNearest, .minFilter = ::vk::Filter::eNearest});
     vk::submitAndWait(context, [&](const ::vk::raii::CommandBuffer& cmd) {
@@ -200,58 +226,44 @@ void PipelineProbe::drawForward(const shader::Words& fragment, bool writeLinear,
         }
         cmd.draw(4, 2, 0, 0);
         cmd.endRendering();
+        // Read the pixel back: a variant that fails only when it runs must show here.
+        for (const vk::Image* image : {&r.display, &r.linear}) {
+            if (image == &r.linear && !writeLinear) break;
+            vk::imageBarrier(cmd, *image->image, vk::ImageState::ColorAttachment,
+                             vk::ImageState::TransferSrc);
+            cmd.copyImageToBuffer(
+                *image->image, ::vk::ImageLayout::eTransferSrcOptimal, *r.readback.buffer,
+                ::vk::BufferImageCopy{
+                    .bufferOffset = image == &r.linear ? kLinearOffset : 0,
+                    .imageSubresource = {.aspectMask = ::vk::ImageAspectFlagBits::eColor,
+                                         .layerCount = 1},
+                    .imageExtent = {1, 1, 1}});
+        }
+        vk::memoryBarrier(cmd, vk::MemoryState::TransferWrite, vk::MemoryState::HostRead);
     });
+    checkPixel(r.readback, writeLinear);
 }
 
 void PipelineProbe::dispatch(const ModuleSlot& slot, const shader::Words& compute) {
     Resources& r = *resources_;
-    std::vector<::vk::raii::DescriptorSetLayout> setLayouts;
-    std::vector<std::vector<::vk::DescriptorSetLayoutBinding>> bindings;
-    for (std::uint32_t set = 0; set < setCount({slot.name}); ++set) {
-        bindings.push_back(layoutBindings({slot.name}, set));
-        setLayouts.push_back(context_.device.createDescriptorSetLayout(
-            {.bindingCount = std::uint32_t(bindings.back().size()),
-             .pBindings = bindings.back().data()}));
-    }
-    std::vector<::vk::DescriptorSetLayout> handles;
-    for (const auto& layout : setLayouts)
-        handles.push_back(*layout);
-    const std::uint32_t pushSize = slot.expected.pushConstantSize;
-    const ::vk::PushConstantRange push{
-        .stageFlags = ::vk::ShaderStageFlagBits::eCompute, .offset = 0, .size = pushSize};
-    const auto layout =
-        context_.device.createPipelineLayout({.setLayoutCount = std::uint32_t(handles.size()),
-                                              .pSetLayouts = handles.data(),
-                                              .pushConstantRangeCount = pushSize ? 1u : 0u,
-                                              .pPushConstantRanges = &push});
-    const auto pool =
-        createPool(context_, std::max<std::uint32_t>(1, std::uint32_t(handles.size())));
-    std::vector<::vk::raii::DescriptorSet> sets;
-    if (!handles.empty())
-        sets = context_.device.allocateDescriptorSets(
-            {.descriptorPool = *pool,
-             .descriptorSetCount = std::uint32_t(handles.size()),
-             .pSetLayouts = handles.data()});
-    for (std::size_t s = 0; s < sets.size(); ++s)
-        fillSet(context_, sets[s], bindings[s], r.frame, r.scratch, r.texture, r.sampler);
-    const auto module = vk::createShaderModule(context_, compute);
-    const auto pipeline = context_.device.createComputePipeline(
-        context_.pipelineCache, {.stage = {.stage = ::vk::ShaderStageFlagBits::eCompute,
-                                           .module = *module,
-                                           .pName = "main"},
-                                 .layout = *layout});
+    // A dummy of each binding's type, as fillSet writes for the forward layouts.
+    std::vector<ComputeResource> resources;
+    for (std::uint32_t set = 0; set < setCount({slot.name}); ++set)
+        for (const auto& b : layoutBindings({slot.name}, set))
+            resources.push_back(
+                {.set = set,
+                 .binding = b.binding,
+                 .image = {.sampler = *r.sampler,
+                           .imageView = *r.texture.view,
+                           .imageLayout = ::vk::ImageLayout::eShaderReadOnlyOptimal},
+                 .buffer = {.buffer = b.descriptorType == ::vk::DescriptorType::eUniformBuffer
+                                          ? *r.frame.buffer
+                                          : *r.scratch.buffer,
+                            .range = VK_WHOLE_SIZE}});
+    const ComputePass pass(context_, slot.name, compute, resources);
+    const std::vector<std::byte> zeros(pass.pushConstantSize());
     vk::submitAndWait(context_, [&](const ::vk::raii::CommandBuffer& cmd) {
-        cmd.bindPipeline(::vk::PipelineBindPoint::eCompute, *pipeline);
-        std::vector<::vk::DescriptorSet> setHandles;
-        for (const auto& set : sets)
-            setHandles.push_back(*set);
-        if (!setHandles.empty())
-            cmd.bindDescriptorSets(::vk::PipelineBindPoint::eCompute, *layout, 0, setHandles, {});
-        if (pushSize) {
-            std::vector<std::uint8_t> zeros(pushSize, 0);
-            cmd.pushConstants<std::uint8_t>(*layout, ::vk::ShaderStageFlagBits::eCompute, 0, zeros);
-        }
-        cmd.dispatch(1, 1, 1);
+        pass.dispatch(cmd, 1, 1, 1, zeros);
     });
 }
 

@@ -37,6 +37,24 @@ std::uint32_t mipCount(int width, int height) {
     return std::bit_width(static_cast<std::uint32_t>(std::max(width, height)));
 }
 
+// The format features a texture's sampling and mip chain need beyond its usage's (which
+// vk::createImage checks): a linear filter, or trilinear mipmaps (mipmapMode linear), needs
+// linear filtering; the mip chain is made by linear blits.
+void requireSamplingFeatures(const vk::Context& context, const scene::Texture& texture,
+                             ::vk::Format format, const std::string& source) {
+    using Feature = ::vk::FormatFeatureFlagBits;
+    ::vk::FormatFeatureFlags needed;
+    if (texture.filter == scene::TextureFilter::Linear || texture.mipmaps)
+        needed |= Feature::eSampledImageFilterLinear;
+    if (texture.mipmaps) needed |= Feature::eBlitSrc | Feature::eBlitDst;
+    vk::requireFormatFeatures(context, format, needed,
+                              "texture " + source +
+                                  (texture.filter == scene::TextureFilter::Linear
+                                       ? " (filter linear"
+                                       : " (filter nearest") +
+                                  (texture.mipmaps ? ", mipmaps)" : ", no mipmaps)"));
+}
+
 vk::Image upload(const vk::Context& context, const image::TextureData& data, ::vk::Format format,
                  bool mipmaps) {
     using Usage = ::vk::ImageUsageFlagBits;
@@ -98,10 +116,8 @@ vk::Image upload(const vk::Context& context, const image::TextureData& data, ::v
     return image;
 }
 
-std::string labelOf(const scene::Texture& texture, ::vk::Format format) {
-    std::string source =
-        texture.builtin.empty() ? texture.file.string() : "builtin " + texture.builtin;
-    return source + " as " + ::vk::to_string(format);
+std::string sourceOf(const scene::Texture& texture) {
+    return texture.builtin.empty() ? texture.file.string() : "builtin " + texture.builtin;
 }
 
 } // namespace
@@ -112,21 +128,27 @@ TextureSet::TextureSet(const vk::Context& context, const scene::Scene& scene,
     objectMode_.assign(count, shading::kTextureNone);
     objectTexture_.assign(count, -1);
     objectSampler_.resize(count);
-    std::map<std::tuple<std::string, ::vk::Format, bool>, int>
-        loaded; // one upload per source and format
+    // Each source decoded once, however many objects share it; one upload per source, format
+    // and mip chain.
+    std::map<std::string, image::TextureData> decoded;
+    std::map<std::tuple<std::string, ::vk::Format, bool>, int> uploaded;
     for (int k : visible) {
         const auto& texture = scene.objects[k].material.texture;
         if (!texture) continue;
-        std::string source =
-            texture->builtin.empty() ? "file:" + texture->file.string() : texture->builtin;
-        image::TextureData data = loadData(*texture);
-        TextureBinding binding = textureBinding(*texture, data.isFloat(), decode);
+        const std::string source = sourceOf(*texture);
+        auto data = decoded.find(source);
+        if (data == decoded.end()) {
+            data = decoded.emplace(source, loadData(*texture)).first;
+            decodedSources_.push_back(source);
+        }
+        TextureBinding binding = textureBinding(*texture, data->second.isFloat(), decode);
         auto key = std::make_tuple(source, binding.format, texture->mipmaps);
-        auto found = loaded.find(key);
-        if (found == loaded.end()) {
-            textures_.push_back({upload(context, data, binding.format, texture->mipmaps),
-                                 labelOf(*texture, binding.format)});
-            found = loaded.emplace(key, int(textures_.size()) - 1).first;
+        auto found = uploaded.find(key);
+        if (found == uploaded.end()) {
+            requireSamplingFeatures(context, *texture, binding.format, source);
+            textures_.push_back({upload(context, data->second, binding.format, texture->mipmaps),
+                                 source + " as " + ::vk::to_string(binding.format)});
+            found = uploaded.emplace(key, int(textures_.size()) - 1).first;
         }
         objectMode_[k] = binding.shaderMode;
         objectTexture_[k] = found->second;
@@ -136,16 +158,19 @@ TextureSet::TextureSet(const vk::Context& context, const scene::Scene& scene,
             ::vk::Filter filter = texture->filter == scene::TextureFilter::Linear
                                       ? ::vk::Filter::eLinear
                                       : ::vk::Filter::eNearest;
-            samplers_.emplace(samplerKey,
-                              context.device.createSampler(
-                                  {.magFilter = filter,
-                                   .minFilter = filter,
-                                   .mipmapMode = ::vk::SamplerMipmapMode::eLinear,
-                                   .addressModeU = ::vk::SamplerAddressMode::eRepeat,
-                                   .addressModeV = ::vk::SamplerAddressMode::eRepeat,
-                                   .addressModeW = ::vk::SamplerAddressMode::eRepeat,
-                                   .minLod = 0.0f,
-                                   .maxLod = texture->mipmaps ? VK_LOD_CLAMP_NONE : 0.0f}));
+            samplers_.emplace(
+                samplerKey, context.device.createSampler(
+                                {.magFilter = filter,
+                                 .minFilter = filter,
+                                 // Linear between levels needs linear filtering; one
+                                 // level (maxLod 0) samples the same either way.
+                                 .mipmapMode = texture->mipmaps ? ::vk::SamplerMipmapMode::eLinear
+                                                                : ::vk::SamplerMipmapMode::eNearest,
+                                 .addressModeU = ::vk::SamplerAddressMode::eRepeat,
+                                 .addressModeV = ::vk::SamplerAddressMode::eRepeat,
+                                 .addressModeW = ::vk::SamplerAddressMode::eRepeat,
+                                 .minLod = 0.0f,
+                                 .maxLod = texture->mipmaps ? VK_LOD_CLAMP_NONE : 0.0f}));
         }
     }
 }

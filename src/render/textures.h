@@ -36,10 +36,13 @@ class TextureSet {
     const ::vk::raii::Sampler& samplerOf(int object) const;
 
     const std::vector<DeviceTexture>& textures() const { return textures_; }
+    // The texture files and built-ins decoded, each once, in the order first used.
+    const std::vector<std::string>& decodedSources() const { return decodedSources_; }
     std::size_t samplerCount() const { return samplers_.size(); }
 
   private:
     // Members in creation order; destruction runs bottom-up.
+    std::vector<std::string> decodedSources_;
     std::vector<DeviceTexture> textures_;
     std::map<std::tuple<scene::TextureFilter, bool>, ::vk::raii::Sampler> samplers_;
     std::vector<int> objectMode_;

@@ -1,7 +1,9 @@
-// SPIR-V reading, specialization and validation over SPIRV-Tools (linked as a library).
+// SPIR-V reading and writing, specialization and validation over SPIRV-Tools (linked as a library).
 #include "shader/spirv.h"
 
 #include <algorithm>
+#include <cerrno>
+#include <cstdio>
 #include <cstring>
 #include <fstream>
 #include <functional>
@@ -48,6 +50,18 @@ Words readSpirv(const std::filesystem::path& file) {
         throwInput(file.string() + ": not a SPIR-V module (wrong magic number)");
     if (words.size() < 5) throwInput(file.string() + ": truncated SPIR-V (no complete header)");
     return words;
+}
+
+void writeSpirv(const std::filesystem::path& file, const Words& words) {
+    auto fail = [&] { throwIo(file.string() + ": cannot write: " + std::strerror(errno)); };
+    std::FILE* out = std::fopen(file.c_str(), "wb");
+    if (!out) fail();
+    const bool written =
+        std::fwrite(words.data(), sizeof(std::uint32_t), words.size(), out) == words.size();
+    const int writeError = errno;
+    const bool closed = std::fclose(out) == 0;
+    if (!written) errno = writeError;
+    if (!written || !closed) fail();
 }
 
 namespace {

@@ -16,6 +16,10 @@ using Words = std::vector<std::uint32_t>;
 // empty, not a whole number of words or lacks the SPIR-V magic number.
 Words readSpirv(const std::filesystem::path& file);
 
+// Writes a SPIR-V binary; throws halfway::Error(Internal) naming the file and the system's
+// reason when it cannot be opened, written or closed (a full disk shows only at the close).
+void writeSpirv(const std::filesystem::path& file, const Words& words);
+
 // One specialization constant's value as its 32-bit pattern (bools: 0 or 1).
 struct SpecValue {
     std::uint32_t id;

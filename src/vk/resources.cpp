@@ -35,7 +35,37 @@ Buffer createBuffer(const Context& context, ::vk::DeviceSize size, ::vk::BufferU
     return result;
 }
 
+void requireFormatFeatures(const std::string& device, ::vk::Format format,
+                           ::vk::FormatFeatureFlags available, ::vk::FormatFeatureFlags needed,
+                           const std::string& what) {
+    const ::vk::FormatFeatureFlags missing = needed & ~available;
+    if (missing)
+        throwDevice(device + " cannot use " + ::vk::to_string(format) + " for " + what +
+                    ": the format lacks the feature(s) " + ::vk::to_string(missing));
+}
+
+void requireFormatFeatures(const Context& context, ::vk::Format format,
+                           ::vk::FormatFeatureFlags needed, const std::string& what) {
+    requireFormatFeatures(context.properties.deviceName.data(), format,
+                          context.physicalDevice.getFormatProperties(format).optimalTilingFeatures,
+                          needed, what);
+}
+
 Image createImage(const Context& context, const ImageDesc& desc) {
+    using Usage = ::vk::ImageUsageFlagBits;
+    using Feature = ::vk::FormatFeatureFlagBits;
+    const std::pair<Usage, Feature> needs[] = {
+        {Usage::eTransferSrc, Feature::eTransferSrc},
+        {Usage::eTransferDst, Feature::eTransferDst},
+        {Usage::eSampled, Feature::eSampledImage},
+        {Usage::eStorage, Feature::eStorageImage},
+        {Usage::eColorAttachment, Feature::eColorAttachment},
+        {Usage::eDepthStencilAttachment, Feature::eDepthStencilAttachment}};
+    ::vk::FormatFeatureFlags needed;
+    for (const auto& [usage, feature] : needs)
+        if (desc.usage & usage) needed |= feature;
+    requireFormatFeatures(context, desc.format, needed,
+                          "images of usage " + ::vk::to_string(desc.usage));
     Image result;
     result.desc = desc;
     result.image = context.device.createImage({.imageType = ::vk::ImageType::e2D,

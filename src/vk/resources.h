@@ -1,6 +1,8 @@
 // Buffers and images with their own memory (halfway allocates a handful, so one allocation each).
 #pragma once
 
+#include <string>
+
 #include "vk/context.h"
 
 namespace halfway::vk {
@@ -33,7 +35,18 @@ struct Image {
     ImageDesc desc;
 };
 
+// Checks first that the device offers the format features the usage needs (throws
+// requireFormatFeatures' error when not).
 Image createImage(const Context& context, const ImageDesc& desc);
+
+// Throws Error(NoDevice) naming the device, the format, what needs it and each feature of
+// `needed` that the format's optimal-tiling features lack.
+void requireFormatFeatures(const Context& context, ::vk::Format format,
+                           ::vk::FormatFeatureFlags needed, const std::string& what);
+// The same check against a given feature set (`available`).
+void requireFormatFeatures(const std::string& device, ::vk::Format format,
+                           ::vk::FormatFeatureFlags available, ::vk::FormatFeatureFlags needed,
+                           const std::string& what);
 
 // Bytes per texel of the few formats halfway reads back or uploads.
 std::uint32_t bytesPerTexel(::vk::Format format);
