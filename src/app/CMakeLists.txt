@@ -1,7 +1,7 @@
 # app: the `halfway` command line, the only place that maps errors to exit codes.
 add_executable(halfway main.cpp render_command.cpp devices_command.cpp cli_options.cpp
   output_paths.cpp compare_command.cpp validate_command.cpp gallery_command.cpp gallery_sheet.cpp
-  bench_command.cpp bench_copy.cpp version.cpp data_dir.cpp)
+  bench_command.cpp bench/plan.cpp bench/results.cpp bench/report.cpp version.cpp data_dir.cpp)
 target_link_libraries(halfway PRIVATE halfway_render halfway_reference CLI11::CLI11 nlohmann_json::nlohmann_json)
 
 # `halfway --version`: the commit and glslang's version, found at configure time into
@@ -37,6 +37,12 @@ else()
   set(HALFWAY_GLSLANG_VERSION unknown)
 endif()
 configure_file(build_info.h.in ${CMAKE_CURRENT_BINARY_DIR}/build_info.h @ONLY)
+# report.md's prose built in (the installed binary reads no file for it); CMake configures
+# again when the template changes.
+file(READ bench/report_template.md HALFWAY_BENCH_REPORT_TEMPLATE)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS bench/report_template.md)
+configure_file(bench/report_template.h.in ${CMAKE_CURRENT_BINARY_DIR}/bench_report_template.h
+               @ONLY)
 target_include_directories(halfway PRIVATE ${CMAKE_CURRENT_BINARY_DIR})
 find_package(SPIRV-Tools CONFIG REQUIRED)
 target_link_libraries(halfway PRIVATE SPIRV-Tools-static)
