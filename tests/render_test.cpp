@@ -2,6 +2,7 @@
 // the contract's tolerances, with the validation layer silent.
 #include <cmath>
 
+#include "base/error.h"
 #include "device_fixture.h"
 
 namespace halfway::test {

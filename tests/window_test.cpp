@@ -256,6 +256,21 @@ TEST_F(WindowTest, ScreenshotExrIsTheLinearRadiance) {
     EXPECT_LE(worst, 1e-6);
 }
 
+// An error inside the frame loop (the screenshot's folder does not exist, which shows only when
+// the last frame is saved, with the frame before it possibly still in flight): exit 1 with one
+// line naming the file, and the frames in flight are waited for before the renderer, the
+// swapchain and their semaphores go, so the validation layer (on in these tests) stays silent.
+TEST_F(WindowTest, ErrorInTheFrameLoopWaitsForTheDevice) {
+    Outcome w = window(scene("gamma_correction.json") + kSize +
+                       " --no-vsync --frames 4 --screenshot " + file("missing/shot.png"));
+    EXPECT_EQ(w.code, 1) << w.err;
+    EXPECT_EQ(w.err.find("validation"), std::string::npos) << w.err;
+    EXPECT_EQ(w.err.rfind("halfway: ", 0), 0u) << w.err;
+    EXPECT_NE(w.err.find(file("missing/shot.png")), std::string::npos) << w.err;
+    EXPECT_EQ(std::count(w.err.begin(), w.err.end(), '\n'), 1) << w.err;
+    EXPECT_FALSE(fs::exists(file("missing")));
+}
+
 TEST_F(WindowTest, NoDisplayExitsThree) {
     Outcome w = halfway("window --frames 1", "env -u DISPLAY -u WAYLAND_DISPLAY");
     EXPECT_EQ(w.code, 3) << w.err;
