@@ -257,9 +257,10 @@ TEST_F(WindowTest, ScreenshotExrIsTheLinearRadiance) {
 }
 
 // An error inside the frame loop (the screenshot's folder does not exist, which shows only when
-// the last frame is saved, with the frame before it possibly still in flight): exit 1 with one
-// line naming the file, and the frames in flight are waited for before the renderer, the
-// swapchain and their semaphores go, so the validation layer (on in these tests) stays silent.
+// the last frame is saved): exit 1 with one line naming the file, and the validation layer (on
+// in these tests) silent while the renderer, the swapchain and their semaphores go. On lavapipe
+// every frame has finished by then (in-order queue, a present that copies at once), so this
+// passes without the idle wait too: it guards the error path's exit and message, not the wait.
 TEST_F(WindowTest, ErrorInTheFrameLoopWaitsForTheDevice) {
     Outcome w = window(scene("gamma_correction.json") + kSize +
                        " --no-vsync --frames 4 --screenshot " + file("missing/shot.png"));
