@@ -2,6 +2,7 @@
 // the contract's tolerances, with the validation layer silent.
 #include <cmath>
 
+#include "base/error.h"
 #include "device_fixture.h"
 
 namespace halfway::test {
@@ -222,6 +223,36 @@ TEST_F(RenderTest, VerboseDescribesOnlyWhatTheSceneNeeds) {
     EXPECT_NE(all.find("samplers: 0"), std::string::npos) << all;
     EXPECT_EQ(all.find("linear radiance"), std::string::npos) << "no float target without --exr\n"
                                                               << all;
+}
+
+// Every format feature an image or texture uses is checked before use, with a message naming
+// the device, the format, the use and the missing feature. lavapipe has them all, so the check
+// is fed a device without linear filtering or blits for RGBA32F (as many mobile GPUs are).
+TEST_F(RenderTest, MissingFormatFeatureIsNamed) {
+    using Feature = ::vk::FormatFeatureFlagBits;
+    const ::vk::FormatFeatureFlags sampledOnly = Feature::eSampledImage | Feature::eTransferDst;
+    try {
+        vk::requireFormatFeatures("Some GPU", ::vk::Format::eR32G32B32A32Sfloat, sampledOnly,
+                                  Feature::eSampledImage | Feature::eSampledImageFilterLinear |
+                                      Feature::eBlitSrc,
+                                  "texture sky.exr (filter linear, mipmaps)");
+        ADD_FAILURE() << "no error";
+    } catch (const Error& e) {
+        EXPECT_EQ(e.code(), ExitCode::NoDevice);
+        const std::string message = e.what();
+        for (const char* word :
+             {"Some GPU", "R32G32B32A32Sfloat", "sky.exr", "SampledImageFilterLinear", "BlitSrc"})
+            EXPECT_NE(message.find(word), std::string::npos) << word << ": " << message;
+        EXPECT_EQ(message.find("| SampledImage |"), std::string::npos) << message;
+    }
+    EXPECT_NO_THROW(vk::requireFormatFeatures("Some GPU", ::vk::Format::eR32G32B32A32Sfloat,
+                                              sampledOnly, Feature::eSampledImage, "an image"));
+    // The device's own features: what halfway's RGBA32F textures use is there on lavapipe.
+    EXPECT_NO_THROW(vk::requireFormatFeatures(context(), ::vk::Format::eR32G32B32A32Sfloat,
+                                              Feature::eSampledImage |
+                                                  Feature::eSampledImageFilterLinear |
+                                                  Feature::eBlitSrc | Feature::eBlitDst,
+                                              "texture"));
 }
 
 } // namespace

@@ -302,6 +302,22 @@ TEST_F(WindowTest, ScreenshotExrIsTheLinearRadiance) {
     EXPECT_LE(worst, 1e-6);
 }
 
+// An error inside the frame loop (the screenshot's folder does not exist, which shows only when
+// the last frame is saved): exit 1 with one line naming the file, and the validation layer (on
+// in these tests) silent while the renderer, the swapchain and their semaphores go. On lavapipe
+// every frame has finished by then (in-order queue, a present that copies at once), so this
+// passes without the idle wait too: it guards the error path's exit and message, not the wait.
+TEST_F(WindowTest, ErrorInTheFrameLoopWaitsForTheDevice) {
+    Outcome w = window(scene("gamma_correction.json") + kSize +
+                       " --no-vsync --frames 4 --screenshot " + file("missing/shot.png"));
+    EXPECT_EQ(w.code, 1) << w.err;
+    EXPECT_EQ(w.err.find("validation"), std::string::npos) << w.err;
+    EXPECT_EQ(w.err.rfind("halfway: ", 0), 0u) << w.err;
+    EXPECT_NE(w.err.find(file("missing/shot.png")), std::string::npos) << w.err;
+    EXPECT_EQ(std::count(w.err.begin(), w.err.end(), '\n'), 1) << w.err;
+    EXPECT_FALSE(fs::exists(file("missing")));
+}
+
 TEST_F(WindowTest, NoDisplayExitsThree) {
     Outcome w = halfway("window --frames 1", "env -u DISPLAY -u WAYLAND_DISPLAY");
     EXPECT_EQ(w.code, 3) << w.err;

@@ -10,7 +10,6 @@
 #include <filesystem>
 #include <map>
 #include <optional>
-#include <set>
 
 #include <nlohmann/json.hpp>
 
@@ -346,16 +345,42 @@ struct VariantOutcome {
     bool sameAsEarlier = false; // specialized to the words of a variant already run
 };
 
+// What running one specialized module on the device found: the probe's error or the number of
+// validation-layer messages. Empty when it ran cleanly.
+std::vector<std::string> runOnDevice(const vk::Context& context, render::PipelineProbe& probe,
+                                     const ModuleReport& m, const shader::Words& words,
+                                     bool linear) {
+    std::vector<std::string> problems;
+    const int before = context.validationMessages();
+    try {
+        const auto stage = m.slot->expected.entryPoints.front().stage;
+        if (stage == shader::Stage::Compute)
+            probe.dispatch(*m.slot, words);
+        else if (stage == shader::Stage::Fragment)
+            probe.drawForward(words, linear, m.slotName == "uber.frag");
+        // A vertex variant (forward.vert's light count) is validated and reflected; the
+        // fragment variants are drawn with the default one.
+    } catch (const Error& e) {
+        problems.push_back(e.what());
+    } catch (const ::vk::SystemError& e) {
+        problems.push_back(std::string("Vulkan call failed: ") + e.what());
+    }
+    if (int messages = context.validationMessages() - before)
+        problems.push_back("the validation layer reported " + std::to_string(messages) +
+                           " message(s)");
+    return problems;
+}
+
 // Specialize, validate, check the interface (what is left must match), create and run.
-// `drawn` holds the specialized modules already run on the device: a combination that
-// specializes to the same words (a transfer curve without shader encoding, an exponent
-// without lights) is the same pipeline, so it is validated and checked but not run twice.
+// `drawn` holds the specialized modules already run on the device and what their run found: a
+// combination that specializes to the same words (a transfer curve without shader encoding, an
+// exponent without lights) is the same pipeline, so it is validated and checked but not run
+// twice, and it shares the first run's verdict.
 VariantOutcome runVariant(const vk::Context& context, render::PipelineProbe& probe,
                           const ModuleReport& m, const std::vector<shader::SpecValue>& values,
-                          std::set<shader::Words>& drawn) {
+                          std::map<shader::Words, std::vector<std::string>>& drawn) {
     VariantOutcome out;
     auto start = Clock::now();
-    int before = context.validationMessages();
     try {
         auto words = shader::specialize(m.words, values, m.slotName);
         std::string invalid = shader::validate(words);
@@ -365,26 +390,19 @@ VariantOutcome runVariant(const vk::Context& context, render::PipelineProbe& pro
             auto problems =
                 render::compareInterface(*m.slot, shader::reflect(words, m.slotName), true);
             out.problems.insert(out.problems.end(), problems.begin(), problems.end());
-            bool linear = std::any_of(values.begin(), values.end(), [](const auto& v) {
+            const bool linear = std::any_of(values.begin(), values.end(), [](const auto& v) {
                 return v.id == HW_SPEC_WRITE_LINEAR && v.bits != 0;
             });
-            if (!drawn.insert(words).second)
+            auto [run, fresh] = drawn.try_emplace(words);
+            if (fresh)
+                run->second = runOnDevice(context, probe, m, words, linear);
+            else
                 out.sameAsEarlier = true;
-            else if (m.slot->expected.entryPoints.front().stage == shader::Stage::Compute)
-                probe.dispatch(*m.slot, words);
-            else if (m.slot->expected.entryPoints.front().stage == shader::Stage::Fragment)
-                probe.drawForward(words, linear, m.slotName == "uber.frag");
-            // A vertex variant (forward.vert's light count) is validated and reflected; the
-            // fragment variants are drawn with the default one.
+            out.problems.insert(out.problems.end(), run->second.begin(), run->second.end());
         }
     } catch (const Error& e) {
         out.problems.push_back(e.what());
-    } catch (const ::vk::SystemError& e) {
-        out.problems.push_back(std::string("Vulkan call failed: ") + e.what());
     }
-    if (int messages = context.validationMessages() - before)
-        out.problems.push_back("the validation layer reported " + std::to_string(messages) +
-                               " message(s)");
     out.ms = millisecondsSince(start);
     return out;
 }
@@ -397,7 +415,7 @@ void runVariants(const ValidateArgs& args, Report& report) {
         if (m.slotName == "forward.vert" && m.ok()) vertex = m.words;
     if (vertex.empty()) vertex = vk::loadModule("forward.vert");
     render::PipelineProbe probe(context, vertex);
-    std::set<shader::Words> drawn;
+    std::map<shader::Words, std::vector<std::string>> drawn;
     for (const auto& m : report.modules) {
         if (!m.ok() || !m.slot) continue;
         auto stage = m.slot->expected.entryPoints.front().stage;

@@ -1,4 +1,4 @@
-// The CPU reference renderer: every pixel of contract §3 and the encodings of §4, in double.
+// The CPU reference renderer: every pixel and encoding of docs/shading.md, in double.
 #include "reference/reference.h"
 
 #include <algorithm>
@@ -21,35 +21,14 @@ namespace {
 using glm::dvec2;
 using glm::dvec3;
 
-int specularModel(scene::SpecularModel model) {
-    return model == scene::SpecularModel::Phong ? shading::kSpecularPhong
-                                                : shading::kSpecularBlinnPhong;
-}
-
-int attenuationMode(scene::Attenuation attenuation) {
-    switch (attenuation) {
-    case scene::Attenuation::None:
-        return shading::kAttenuationNone;
-    case scene::Attenuation::Inverse:
-        return shading::kAttenuationInverse;
-    case scene::Attenuation::InverseSquare:
-        return shading::kAttenuationInverseSquare;
-    }
-    return shading::kAttenuationInverseSquare;
-}
-
-// The fast sRGB approximations are measured against the curve they approximate.
-int transferCurve(scene::Transfer transfer) {
-    return shading::targetTransferConstant(transfer);
-}
-
 // Texel index of coordinate x (in texels) under wrap mode repeat.
 int wrap(double x, int size) {
     auto k = static_cast<long long>(std::floor(x)) % size;
     return static_cast<int>(k < 0 ? k + size : k);
 }
 
-// A texture as the device's sampler sees it: no mipmaps, wrap repeat, §4's decode.
+// A texture as the device's sampler sees it: no mipmaps, wrap repeat, the --texture-decode of
+// docs/shading.md.
 struct Sampler {
     const image::TextureData* data = nullptr;
     bool nearest = false;
@@ -260,8 +239,8 @@ class Tracer {
         const scene::Specular& specular = material.specular;
         const dvec3 specularColor = specular.fromAlbedo ? albedo : specular.color;
         const dvec3 v = glm::normalize(-hit.point);
-        const int model = specularModel(specular.model);
-        const int attenuation = attenuationMode(scene_.attenuation);
+        const int model = shading::specularConstant(specular.model);
+        const int attenuation = shading::attenuationConstant(scene_.attenuation);
         dvec3 radiance = material.ambient * albedo;
         for (std::size_t i = 0; i < lights_.size(); ++i)
             radiance += shading::lightRadiance(
@@ -322,14 +301,15 @@ double displayValue(double linear, const scene::ResolvedOutput& output) {
     case scene::GammaMode::Srgb:
         return shading::srgbEncode(shading::saturateDisplay(linear));
     case scene::GammaMode::Compute:
-        // The rgba8 intermediate (a UNORM attachment) stores round(255·x)/255 before the
-        // compute pass encodes: §4's x̃. Quantizing twice changes nothing, so callers that
+        // The rgba8 intermediate (a UNORM attachment) stores round(255·x)/255 before the compute
+        // pass encodes: docs/shading.md's x̃. Quantizing twice changes nothing, so callers that
         // already hold x̃ get the same code.
         if (output.intermediate == scene::Intermediate::Rgba8)
             linear = std::nearbyint(shading::saturateDisplay(linear) * 255.0) / 255.0;
         [[fallthrough]];
     case scene::GammaMode::Shader:
-        return shading::encodeTransfer(transferCurve(output.transfer), linear, output.gammaValue);
+        return shading::encodeTransfer(shading::targetTransferConstant(output.transfer), linear,
+                                       output.gammaValue);
     }
     return 0;
 }

@@ -9,6 +9,7 @@
 #include "render/pipeline_interface.h"
 #include "render/scene_resources.h"
 #include "shading.h"
+#include "shading/shading_constants.h"
 
 namespace halfway::render {
 namespace {
@@ -67,10 +68,8 @@ gpu::GpuUberObject uberObject(const scene::Scene& scene, int k, int textureMode)
     return {.normal = glm::vec4(glm::dvec4(quad.normal, glm::dot(quad.normal, center))),
             .albedo = glm::vec4(glm::dvec4(m.albedo, m.ambient)),
             .specular = glm::vec4(glm::dvec4(m.specular.color, m.specular.shininess)),
-            .modes = {m.specular.model == scene::SpecularModel::Phong
-                          ? shading::kSpecularPhong
-                          : shading::kSpecularBlinnPhong,
-                      textureMode, m.specular.fromAlbedo ? 1 : 0, 0}};
+            .modes = {shading::specularConstant(m.specular.model), textureMode,
+                      m.specular.fromAlbedo ? 1 : 0, 0}};
 }
 
 } // namespace
@@ -175,7 +174,7 @@ ForwardLayouts createForwardLayouts(const vk::Context& context, bool uber) {
 }
 
 // A shininess that is a whole number in [1, kMaxIntegerExponent] is baked into the pipeline
-// and raised by squaring (11–15% of a lavapipe frame in the prototype); others use pow.
+// and raised by squaring, cheaper than pow (docs/performance.md); others use pow.
 std::int32_t integerExponent(double shininess) {
     if (shininess >= 1 && shininess <= shading::kMaxIntegerExponent &&
         shininess == std::floor(shininess))
@@ -186,9 +185,7 @@ std::int32_t integerExponent(double shininess) {
 ForwardVariant variantOf(const scene::Scene& scene, int object, int textureMode,
                          const ForwardOptions& options, bool writeLinear) {
     const auto& material = scene.objects[object].material;
-    return {.specularModel = material.specular.model == scene::SpecularModel::Phong
-                                 ? shading::kSpecularPhong
-                                 : shading::kSpecularBlinnPhong,
+    return {.specularModel = shading::specularConstant(material.specular.model),
             .lightCount = std::int32_t(scene.lights.size()),
             .attenuation = options.attenuation,
             .encode = options.encode,

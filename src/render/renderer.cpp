@@ -20,21 +20,8 @@ using Clock = std::chrono::steady_clock;
 // only), after the readback copies.
 enum Stamp : std::uint32_t { kStampStart, kStampScene, kStampGamma, kStampReadback, kStampCount };
 
-std::int32_t transferConstant(scene::Transfer t) {
-    return shading::transferConstant(t);
-}
-
-std::int32_t attenuationConstant(scene::Attenuation a) {
-    switch (a) {
-    case scene::Attenuation::None:
-        return shading::kAttenuationNone;
-    case scene::Attenuation::Inverse:
-        return shading::kAttenuationInverse;
-    case scene::Attenuation::InverseSquare:
-        break;
-    }
-    return shading::kAttenuationInverseSquare;
-}
+using shading::attenuationConstant;
+using shading::transferConstant;
 
 // The clear value of the display attachment: the background as the attachment stores it.
 ::vk::ClearColorValue displayClearValue(const scene::Scene& scene, scene::GammaMode gamma,
@@ -77,8 +64,7 @@ namespace {
 ForwardOptions forwardOptions(const scene::Scene& scene, const scene::ResolvedOutput& output,
                               bool uber) {
     return {.attenuation = attenuationConstant(scene.attenuation),
-            .encode = output.gamma == scene::GammaMode::Shader ? shading::kEncodeShader
-                                                               : shading::kEncodeNone,
+            .encode = shading::encodeConstant(output.gamma),
             .transfer = transferConstant(output.transfer),
             .minLightDistance = scene.minLightDistance,
             .gammaValue = output.gammaValue,
@@ -354,6 +340,8 @@ std::vector<std::string> Renderer::describe() const {
     lines.push_back(t.depth ? "image depth: " + ::vk::to_string(kDepthFormat) + " " + size
                             : "image depth: none (no two visible quads can overlap)");
     const TextureSet& textures = resources_->textures(settings_.output.textureDecode);
+    for (const auto& source : textures.decodedSources())
+        lines.push_back("texture decoded: " + source);
     for (const auto& texture : textures.textures())
         lines.push_back("texture: " + texture.label + ", " +
                         std::to_string(texture.image.desc.mipLevels) + " mip levels");
