@@ -27,11 +27,22 @@ uint code(float x) {
 }
 
 void main() {
-    uvec2 p = gl_GlobalInvocationID.xy;
-    if (p.x >= params.size.x || p.y >= params.size.y)
+    // HW_GAMMA_PIXELS_PER_INVOCATION pixels of one row, a group width apart, so that neighbouring
+    // invocations write neighbouring words: fewer invocations and workgroups (each a coroutine
+    // on lavapipe) for the same pixels.
+    uint y = gl_GlobalInvocationID.y;
+    if (y >= params.size.y)
         return;
-    vec3 c = texelFetch(linearImage, ivec2(p), 0).rgb;
-    if (kBgra)
-        c = c.bgr;
-    codes[p.y * params.size.x + p.x] = code(c.r) | (code(c.g) << 8) | (code(c.b) << 16) | (255u << 24);
+    uint groupWidth = gl_WorkGroupSize.x;
+    uint x0 = gl_WorkGroupID.x * groupWidth * HW_GAMMA_PIXELS_PER_INVOCATION + gl_LocalInvocationID.x;
+    for (uint k = 0u; k < HW_GAMMA_PIXELS_PER_INVOCATION; ++k) {
+        uint x = x0 + k * groupWidth;
+        if (x < params.size.x) {
+            vec3 c = texelFetch(linearImage, ivec2(x, y), 0).rgb;
+            if (kBgra)
+                c = c.bgr;
+            codes[y * params.size.x + x] =
+                code(c.r) | (code(c.g) << 8) | (code(c.b) << 16) | (255u << 24);
+        }
+    }
 }

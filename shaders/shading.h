@@ -45,6 +45,7 @@ using glm::sqrt;
 #define HW_SPEC_GAMMA_GROUP_Y 2   // workgroup height
 #define HW_SPEC_GAMMA_BGRA 3      // bool: write B, G, R, A bytes (the window copies the codes
                                   // into a B8G8R8A8 swapchain image, which a copy cannot swizzle)
+#define HW_GAMMA_PIXELS_PER_INVOCATION 4 // along x, a workgroup width apart
 #define HW_BINDING_GAMMA_LINEAR 0 // sampler2D: the scene pass's linear intermediate
 #define HW_BINDING_GAMMA_CODES 1  // writeonly buffer uint[]: packed RGBA8 display codes
 

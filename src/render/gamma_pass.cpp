@@ -35,8 +35,7 @@ ComputePass createPass(const vk::Context& context, const ::vk::raii::Sampler& sa
                                                   .pMapEntries = kGammaEntries,
                                                   .dataSize = sizeof(GammaVariant),
                                                   .pData = &variant};
-    return ComputePass(context, "gamma.comp", module, resources,
-                       &specialization);
+    return ComputePass(context, "gamma.comp", module, resources, &specialization);
 }
 
 } // namespace
@@ -50,7 +49,8 @@ GammaPass::GammaPass(const vk::Context& context, const vk::Image& linear, const 
       variant_(variant), extent_(linear.desc.extent), gammaValue_(gammaValue) {}
 
 void GammaPass::record(const ::vk::raii::CommandBuffer& cmd) const {
-    pass_.dispatch(cmd, (extent_.width + variant_.groupX - 1) / variant_.groupX,
+    const std::uint32_t groupPixels = variant_.groupX * HW_GAMMA_PIXELS_PER_INVOCATION;
+    pass_.dispatch(cmd, (extent_.width + groupPixels - 1) / groupPixels,
                    (extent_.height + variant_.groupY - 1) / variant_.groupY, 1,
                    PushConstants{extent_.width, extent_.height, gammaValue_});
 }

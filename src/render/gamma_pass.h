@@ -13,8 +13,8 @@ namespace halfway::render {
 // gamma.comp's specialization data, one member per constant_id (HW_SPEC_GAMMA_*).
 struct GammaVariant {
     std::int32_t transfer = 0;
-    std::uint32_t groupX = 16; // 16×16 beat 8×8 on lavapipe (docs/performance.md)
-    std::uint32_t groupY = 16;
+    std::uint32_t groupX = 64; // ×4 pixels an invocation; 64×4 beat 16×16 and 256×4 on lavapipe
+    std::uint32_t groupY = 4;
     VkBool32 bgra = VK_FALSE; // codes in B, G, R, A byte order, for a B8G8R8A8 swapchain copy
 };
 
