@@ -77,6 +77,12 @@ target_compile_definitions(compare_cli_test PRIVATE HALFWAY_BINARY="$<TARGET_FIL
   HALFWAY_SOURCE="${CMAKE_SOURCE_DIR}")
 add_dependencies(compare_cli_test halfway)
 
+# `halfway render --split`: each half equals its side rendered alone; the difference map.
+halfway_add_gtest(split_test SOURCES split_test.cpp LIBS halfway_image)
+target_compile_definitions(split_test PRIVATE HALFWAY_BINARY="$<TARGET_FILE:halfway>"
+  HALFWAY_SOURCE="${CMAKE_SOURCE_DIR}")
+add_dependencies(split_test halfway)
+
 # The installed halfway on its own: `cmake --install` into a temporary prefix that is then moved,
 # run with the source and build trees hidden (tests/install_test.sh). bench_smoke is the
 # installed binary's `halfway bench --quick`: its three files with finite error figures (not a

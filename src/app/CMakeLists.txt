@@ -1,7 +1,7 @@
 # app: the `halfway` command line, the only place that maps errors to exit codes.
 add_executable(halfway main.cpp render_command.cpp devices_command.cpp cli_options.cpp
   output_paths.cpp compare_command.cpp validate_command.cpp gallery_command.cpp gallery_sheet.cpp
-  bench_command.cpp bench_copy.cpp version.cpp data_dir.cpp)
+  bench_command.cpp bench_copy.cpp version.cpp data_dir.cpp split.cpp)
 target_link_libraries(halfway PRIVATE halfway_render halfway_reference CLI11::CLI11 nlohmann_json::nlohmann_json)
 
 # `halfway --version`: the commit and glslang's version, found at configure time into

@@ -19,6 +19,8 @@ constexpr int kPadding = 8;         // left margin of the text and its top offse
 constexpr int kSeparator = 2;       // dark line between neighbouring tiles, so labels do not run on
 constexpr std::uint8_t kStrip = 24; // the strip's grey: dark, yet distinct from a black image
 
+} // namespace
+
 void fillRect(image::Image8& image, int x0, int y0, int x1, int y1, std::uint8_t value) {
     x0 = std::clamp(x0, 0, image.width), x1 = std::clamp(x1, 0, image.width);
     y0 = std::clamp(y0, 0, image.height), y1 = std::clamp(y1, 0, image.height);
@@ -63,7 +65,12 @@ void drawText(image::Image8& image, int x, int y, int right, const std::string& 
     }
 }
 
-} // namespace
+int textWidth(const std::string& text) {
+    std::string ascii = text;
+    for (char& c : ascii)
+        if (c < 32 || c > 126) c = '?';
+    return stb_easy_font_width(ascii.data()) * kFontScale;
+}
 
 image::Image8 composeSheet(const std::vector<Tile>& tiles, int columns) {
     if (tiles.empty() || columns < 1) throwIo("gallery: a sheet needs tiles and columns");

@@ -10,6 +10,7 @@
 #include "app/commands.h"
 #include "app/frame_stats.h"
 #include "app/output_paths.h"
+#include "app/split.h"
 #include "base/error.h"
 #include "image/image.h"
 #include "render/renderer.h"
@@ -21,6 +22,8 @@ struct RenderArgs {
     std::string scene;
     RenderOptions options;
     std::string png, exr;
+    std::vector<std::string> split; // LEFT RIGHT
+    std::string diff;
     int frames = 1;
     bool timing = false;
 };
@@ -43,7 +46,52 @@ void checkOutputPath(const std::string& option, const std::string& path) {
     if (fs::is_directory(file, ec)) throwIo(path + ": cannot write " + option + ": it is a folder");
 }
 
+// --split: each side rendered alone at the same size, then composed on the CPU; the halves
+// are the exact codes of each side's own render.
+int runSplit(const RenderArgs& args) {
+    if (!args.exr.empty() || args.timing)
+        throwInput("--split: --exr and --timing take one setting; give --png and/or --diff");
+    if (args.png.empty() && args.diff.empty())
+        throwInput("render --split: give --png and/or --diff");
+    if (args.frames < 1)
+        throwInput("--frames: must be at least 1 (got " + std::to_string(args.frames) + ")");
+    std::vector<NamedFile> outputs;
+    for (auto [option, path] : {std::pair{"--png", args.png}, std::pair{"--diff", args.diff}}) {
+        if (path.empty()) continue;
+        checkExtension(option, path, {".png"});
+        checkOutputPath(option, path);
+        outputs.push_back({option, path});
+    }
+    SplitSides sides = prepareSplit(args.scene, args.options, args.split);
+    checkOutputs(sceneInputs(sides.prepared[0].scene), outputs);
+    vk::Context context = openDevice(args.options, sides.prepared[0]);
+
+    image::Image8 images[2];
+    for (int i = 0; i < 2; ++i) {
+        const Prepared& p = sides.prepared[i];
+        render::Renderer renderer(context, p.scene,
+                                  {.width = p.width,
+                                   .height = p.height,
+                                   .output = p.output,
+                                   .readDisplay = true,
+                                   .uber = p.uber});
+        if (args.options.verbose)
+            for (const auto& line : renderer.describe())
+                std::fprintf(stderr, "halfway: %s: %s\n", i == 0 ? "left" : "right", line.c_str());
+        images[i] = renderer.render(args.frames).display;
+    }
+    const int width = images[0].width;
+    if (!args.png.empty())
+        image::writePng(args.png,
+                        composeSplit(images[0], images[1], dividerColumns(width, width / 2)));
+    if (!args.diff.empty())
+        image::writePng(args.diff, differenceMap(codeDifference(images[0], images[1])));
+    return validationExit(context);
+}
+
 int runRender(const RenderArgs& args) {
+    if (!args.split.empty()) return runSplit(args);
+    if (!args.diff.empty()) throwInput("--diff: needs --split LEFT RIGHT");
     if (args.png.empty() && args.exr.empty() && !args.timing)
         throwInput("render: give at least one of --png, --exr, --timing");
     if (args.frames < 1)
@@ -105,6 +153,16 @@ void addRenderCommand(CLI::App& app, Action& action) {
     command->add_option("--exr", args->exr,
                         "Write the linear radiance (float32 OpenEXR; FILE ends in .exr)");
     command->add_option("--frames", args->frames, "Render N frames after one warm-up frame [1]");
+    command
+        ->add_option("--split", args->split,
+                     "Two settings side by side: LEFT RIGHT, each NAME=VALUE,... of the render "
+                     "options above without their dashes (e.g. --split specular=phong "
+                     "specular=blinn-phong,shininess=4); --png gets the left columns of LEFT and "
+                     "the right ones of RIGHT")
+        ->expected(2);
+    command->add_option("--diff", args->diff,
+                        "With --split: write |LEFT - RIGHT| in display codes (largest over R, G, "
+                        "B) as a heat map with a scale bar, FILE.png");
     command->add_flag("--timing", args->timing, "Print frame times as one JSON line on stdout");
     command->callback([args, &action] { action = [args] { return runRender(*args); }; });
 }
