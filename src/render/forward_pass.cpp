@@ -367,8 +367,8 @@ void ForwardPass::update(int slot, const scene::Scene& scene, const GpuScene& gp
     }
 }
 
-void ForwardPass::record(const ::vk::raii::CommandBuffer& cmd, ::vk::Extent2D extent,
-                         int slot) const {
+void ForwardPass::record(const ::vk::raii::CommandBuffer& cmd, ::vk::Extent2D extent, int slot,
+                         const ::vk::Rect2D* scissor) const {
     const FrameInputs& in = frames_[std::size_t(slot)];
     cmd.setViewport(0, ::vk::Viewport{.x = 0,
                                       .y = 0,
@@ -376,7 +376,7 @@ void ForwardPass::record(const ::vk::raii::CommandBuffer& cmd, ::vk::Extent2D ex
                                       .height = float(extent.height),
                                       .minDepth = 0,
                                       .maxDepth = 1});
-    cmd.setScissor(0, ::vk::Rect2D{.offset = {0, 0}, .extent = extent});
+    cmd.setScissor(0, scissor ? *scissor : ::vk::Rect2D{.offset = {0, 0}, .extent = extent});
     cmd.bindDescriptorSets(::vk::PipelineBindPoint::eGraphics, *layouts_.pipeline, HW_SET_FRAME,
                            *in.set, {});
     const ::vk::raii::Pipeline* bound = nullptr;

@@ -90,7 +90,9 @@ class ForwardPass {
     void update(int slot, const scene::Scene& scene, const GpuScene& gpuScene);
 
     // Binds and draws slot `slot`; the caller begins and ends rendering.
-    void record(const ::vk::raii::CommandBuffer& cmd, ::vk::Extent2D extent, int slot) const;
+    // `scissor` limits the draws to a part of the image (a split view's half); none: all of it.
+    void record(const ::vk::raii::CommandBuffer& cmd, ::vk::Extent2D extent, int slot,
+                const ::vk::Rect2D* scissor = nullptr) const;
 
     // One line per pipeline variant built.
     std::vector<std::string> describe() const;

@@ -231,7 +231,14 @@ void Renderer::recordFrame(const ::vk::raii::CommandBuffer& cmd, const ColorTarg
     stamp(::vk::PipelineStageFlagBits2::eTopOfPipe, kStampStart);
     const bool intoTarget = target && !t.gamma;
     const ::vk::Image sceneImage = intoTarget ? target->image : *t.display->image;
-    vk::imageBarrier(cmd, sceneImage, intoTarget ? vk::ImageState::Acquired : t.displayRest,
+    // Only a target's given columns are drawn and copied: the other half of a split view is
+    // another renderer's.
+    const ::vk::Rect2D area =
+        target && target->x1 > 0
+            ? ::vk::Rect2D{.offset = {target->x0, 0},
+                           .extent = {std::uint32_t(target->x1 - target->x0), extent.height}}
+            : ::vk::Rect2D{.offset = {0, 0}, .extent = extent};
+    vk::imageBarrier(cmd, sceneImage, intoTarget ? target->before : t.displayRest,
                      vk::ImageState::ColorAttachment);
     if (t.linear)
         vk::imageBarrier(cmd, *t.linear->image, vk::ImageState::TransferSrc,
@@ -258,12 +265,12 @@ void Renderer::recordFrame(const ::vk::raii::CommandBuffer& cmd, const ColorTarg
         .storeOp = ::vk::AttachmentStoreOp::eDontCare,
         .clearValue = ::vk::ClearValue{
             .depthStencil = {.depth = 0.0f, .stencil = 0}}}; // reversed depth: 0 is farthest
-    cmd.beginRendering({.renderArea = {.offset = {0, 0}, .extent = extent},
+    cmd.beginRendering({.renderArea = area,
                         .layerCount = 1,
                         .colorAttachmentCount = std::uint32_t(colors.size()),
                         .pColorAttachments = colors.data(),
                         .pDepthAttachment = t.depth ? &depthAttachment : nullptr});
-    t.forward.record(cmd, extent, slot);
+    t.forward.record(cmd, extent, slot, &area);
     cmd.endRendering();
     stamp(::vk::PipelineStageFlagBits2::eColorAttachmentOutput, kStampScene);
 
@@ -289,10 +296,15 @@ void Renderer::recordFrame(const ::vk::raii::CommandBuffer& cmd, const ColorTarg
         stamp(::vk::PipelineStageFlagBits2::eComputeShader, kStampGamma);
         if (target) {
             vk::memoryBarrier(cmd, vk::MemoryState::ComputeWrite, vk::MemoryState::TransferRead);
-            vk::imageBarrier(cmd, target->image, vk::ImageState::Acquired,
-                             vk::ImageState::TransferDst);
+            vk::imageBarrier(cmd, target->image, target->before, vk::ImageState::TransferDst);
+            const ::vk::BufferImageCopy columns{
+                .bufferOffset = ::vk::DeviceSize(area.offset.x) * 4,
+                .bufferRowLength = extent.width,
+                .imageSubresource = color,
+                .imageOffset = {area.offset.x, 0, 0},
+                .imageExtent = {area.extent.width, extent.height, 1}};
             cmd.copyBufferToImage(*t.displayReadback->buffer, target->image,
-                                  ::vk::ImageLayout::eTransferDstOptimal, region);
+                                  ::vk::ImageLayout::eTransferDstOptimal, columns);
             vk::imageBarrier(cmd, target->image, vk::ImageState::TransferDst, after);
         } else {
             vk::memoryBarrier(cmd, vk::MemoryState::ComputeWrite, vk::MemoryState::HostRead);

@@ -37,6 +37,12 @@ struct RenderSettings {
 struct ColorTarget {
     ::vk::Image image;
     ::vk::ImageView view;
+    // Where the image is when the frame begins: Acquired (contents discarded), or
+    // ColorAttachment to keep what an earlier record() into it drew (a split view's other half).
+    vk::ImageState before = vk::ImageState::Acquired;
+    // The columns [x0, x1) the frame draws (render area, scissor, copy); the others are left as
+    // they are. x1 = 0: the whole width.
+    int x0 = 0, x1 = 0;
 };
 
 // Milliseconds per frame; a pass the frame does not have stays empty.
