@@ -256,6 +256,101 @@ TEST_F(WindowTest, ScreenshotExrIsTheLinearRadiance) {
     EXPECT_LE(worst, 1e-6);
 }
 
+// --split: each half of the split window's screenshot is, code for code, the same columns of a
+// full-window screenshot of that side's settings; only the columns within 4 of the middle (the
+// divider's, at most 8 wide) may differ from both.
+struct SplitPair {
+    const char* name;
+    const char* scene;
+    const char* left; // --split's side
+    const char* right;
+    const char* leftOptions; // the same settings as window options
+    const char* rightOptions;
+};
+
+class WindowSplitTest : public WindowTest, public ::testing::WithParamInterface<SplitPair> {
+  protected:
+    // Columns [x0, x1) of a and b: the pixels that differ in any code.
+    static long differing(const halfway::image::Image8& a, const halfway::image::Image8& b, int x0,
+                          int x1) {
+        return difference(a, b, 0, x0, 0, x1, a.height).pixelsOver;
+    }
+};
+
+TEST_P(WindowSplitTest, EachHalfEqualsAFullWindowOfItsSide) {
+    const SplitPair& p = GetParam();
+    const std::string common = scene(p.scene) + kSize + " --frames 3 --screenshot ";
+    Outcome split = window(common + file("split.png") + " --split " + p.left + " " + p.right);
+    ASSERT_EQ(split.code, 0) << split.err;
+    Outcome left = window(common + file("left.png") + " " + p.leftOptions);
+    ASSERT_EQ(left.code, 0) << left.err;
+    Outcome right = window(common + file("right.png") + " " + p.rightOptions);
+    ASSERT_EQ(right.code, 0) << right.err;
+    auto s = halfway::image::readPng(file("split.png"));
+    auto l = halfway::image::readPng(file("left.png"));
+    auto r = halfway::image::readPng(file("right.png"));
+    ASSERT_EQ(s.width, 480);
+    ASSERT_EQ(l.width, s.width);
+    ASSERT_EQ(r.width, s.width);
+    const int middle = s.width / 2;
+    EXPECT_GT(differing(l, r, 0, s.width), 0) << "the two sides show the same image";
+    EXPECT_EQ(differing(s, l, 0, middle - 4), 0) << "left half is not " << p.left << "'s";
+    EXPECT_EQ(differing(s, r, middle + 4, s.width), 0) << "right half is not " << p.right << "'s";
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Pairs, WindowSplitTest,
+    ::testing::Values(SplitPair{"PhongBlinnExponent1", "advanced_lighting.json",
+                                "specular=phong,shininess=1", "specular=blinn-phong,shininess=1",
+                                "--specular phong --shininess 1",
+                                "--specular blinn-phong --shininess 1"},
+                      SplitPair{"GammaOffSrgb", "advanced_lighting.json", "gamma=off", "gamma=srgb",
+                                "--gamma off", "--gamma srgb"},
+                      SplitPair{"SrgbCompute", "gamma_correction.json", "gamma=srgb",
+                                "gamma=compute", "--gamma srgb", "--gamma compute"}),
+    [](const ::testing::TestParamInfo<SplitPair>& info) { return std::string(info.param.name); });
+
+// V splits the window with both halves as they were, Tab hands the keys to the right half, and
+// G there changes only its gamma (not its texture decode, as a G press never does).
+TEST_F(WindowTest, VSplitsAndTabChoosesTheRightHalf) {
+    const std::string common = scene("advanced_lighting.json") + kSize + " --frames 5";
+    Outcome keyed =
+        window(common + " --gamma off --keys v:1,tab:2,g:3 --screenshot " + file("keyed.png"));
+    ASSERT_EQ(keyed.code, 0) << keyed.err;
+    Outcome split =
+        window(common + " --split gamma=off gamma=srgb,texture-decode=none --screenshot " +
+               file("split.png"));
+    ASSERT_EQ(split.code, 0) << split.err;
+    auto a = halfway::image::readPng(file("keyed.png"));
+    auto b = halfway::image::readPng(file("split.png"));
+    ASSERT_EQ(a.width, b.width);
+    EXPECT_EQ(difference(a, b, 0).pixelsOver, 0);
+}
+
+// D: the right half shows `render --split ... --diff`'s heat map, its scale bar over the half's
+// bottom rows (28, as under the headless map).
+TEST_F(WindowTest, DShowsTheDifferenceMapInTheRightHalf) {
+    const std::string sides =
+        " --split specular=phong,shininess=1 specular=blinn-phong,shininess=1";
+    const std::string common = scene("advanced_lighting.json") + kSize + sides;
+    Outcome w = window(common + " --keys d:1 --frames 4 --screenshot " + file("window.png"));
+    ASSERT_EQ(w.code, 0) << w.err;
+    Outcome r = halfway("render " + common + " --diff " + file("diff.png"));
+    ASSERT_EQ(r.code, 0) << r.err;
+    auto shot = halfway::image::readPng(file("window.png"));
+    auto map = halfway::image::readPng(file("diff.png"));
+    ASSERT_EQ(map.width, shot.width);
+    const int rows = shot.height - 28;
+    map.height = shot.height; // rows of the map itself only, below
+    map.rgba.resize(std::size_t(shot.width) * shot.height * 4);
+    Difference d = difference(shot, map, 0, shot.width / 2 + 4, 0, shot.width, rows);
+    EXPECT_EQ(d.pixelsOver, 0) << "max difference " << d.max;
+    // And the map is not all black: Phong and Blinn-Phong differ at exponent 1.
+    halfway::image::Image8 black{shot.width, shot.height,
+                                 std::vector<std::uint8_t>(shot.rgba.size(), 0)};
+    EXPECT_GT(difference(shot, black, 0, shot.width / 2 + 4, 0, shot.width, rows).pixelsOver, 1000);
+}
+
 TEST_F(WindowTest, NoDisplayExitsThree) {
     Outcome w = halfway("window --frames 1", "env -u DISPLAY -u WAYLAND_DISPLAY");
     EXPECT_EQ(w.code, 3) << w.err;

@@ -47,7 +47,8 @@ target_link_libraries(halfway_comparison PUBLIC halfway_render halfway_reference
 target_link_libraries(halfway PRIVATE halfway_comparison)
 # GLFW only here: the window is an app concern, render/ and vk/ never see it.
 find_package(glfw3 CONFIG REQUIRED)
-target_sources(halfway PRIVATE window_command.cpp window/surface.cpp window/controls.cpp)
+target_sources(halfway PRIVATE window_command.cpp window/surface.cpp window/controls.cpp
+  window/split_view.cpp)
 target_link_libraries(halfway PRIVATE glfw)
 
 # Installed: bin/halfway (SPIR-V built in) and share/halfway/ with the seed scenes and the plot

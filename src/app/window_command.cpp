@@ -13,6 +13,7 @@
 #include "app/frame_stats.h"
 #include "app/output_paths.h"
 #include "app/window/controls.h"
+#include "app/window/split_view.h"
 #include "app/window/surface.h"
 #include "base/error.h"
 #include "image/image.h"
@@ -31,6 +32,7 @@ struct WindowArgs {
     RenderOptions options;
     int frames = 0; // 0: until closed
     std::string keys, resizeAt, screenshot;
+    std::vector<std::string> split; // --split LEFT RIGHT
     bool screenshotExr = false, noVsync = false;
     double orbit = 0; // degrees per frame about the target (--orbit)
 };
@@ -97,7 +99,14 @@ int runWindow(const WindowArgs& args) {
         shotOutputs.push_back({"--screenshot's PNG", files.png});
         if (!files.exr.empty()) shotOutputs.push_back({"--screenshot's EXR", files.exr});
     }
-    Prepared prepared = prepare(args.scene, args.options);
+    if (!args.split.empty() && shotOutputs.size() > 1)
+        throwInput("--screenshot: the EXR holds one setting's radiance; with --split give "
+                   "FILE.png alone");
+    // With --split, the window's controls are the left side's; the right side's go to the
+    // split view.
+    std::optional<SplitSides> sides;
+    if (!args.split.empty()) sides = prepareSplit(args.scene, args.options, args.split);
+    Prepared prepared = sides ? sides->prepared[0] : prepare(args.scene, args.options);
     checkOutputs(sceneInputs(prepared.scene), shotOutputs);
 
     GlfwSession glfw;
@@ -133,6 +142,8 @@ int runWindow(const WindowArgs& args) {
     Swapchain swapchain;
     std::optional<vk::Buffer> shotBuffer;
     std::optional<render::Renderer> renderer;
+    std::optional<SplitView> split; // V or --split: two renderers instead of `renderer`
+    if (sides) split.emplace(context, Controls(std::move(sides->prepared[1])), kFramesInFlight);
     bool rendererLinear = false, swapchainStale = true;
     // Declared after what the frames in flight use, so destroyed before it: however the loop
     // ends (a throw from acquire, present or a PNG write included), the device is idle first.
@@ -165,8 +176,19 @@ int runWindow(const WindowArgs& args) {
         const bool rightHeld =
             glfwGetMouseButton(window.get(), GLFW_MOUSE_BUTTON_RIGHT) == GLFW_PRESS;
         for (int key : keys) {
-            if (rightHeld && key == GLFW_KEY_A) continue; // strafing, not attenuation
-            Reaction k = controls.key(key);
+            if (rightHeld && (key == GLFW_KEY_A || key == GLFW_KEY_D))
+                continue;            // strafing, not attenuation or the difference view
+            if (key == GLFW_KEY_V) { // split view on or off; the left half keeps these settings
+                context.device.waitIdle();
+                renderer.reset();
+                if (split)
+                    split.reset();
+                else
+                    split.emplace(context, controls, kFramesInFlight);
+                swapchainStale = true; // a split view's swapchain is UNORM
+                continue;
+            }
+            Reaction k = split ? split->key(key, controls) : controls.key(key);
             r.rebuild |= k.rebuild;
             r.swapchain |= k.swapchain;
             pendingShot |= k.screenshot;
@@ -188,6 +210,14 @@ int runWindow(const WindowArgs& args) {
         looking = rightHeld;
         lastX = x;
         lastY = y;
+        if (split) {
+            int windowWidth = 0, windowHeight = 0, fbWidth = 0, fbHeight = 0;
+            glfwGetWindowSize(window.get(), &windowWidth, &windowHeight);
+            glfwGetFramebufferSize(window.get(), &fbWidth, &fbHeight);
+            const double scale = double(fbWidth) / std::max(windowWidth, 1);
+            split->pointer(x * scale, y * scale, {std::uint32_t(fbWidth), std::uint32_t(fbHeight)},
+                           glfwGetMouseButton(window.get(), GLFW_MOUSE_BUTTON_LEFT) == GLFW_PRESS);
+        }
         // The camera is per-frame data: looking, moving, zooming and orbiting rebuild nothing.
         controls.zoom(input.scroll);
         input.scroll = 0;
@@ -205,22 +235,25 @@ int runWindow(const WindowArgs& args) {
         const ShotFiles files = shotFiles(
             pendingShot ? std::filesystem::path("halfway-window-" + std::to_string(shots) + ".png")
                         : std::filesystem::path(args.screenshot),
-            args.screenshotExr || pendingShot);
-        const bool wantLinear = shot && !files.exr.empty();
+            (args.screenshotExr || pendingShot) && !split);
+        const bool wantLinear = shot && !files.exr.empty() && !split; // one setting's radiance
 
         // Anything rebuilt waits for the frames in flight, which still use the old objects.
         if (swapchainStale || r.swapchain || extent != swapchain.extent) {
             context.device.waitIdle();
             renderer.reset();
             Swapchain old = std::move(swapchain);
-            swapchain = createSwapchain(context, surface,
-                                        {.extent = extent,
-                                         .srgb = controls.output().gamma == scene::GammaMode::Srgb,
-                                         .vsync = !args.noVsync},
-                                        &old);
+            swapchain = createSwapchain(
+                context, surface,
+                {.extent = extent,
+                 .srgb = !split && controls.output().gamma == scene::GammaMode::Srgb,
+                 .vsync = !args.noVsync},
+                &old);
             swapchainStale = false;
         }
-        if (!renderer || r.rebuild || wantLinear != rendererLinear) {
+        if (split) {
+            split->prepare(controls, swapchain.format, swapchain.extent);
+        } else if (!renderer || r.rebuild || wantLinear != rendererLinear) {
             context.device.waitIdle();
             renderer.reset();
             renderer.emplace(context, controls.scene(),
@@ -259,13 +292,18 @@ int runWindow(const WindowArgs& args) {
         context.device.resetFences(*f.done);
 
         const int slot = frame % kFramesInFlight; // this frame's inputs: its fence has passed
-        renderer->setCamera(controls.scene().camera, slot);
         const auto& cmd = f.cmd;
         cmd.reset();
         cmd.begin({.flags = ::vk::CommandBufferUsageFlagBits::eOneTimeSubmit});
         const ::vk::Image image = swapchain.images[index];
-        renderer->record(cmd, {image, *swapchain.views[index]},
-                         shot ? vk::ImageState::TransferSrc : vk::ImageState::Present, slot);
+        const vk::ImageState after = shot ? vk::ImageState::TransferSrc : vk::ImageState::Present;
+        if (split) {
+            split->record(cmd, {image, *swapchain.views[index]}, after, slot,
+                          controls.scene().camera);
+        } else {
+            renderer->setCamera(controls.scene().camera, slot);
+            renderer->record(cmd, {image, *swapchain.views[index]}, after, slot);
+        }
         if (shot) { // a copy, not a blit: the codes exactly as presented
             cmd.copyImageToBuffer(
                 image, ::vk::ImageLayout::eTransferSrcOptimal, *shotBuffer->buffer,
@@ -315,9 +353,9 @@ int runWindow(const WindowArgs& args) {
                 for (int c = 0; c < 4; ++c)
                     codes.rgba[p * 4 + c] = bytes[p * 4 + (bgra && c < 3 ? 2 - c : c)];
             image::writePng(files.png, codes);
-            if (!files.exr.empty()) image::writeExr(files.exr, renderer->linear());
+            if (wantLinear) image::writeExr(files.exr, renderer->linear());
             std::fprintf(stderr, "halfway: saved %s%s%s\n", files.png.string().c_str(),
-                         files.exr.empty() ? "" : " and ", files.exr.string().c_str());
+                         wantLinear ? " and " : "", wantLinear ? files.exr.string().c_str() : "");
             shots += pendingShot;
             pendingShot = false;
         }
@@ -326,9 +364,10 @@ int runWindow(const WindowArgs& args) {
         if (frame >= 2) timedFrames.push_back(dt * 1e3);
         frameMs.push_back(dt * 1e3);
         if (frameMs.size() > 60) frameMs.pop_front();
+        const double median = frameStats({frameMs.begin(), frameMs.end()}).median;
         glfwSetWindowTitle(
             window.get(),
-            controls.title(frameStats({frameMs.begin(), frameMs.end()}).median).c_str());
+            (split ? split->title(controls, median) : controls.title(median)).c_str());
         ++frame;
     }
     context.device.waitIdle();
@@ -357,7 +396,13 @@ void addWindowCommand(CLI::App& app, Action& action) {
     command->add_option("--frames", args->frames, "Quit after N frames [0: when closed]");
     command->add_option("--keys", args->keys,
                         "Press keys at given frames, e.g. \"b:10,g:20\" (a-z, 0-9, [, ], space, "
-                        "f12, esc)");
+                        "tab, f12, esc)");
+    command
+        ->add_option("--split", args->split,
+                     "Start in the split view: LEFT RIGHT, each NAME=VALUE,... of the render "
+                     "options without their dashes (e.g. --split specular=phong "
+                     "specular=blinn-phong,shininess=4)")
+        ->expected(2);
     command->add_option("--resize-at", args->resizeAt,
                         "Resize the window at a frame, FRAME:WxH (e.g. 10:640x480)");
     command->add_option("--screenshot", args->screenshot,

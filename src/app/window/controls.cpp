@@ -165,6 +165,12 @@ scene::Scene Controls::scene() const {
 }
 
 std::string Controls::title(double frameMs) const {
+    char ms[32];
+    std::snprintf(ms, sizeof ms, " | %.2f ms", frameMs);
+    return "halfway - " + describe() + ms;
+}
+
+std::string Controls::describe() const {
     std::ostringstream t;
     const auto& objects = current_.scene.objects;
     if (!objects.empty()) {
@@ -177,9 +183,7 @@ std::string Controls::title(double frameMs) const {
     for (std::size_t i = 0; i < lightOn_.size(); ++i)
         t << (lightOn_[i] ? char('1' + std::min<std::size_t>(i, 8)) : '-');
     t << " | fov " << current_.scene.camera.fovY;
-    char ms[32];
-    std::snprintf(ms, sizeof ms, " | %.2f ms", frameMs);
-    return "halfway - " + t.str() + ms;
+    return t.str();
 }
 
 std::string controlsHelp() {
@@ -193,6 +197,10 @@ std::string controlsHelp() {
            "  1-9        toggle light 1-9\n"
            "  right drag look around, and W A S D move meanwhile (so A alone stays attenuation)\n"
            "  scroll     zoom (field of view, 1-120 degrees)\n"
+           "  V          split view: two settings side by side (the keys act on the half under\n"
+           "             the cursor, or the one chosen with Tab; drag the divider with the left\n"
+           "             mouse button)\n"
+           "  Tab        split view: the keys act on the other half\n"
            "  R          reset everything\n"
            "  P, F12     save the frame: PNG (display codes) and EXR (linear radiance)\n"
            "  H          print these controls\n"
@@ -228,12 +236,15 @@ std::vector<ScriptedKey> parseKeyScript(const std::string& script) {
             key = GLFW_KEY_RIGHT_BRACKET;
         else if (name == "space")
             key = GLFW_KEY_SPACE;
+        else if (name == "tab")
+            key = GLFW_KEY_TAB;
         else if (name == "f12")
             key = GLFW_KEY_F12;
         else if (name == "esc" || name == "escape")
             key = GLFW_KEY_ESCAPE;
         if (key == GLFW_KEY_UNKNOWN)
-            throwInput("--keys: unknown key \"" + name + "\" (a-z, 0-9, [, ], space, f12, esc)");
+            throwInput("--keys: unknown key \"" + name +
+                       "\" (a-z, 0-9, [, ], space, tab, f12, esc)");
         keys.push_back({frame, key});
     }
     return keys;

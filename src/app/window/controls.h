@@ -34,6 +34,8 @@ class Controls {
     const scene::ResolvedOutput& output() const { return current_.output; }
     bool uber() const { return current_.uber; }
     std::string title(double frameMs) const;
+    // The settings as the title names them, e.g. "Phong 8 | gamma off | decode none | ...".
+    std::string describe() const;
     // The speed of WASD, in scene units per second: the camera's distance to its target.
     double moveSpeed() const { return speed_; }
 
