@@ -66,7 +66,7 @@ class SplitView {
     int differenceMax_ = 0;
     ::vk::Format format_ = ::vk::Format::eUndefined;
     ::vk::Extent2D extent_{};
-    // Destroyed bottom-up: the halves' renderers before nothing else of this view.
+    // Nothing here is in use once destroyed: the window waits for the device first.
     Half halves_[2];
     std::vector<vk::Buffer> maps_; // per frame slot: the heat map the right half shows (D)
 };
