@@ -53,6 +53,12 @@ using glm::sqrt;
 #define HW_BINDING_OBJECTS 1 // readonly buffer GpuObject[]
 #define HW_SET_TEXTURE 1
 #define HW_BINDING_TEXTURE 0 // sampler2D of a textured object
+#define HW_SET_OBJECT 2
+#define HW_BINDING_OBJECT 0 // uniform GpuObject at the draw's dynamic offset (lights past
+                             // HW_VARYING_LIGHTS)
+// The largest minUniformBufferOffsetAlignment Vulkan allows: GpuObject is a multiple of it, so
+// that every object of the object buffer can be bound as one uniform block.
+#define HW_MAX_UNIFORM_OFFSET_ALIGNMENT 256
 
 #define HW_MAX_LIGHTS 64
 #define HW_MAX_OBJECTS 256
@@ -60,8 +66,9 @@ using glm::sqrt;
 // Lights 0 .. HW_VARYING_LIGHTS−1 reach the fragment shader as flat varyings, six floats each
 // (x, y, height in the quad's frame; colour), packed into HW_VARYING_LIGHT_VECS vec4s: together
 // with the four other varyings and gl_Position that fills the 128 components a device must
-// offer. Further lights
-// are read from the object buffer (slower: see docs/performance.md).
+// offer. Further lights are read from the draw's object as a uniform block at constant offsets
+// (HW_SET_OBJECT): a load and a broadcast each, where a storage-buffer read in a fragment shader
+// is a loop over the lanes (docs/performance.md).
 #define HW_VARYING_LIGHTS 17
 #define HW_VARYING_LIGHT_VECS 26
 
@@ -127,9 +134,9 @@ HW_FN real powHalf(real x, real e, int integerExponent) {
     return pow(x, e * real(0.5));
 }
 
-// One light's distance terms as §3 forms them from toLight = light − P and the light's height
-// over the plane: d², 1/d and N·L = h/d (≤ 1 where rounding makes d < h). One square root and
-// one division serve all three. d² is kept from 0 (and from the fragment shader's flushed
+// One light's distance terms as docs/shading.md forms them from toLight = light − P and the light's
+// height over the plane: d², 1/d and N·L = h/d (≤ 1 where rounding makes d < h). One square root
+// and one division serve all three. d² is kept from 0 (and from the fragment shader's flushed
 // denormals) so that a light at P gives finite numbers; it lights nothing (h = 0 there).
 struct LightGeometry {
     real d2;
@@ -150,24 +157,28 @@ HW_FN real phongCosine(vec3 N, vec3 V, vec3 toLight, LightGeometry g) {
     return real(2) * g.nl * dot(N, V) - g.invD * dot(toLight, V);
 }
 
-// The specular factor of one light. V is a unit vector.
+// The specular factor of one light. V is a unit vector. Both models end in one pow of a base
+// and an exponent chosen by the model, so that a runtime model (the uber baseline, where both
+// sides of an `if` run) pays for one pow, and a specialized one folds to its own formula.
 HW_FN real specularFactor(int model, vec3 N, vec3 V, vec3 toLight, LightGeometry g,
                           real shininess, int integerExponent) {
-    if (model == kSpecularPhong)
-        return powSafe(max(phongCosine(N, V, toLight, g), real(0)), shininess, integerExponent);
-    // N·H = N·(L + V) / |L + V|, raised to the exponent as (N·H)² = (N·(L + V))² / |L + V|².
-    // L = −V has no halfway vector; it only happens for lights behind the surface, which never
-    // reach here, but a zero vector must not become NaN.
+    bool phong = model == kSpecularPhong;
+    // Blinn-Phong: N·H = N·(L + V) / |L + V|, raised to the exponent as (N·H)² = (N·(L + V))² /
+    // |L + V|². L = −V has no halfway vector; it only happens for lights behind the surface,
+    // which never reach here, but a zero vector must not become NaN.
     vec3 h = toLight * g.invD + V;
     real len2 = dot(h, h);
     real c = dot(N, h);
-    if (len2 <= real(1e-12) || c <= real(0)) return real(0);
-    return powHalf(c * c / len2, shininess, integerExponent);
+    if (!phong && (len2 <= real(1e-12) || c <= real(0))) return real(0);
+    real base = phong ? max(phongCosine(N, V, toLight, g), real(0)) : c * c / len2;
+    if (integerExponent > 0)
+        return phong ? powInteger(base, integerExponent) : powHalf(base, shininess, integerExponent);
+    return powSafe(base, phong ? shininess : shininess * real(0.5), 0);
 }
 
-// One light's radiance at a surface point (contract §3). toLight = light − P and
-// height = n·(light − quad centre), the light's height over the quad's plane, so that N·L is
-// exact on the plane and a light in or under the plane lights nothing. The shaders light in
+// One light's radiance at a surface point (docs/shading.md, "What every pixel equals"). toLight =
+// light − P and height = n·(light − quad centre), the light's height over the quad's plane, so that
+// N·L is exact on the plane and a light in or under the plane lights nothing. The shaders light in
 // each quad's own frame, where N = (0, 0, 1) and the dot products with N fold to one component.
 // minDistance2 is min_light_distance², invMinDistance its reciprocal, both from the caller.
 HW_FN vec3 lightRadiance(int model, int attenuationMode, vec3 N, vec3 V, vec3 toLight, real height,
@@ -216,14 +227,20 @@ HW_FN real srgbEncodePoly(real x) {
     return clamp(p, real(0), real(1));
 }
 
-// The display value in [0, 1] of a linear channel under a transfer curve (contract §4);
-// the code is round(255 · this).
+// The display value in [0, 1] of a linear channel under a transfer curve (docs/shading.md, "Output
+// encoding"); the code is round(255 · this). sRGB and the power curve share one form, k·s below a
+// threshold and a·s^e − b above it, so that a runtime transfer (the uber baseline) costs one pow.
 HW_FN real encodeTransfer(int transfer, real x, real gammaValue) {
     real s = saturateDisplay(x);
-    if (transfer == kTransferPower) return s > real(0) ? pow(s, real(1) / gammaValue) : real(0);
     if (transfer == kTransferSrgbSqrt) return srgbEncodeSqrt(s);
     if (transfer == kTransferSrgbPoly) return srgbEncodePoly(s);
-    return srgbEncode(s);
+    bool power = transfer == kTransferPower;
+    real threshold = power ? real(0) : real(0.0031308);
+    real slope = power ? real(0) : real(12.92);
+    real scale = power ? real(1) : real(1.055);
+    real exponent = power ? real(1) / gammaValue : real(1) / real(2.4);
+    real offset = power ? real(0) : real(0.055);
+    return s <= threshold ? slope * s : scale * pow(s, exponent) - offset;
 }
 
 #ifdef __cplusplus

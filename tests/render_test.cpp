@@ -2,6 +2,7 @@
 // the contract's tolerances, with the validation layer silent.
 #include <cmath>
 
+#include "base/error.h"
 #include "device_fixture.h"
 
 namespace halfway::test {
@@ -176,6 +177,35 @@ TEST_F(RenderTest, TranslatedFarFromTheOriginRendersTheSameImage) {
     check(scene::translated(sceneFrom(json), glm::dvec3(1e5, -1e5, 1e5)), "translated_1e5");
 }
 
+// The scene resources compile a variant at its first use only: passes built for settings seen
+// before (the specular model switched back, an untextured object under another decode) reuse
+// the cached pipeline, and a second set of frame inputs draws with it.
+TEST_F(RenderTest, SceneResourcesCompileEachVariantOnce) {
+    scene::Scene s = sceneFrom(baseScene());
+    render::SceneResources resources(context(), s, {0});
+    const render::ForwardTargets targets{.display = ::vk::Format::eR8G8B8A8Unorm};
+    auto pass = [&](const scene::Scene& settings, scene::TextureDecode decode) {
+        return render::ForwardPass(resources, settings, targets, {}, decode);
+    };
+    pass(s, scene::TextureDecode::Hardware);
+    EXPECT_EQ(resources.pipelinesCompiled(), 1);
+    pass(s, scene::TextureDecode::None); // no texture: the same variant
+    EXPECT_EQ(resources.pipelinesCompiled(), 1);
+    scene::Scene phong = s;
+    phong.objects[0].material.specular.model = scene::SpecularModel::Phong;
+    pass(phong, scene::TextureDecode::Hardware);
+    EXPECT_EQ(resources.pipelinesCompiled(), 2);
+    const render::ForwardPass back = pass(s, scene::TextureDecode::Hardware);
+    EXPECT_EQ(resources.pipelinesCompiled(), 2);
+    EXPECT_EQ(resources.texturesUploaded(), 0);
+
+    render::FrameInputs inputs(context(), resources.layouts(false), s.objects.size(), false, 2);
+    back.update(inputs, 1, s, render::buildGpuScene(s, 64, 36));
+    ASSERT_EQ(inputs.slot(1).draws.size(), 1u);
+    EXPECT_TRUE(inputs.slot(0).draws.empty());
+    EXPECT_EQ(resources.pipelinesCompiled(), 2);
+}
+
 TEST_F(RenderTest, VerboseDescribesOnlyWhatTheSceneNeeds) {
     scene::Scene s = sceneFrom(baseScene());
     render::Renderer renderer(context(), s,
@@ -193,6 +223,36 @@ TEST_F(RenderTest, VerboseDescribesOnlyWhatTheSceneNeeds) {
     EXPECT_NE(all.find("samplers: 0"), std::string::npos) << all;
     EXPECT_EQ(all.find("linear radiance"), std::string::npos) << "no float target without --exr\n"
                                                               << all;
+}
+
+// Every format feature an image or texture uses is checked before use, with a message naming
+// the device, the format, the use and the missing feature. lavapipe has them all, so the check
+// is fed a device without linear filtering or blits for RGBA32F (as many mobile GPUs are).
+TEST_F(RenderTest, MissingFormatFeatureIsNamed) {
+    using Feature = ::vk::FormatFeatureFlagBits;
+    const ::vk::FormatFeatureFlags sampledOnly = Feature::eSampledImage | Feature::eTransferDst;
+    try {
+        vk::requireFormatFeatures("Some GPU", ::vk::Format::eR32G32B32A32Sfloat, sampledOnly,
+                                  Feature::eSampledImage | Feature::eSampledImageFilterLinear |
+                                      Feature::eBlitSrc,
+                                  "texture sky.exr (filter linear, mipmaps)");
+        ADD_FAILURE() << "no error";
+    } catch (const Error& e) {
+        EXPECT_EQ(e.code(), ExitCode::NoDevice);
+        const std::string message = e.what();
+        for (const char* word :
+             {"Some GPU", "R32G32B32A32Sfloat", "sky.exr", "SampledImageFilterLinear", "BlitSrc"})
+            EXPECT_NE(message.find(word), std::string::npos) << word << ": " << message;
+        EXPECT_EQ(message.find("| SampledImage |"), std::string::npos) << message;
+    }
+    EXPECT_NO_THROW(vk::requireFormatFeatures("Some GPU", ::vk::Format::eR32G32B32A32Sfloat,
+                                              sampledOnly, Feature::eSampledImage, "an image"));
+    // The device's own features: what halfway's RGBA32F textures use is there on lavapipe.
+    EXPECT_NO_THROW(vk::requireFormatFeatures(context(), ::vk::Format::eR32G32B32A32Sfloat,
+                                              Feature::eSampledImage |
+                                                  Feature::eSampledImageFilterLinear |
+                                                  Feature::eBlitSrc | Feature::eBlitDst,
+                                              "texture"));
 }
 
 } // namespace

@@ -4,6 +4,8 @@
 
 #include <string>
 
+#include "render/compute_pass.h"
+#include "shader/spirv.h"
 #include "vk/resources.h"
 
 namespace halfway::render {
@@ -19,19 +21,16 @@ struct GammaVariant {
 class GammaPass {
   public:
     GammaPass(const vk::Context& context, const vk::Image& linear, const vk::Buffer& codes,
-              const GammaVariant& variant, float gammaValue);
+              const GammaVariant& variant, float gammaValue,
+              const shader::Words* module = nullptr); // null: vk::loadModule("gamma.comp")
     // Dispatches over the image; the caller puts `linear` in ComputeSampled first.
     void record(const ::vk::raii::CommandBuffer& cmd) const;
     std::string describe() const;
 
   private:
     // Members in creation order; destruction runs bottom-up.
-    ::vk::raii::Sampler sampler_{nullptr};
-    ::vk::raii::DescriptorSetLayout setLayout_{nullptr};
-    ::vk::raii::PipelineLayout layout_{nullptr};
-    ::vk::raii::DescriptorPool pool_{nullptr};
-    std::vector<::vk::raii::DescriptorSet> set_;
-    ::vk::raii::Pipeline pipeline_{nullptr};
+    ::vk::raii::Sampler sampler_;
+    ComputePass pass_;
     GammaVariant variant_;
     ::vk::Extent2D extent_;
     float gammaValue_;

@@ -25,8 +25,13 @@ constexpr double kGrab = 6; // pixels either side of the divider's middle that p
 
 } // namespace
 
-SplitView::SplitView(const vk::Context& context, Controls right, int framesInFlight)
-    : context_(context), right_(std::move(right)), framesInFlight_(framesInFlight) {}
+SplitView::SplitView(const vk::Context& context, std::shared_ptr<render::SceneResources> resources,
+                     const Controls& left, Controls right, int framesInFlight)
+    : context_(context), right_(std::move(right)), framesInFlight_(framesInFlight) {
+    // Only the frame inputs are each half's own: the textures and pipelines are the resources'.
+    halves_[0].renderer.emplace(context, resources, left.uber(), framesInFlight);
+    halves_[1].renderer.emplace(context, std::move(resources), right_.uber(), framesInFlight);
+}
 
 Reaction SplitView::key(int key, Controls& left) {
     if (key == GLFW_KEY_TAB) {
@@ -72,7 +77,6 @@ Columns SplitView::divider(int width) const {
 
 void SplitView::build(Half& half, const Controls& controls, ::vk::Format format,
                       ::vk::Extent2D extent) {
-    half.renderer.reset();
     half.image.reset();
     half.codes.reset();
     const bool srgb = controls.output().gamma == scene::GammaMode::Srgb;
@@ -93,20 +97,16 @@ void SplitView::build(Half& half, const Controls& controls, ::vk::Format format,
         half.codes =
             vk::createBuffer(context_, ::vk::DeviceSize(extent.width) * extent.height * 4,
                              ::vk::BufferUsageFlagBits::eTransferDst, vk::MemoryUse::Readback);
-    half.renderer.emplace(context_, controls.scene(),
-                          render::RenderSettings{.width = int(extent.width),
-                                                 .height = int(extent.height),
-                                                 .output = controls.output(),
-                                                 .uber = controls.uber(),
-                                                 .targetFormat = target,
-                                                 .framesInFlight = framesInFlight_});
+    // New settings reuse the shared textures and pipelines; the targets follow the extent.
+    half.renderer->configure(
+        controls.scene(), {.extent = extent, .targetFormat = target, .output = controls.output()});
     half.stale = false;
 }
 
 void SplitView::prepare(const Controls& left, ::vk::Format format, ::vk::Extent2D extent) {
     const bool resized = format != format_ || extent != extent_;
     if (!resized && !halves_[0].stale && !halves_[1].stale) return;
-    context_.device.waitIdle(); // the frames in flight still use the old renderers
+    context_.device.waitIdle(); // the frames in flight still use the old images and targets
     for (int i = 0; i < 2; ++i)
         if (resized || halves_[i].stale) build(halves_[i], i == 0 ? left : right_, format, extent);
     maps_.clear();
@@ -119,15 +119,16 @@ void SplitView::prepare(const Controls& left, ::vk::Format format, ::vk::Extent2
 }
 
 void SplitView::record(const ::vk::raii::CommandBuffer& cmd, const render::ColorTarget& target,
-                       vk::ImageState after, int slot, const scene::Camera& camera) {
+                       vk::ImageState after, int slot, const Controls& left) {
     const int width = int(extent_.width);
     const Columns d = divider(width);
     const Columns columns[2] = {{0, d.begin}, {d.end, width}};
     const ::vk::ImageSubresourceLayers color{.aspectMask = ::vk::ImageAspectFlagBits::eColor,
                                              .layerCount = 1};
-    for (Half& half : halves_)
-        half.renderer->setCamera(camera, slot);
-    if (difference_) drawDifference(slot, columns[1]);
+    // The camera is shared: the right side is seen from the left side's.
+    scene::Scene scenes[2] = {left.scene(), right_.scene()};
+    scenes[1].camera = scenes[0].camera;
+    if (difference_) drawDifference(slot, columns[1], scenes);
     vk::ImageState state = vk::ImageState::Acquired;
     for (int i = 0; i < 2; ++i) {
         Half& half = halves_[i];
@@ -147,15 +148,16 @@ void SplitView::record(const ::vk::raii::CommandBuffer& cmd, const render::Color
                              vk::ImageState::ColorAttachment);
         } else if (!half.image) {
             half.renderer->record(
-                cmd, {target.image, target.view, state, columns[i].begin, columns[i].end},
-                vk::ImageState::ColorAttachment, slot);
+                cmd, scenes[i], slot,
+                {target.image, target.view, state, columns[i].begin, columns[i].end},
+                vk::ImageState::ColorAttachment);
         } else {
             const vk::Image& image = *half.image;
             if (!difference_) // else drawDifference() drew the whole frame into it already
-                half.renderer->record(cmd,
+                half.renderer->record(cmd, scenes[i], slot,
                                       {*image.image, *image.view, vk::ImageState::TransferSrc,
                                        columns[i].begin, columns[i].end},
-                                      vk::ImageState::TransferSrc, slot);
+                                      vk::ImageState::TransferSrc);
             vk::imageBarrier(cmd, target.image, state, vk::ImageState::TransferDst);
             const ::vk::Offset3D offset{columns[i].begin, 0, 0};
             cmd.copyImage(*image.image, ::vk::ImageLayout::eTransferSrcOptimal, target.image,
@@ -200,13 +202,15 @@ void SplitView::record(const ::vk::raii::CommandBuffer& cmd, const render::Color
     vk::imageBarrier(cmd, target.image, vk::ImageState::ColorAttachment, after);
 }
 
-void SplitView::drawDifference(int slot, Columns right) {
+void SplitView::drawDifference(int slot, Columns right, const scene::Scene (&scenes)[2]) {
     const ::vk::Extent2D e = extent_;
     vk::submitAndWait(context_, [&](const ::vk::raii::CommandBuffer& cmd) {
-        for (Half& half : halves_) {
+        for (int i = 0; i < 2; ++i) {
+            Half& half = halves_[i];
             const vk::Image& image = *half.image;
-            half.renderer->record(cmd, {*image.image, *image.view, vk::ImageState::TransferSrc},
-                                  vk::ImageState::TransferSrc, slot);
+            half.renderer->record(cmd, scenes[i], slot,
+                                  {*image.image, *image.view, vk::ImageState::TransferSrc},
+                                  vk::ImageState::TransferSrc);
             cmd.copyImageToBuffer(
                 *image.image, ::vk::ImageLayout::eTransferSrcOptimal, *half.codes->buffer,
                 ::vk::BufferImageCopy{
