@@ -1,7 +1,8 @@
 # app: the `halfway` command line, the only place that maps errors to exit codes.
 add_executable(halfway main.cpp render_command.cpp devices_command.cpp cli_options.cpp
   output_paths.cpp compare_command.cpp validate_command.cpp gallery_command.cpp gallery_sheet.cpp
-  bench_command.cpp bench/plan.cpp bench/results.cpp bench/report.cpp version.cpp data_dir.cpp)
+  bench_command.cpp bench/plan.cpp bench/results.cpp bench/report.cpp version.cpp data_dir.cpp
+  split.cpp)
 target_link_libraries(halfway PRIVATE halfway_render halfway_reference CLI11::CLI11 nlohmann_json::nlohmann_json)
 
 # `halfway --version`: the commit and glslang's version, found at configure time into
@@ -53,7 +54,8 @@ target_link_libraries(halfway_comparison PUBLIC halfway_render halfway_reference
 target_link_libraries(halfway PRIVATE halfway_comparison)
 # GLFW only here: the window is an app concern, render/ and vk/ never see it.
 find_package(glfw3 CONFIG REQUIRED)
-target_sources(halfway PRIVATE window_command.cpp window/surface.cpp window/controls.cpp)
+target_sources(halfway PRIVATE window_command.cpp window/surface.cpp window/controls.cpp
+  window/split_view.cpp)
 target_link_libraries(halfway PRIVATE glfw halfway_present)
 
 # Installed: bin/halfway (SPIR-V built in) and share/halfway/ with the seed scenes and the plot

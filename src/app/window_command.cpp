@@ -13,6 +13,7 @@
 #include "app/frame_stats.h"
 #include "app/output_paths.h"
 #include "app/window/controls.h"
+#include "app/window/split_view.h"
 #include "app/window/surface.h"
 #include "base/error.h"
 #include "image/image.h"
@@ -30,6 +31,7 @@ struct WindowArgs {
     RenderOptions options;
     int frames = 0; // 0: until closed
     std::string keys, resizeAt, screenshot;
+    std::vector<std::string> split; // --split LEFT RIGHT
     bool screenshotExr = false, noVsync = false;
     double orbit = 0; // degrees per frame about the target (--orbit)
 };
@@ -78,7 +80,14 @@ int runWindow(const WindowArgs& args) {
         shotOutputs.push_back({"--screenshot's PNG", files.png});
         if (!files.exr.empty()) shotOutputs.push_back({"--screenshot's EXR", files.exr});
     }
-    Prepared prepared = prepare(args.scene, args.options);
+    if (!args.split.empty() && shotOutputs.size() > 1)
+        throwInput("--screenshot: the EXR holds one setting's radiance; with --split give "
+                   "FILE.png alone");
+    // With --split, the window's controls are the left side's; the right side's go to the
+    // split view.
+    std::optional<SplitSides> sides;
+    if (!args.split.empty()) sides = prepareSplit(args.scene, args.options, args.split);
+    Prepared prepared = sides ? sides->prepared[0] : prepare(args.scene, args.options);
     checkOutputs(sceneInputs(prepared.scene), shotOutputs);
 
     GlfwSession glfw;
@@ -109,6 +118,12 @@ int runWindow(const WindowArgs& args) {
                                   });
     if (args.options.verbose) std::fprintf(stderr, "halfway: window: renderer built at frame 0\n");
     bool configured = false, rendererLinear = false;
+    // V or --split: two live renderers over `renderer`'s scene resources draw instead of it.
+    std::optional<SplitView> split;
+    if (sides)
+        split.emplace(context, renderer.sharedResources(), controls,
+                      Controls(std::move(sides->prepared[1])), kFramesInFlight);
+    bool splitToggled = false; // a split view's swapchain is UNORM: recreate it
     // Declared after what the frames in flight use, so destroyed before it: however the loop
     // ends (a throw from acquire, present or a PNG write included), the device is idle first.
     const present::IdleGuard idle{context.device};
@@ -140,8 +155,20 @@ int runWindow(const WindowArgs& args) {
         const bool rightHeld =
             glfwGetMouseButton(window.get(), GLFW_MOUSE_BUTTON_RIGHT) == GLFW_PRESS;
         for (int key : keys) {
-            if (rightHeld && key == GLFW_KEY_A) continue; // strafing, not attenuation
-            Reaction k = controls.key(key);
+            if (rightHeld && (key == GLFW_KEY_A || key == GLFW_KEY_D))
+                continue;            // strafing, not attenuation or the difference view
+            if (key == GLFW_KEY_V) { // split view on or off; the left half keeps these settings
+                context.device.waitIdle();
+                if (split)
+                    split.reset();
+                else
+                    split.emplace(context, renderer.sharedResources(), controls, controls,
+                                  kFramesInFlight);
+                splitToggled = true;
+                configured = false; // leaving the split view, the renderer takes the swapchain's
+                continue;
+            }
+            Reaction k = split ? split->key(key, controls) : controls.key(key);
             r.rebuild |= k.rebuild;
             r.swapchain |= k.swapchain;
             pendingShot |= k.screenshot;
@@ -163,6 +190,14 @@ int runWindow(const WindowArgs& args) {
         looking = rightHeld;
         lastX = x;
         lastY = y;
+        if (split) {
+            int windowWidth = 0, windowHeight = 0, fbWidth = 0, fbHeight = 0;
+            glfwGetWindowSize(window.get(), &windowWidth, &windowHeight);
+            glfwGetFramebufferSize(window.get(), &fbWidth, &fbHeight);
+            const double scale = double(fbWidth) / std::max(windowWidth, 1);
+            split->pointer(x * scale, y * scale, {std::uint32_t(fbWidth), std::uint32_t(fbHeight)},
+                           glfwGetMouseButton(window.get(), GLFW_MOUSE_BUTTON_LEFT) == GLFW_PRESS);
+        }
         // The camera is per-frame data: looking, moving, zooming and orbiting rebuild nothing.
         controls.zoom(input.scroll);
         input.scroll = 0;
@@ -180,14 +215,18 @@ int runWindow(const WindowArgs& args) {
         const ShotFiles files = shotFiles(
             pendingShot ? std::filesystem::path("halfway-window-" + std::to_string(shots) + ".png")
                         : std::filesystem::path(args.screenshot),
-            args.screenshotExr || pendingShot);
-        const bool wantLinear = shot && !files.exr.empty();
+            (args.screenshotExr || pendingShot) && !split);
+        const bool wantLinear = shot && !files.exr.empty() && !split; // one setting's radiance
 
         // Only what changed is rebuilt: the swapchain for a new size or encoding, the targets
         // with it; new settings look their pipelines up in the renderer's scene resources.
-        const bool swapchainNew = presenter.prepare(
-            extent, controls.output().gamma == scene::GammaMode::Srgb, r.swapchain);
-        if (!configured || swapchainNew || r.rebuild || wantLinear != rendererLinear) {
+        const bool swapchainNew =
+            presenter.prepare(extent, !split && controls.output().gamma == scene::GammaMode::Srgb,
+                              r.swapchain || splitToggled);
+        splitToggled = false;
+        if (split) {
+            split->prepare(controls, presenter.format(), presenter.extent());
+        } else if (!configured || swapchainNew || r.rebuild || wantLinear != rendererLinear) {
             // Said before: what the new settings build (--verbose) follows it.
             if (args.options.verbose)
                 std::fprintf(stderr, "halfway: window: settings applied at frame %d\n", frame);
@@ -204,14 +243,17 @@ int runWindow(const WindowArgs& args) {
 
         const std::optional<present::Frame> f = presenter.begin(frame, shot);
         if (!f) continue; // out of date: the next pass recreates the swapchain
-        renderer.record(f->cmd, controls.scene(), f->slot, f->target, f->after);
+        if (split)
+            split->record(f->cmd, f->target, f->after, f->slot, controls);
+        else
+            renderer.record(f->cmd, controls.scene(), f->slot, f->target, f->after);
         presenter.present(*f);
 
         if (shot) {
             image::writePng(files.png, presenter.screenshot());
-            if (!files.exr.empty()) image::writeExr(files.exr, renderer.linear());
+            if (wantLinear) image::writeExr(files.exr, renderer.linear());
             std::fprintf(stderr, "halfway: saved %s%s%s\n", files.png.string().c_str(),
-                         files.exr.empty() ? "" : " and ", files.exr.string().c_str());
+                         wantLinear ? " and " : "", wantLinear ? files.exr.string().c_str() : "");
             shots += pendingShot;
             pendingShot = false;
         }
@@ -220,9 +262,10 @@ int runWindow(const WindowArgs& args) {
         if (frame >= 2) timedFrames.push_back(dt * 1e3);
         frameMs.push_back(dt * 1e3);
         if (frameMs.size() > 60) frameMs.pop_front();
+        const double median = frameStats({frameMs.begin(), frameMs.end()}).median;
         glfwSetWindowTitle(
             window.get(),
-            controls.title(frameStats({frameMs.begin(), frameMs.end()}).median).c_str());
+            (split ? split->title(controls, median) : controls.title(median)).c_str());
         ++frame;
     }
     context.device.waitIdle();
@@ -251,7 +294,13 @@ void addWindowCommand(CLI::App& app, Action& action) {
     command->add_option("--frames", args->frames, "Quit after N frames [0: when closed]");
     command->add_option("--keys", args->keys,
                         "Press keys at given frames, e.g. \"b:10,g:20\" (a-z, 0-9, [, ], space, "
-                        "f12, esc)");
+                        "tab, f12, esc)");
+    command
+        ->add_option("--split", args->split,
+                     "Start in the split view: LEFT RIGHT, each NAME=VALUE,... of the render "
+                     "options without their dashes (e.g. --split specular=phong "
+                     "specular=blinn-phong,shininess=4)")
+        ->expected(2);
     command->add_option("--resize-at", args->resizeAt,
                         "Resize the window at a frame, FRAME:WxH (e.g. 10:640x480)");
     command->add_option("--screenshot", args->screenshot,

@@ -244,7 +244,7 @@ void ForwardPass::update(FrameInputs& inputs, int slot, const scene::Scene& scen
 }
 
 void ForwardPass::record(const ::vk::raii::CommandBuffer& cmd, const FrameInputs& inputs, int slot,
-                         ::vk::Extent2D extent) const {
+                         ::vk::Extent2D extent, const ::vk::Rect2D* scissor) const {
     const FrameInputs::Slot& in = inputs.slot(slot);
     cmd.setViewport(0, ::vk::Viewport{.x = 0,
                                       .y = 0,
@@ -252,7 +252,7 @@ void ForwardPass::record(const ::vk::raii::CommandBuffer& cmd, const FrameInputs
                                       .height = float(extent.height),
                                       .minDepth = 0,
                                       .maxDepth = 1});
-    cmd.setScissor(0, ::vk::Rect2D{.offset = {0, 0}, .extent = extent});
+    cmd.setScissor(0, scissor ? *scissor : ::vk::Rect2D{.offset = {0, 0}, .extent = extent});
     cmd.bindDescriptorSets(::vk::PipelineBindPoint::eGraphics, *layouts_->pipeline, HW_SET_FRAME,
                            *in.set, {});
     const ::vk::raii::Pipeline* bound = nullptr;

@@ -107,8 +107,9 @@ class ForwardPass {
                 const GpuScene& gpuScene) const;
 
     // Binds and draws slot `slot` of `inputs`; the caller begins and ends rendering.
+    // `scissor` limits the draws to a part of the image (a split view's half); none: all of it.
     void record(const ::vk::raii::CommandBuffer& cmd, const FrameInputs& inputs, int slot,
-                ::vk::Extent2D extent) const;
+                ::vk::Extent2D extent, const ::vk::Rect2D* scissor = nullptr) const;
 
     // One line per pipeline variant this pass draws with.
     std::vector<std::string> describe() const;

@@ -33,6 +33,12 @@ struct RenderSettings {
 struct ColorTarget {
     ::vk::Image image;
     ::vk::ImageView view;
+    // Where the image is when the frame begins: Acquired (contents discarded), or
+    // ColorAttachment to keep what an earlier record() into it drew (a split view's other half).
+    vk::ImageState before = vk::ImageState::Acquired;
+    // The columns [x0, x1) the frame draws (render area, scissor, copy); the others are left as
+    // they are. x1 = 0: the whole width.
+    int x0 = 0, x1 = 0;
 };
 
 // Milliseconds per frame; a pass the frame does not have stays empty.
@@ -81,8 +87,9 @@ struct FrameTargets {
 };
 
 // Records one frame: clear, forward pass, compute's gamma pass, readback copies. `target` null
-// draws into the targets' own display image; else `target` starts in vk::ImageState::Acquired
-// and is left in `after`. With `stamps`, writes the timestamps Renderer reads.
+// draws into the targets' own display image; else `target` starts in its `before` state, only
+// its columns [x0, x1) are drawn, and it is left in `after`. With `stamps`, writes the timestamps
+// Renderer reads.
 void recordFrame(const ::vk::raii::CommandBuffer& cmd, const FrameTargets& targets,
                  const ForwardPass& pass, const FrameInputs& inputs, int slot,
                  const ColorTarget* target, vk::ImageState after,
@@ -133,6 +140,10 @@ class LiveRenderer {
     LiveRenderer(const vk::Context& context, const scene::Scene& sceneFile, bool uber,
                  int framesInFlight, ModuleSource modules = {},
                  std::function<void(const std::string&)> log = {});
+    // Over another live renderer's scene resources (a split view's halves): its textures and
+    // pipelines are shared, and what either builds is kept for both.
+    LiveRenderer(const vk::Context& context, std::shared_ptr<SceneResources> resources, bool uber,
+                 int framesInFlight);
     ~LiveRenderer();
 
     // The materials, lights and output of the frames recorded from now on. Waits for the
@@ -146,12 +157,13 @@ class LiveRenderer {
     image::ImageF linear() const;
 
     const SceneResources& resources() const { return *resources_; }
+    const std::shared_ptr<SceneResources>& sharedResources() const { return resources_; }
 
   private:
     const vk::Context& context_;
     bool uber_;
     // Members in creation order; destruction runs bottom-up.
-    std::unique_ptr<SceneResources> resources_;
+    std::shared_ptr<SceneResources> resources_;
     FrameInputs inputs_;
     std::optional<ForwardPass> pass_;
     std::optional<FrameTargets> targets_;
