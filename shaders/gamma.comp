@@ -3,9 +3,9 @@
 // transfer curve, round to nearest. Output is a storage buffer of packed RGBA8, not an sRGB
 // storage image: sRGB formats cannot be storage images on lavapipe (nor on most drivers), and a
 // buffer the host maps directly needs no readback copy.
-// Measured on lavapipe at 1920×1080 (docs/performance.md): copying the attachment into a storage
-// buffer first and reading words, a uniform texel buffer, 2–8 pixels per invocation and 32×8 or
-// one-row workgroups were none faster than this plain texelFetch beyond the noise.
+// Measured on lavapipe at 1920×1080 (docs/performance.md): four pixels an invocation in 64×4
+// groups took the pass from 15.0 to ~11 ms (fewer invocations and workgroup coroutines); a
+// storage-buffer copy of the attachment read as words and a uniform texel buffer were not faster.
 #extension GL_GOOGLE_include_directive : require
 #include "shading.h"
 

@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "app/gallery_sheet.h"
+#include "app/window/controls.h"
 #include "base/error.h"
 
 namespace halfway::app {
@@ -17,18 +18,6 @@ std::string optionList() {
     for (const char* name : kSplitOptions)
         list += std::string(list.empty() ? "" : ", ") + name;
     return list;
-}
-
-const char* attenuationLabel(scene::Attenuation a) {
-    switch (a) {
-    case scene::Attenuation::None:
-        return "att 1";
-    case scene::Attenuation::Inverse:
-        return "att 1/d";
-    case scene::Attenuation::InverseSquare:
-        break;
-    }
-    return "att 1/d^2";
 }
 
 } // namespace

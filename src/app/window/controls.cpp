@@ -20,6 +20,8 @@ template <typename E> E next(E value, int count) {
     return E((int(value) + 1) % count);
 }
 
+} // namespace
+
 const char* attenuationLabel(scene::Attenuation a) {
     switch (a) {
     case scene::Attenuation::None:
@@ -31,8 +33,6 @@ const char* attenuationLabel(scene::Attenuation a) {
     }
     return "att 1/d^2";
 }
-
-} // namespace
 
 Controls::Controls(Prepared prepared)
     : initial_(std::move(prepared)), current_(initial_),
