@@ -4,7 +4,7 @@
 // storage image: sRGB formats cannot be storage images on lavapipe (nor on most drivers), and a
 // buffer the host maps directly needs no readback copy.
 // Measured on lavapipe at 1920×1080 (docs/performance.md): four pixels an invocation in 64×4
-// groups took the pass from 15.0 to ~11 ms (fewer invocations and workgroup coroutines); a
+// groups is 3–4% faster than one in 16×16 (fewer invocations and workgroup coroutines); a
 // storage-buffer copy of the attachment read as words and a uniform texel buffer were not faster.
 #extension GL_GOOGLE_include_directive : require
 #include "shading.h"

@@ -13,7 +13,7 @@ namespace halfway::render {
 // gamma.comp's specialization data, one member per constant_id (HW_SPEC_GAMMA_*).
 struct GammaVariant {
     std::int32_t transfer = 0;
-    std::uint32_t groupX = 64; // ×4 pixels an invocation; 64×4 beat 16×16 and 256×4 on lavapipe
+    std::uint32_t groupX = 64; // ×4 pixels an invocation: 3–4% faster than 16×16 on lavapipe, 256×4 slower
     std::uint32_t groupY = 4;
     VkBool32 bgra = VK_FALSE; // codes in B, G, R, A byte order, for a B8G8R8A8 swapchain copy
 };
