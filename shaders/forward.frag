@@ -43,9 +43,7 @@ void main() {
     vec3 albedo = inAlbedo.rgb;
     if (kTexture != kTextureNone) {
         vec3 texel = texture(albedoTexture, inPlane.zw).rgb;
-        if (kTexture == kTextureShaderDecode)
-            texel = pow(texel, vec3(kShaderDecodeGamma));
-        albedo *= texel;
+        albedo *= decodeTexel(kTexture, texel);
     }
     const vec3 N = vec3(0.0, 0.0, 1.0);
     vec3 toCamera = vec3(inCamera.xy - inPlane.xy, inCamera.z);

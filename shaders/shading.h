@@ -87,10 +87,12 @@ HW_CONST int kTransferSrgb = 0;     // IEC 61966-2-1
 HW_CONST int kTransferPower = 1;    // x^(1/G)
 HW_CONST int kTransferSrgbSqrt = 2; // fast sRGB: three square roots (docs/accuracy.md)
 HW_CONST int kTransferSrgbPoly = 3; // fast sRGB: a quintic in sqrt(x)
+HW_CONST int kTransferSrgbNear = 4; // near-exact sRGB: a quintic in x^(1/4)
 
 HW_CONST int kTextureNone = 0;   // constant albedo: no sampler at all
 HW_CONST int kTextureSample = 1; // sampled value is linear (sRGB format decoded it, or linear data)
 HW_CONST int kTextureShaderDecode = 2; // UNORM sRGB data: pow(filtered, 2.2) after filtering
+HW_CONST int kTextureDecodeAfterFilter = 3; // UNORM view of sRGB data: srgbDecodeFit(filtered)
 
 HW_CONST real kShaderDecodeGamma = real(2.2);
 
@@ -228,6 +230,44 @@ HW_FN real srgbEncodePoly(real x) {
     return clamp(p, real(0), real(1));
 }
 
+// Near-exact sRGB above the linear segment: a minimax quintic in q = x^(1/4), where the curve is
+// q^(5/3) over q in [0.2365, 1], smooth enough for five multiply-adds. Within 0.0018 code of
+// 255·srgbEncode before rounding (in double; float adds ~1e-4), so the code is exact except
+// where 255·srgbEncode lies within 0.002 of a tie. Two square roots and five multiply-adds
+// against pow's log2 and exp2: lavapipe pays for it ~1 ms less at 1920×1080 (docs/performance.md).
+HW_FN real srgbEncodeNear(real x) {
+    if (x <= real(0.0031308)) return real(12.92) * x;
+    real q = sqrt(sqrt(x));
+    real p = real(-0.06582602195932816) * q + real(0.28285534256648276);
+    p = p * q - real(0.5701763013123705);
+    p = p * q + real(1.2516251781131724);
+    p = p * q + real(0.16294615456869152);
+    p = p * q - real(0.06142435197664746);
+    return clamp(p, real(0), real(1));
+}
+
+// srgbDecode by a minimax quartic above the linear segment (within 0.17% relative, 1 at 1), for
+// texture_decode after-filter: a UNORM view of the sRGB texture takes lavapipe's 8-bit integer
+// sampling path, where an sRGB view decodes every texel on the float path before filtering.
+// Decoding after the filter is the approximation (the same as before it on flat texels); the fit
+// costs four multiply-adds where srgbDecode's pow costs a log2 and an exp2.
+HW_FN real srgbDecodeFit(real c) {
+    if (c <= real(0.04045)) return c / real(12.92);
+    real p = real(-0.13548391828735126) * c + real(0.5599801771019148);
+    p = p * c + real(0.543744562617825);
+    p = p * c + real(0.030795279030003408);
+    p = p * c + real(0.0009638995376081437);
+    return p;
+}
+
+// The linear albedo factor of a filtered texel under a texture mode (kTexture*).
+HW_FN vec3 decodeTexel(int mode, vec3 texel) {
+    if (mode == kTextureShaderDecode) return pow(texel, vec3(kShaderDecodeGamma));
+    if (mode == kTextureDecodeAfterFilter)
+        return vec3(srgbDecodeFit(texel.x), srgbDecodeFit(texel.y), srgbDecodeFit(texel.z));
+    return texel;
+}
+
 // The display value in [0, 1] of a linear channel under a transfer curve (docs/shading.md, "Output
 // encoding"); the code is round(255 · this). sRGB and the power curve share one form, k·s below a
 // threshold and a·s^e − b above it, so that a runtime transfer (the uber baseline) costs one pow.
@@ -235,6 +275,7 @@ HW_FN real encodeTransfer(int transfer, real x, real gammaValue) {
     real s = saturateDisplay(x);
     if (transfer == kTransferSrgbSqrt) return srgbEncodeSqrt(s);
     if (transfer == kTransferSrgbPoly) return srgbEncodePoly(s);
+    if (transfer == kTransferSrgbNear) return srgbEncodeNear(s);
     bool power = transfer == kTransferPower;
     real threshold = power ? real(0) : real(0.0031308);
     real slope = power ? real(0) : real(12.92);

@@ -25,9 +25,7 @@ void main() {
     int textureMode = object.modes.y;
     if (textureMode != kTextureNone) {
         vec3 texel = texture(albedoTexture, inUv).rgb;
-        if (textureMode == kTextureShaderDecode)
-            texel = pow(texel, vec3(kShaderDecodeGamma));
-        albedo *= texel;
+        albedo *= decodeTexel(textureMode, texel);
     }
     vec3 N = object.normal.xyz;
     vec3 V = normalize(-inPosition);

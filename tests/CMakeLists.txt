@@ -72,6 +72,13 @@ halfway_add_gtest(cli_test SOURCES cli_test.cpp LIBS)
 target_compile_definitions(cli_test PRIVATE HALFWAY_BINARY="$<TARGET_FILE:halfway>")
 add_dependencies(cli_test halfway)
 halfway_add_gtest(gamma_test SOURCES gamma_test.cpp LIBS halfway_device_fixture)
+# The bench's analysis (compiled from the command's sources: bench is part of the executable).
+halfway_add_gtest(bench_results_test SOURCES bench_results_test.cpp
+  ${CMAKE_SOURCE_DIR}/src/app/bench/results.cpp ${CMAKE_SOURCE_DIR}/src/app/bench/plan.cpp
+  LIBS halfway_reference halfway_shading)
+target_include_directories(bench_results_test PRIVATE ${CMAKE_SOURCE_DIR}/src)
+# The opt-in approximations (srgb-near, after-filter, the fast curves) against their bounds.
+halfway_add_gtest(approximation_test SOURCES approximation_test.cpp LIBS halfway_device_fixture)
 
 # `halfway compare`: exit codes, --report and --diff.
 halfway_add_gtest(compare_cli_test SOURCES compare_cli_test.cpp LIBS halfway_image nlohmann_json::nlohmann_json)

@@ -14,7 +14,8 @@ done
 header="scene,sweeps,encoding,gamma,transfer,gamma_value,intermediate,texture_decode,specular,shader,\
 lights,width,height,frames,gpu_median_ms,gpu_min_ms,gpu_max_ms,wall_median_ms,wall_min_ms,\
 wall_max_ms,scene_median_ms,scene_min_ms,scene_max_ms,gamma_median_ms,gamma_min_ms,\
-gamma_max_ms,error_width,error_height,code_max,code_mean,psnr_db,share_over_1_code,pareto"
+gamma_max_ms,error_width,error_height,code_max,code_mean,psnr_db,share_over_1_code,pareto,\
+target"
 [ "$(head -n 1 "$out/results.csv")" = "$header" ] || fail "results.csv header differs"
 # The error columns by name, each a finite decimal number on every row.
 awk -F, -v want="code_max,code_mean,psnr_db,share_over_1_code" '

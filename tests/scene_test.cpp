@@ -694,9 +694,11 @@ TEST(SceneNames, EveryNameRoundTrips) {
     for (auto v : {GammaMode::Off, GammaMode::Srgb, GammaMode::Shader, GammaMode::Compute}) {
         EXPECT_EQ(parseGammaMode(name(v)), v);
     }
-    for (auto v : {Transfer::Srgb, Transfer::Power})
+    for (auto v : {Transfer::Srgb, Transfer::Power, Transfer::SrgbSqrt, Transfer::SrgbPoly,
+                   Transfer::SrgbNear})
         EXPECT_EQ(parseTransfer(name(v)), v);
-    for (auto v : {TextureDecode::Hardware, TextureDecode::Shader, TextureDecode::None}) {
+    for (auto v : {TextureDecode::Hardware, TextureDecode::Shader, TextureDecode::None,
+                   TextureDecode::AfterFilter}) {
         EXPECT_EQ(parseTextureDecode(name(v)), v);
     }
     for (auto v : {Intermediate::Rgba16f, Intermediate::Rgba32f, Intermediate::Rgba8}) {
@@ -710,6 +712,8 @@ TEST(SceneNames, ContractNames) {
     EXPECT_EQ(name(GammaMode::Off), "off");
     EXPECT_EQ(name(Transfer::Power), "power");
     EXPECT_EQ(name(TextureDecode::Hardware), "hardware");
+    EXPECT_EQ(name(TextureDecode::AfterFilter), "after-filter");
+    EXPECT_EQ(name(Transfer::SrgbNear), "srgb-near");
     EXPECT_EQ(name(Intermediate::Rgba8), "rgba8");
     EXPECT_EQ(parseSpecularModel("Phong"), std::nullopt); // names are case-sensitive
     EXPECT_EQ(parseAttenuation("inverse_square"), std::nullopt);

@@ -17,11 +17,14 @@ MODES = [
     "--gamma shader --transfer power",
     "--gamma shader --transfer srgb-sqrt",
     "--gamma shader --transfer srgb-poly",
+    "--gamma shader --transfer srgb-near",
     "--gamma compute --intermediate rgba32f",
     "--gamma compute --intermediate rgba16f",
     "--gamma compute --intermediate rgba8",
     "--gamma compute --transfer srgb-sqrt --intermediate rgba32f",
     "--gamma compute --transfer srgb-poly --intermediate rgba32f",
+    "--gamma compute --transfer srgb-near --intermediate rgba32f",
+    "--texture-decode after-filter",
 ]
 
 

@@ -41,7 +41,9 @@ MARKERS = [
     ("power", "s", "curve power"),
     ("srgb-sqrt", "^", "curve srgb-sqrt"),
     ("srgb-poly", "D", "curve srgb-poly"),
+    ("srgb-near", "v", "curve srgb-near"),
     ("decode", "X", "texture decode shader / none"),
+    ("after-filter", "*", "texture decode after-filter"),
     ("specular", "P", "specular phong"),
 ]
 WORK_SWEEPS = {"size", "lights"}  # change the work, not the encoding: their own panels
@@ -85,7 +87,10 @@ def sweeps(row):
 
 
 def changed_axis(row):
-    """'decode' or 'specular' when the row differs from the default there, else None."""
+    """'after-filter', 'decode' or 'specular' when the row differs from the default there, else
+    None."""
+    if row["texture_decode"] == "after-filter":
+        return "after-filter"
     if row["texture_decode"] != "hardware":
         return "decode"
     if row["specular"] != "blinn-phong":
@@ -149,11 +154,15 @@ def speed_panel(ax, title, group):
         ax.scatter(float(row["gpu_median_ms"]), y_of(row), s=46, marker=shapes[marker(row)],
                    facecolors="none" if over else colours[family(row)],
                    edgecolors=colours[family(row)], linewidths=1.2, zorder=3)
+    # One front per target image (the CSV's target column): rows aiming at different images
+    # (off, decode none, sRGB) do not compete, so each gets its own step line.
     front = sorted(((float(r["gpu_median_ms"]), y_of(r), r) for r in group
                     if r["pareto"] == "yes"), key=lambda p: p[0])
-    if front:
-        ax.step([p[0] for p in front], [p[1] for p in front], where="post", color="#444444",
-                linewidth=1.0, alpha=0.7, zorder=2)
+    for target in sorted({p[2]["target"] for p in front}):
+        points = [p for p in front if p[2]["target"] == target]
+        if len(points) > 1:
+            ax.step([p[0] for p in points], [p[1] for p in points], where="post",
+                    color="#444444", linewidth=1.0, alpha=0.7, zorder=2)
 
     ax.set_yscale("log")
     ax.set_ylim(floor, high * 6)  # headroom for the labels
@@ -249,7 +258,7 @@ def main(csv_path, png_path):
                 if any(marker(r) == key for g in groups.values() for r in g)]
     handles.append(Line2D([], [], linestyle="", marker="o", markersize=8, color="#555555",
                           markerfacecolor="none", label="hollow: max error over 1 code"))
-    handles.append(Line2D([], [], color="#444444", label="Pareto front (labelled)"))
+    handles.append(Line2D([], [], color="#444444", label="Pareto front per target image"))
     fig.legend(handles=handles, loc="lower center", ncol=4, fontsize=9, frameon=False)
     fig.suptitle("halfway bench: GPU time against error, per scene and size", fontsize=13)
     legend_rows = (len(handles) + 3) // 4

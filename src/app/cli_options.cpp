@@ -18,12 +18,13 @@ void addRenderOptions(CLI::App& command, RenderOptions& o) {
     command.add_option("--attenuation", o.attenuation,
                        "Light fall-off: none|inverse|inverse-square");
     command.add_option("--gamma", o.gamma, "Output encoding: off|srgb|shader|compute [srgb]");
-    command.add_option("--transfer", o.transfer,
-                       "Curve of shader/compute encoding: srgb|power|srgb-sqrt|srgb-poly [srgb]");
+    command.add_option(
+        "--transfer", o.transfer,
+        "Curve of shader/compute encoding: srgb|power|srgb-sqrt|srgb-poly|srgb-near [srgb]");
     command.add_option("--gamma-value", o.gammaValue, "Exponent G of the power curve, > 0 [2.2]");
     command.add_option(
         "--texture-decode", o.textureDecode,
-        "sRGB texture decode: hardware|shader|none [hardware; none with --gamma off]");
+        "sRGB texture decode: hardware|shader|none|after-filter [hardware; none with --gamma off]");
     command.add_option("--intermediate", o.intermediate,
                        "Linear image the compute encoding reads: rgba16f|rgba32f|rgba8 [rgba16f]");
     command.add_option("--shader", o.shader,
@@ -65,10 +66,11 @@ Prepared prepare(const std::string& sceneFile, const RenderOptions& o) {
             parseChoice("--gamma", o.gamma, scene::parseGammaMode, "off, srgb, shader, compute");
     if (!o.transfer.empty())
         cli.transfer = parseChoice("--transfer", o.transfer, scene::parseTransfer,
-                                   "srgb, power, srgb-sqrt, srgb-poly");
+                                   "srgb, power, srgb-sqrt, srgb-poly, srgb-near");
     if (!o.textureDecode.empty())
-        cli.textureDecode = parseChoice("--texture-decode", o.textureDecode,
-                                        scene::parseTextureDecode, "hardware, shader, none");
+        cli.textureDecode =
+            parseChoice("--texture-decode", o.textureDecode, scene::parseTextureDecode,
+                        "hardware, shader, none, after-filter");
     if (!o.intermediate.empty())
         cli.intermediate = parseChoice("--intermediate", o.intermediate, scene::parseIntermediate,
                                        "rgba16f, rgba32f, rgba8");

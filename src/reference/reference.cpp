@@ -106,10 +106,11 @@ Sampler makeSampler(const scene::Texture& texture, const image::TextureData& dat
                     .subTexelSteps =
                         options.subTexelBits > 0 ? std::ldexp(1.0, options.subTexelBits) : 0.0};
     const bool srgb8 = !data.isFloat() && texture.encoding == scene::TextureEncoding::Srgb;
-    if (srgb8 && options.output.textureDecode == scene::TextureDecode::Hardware)
+    // An approximate decode is judged against what it approximates (after-filter: hardware).
+    const scene::TextureDecode decode = shading::targetTextureDecode(options.output.textureDecode);
+    if (srgb8 && decode == scene::TextureDecode::Hardware)
         sampler.decodeTable = &options.srgbDecode;
-    if (srgb8 && options.output.textureDecode == scene::TextureDecode::Shader)
-        sampler.powAfterFilter = true;
+    if (srgb8 && decode == scene::TextureDecode::Shader) sampler.powAfterFilter = true;
     if (!data.isFloat() && !sampler.decodeTable)
         sampler.filteredQuantum = options.filteredUnormSlack;
     return sampler;

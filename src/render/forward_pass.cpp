@@ -39,6 +39,8 @@ const char* textureName(int mode) {
         return "sampled";
     case shading::kTextureShaderDecode:
         return "sampled+pow2.2";
+    case shading::kTextureDecodeAfterFilter:
+        return "sampled-unorm+srgb-fit";
     default:
         return "constant";
     }

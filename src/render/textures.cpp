@@ -20,6 +20,11 @@ TextureBinding textureBinding(const scene::Texture& texture, bool isFloat,
         return {shading::kTextureSample, ::vk::Format::eR8G8B8A8Srgb};
     case scene::TextureDecode::Shader:
         return {shading::kTextureShaderDecode, ::vk::Format::eR8G8B8A8Unorm};
+    case scene::TextureDecode::AfterFilter:
+        // The sRGB image keeps the gamma-correct mip chain (blits filter sRGB in linear); the
+        // UNORM view samples it on lavapipe's 8-bit path, the shader decodes the result.
+        return {shading::kTextureDecodeAfterFilter, ::vk::Format::eR8G8B8A8Srgb,
+                ::vk::Format::eR8G8B8A8Unorm};
     case scene::TextureDecode::None:
         break;
     }
@@ -55,15 +60,16 @@ void requireSamplingFeatures(const vk::Context& context, const scene::Texture& t
                                   (texture.mipmaps ? ", mipmaps)" : ", no mipmaps)"));
 }
 
-vk::Image upload(const vk::Context& context, const image::TextureData& data, ::vk::Format format,
-                 bool mipmaps) {
+vk::Image upload(const vk::Context& context, const image::TextureData& data,
+                 const TextureBinding& binding, bool mipmaps) {
     using Usage = ::vk::ImageUsageFlagBits;
     std::uint32_t levels = mipmaps ? mipCount(data.width, data.height) : 1;
     vk::Image image = vk::createImage(
-        context, {.format = format,
+        context, {.format = binding.format,
                   .extent = {std::uint32_t(data.width), std::uint32_t(data.height)},
                   .mipLevels = levels,
-                  .usage = Usage::eSampled | Usage::eTransferDst | Usage::eTransferSrc});
+                  .usage = Usage::eSampled | Usage::eTransferDst | Usage::eTransferSrc,
+                  .viewFormat = binding.viewFormat});
     const void* bytes = data.isFloat() ? static_cast<const void*>(data.rgbaF.data())
                                        : static_cast<const void*>(data.rgba8.data());
     std::size_t size = data.isFloat() ? data.rgbaF.size() * sizeof(float) : data.rgba8.size();
@@ -131,7 +137,7 @@ TextureSet::TextureSet(const vk::Context& context, const scene::Scene& scene,
     // Each source decoded once, however many objects share it; one upload per source, format
     // and mip chain.
     std::map<std::string, image::TextureData> decoded;
-    std::map<std::tuple<std::string, ::vk::Format, bool>, int> uploaded;
+    std::map<std::tuple<std::string, ::vk::Format, ::vk::Format, bool>, int> uploaded;
     for (int k : visible) {
         const auto& texture = scene.objects[k].material.texture;
         if (!texture) continue;
@@ -142,12 +148,17 @@ TextureSet::TextureSet(const vk::Context& context, const scene::Scene& scene,
             decodedSources_.push_back(source);
         }
         TextureBinding binding = textureBinding(*texture, data->second.isFloat(), decode);
-        auto key = std::make_tuple(source, binding.format, texture->mipmaps);
+        auto key = std::make_tuple(source, binding.format, binding.viewFormat, texture->mipmaps);
         auto found = uploaded.find(key);
         if (found == uploaded.end()) {
             requireSamplingFeatures(context, *texture, binding.format, source);
-            textures_.push_back({upload(context, data->second, binding.format, texture->mipmaps),
-                                 source + " as " + ::vk::to_string(binding.format)});
+            std::string label = source + " as " + ::vk::to_string(binding.format);
+            if (binding.viewFormat != ::vk::Format::eUndefined) {
+                requireSamplingFeatures(context, *texture, binding.viewFormat, source);
+                label += " viewed as " + ::vk::to_string(binding.viewFormat);
+            }
+            textures_.push_back(
+                {upload(context, data->second, binding, texture->mipmaps), std::move(label)});
             found = uploaded.emplace(key, int(textures_.size()) - 1).first;
         }
         objectMode_[k] = binding.shaderMode;

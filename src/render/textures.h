@@ -16,6 +16,7 @@ namespace halfway::render {
 struct TextureBinding {
     int shaderMode = 0; // shading::kTexture*
     ::vk::Format format = ::vk::Format::eUndefined;
+    ::vk::Format viewFormat = ::vk::Format::eUndefined; // what the shader samples, when not format
 };
 
 struct DeviceTexture {

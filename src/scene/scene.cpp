@@ -27,8 +27,9 @@ using Json = nlohmann::json;
 constexpr std::string_view kSpecularModelNames[] = {"phong", "blinn-phong"};
 constexpr std::string_view kAttenuationNames[] = {"none", "inverse", "inverse-square"};
 constexpr std::string_view kGammaModeNames[] = {"off", "srgb", "shader", "compute"};
-constexpr std::string_view kTransferNames[] = {"srgb", "power", "srgb-sqrt", "srgb-poly"};
-constexpr std::string_view kTextureDecodeNames[] = {"hardware", "shader", "none"};
+constexpr std::string_view kTransferNames[] = {"srgb", "power", "srgb-sqrt", "srgb-poly",
+                                               "srgb-near"};
+constexpr std::string_view kTextureDecodeNames[] = {"hardware", "shader", "none", "after-filter"};
 constexpr std::string_view kIntermediateNames[] = {"rgba16f", "rgba32f", "rgba8"};
 constexpr std::string_view kTextureEncodingNames[] = {"srgb", "linear"};
 constexpr std::string_view kTextureFilterNames[] = {"linear", "nearest"};

@@ -15,9 +15,11 @@ namespace halfway::scene {
 enum class SpecularModel { Phong, BlinnPhong };
 enum class Attenuation { None, Inverse, InverseSquare };
 enum class GammaMode { Off, Srgb, Shader, Compute };
-// SrgbSqrt and SrgbPoly: fast approximations of Srgb (shaders/shading.h), for speed vs error.
-enum class Transfer { Srgb, Power, SrgbSqrt, SrgbPoly };
-enum class TextureDecode { Hardware, Shader, None };
+// SrgbSqrt, SrgbPoly and SrgbNear: fast approximations of Srgb (shaders/shading.h), for speed vs
+// error; SrgbNear rounds to the exact code except within 0.002 code of a tie.
+enum class Transfer { Srgb, Power, SrgbSqrt, SrgbPoly, SrgbNear };
+// AfterFilter: a fast approximation of Hardware (a UNORM view, decoded after filtering).
+enum class TextureDecode { Hardware, Shader, None, AfterFilter };
 enum class Intermediate { Rgba16f, Rgba32f, Rgba8 };
 enum class TextureEncoding { Srgb, Linear };
 enum class TextureFilter { Linear, Nearest };

@@ -37,6 +37,8 @@ inline int transferConstant(scene::Transfer transfer) {
         return kTransferSrgbSqrt;
     case scene::Transfer::SrgbPoly:
         return kTransferSrgbPoly;
+    case scene::Transfer::SrgbNear:
+        return kTransferSrgbNear;
     case scene::Transfer::Srgb:
         break;
     }
@@ -46,6 +48,12 @@ inline int transferConstant(scene::Transfer transfer) {
 // The curve a transfer aims at: the fast sRGB approximations are judged against exact sRGB.
 inline int targetTransferConstant(scene::Transfer transfer) {
     return transfer == scene::Transfer::Power ? kTransferPower : kTransferSrgb;
+}
+
+// The decode an approximation aims at: after-filter is judged against the hardware decode's
+// meaning, filter(srgb⁻¹(texel)) with the exact curve.
+inline scene::TextureDecode targetTextureDecode(scene::TextureDecode decode) {
+    return decode == scene::TextureDecode::AfterFilter ? scene::TextureDecode::Hardware : decode;
 }
 
 } // namespace halfway::shading

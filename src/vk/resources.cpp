@@ -68,25 +68,31 @@ Image createImage(const Context& context, const ImageDesc& desc) {
                           "images of usage " + ::vk::to_string(desc.usage));
     Image result;
     result.desc = desc;
-    result.image = context.device.createImage({.imageType = ::vk::ImageType::e2D,
-                                               .format = desc.format,
-                                               .extent = {desc.extent.width, desc.extent.height, 1},
-                                               .mipLevels = desc.mipLevels,
-                                               .arrayLayers = 1,
-                                               .samples = ::vk::SampleCountFlagBits::e1,
-                                               .tiling = ::vk::ImageTiling::eOptimal,
-                                               .usage = desc.usage,
-                                               .initialLayout = ::vk::ImageLayout::eUndefined});
+    const bool ownViewFormat =
+        desc.viewFormat != ::vk::Format::eUndefined && desc.viewFormat != desc.format;
+    result.image = context.device.createImage(
+        {.flags =
+             ownViewFormat ? ::vk::ImageCreateFlagBits::eMutableFormat : ::vk::ImageCreateFlags{},
+         .imageType = ::vk::ImageType::e2D,
+         .format = desc.format,
+         .extent = {desc.extent.width, desc.extent.height, 1},
+         .mipLevels = desc.mipLevels,
+         .arrayLayers = 1,
+         .samples = ::vk::SampleCountFlagBits::e1,
+         .tiling = ::vk::ImageTiling::eOptimal,
+         .usage = desc.usage,
+         .initialLayout = ::vk::ImageLayout::eUndefined});
     result.memory = allocate(context, result.image.getMemoryRequirements(), MemoryUse::Device);
     result.image.bindMemory(*result.memory, 0);
-    result.view = context.device.createImageView({.image = *result.image,
-                                                  .viewType = ::vk::ImageViewType::e2D,
-                                                  .format = desc.format,
-                                                  .subresourceRange = {.aspectMask = desc.aspect,
-                                                                       .baseMipLevel = 0,
-                                                                       .levelCount = desc.mipLevels,
-                                                                       .baseArrayLayer = 0,
-                                                                       .layerCount = 1}});
+    result.view =
+        context.device.createImageView({.image = *result.image,
+                                        .viewType = ::vk::ImageViewType::e2D,
+                                        .format = ownViewFormat ? desc.viewFormat : desc.format,
+                                        .subresourceRange = {.aspectMask = desc.aspect,
+                                                             .baseMipLevel = 0,
+                                                             .levelCount = desc.mipLevels,
+                                                             .baseArrayLayer = 0,
+                                                             .layerCount = 1}});
     return result;
 }
 

@@ -26,6 +26,9 @@ struct ImageDesc {
     std::uint32_t mipLevels = 1;
     ::vk::ImageUsageFlags usage{};
     ::vk::ImageAspectFlags aspect = ::vk::ImageAspectFlagBits::eColor;
+    // The view's format where it differs from the image's (a mutable-format image, e.g. a UNORM
+    // view of sRGB texels); undefined: the image's own.
+    ::vk::Format viewFormat = ::vk::Format::eUndefined;
 };
 
 struct Image {

@@ -10,17 +10,22 @@
 namespace halfway::app::bench {
 namespace {
 
-// Every transfer curve scene::parseTransfer knows, found through the names, so that curves
-// added to scene::Transfer join the sweep without a change here.
-std::vector<scene::Transfer> allTransfers() {
-    std::vector<scene::Transfer> transfers;
+// Every value of an enumeration that the scene's names know, found through them, so that
+// curves and decodes added to scene::Transfer or scene::TextureDecode join the sweeps without a
+// change here.
+template <typename Enum, typename Parse> std::vector<Enum> allValues(Parse parse) {
+    std::vector<Enum> values;
     for (int i = 0; i < 64; ++i) {
-        const auto t = static_cast<scene::Transfer>(i);
-        const auto parsed = scene::parseTransfer(scene::name(t));
-        if (!parsed || *parsed != t) break;
-        transfers.push_back(t);
+        const auto v = static_cast<Enum>(i);
+        const auto parsed = parse(scene::name(v));
+        if (!parsed || *parsed != v) break;
+        values.push_back(v);
     }
-    return transfers;
+    return values;
+}
+
+std::vector<scene::Transfer> allTransfers() {
+    return allValues<scene::Transfer>(scene::parseTransfer);
 }
 
 // The output encodings of the encoding sweep: off, the sRGB framebuffer, the shader with every
@@ -128,8 +133,7 @@ Plan makePlan(const std::vector<Size>& sizes, const std::vector<Size>& scalingSi
             c.size = size;
             plan.add(c, "encoding");
         }
-    for (auto decode : {scene::TextureDecode::Hardware, scene::TextureDecode::Shader,
-                        scene::TextureDecode::None}) {
+    for (auto decode : allValues<scene::TextureDecode>(scene::parseTextureDecode)) {
         Config c = base;
         c.decode = decode;
         plan.add(c, "decode");

@@ -38,15 +38,24 @@ std::string resultsTable(const std::vector<Row>& rows) {
     return md.str();
 }
 
+// The fronts, one block per target image, in the order the rows first name them.
 std::string paretoList(const std::vector<Row>& rows) {
-    std::ostringstream md;
+    std::vector<std::string> targets;
     for (const Row& r : rows)
-        if (r.pareto)
-            md << "- " << r.scene << " " << r.config.size.text() << ": "
-               << encodingLabel(r.config.output) << ", decode " << scene::name(r.config.decode)
-               << ", " << scene::name(r.config.specular) << ", " << r.lightCount << " lights — "
-               << number(r.gpu.median, "%.3f") << " ms, mean code error "
-               << number(r.figures.codeMean, "%.4f") << ", max " << r.figures.codeMax << "\n";
+        if (r.pareto && std::find(targets.begin(), targets.end(), r.target) == targets.end())
+            targets.push_back(r.target);
+    std::ostringstream md;
+    for (const std::string& target : targets) {
+        md << "Aiming at " << target << ":\n\n";
+        for (const Row& r : rows)
+            if (r.pareto && r.target == target)
+                md << "- " << r.scene << " " << r.config.size.text() << ": "
+                   << encodingLabel(r.config.output) << ", decode " << scene::name(r.config.decode)
+                   << ", " << scene::name(r.config.specular) << ", " << r.lightCount << " lights — "
+                   << number(r.gpu.median, "%.3f") << " ms, mean code error "
+                   << number(r.figures.codeMean, "%.4f") << ", max " << r.figures.codeMax << "\n";
+        md << "\n";
+    }
     return md.str();
 }
 

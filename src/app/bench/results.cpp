@@ -6,6 +6,7 @@
 #include <cstdio>
 
 #include "base/error.h"
+#include "shading/shading_constants.h"
 
 namespace halfway::app::bench {
 
@@ -13,11 +14,35 @@ bool Row::inSweep(const std::string& sweep) const {
     return std::find(sweeps.begin(), sweeps.end(), sweep) != sweeps.end();
 }
 
+namespace {
+
+// What image a row aims at (markPareto): its scene, size, lights, specular model, the curve its
+// encoding approximates and the decode its texture decode approximates.
+std::string targetImage(const Row& r) {
+    const scene::ResolvedOutput& o = r.config.output;
+    std::string encoding = "off";
+    if (o.gamma == scene::GammaMode::Srgb) {
+        encoding = "srgb";
+    } else if (o.gamma != scene::GammaMode::Off) {
+        const int curve = shading::targetTransferConstant(o.transfer);
+        encoding = curve == shading::kTransferPower ? "power" + number(o.gammaValue, "%g") : "srgb";
+    }
+    return r.scene + " " + r.config.size.text() + ", " + std::to_string(r.lightCount) +
+           " lights, " + std::string(scene::name(r.config.specular)) + ", encoding " + encoding +
+           ", decode " + std::string(scene::name(shading::targetTextureDecode(r.config.decode)));
+}
+
+} // namespace
+
 void markPareto(std::vector<Row>& rows) {
-    // The front within one scene and size: times at different sizes are not comparable.
+    std::vector<std::string> targets;
+    for (const Row& r : rows)
+        targets.push_back(targetImage(r));
     for (Row& r : rows) {
+        const std::string& target = targets[std::size_t(&r - rows.data())];
+        r.target = target;
         r.pareto = std::none_of(rows.begin(), rows.end(), [&](const Row& o) {
-            if (&o == &r || o.scene != r.scene || !(o.config.size == r.config.size)) return false;
+            if (&o == &r || targets[std::size_t(&o - rows.data())] != target) return false;
             const double ot = o.gpu.median, rt = r.gpu.median;
             const double oe = o.figures.codeMean, re = r.figures.codeMean;
             return ot <= rt && oe <= re &&
@@ -69,12 +94,13 @@ constexpr const char* kCsvHeader =
     "shader,lights,width,height,frames,gpu_median_ms,gpu_min_ms,gpu_max_ms,wall_median_ms,"
     "wall_min_ms,wall_max_ms,scene_median_ms,scene_min_ms,scene_max_ms,gamma_median_ms,"
     "gamma_min_ms,gamma_max_ms,error_width,error_height,code_max,code_mean,psnr_db,"
-    "share_over_1_code,pareto";
+    "share_over_1_code,pareto,target";
 
 } // namespace
 
 std::string csv(const std::vector<Row>& rows) {
-    std::string out = std::string(kCsvHeader) + "\n";
+    std::string out = kCsvHeader;
+    out += "\n"; // not std::string(...) + "\n": GCC 12 warns falsely on it (-Wstringop-overread)
     for (const Row& r : rows) {
         const auto& o = r.config.output;
         const auto& f = r.figures;
@@ -100,9 +126,11 @@ std::string csv(const std::vector<Row>& rows) {
                                                   : i == 1 ? r.gammaPass->min
                                                            : r.gammaPass->max)
                                          : "");
-        for (std::string v : {std::to_string(r.errorSize.width), std::to_string(r.errorSize.height),
-                              std::to_string(f.codeMax), number(f.codeMean), number(f.psnr),
-                              number(f.shareOverOneCode), std::string(r.pareto ? "yes" : "no")})
+        for (std::string v :
+             {std::to_string(r.errorSize.width), std::to_string(r.errorSize.height),
+              std::to_string(f.codeMax), number(f.codeMean), number(f.psnr),
+              number(f.shareOverOneCode), std::string(r.pareto ? "yes" : "no"),
+              "\"" + r.target + "\""}) // the one field with commas: quoted (RFC 4180)
             fields.push_back(v);
         std::string line;
         for (const auto& field : fields)

@@ -24,12 +24,16 @@ struct Row {
     Size errorSize;
     reference::ErrorFigures figures;
     bool pareto = false;
+    std::string target; // the image the row aims at (markPareto): rows compete within one
 
     bool inSweep(const std::string& sweep) const;
 };
 
-// Sets `pareto` on the rows no other row of the same scene and size beats in GPU median time
-// and mean code error (ties broken by max code error).
+// Sets `pareto` on the rows no other row of the same image beats in GPU median time and mean
+// code error (ties broken by max code error). Rows render the same image when they share the
+// scene, size, lights and specular model and aim at the same encoding and decode: an
+// approximation (srgb-near, after-filter, the sRGB attachment's own encoder) competes with the
+// exact way to its image, not with `off` or `none`, which are exact to a different one.
 void markPareto(std::vector<Row>& rows);
 
 // Least squares y = a + b·x; b is nullopt without two distinct x.
