@@ -399,10 +399,10 @@ TEST_F(WindowTest, DShowsTheDifferenceMapInTheRightHalf) {
 
 // An error inside the frame loop (the screenshot's folder does not exist, which shows only when
 // the last frame is saved): exit 1 with one line naming the file, and the validation layer (on
-// in these tests) silent while the renderer, the swapchain and their semaphores go. On lavapipe
-// every frame has finished by then (in-order queue, a present that copies at once), so this
-// passes without the idle wait too: it guards the error path's exit and message, not the wait.
-TEST_F(WindowTest, ErrorInTheFrameLoopWaitsForTheDevice) {
+// in these tests) silent while the renderer, the swapchain and their semaphores go. The write
+// comes after the wait for its own frame, so no frame is in flight here: the idle wait itself
+// is FailedAcquireWaitsForTheFrameInFlight's.
+TEST_F(WindowTest, ErrorInTheFrameLoopExitsWithOneLine) {
     Outcome w = window(scene("gamma_correction.json") + kSize +
                        " --no-vsync --frames 4 --screenshot " + file("missing/shot.png"));
     EXPECT_EQ(w.code, 1) << w.err;
@@ -411,6 +411,69 @@ TEST_F(WindowTest, ErrorInTheFrameLoopWaitsForTheDevice) {
     EXPECT_NE(w.err.find(file("missing/shot.png")), std::string::npos) << w.err;
     EXPECT_EQ(std::count(w.err.begin(), w.err.end(), '\n'), 1) << w.err;
     EXPECT_FALSE(fs::exists(file("missing")));
+}
+
+// A throw while the previous frame still executes: the acquire of frame 4 fails (injected by
+// HALFWAY_TEST_ACQUIRE_ERROR_AT; lavapipe under Xvfb never fails one) right after frame 3 was
+// submitted, which nothing has waited for. 64 lights at 1280x720 keep frame 3 on lavapipe's
+// queue thread for tens of milliseconds; without the idle wait the renderer's buffers and
+// pipelines are destroyed under it and the validation layer reports them in use.
+TEST_F(WindowTest, FailedAcquireWaitsForTheFrameInFlight) {
+    Outcome w = halfway("window " + scene("hard/many_lights.json") +
+                            " --width 1280 --height 720 --no-vsync --frames 8",
+                        "DISPLAY=" + xvfb_->display() + " HALFWAY_TEST_ACQUIRE_ERROR_AT=4");
+    EXPECT_EQ(w.code, 1) << w.err;
+    EXPECT_EQ(w.err.find("validation"), std::string::npos) << w.err;
+    EXPECT_EQ(w.err.rfind("halfway: ", 0), 0u) << w.err;
+    EXPECT_NE(w.err.find("acquireNextImage"), std::string::npos) << w.err;
+    EXPECT_EQ(std::count(w.err.begin(), w.err.end(), '\n'), 1) << w.err;
+}
+
+// Iterations that present nothing (an out-of-date acquire, injected at frames 2, 4 and 5 by
+// HALFWAY_TEST_OUT_OF_DATE_AT) come back to the same frame: its scripted keys are pressed
+// once, not again. B at frame 2 toggles once (Phong 8 -> Blinn-Phong 32; twice would be Phong
+// 8 again), the P screenshot asked for at frame 4 and --screenshot's at the last frame, 5,
+// are both written, each once.
+TEST_F(WindowTest, SkippedFramesPressTheirKeysOnce) {
+    const std::string scenePath = scene("advanced_lighting.json");
+    const std::string common = std::string(kSize) + " --gamma shader";
+    // P saves halfway-window-N.png and .exr in the working folder.
+    Outcome w = halfway("window " + scenePath + common +
+                            " --specular phong --shininess 8 --keys b:2,p:4 --frames 6 "
+                            "--no-vsync --screenshot " +
+                            file("window.png"),
+                        "cd " + dir_.string() + " && DISPLAY=" + xvfb_->display() +
+                            " HALFWAY_TEST_OUT_OF_DATE_AT=2,4,5");
+    ASSERT_EQ(w.code, 0) << w.err;
+    EXPECT_EQ(w.err.find("validation"), std::string::npos) << w.err;
+    ASSERT_EQ(halfway("render " + scenePath + common + " --specular phong --shininess 8 --png " +
+                      file("phong.png"))
+                  .code,
+              0);
+    ASSERT_EQ(halfway("render " + scenePath + common +
+                      " --specular blinn-phong --shininess 32 --png " + file("blinn.png"))
+                  .code,
+              0);
+    ASSERT_TRUE(fs::exists(file("window.png"))) << w.err;
+    ASSERT_TRUE(fs::exists(file("halfway-window-0.png"))) << w.err;
+    EXPECT_FALSE(fs::exists(file("halfway-window-1.png"))) << w.err;
+    auto phong = halfway::image::readPng(file("phong.png"));
+    auto blinn = halfway::image::readPng(file("blinn.png"));
+    for (const char* shot : {"window.png", "halfway-window-0.png"}) {
+        SCOPED_TRACE(shot);
+        auto image = halfway::image::readPng(file(shot));
+        ASSERT_EQ(image.width, blinn.width);
+        EXPECT_LE(difference(image, blinn, 1).max, 1);
+        Difference d = difference(image, phong, 4, 0, image.height / 2, image.width, image.height);
+        EXPECT_GT(d.pixelsOver, 1000) << "max difference " << d.max;
+    }
+}
+
+TEST_F(WindowTest, BadTestFaultIsUsageError) {
+    Outcome w = halfway("window --frames 1",
+                        "DISPLAY=" + xvfb_->display() + " HALFWAY_TEST_OUT_OF_DATE_AT=2,x");
+    EXPECT_EQ(w.code, 2) << w.err;
+    EXPECT_NE(w.err.find("HALFWAY_TEST_OUT_OF_DATE_AT"), std::string::npos) << w.err;
 }
 
 TEST_F(WindowTest, NoDisplayExitsThree) {

@@ -73,6 +73,7 @@ int runWindow(const WindowArgs& args) {
     if (args.frames < 0) throwInput("--frames: must be at least 0");
     const auto script = parseKeyScript(args.keys);
     const auto resize = parseResize(args.resizeAt);
+    present::TestFaults faults = present::TestFaults::fromEnvironment(); // tests only (README)
     std::vector<NamedFile> shotOutputs;
     if (!args.screenshot.empty()) {
         checkExtension("--screenshot", args.screenshot, {".png", ".exr"});
@@ -108,7 +109,7 @@ int runWindow(const WindowArgs& args) {
     });
 
     present::Presenter presenter(context, createSurface(context, window.get()), kFramesInFlight,
-                                 !args.noVsync);
+                                 !args.noVsync, std::move(faults));
     // Built once for the scene file: settings changes reuse its textures and pipelines.
     render::LiveRenderer renderer(context, controls.scene(), controls.uber(), kFramesInFlight, {},
                                   [&](const std::string& line) {

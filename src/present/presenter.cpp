@@ -1,6 +1,9 @@
 // Presentation: acquire, submit, present and the screenshot copy, over frames in flight.
 #include "present/presenter.h"
 
+#include <cstdlib>
+#include <sstream>
+
 #include "base/error.h"
 #include "vk/resources.h"
 
@@ -14,15 +17,44 @@ void waitIdleQuietly(const ::vk::raii::Device& device) {
     }
 }
 
+// A frame number, or a comma-separated list of them, from environment variable `name`.
+std::set<int> framesFromEnvironment(const char* name) {
+    std::set<int> frames;
+    const char* value = std::getenv(name);
+    if (!value) return frames;
+    std::istringstream list(value);
+    for (std::string item; std::getline(list, item, ',');) {
+        std::size_t used = 0;
+        int frame = -1;
+        try {
+            frame = std::stoi(item, &used);
+        } catch (const std::exception&) {
+        }
+        if (frame < 0 || used != item.size())
+            throwInput(std::string(name) + ": \"" + value +
+                       "\" is not a frame number or a comma-separated list of them");
+        frames.insert(frame);
+    }
+    return frames;
+}
+
 } // namespace
+
+TestFaults TestFaults::fromEnvironment() {
+    TestFaults faults{.outOfDateAt = framesFromEnvironment("HALFWAY_TEST_OUT_OF_DATE_AT")};
+    const std::set<int> errorAt = framesFromEnvironment("HALFWAY_TEST_ACQUIRE_ERROR_AT");
+    if (errorAt.size() > 1) throwInput("HALFWAY_TEST_ACQUIRE_ERROR_AT: one frame, not a list");
+    if (!errorAt.empty()) faults.acquireErrorAt = *errorAt.begin();
+    return faults;
+}
 
 IdleGuard::~IdleGuard() {
     waitIdleQuietly(device);
 }
 
 Presenter::Presenter(const vk::Context& context, ::vk::raii::SurfaceKHR surface, int framesInFlight,
-                     bool vsync)
-    : context_(context), vsync_(vsync), surface_(std::move(surface)) {
+                     bool vsync, TestFaults faults)
+    : context_(context), vsync_(vsync), faults_(std::move(faults)), surface_(std::move(surface)) {
     auto cmds = context.device.allocateCommandBuffers(
         {.commandPool = *context.commandPool,
          .level = ::vk::CommandBufferLevel::ePrimary,
@@ -64,6 +96,14 @@ std::optional<Frame> Presenter::begin(int number, bool screenshot) {
     FrameSync& f = frames_[std::size_t(slot)];
     if (context_.device.waitForFences(*f.done, true, UINT64_MAX) != ::vk::Result::eSuccess)
         throwIo("vkWaitForFences: a frame did not finish");
+    // The test faults stand in for the acquire's own results: before it, as nothing is acquired.
+    if (faults_.outOfDateAt.erase(number) > 0) {
+        stale_ = true;
+        return std::nullopt;
+    }
+    if (number == faults_.acquireErrorAt)
+        throw ::vk::SurfaceLostKHRError(
+            "vk::SwapchainKHR::acquireNextImage (HALFWAY_TEST_ACQUIRE_ERROR_AT)");
     std::uint32_t index = 0;
     try {
         auto [result, acquired] = swapchain_.swapchain.acquireNextImage(UINT64_MAX, *f.acquired);

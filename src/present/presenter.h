@@ -3,6 +3,7 @@
 #pragma once
 
 #include <optional>
+#include <set>
 #include <vector>
 
 #include "image/image.h"
@@ -20,6 +21,16 @@ struct IdleGuard {
     ~IdleGuard();
 };
 
+// Test-only faults, from HALFWAY_TEST_OUT_OF_DATE_AT=FRAME[,FRAME] and
+// HALFWAY_TEST_ACQUIRE_ERROR_AT=FRAME: what lavapipe under Xvfb never does (an out-of-date
+// acquire, a failed one), so that the window's tests reach the paths that handle them.
+struct TestFaults {
+    std::set<int> outOfDateAt; // begin() of each of these frames reports out of date, once
+    int acquireErrorAt = -1;   // begin() of this frame throws as a failed acquire would
+    // Read from the environment; a malformed value is a usage error naming the variable.
+    static TestFaults fromEnvironment();
+};
+
 // One frame being recorded: its commands (begun), its frame-in-flight slot, and the acquired
 // image to draw into, to be left in `after`.
 struct Frame {
@@ -35,7 +46,7 @@ class Presenter {
   public:
     // The surface is created by the caller (the window system's, app/) and kept here.
     Presenter(const vk::Context& context, ::vk::raii::SurfaceKHR surface, int framesInFlight,
-              bool vsync);
+              bool vsync, TestFaults faults = {});
     ~Presenter();
     Presenter(const Presenter&) = delete;
     Presenter& operator=(const Presenter&) = delete;
@@ -62,6 +73,7 @@ class Presenter {
     };
     const vk::Context& context_;
     bool vsync_;
+    TestFaults faults_;
     bool stale_ = true;
     bool srgb_ = false;
     int shotSlot_ = -1;
