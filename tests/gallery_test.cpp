@@ -5,6 +5,7 @@
 #include <fstream>
 #include <map>
 #include <regex>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -30,7 +31,7 @@ struct Run {
 
 // Runs `halfway gallery --out DIR/sheets` with the streams captured in DIR.
 Run runGallery(const fs::path& dir) {
-    std::string command = std::string(HALFWAY_BINARY) + " gallery --out " +
+    std::string command = std::string(HALFWAY_BINARY) + " gallery --verbose --out " +
                           (dir / "sheets").string() + " >" + (dir / "stdout.txt").string() + " 2>" +
                           (dir / "stderr.txt").string();
     int status = std::system(command.c_str());
@@ -118,6 +119,25 @@ void expectBanding(const Run& run) {
     EXPECT_GT(codes.at("srgb framebuffer"), 2 * codes.at("off"));
 }
 
+// Every tile of a scene renders over one set of scene resources: the gallery's scenes hold two
+// textures (the wood floor, the banding ramp), each uploaded once per decode it is rendered
+// with (hardware, and shader, which `none` shares), four uploads in all however many tiles use
+// them; and no pipeline variant is compiled twice.
+void expectResourcesBuiltOnce(const Run& run) {
+    std::map<std::string, int> uploads, compiles;
+    std::istringstream lines(run.err);
+    for (std::string line; std::getline(lines, line);) {
+        if (line.find("texture uploaded: ") != std::string::npos) ++uploads[line];
+        if (line.find("pipeline compiled: ") != std::string::npos) ++compiles[line];
+    }
+    EXPECT_EQ(uploads.size(), 4u) << run.err;
+    for (const auto& [line, count] : uploads)
+        EXPECT_EQ(count, 1) << line;
+    EXPECT_GT(compiles.size(), 10u) << run.err;
+    for (const auto& [line, count] : compiles)
+        EXPECT_EQ(count, 1) << line;
+}
+
 // One test: the gallery is about a hundred renders, too many to repeat per check (ctest runs
 // each TEST in a process of its own).
 TEST(GalleryTest, RendersTheLecturesComparisons) {
@@ -132,6 +152,7 @@ TEST(GalleryTest, RendersTheLecturesComparisons) {
     expectIndex(run);
     expectRatios(run);
     expectBanding(run);
+    expectResourcesBuiltOnce(run);
     fs::remove_all(dir);
 }
 

@@ -206,6 +206,51 @@ TEST_F(RenderTest, SceneResourcesCompileEachVariantOnce) {
     EXPECT_EQ(resources.pipelinesCompiled(), 2);
 }
 
+// Renderers over a SceneResourcesCache (gallery, bench) share their scene's resources: scenes
+// whose objects have the same textures get one SceneResources, its texture is uploaded once per
+// decode, each variant compiles once however many renderers use it, and the images equal those
+// of a renderer with resources of its own.
+TEST_F(RenderTest, CachedSceneResourcesAreBuiltOncePerScene) {
+    const scene::Scene s = scene::loadScene(sourceDir() / "scenes" / "advanced_lighting.json");
+    scene::Scene phong = s;
+    phong.objects[0].material.specular.model = scene::SpecularModel::Phong;
+    phong.camera.position += glm::dvec3(0.2, 0.1, 0); // per-frame data: the same resources
+    scene::Scene untextured = s;
+    untextured.objects[0].material.texture.reset();
+
+    render::SceneResourcesCache cache(context());
+    const std::shared_ptr<render::SceneResources> resources = cache.resources(s);
+    EXPECT_EQ(cache.resources(phong), resources);
+    EXPECT_NE(cache.resources(untextured), resources);
+    EXPECT_EQ(cache.size(), 2u);
+
+    auto settings = [&](scene::TextureDecode decode) {
+        return render::RenderSettings{
+            .width = 64,
+            .height = 36,
+            .output = scene::resolveOutput(
+                s.output, {.gamma = scene::GammaMode::Shader, .textureDecode = decode}),
+            .readDisplay = true};
+    };
+    const auto hardware = settings(scene::TextureDecode::Hardware);
+    const image::Image8 own = render::Renderer(context(), s, hardware).render(0).display;
+    const image::Image8 shared =
+        render::Renderer(context(), cache.resources(s), s, hardware).render(0).display;
+    EXPECT_EQ(shared.rgba, own.rgba);
+    EXPECT_EQ(resources->texturesUploaded(), 1);
+    EXPECT_EQ(resources->pipelinesCompiled(), 1);
+    for (int i = 0; i < 2; ++i) {
+        for (const scene::Scene* scene : std::initializer_list<const scene::Scene*>{&s, &phong})
+            render::Renderer(context(), cache.resources(*scene), *scene, hardware).render(0);
+        render::Renderer(context(), cache.resources(s), s, settings(scene::TextureDecode::Shader))
+            .render(0);
+    }
+    EXPECT_EQ(resources->texturesUploaded(), 2); // as sRGB, and as UNORM for the shader's decode
+    EXPECT_EQ(resources->pipelinesCompiled(), 3);
+    // Resources of another scene's textures cannot draw it: a programmer error.
+    EXPECT_THROW(render::Renderer(context(), resources, untextured, hardware), std::logic_error);
+}
+
 TEST_F(RenderTest, VerboseDescribesOnlyWhatTheSceneNeeds) {
     scene::Scene s = sceneFrom(baseScene());
     render::Renderer renderer(context(), s,

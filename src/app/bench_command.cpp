@@ -84,9 +84,12 @@ std::string loadAverage() {
 // differs from an earlier one only in its size, or only in the pipeline, reuses them.
 using ErrorCache = std::map<std::string, reference::ErrorFigures>;
 
-// Renders one configuration `frames` times for its times, and measures its error.
-Row measure(const vk::Context& context, const std::string& sceneName, const scene::Scene& base,
-            Config c, int frames, double errorPixels, ErrorCache& errors) {
+// Renders one configuration `frames` times for its times, and measures its error. Over the
+// scene's cached resources: the configurations of a scene upload its textures once per decode
+// and compile each variant once; every timed frame still renders in full.
+Row measure(const vk::Context& context, render::SceneResourcesCache& resources,
+            const std::string& sceneName, const scene::Scene& base, Config c, int frames,
+            double errorPixels, ErrorCache& errors) {
     c.output.textureDecode = c.decode;
     const scene::Scene s = bench::configScene(base, c);
     Row row{.scene = sceneName,
@@ -96,7 +99,7 @@ Row measure(const vk::Context& context, const std::string& sceneName, const scen
             .errorSize = errorSize(c.size, errorPixels)};
     {
         render::Renderer renderer(
-            context, s,
+            context, resources.resources(s), s,
             {.width = c.size.width, .height = c.size.height, .output = c.output, .uber = c.uber});
         const render::FrameTimes times = renderer.render(frames).times;
         row.gpu = frameStats(times.gpu);
@@ -107,11 +110,12 @@ Row measure(const vk::Context& context, const std::string& sceneName, const scen
     const std::string key = bench::configKey(c, false) + "|" + row.errorSize.text();
     auto cached = errors.find(key);
     if (cached == errors.end())
-        cached = errors
-                     .emplace(key, compareWithReference(context, s, c.output, row.errorSize.width,
-                                                        row.errorSize.height, {}, c.uber)
-                                       .figures)
-                     .first;
+        cached =
+            errors
+                .emplace(key, compareWithReference(context, s, c.output, row.errorSize.width,
+                                                   row.errorSize.height, {}, c.uber, &resources)
+                                  .figures)
+                .first;
     row.figures = cached->second;
     return row;
 }
@@ -177,14 +181,15 @@ int runBench(const BenchArgs& args) {
     in.device = deviceDescription(context);
     std::fprintf(stderr, "halfway: bench on %s\n", in.device.c_str());
 
+    render::SceneResourcesCache resources(context);
     std::vector<Row> rows;
     for (const auto& [name, base] : scenes) {
         in.scenes.push_back(name);
         const bench::Plan plan = bench::makePlan(sizes, scalingSizes, base.lights.size());
         ErrorCache errors;
         for (std::size_t i = 0; i < plan.configs.size(); ++i) {
-            rows.push_back(
-                measure(context, name, base, plan.configs[i], frames, errorPixels, errors));
+            rows.push_back(measure(context, resources, name, base, plan.configs[i], frames,
+                                   errorPixels, errors));
             rows.back().sweeps = plan.sweeps[i];
             const Row& row = rows.back();
             const Config& c = row.config;

@@ -21,19 +21,22 @@ bool decodesSrgbTextures(const scene::Scene& scene, const scene::ResolvedOutput&
 
 Comparison compareWithReference(const vk::Context& context, scene::Scene scene,
                                 const scene::ResolvedOutput& output, int width, int height,
-                                const reference::Tolerances& tolerances, bool uber) {
+                                const reference::Tolerances& tolerances, bool uber,
+                                render::SceneResourcesCache* resources) {
     for (auto& object : scene.objects)
         if (object.material.texture) object.material.texture->mipmaps = false;
 
     Comparison result;
-    render::Renderer renderer(context, scene,
-                              {.width = width,
-                               .height = height,
-                               .output = output,
-                               .readDisplay = true,
-                               .readLinear = true,
-                               .uber = uber});
-    result.device = renderer.render(1);
+    const render::RenderSettings settings{.width = width,
+                                          .height = height,
+                                          .output = output,
+                                          .readDisplay = true,
+                                          .readLinear = true,
+                                          .uber = uber};
+    result.device =
+        (resources ? render::Renderer(context, resources->resources(scene), scene, settings)
+                   : render::Renderer(context, scene, settings))
+            .render(1);
 
     const int subTexelBits = int(context.properties.limits.subTexelPrecisionBits);
     reference::Options options{.width = width,

@@ -26,9 +26,11 @@ struct Comparison {
 // Renders `scene` at width×height on the device and with the reference, and compares them. Textured
 // scenes are compared as docs/shading.md's "Accuracy tolerances" asks: mipmaps off on both sides
 // (the reference filters level 0 only), texels decoded through the device's own sRGB decode, and
-// the filtering slack of the device's subTexelPrecisionBits.
+// the filtering slack of the device's subTexelPrecisionBits. With `resources`, the device
+// renders over the cache's resources for the scene (bench: one per scene, not per comparison).
 Comparison compareWithReference(const vk::Context& context, scene::Scene scene,
                                 const scene::ResolvedOutput& output, int width, int height,
-                                const reference::Tolerances& tolerances, bool uber = false);
+                                const reference::Tolerances& tolerances, bool uber = false,
+                                render::SceneResourcesCache* resources = nullptr);
 
 } // namespace halfway::app

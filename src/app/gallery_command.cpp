@@ -44,6 +44,7 @@ constexpr const char* kGammaCorrection = "gamma_correction.json";
 struct GalleryArgs {
     std::string out = "gallery";
     std::string scenes = sceneDirectory().string();
+    bool verbose = false;
 };
 
 // A private temporary folder (the ramp texture and its scene), removed when the gallery ends.
@@ -65,9 +66,11 @@ struct TempFolder {
     TempFolder& operator=(const TempFolder&) = delete;
 };
 
-// What every sheet needs: the one device context of the whole gallery and where scenes are.
+// What every sheet needs: the one device context of the whole gallery, the scene resources
+// every tile of a scene shares, and where scenes are.
 struct Gallery {
     const vk::Context& context;
+    render::SceneResourcesCache& resources;
     fs::path scenes;
     fs::path temp;
 };
@@ -98,7 +101,7 @@ render::RenderOutput renderTile(const Gallery& g, const Prepared& p, bool readLi
                                     .readDisplay = true,
                                     .readLinear = readLinear,
                                     .uber = p.uber};
-    return render::Renderer(g.context, p.scene, settings).render(0);
+    return render::Renderer(g.context, g.resources.resources(p.scene), p.scene, settings).render(0);
 }
 
 std::vector<Tile> renderTiles(const Gallery& g, const std::string& scene,
@@ -442,7 +445,11 @@ int runGallery(const GalleryArgs& args) {
     if (!fs::is_directory(out, ec)) throwIo(out.string() + ": cannot create the gallery folder");
     vk::Context context = openDevice(std::string(), {}); // the sheets' tiles are small
     TempFolder temp;
-    const Gallery gallery{context, args.scenes, temp.path};
+    // --verbose: a line per texture uploaded and pipeline compiled, over the whole gallery.
+    render::SceneResourcesCache resources(context, [&](const std::string& line) {
+        if (args.verbose) std::fprintf(stderr, "halfway: gallery: %s\n", line.c_str());
+    });
+    const Gallery gallery{context, resources, args.scenes, temp.path};
 
     std::string index = "# halfway gallery\n\nThe comparisons of LearnOpenGL's \"Advanced "
                         "Lighting\" and \"Gamma Correction\" chapters, rendered by halfway. "
@@ -468,6 +475,8 @@ void addGalleryCommand(CLI::App& app, Action& action) {
         app.add_subcommand("gallery", "Render the lecture's comparisons as labelled PNG sheets");
     command->add_option("--out", args->out, "Folder of the sheets and index.md [gallery]");
     command->add_option("--scenes", args->scenes, "Folder of the lecture's scenes");
+    command->add_flag("--verbose", args->verbose,
+                      "List on stderr each texture uploaded and pipeline compiled");
     command->callback([args, &action] { action = [args] { return runGallery(*args); }; });
 }
 

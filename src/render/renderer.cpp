@@ -268,16 +268,26 @@ void recordFrame(const ::vk::raii::CommandBuffer& cmd, const FrameTargets& t,
 
 Renderer::Renderer(const vk::Context& context, const scene::Scene& scene,
                    const RenderSettings& settings, ModuleSource modules)
+    // Resources of its own: only the objects this camera and size show are drawable.
+    : Renderer(context,
+               std::make_shared<SceneResources>(
+                   context, scene, buildGpuScene(scene, settings.width, settings.height).visible,
+                   std::move(modules)),
+               scene, settings) {}
+
+Renderer::Renderer(const vk::Context& context, std::shared_ptr<SceneResources> resources,
+                   const scene::Scene& scene, const RenderSettings& settings)
     : context_(context), settings_(settings), scene_(scene),
-      gpuScene_(buildGpuScene(scene, settings.width, settings.height)) {
+      gpuScene_(buildGpuScene(scene, settings.width, settings.height)),
+      resources_(std::move(resources)) {
+    if (!resources_->serves(scene, gpuScene_.visible))
+        throw std::logic_error("renderer: the scene resources were built for another scene");
     const ::vk::Extent2D extent{std::uint32_t(settings.width), std::uint32_t(settings.height)};
     // Overlap needs a depth test only where two quads can be seen; the uber baseline, like
     // LearnOpenGL, always has one.
     const ForwardTargets formats{.display = displayFormat(settings.output),
                                  .linear = settings.readLinear,
                                  .depth = settings.uber || gpuScene_.visible.size() > 1};
-    resources_ =
-        std::make_unique<SceneResources>(context, scene, gpuScene_.visible, std::move(modules));
     pass_.emplace(*resources_, scene, formats,
                   forwardOptions(scene, settings.output, settings.uber),
                   settings.output.textureDecode);

@@ -100,6 +100,10 @@ class Renderer {
   public:
     Renderer(const vk::Context& context, const scene::Scene& scene, const RenderSettings& settings,
              ModuleSource modules = {});
+    // Over shared scene resources (a SceneResourcesCache's) that serve `scene`: textures and
+    // pipelines already there are reused, and what this renderer builds stays for the next.
+    Renderer(const vk::Context& context, std::shared_ptr<SceneResources> resources,
+             const scene::Scene& scene, const RenderSettings& settings);
     ~Renderer();
 
     // One warm-up frame, then `frames` timed frames; the images are the last frame's.
@@ -113,7 +117,7 @@ class Renderer {
     scene::Scene scene_;
     GpuScene gpuScene_;
     // Members in creation order; destruction runs bottom-up.
-    std::unique_ptr<SceneResources> resources_;
+    std::shared_ptr<SceneResources> resources_;
     std::optional<ForwardPass> pass_;
     std::optional<FrameInputs> inputs_;
     std::optional<FrameTargets> targets_;

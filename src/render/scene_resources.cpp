@@ -3,6 +3,7 @@
 #include "render/scene_resources.h"
 
 #include <algorithm>
+#include <sstream>
 
 #include "render/pipeline_interface.h"
 #include "shading.h"
@@ -31,6 +32,13 @@ vk::Image blankTexture(const vk::Context& context) {
     return image;
 }
 
+std::string shortNumber(float value) {
+    std::ostringstream text;
+    text << value;
+    return text.str();
+}
+
+// Every value the key specializes, so that two variants are never described alike.
 std::string describeKey(const PipelineKey& key) {
     const ForwardVariant& v = key.variant;
     if (key.uber) return std::string("uber") + (v.writeLinear ? " +linear" : "");
@@ -38,12 +46,32 @@ std::string describeKey(const PipelineKey& key) {
            " lights=" + std::to_string(v.lightCount) +
            " attenuation=" + std::to_string(v.attenuation) + " encode=" + std::to_string(v.encode) +
            " transfer=" + std::to_string(v.transfer) + " texture=" + std::to_string(v.texture) +
-           " exponent=" + std::to_string(v.exponent) + (v.writeLinear ? " +linear" : "") +
+           " exponent=" + std::to_string(v.exponent) +
+           (v.specularAlbedo ? " +specular_albedo" : "") +
+           " min_distance2=" + shortNumber(v.minDistance2) +
+           " gamma_value=" + shortNumber(v.gammaValue) + (v.writeLinear ? " +linear" : "") +
            " display=" + ::vk::to_string(key.targets.display) +
            (key.targets.depth ? " +depth" : "");
 }
 
 } // namespace
+
+std::string resourcesKey(const scene::Scene& scene) {
+    std::string key = std::to_string(scene.objects.size()) + " objects";
+    for (const auto& object : scene.objects) {
+        const auto& texture = object.material.texture;
+        if (!texture) {
+            key += "; untextured";
+            continue;
+        }
+        key += "; " +
+               (texture->builtin.empty() ? "file " + texture->file.string()
+                                         : "builtin " + texture->builtin) +
+               " encoding " + std::to_string(int(texture->encoding)) + " filter " +
+               std::to_string(int(texture->filter)) + (texture->mipmaps ? " mipmaps" : "");
+    }
+    return key;
+}
 
 ModuleSource builtinModules() {
     return [](const std::string& name) { return vk::loadModule(name); };
@@ -60,11 +88,17 @@ struct SceneResources::TextureSets {
 SceneResources::SceneResources(const vk::Context& context, const scene::Scene& scene,
                                std::vector<int> drawable, ModuleSource modules,
                                std::function<void(const std::string&)> log)
-    : context_(context), scene_(scene), drawable_(std::move(drawable)),
+    : context_(context), scene_(scene), key_(resourcesKey(scene)), drawable_(std::move(drawable)),
       objectCount_(scene.objects.size()), modules_(modules ? std::move(modules) : builtinModules()),
       log_(std::move(log)) {}
 
 SceneResources::~SceneResources() = default;
+
+bool SceneResources::serves(const scene::Scene& scene, const std::vector<int>& visible) const {
+    return resourcesKey(scene) == key_ && std::all_of(visible.begin(), visible.end(), [&](int k) {
+               return std::find(drawable_.begin(), drawable_.end(), k) != drawable_.end();
+           });
+}
 
 const TextureSet& SceneResources::textures(scene::TextureDecode decode) {
     // `none` stores every texture as `shader` does (textureBinding: UNORM, the same mips); only
@@ -75,7 +109,9 @@ const TextureSet& SceneResources::textures(scene::TextureDecode decode) {
         found = textures_.emplace(decode, TextureSet(context_, scene_, drawable_, decode)).first;
         for (const auto& texture : found->second.textures()) {
             ++uploads_;
-            if (log_) log_("texture uploaded: " + texture.label);
+            if (log_)
+                log_("texture uploaded: " + texture.label + " for decode " +
+                     std::string(scene::name(decode)));
         }
     }
     return found->second;
@@ -187,6 +223,22 @@ const ::vk::raii::Pipeline& SceneResources::pipeline(const PipelineKey& key) {
                 .first;
     if (log_) log_("pipeline compiled: " + describeKey(key));
     return found->second;
+}
+
+SceneResourcesCache::SceneResourcesCache(const vk::Context& context,
+                                         std::function<void(const std::string&)> log)
+    : context_(context), log_(std::move(log)) {}
+
+std::shared_ptr<SceneResources> SceneResourcesCache::resources(const scene::Scene& scene) {
+    auto& entry = byKey_[resourcesKey(scene)];
+    if (!entry) {
+        std::vector<int> all(scene.objects.size());
+        for (std::size_t k = 0; k < all.size(); ++k)
+            all[k] = int(k);
+        entry =
+            std::make_shared<SceneResources>(context_, scene, std::move(all), ModuleSource{}, log_);
+    }
+    return entry;
 }
 
 } // namespace halfway::render

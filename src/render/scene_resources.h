@@ -32,6 +32,10 @@ struct PipelineKey {
     auto operator<=>(const PipelineKey&) const = default;
 };
 
+// What of a scene its resources depend on: the objects and their textures (which, and how
+// sampled). Scenes with the same key can share one SceneResources.
+std::string resourcesKey(const scene::Scene& scene);
+
 class SceneResources {
   public:
     // `drawable`: the objects that may ever be drawn (headless: the visible ones; a camera that
@@ -44,6 +48,9 @@ class SceneResources {
     SceneResources& operator=(const SceneResources&) = delete;
 
     const std::vector<int>& drawable() const { return drawable_; }
+    // Whether `scene` may be drawn over these resources: its objects' textures are the scene
+    // file's (resourcesKey) and every object of `visible` is drawable.
+    bool serves(const scene::Scene& scene, const std::vector<int>& visible) const;
     std::size_t objectCount() const { return objectCount_; }
 
     // The drawable objects' textures stored for `decode`, uploaded at the first request.
@@ -65,6 +72,7 @@ class SceneResources {
     struct TextureSets; // the descriptor sets of one (decode, uber)
     const vk::Context& context_;
     scene::Scene scene_; // its objects' textures, read at the first request of a decode
+    std::string key_;    // resourcesKey(scene_)
     std::vector<int> drawable_;
     std::size_t objectCount_ = 0;
     ModuleSource modules_;
@@ -79,6 +87,25 @@ class SceneResources {
     ::vk::raii::Sampler blankSampler_{nullptr};
     std::map<std::pair<scene::TextureDecode, bool>, std::unique_ptr<TextureSets>> textureSets_;
     std::map<PipelineKey, ::vk::raii::Pipeline> pipelines_;
+};
+
+// Scene resources kept for the commands that render the same scenes under many settings
+// (gallery, bench): scenes with the same resourcesKey share one SceneResources, so each texture
+// is uploaded once per decode mode and each variant compiled once. Every object is drawable (as
+// in the window), so that any camera and size can be rendered over them.
+class SceneResourcesCache {
+  public:
+    // `log`: as SceneResources', for every scene's resources.
+    explicit SceneResourcesCache(const vk::Context& context,
+                                 std::function<void(const std::string&)> log = {});
+    // The resources of `scene`'s key, built at the first request.
+    std::shared_ptr<SceneResources> resources(const scene::Scene& scene);
+    std::size_t size() const { return byKey_.size(); }
+
+  private:
+    const vk::Context& context_;
+    std::function<void(const std::string&)> log_;
+    std::map<std::string, std::shared_ptr<SceneResources>> byKey_;
 };
 
 } // namespace halfway::render
