@@ -413,11 +413,12 @@ TEST_F(WindowTest, ErrorInTheFrameLoopExitsWithOneLine) {
     EXPECT_FALSE(fs::exists(file("missing")));
 }
 
-// A throw while the previous frame still executes: the acquire of frame 4 fails (injected by
+// A throw while the previous frame may still execute: the acquire of frame 4 fails (injected by
 // HALFWAY_TEST_ACQUIRE_ERROR_AT; lavapipe under Xvfb never fails one) right after frame 3 was
-// submitted, which nothing has waited for. 64 lights at 1280x720 keep frame 3 on lavapipe's
-// queue thread for tens of milliseconds; without the idle wait the renderer's buffers and
-// pipelines are destroyed under it and the validation layer reports them in use.
+// submitted, which nothing has waited for. The validation layer counts a submission in flight
+// until the application has seen it finish, so without the idle wait it reports the renderer's
+// descriptor sets and pipelines destroyed in use, however fast the device was; 64 lights at
+// 1280x720 also keep frame 3 busy on lavapipe's queue thread for tens of milliseconds.
 TEST_F(WindowTest, FailedAcquireWaitsForTheFrameInFlight) {
     Outcome w = halfway("window " + scene("hard/many_lights.json") +
                             " --width 1280 --height 720 --no-vsync --frames 8",
