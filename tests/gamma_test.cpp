@@ -9,6 +9,7 @@
 #include "device_fixture.h"
 #include "render/gamma_pass.h"
 #include "shading.h"
+#include "shading/shading_constants.h"
 #include "vk/commands.h"
 
 namespace halfway::test {
@@ -150,9 +151,11 @@ TEST_F(GammaTest, ComputePassEncodesSyntheticImageExactly) {
     values.resize(std::size_t(width) * height, 0.5f);
 
     using Usage = ::vk::ImageUsageFlagBits;
-    vk::Image image = vk::createImage(context(), {.format = ::vk::Format::eR32G32B32A32Sfloat,
-                                                  .extent = {width, height},
-                                                  .usage = Usage::eSampled | Usage::eTransferDst});
+    vk::Image image =
+        vk::createImage(context(), {.format = ::vk::Format::eR32G32B32A32Sfloat,
+                                    .extent = {width, height},
+                                    .usage = Usage::eSampled | Usage::eTransferDst,
+                                    .flags = ::vk::ImageCreateFlagBits::eMutableFormat});
     vk::Buffer staging =
         vk::createBuffer(context(), values.size() * 16, ::vk::BufferUsageFlagBits::eTransferSrc,
                          vk::MemoryUse::Upload);
@@ -244,6 +247,146 @@ TEST_F(GammaTest, Rgba8IntermediateBandsTheDarkCodes) {
     RecordProperty("dark_codes_rgba8", rgba8);
     RecordProperty("dark_codes_rgba16f", rgba16f);
     std::printf("distinct dark codes: rgba8 %d, rgba16f %d\n", rgba8, rgba16f);
+}
+
+// The gamma pass's tables on every value an rgba16f or rgba8 intermediate can hold: each half
+// bit pattern (negative, NaN, ±Inf and denormals included) in each channel, and each byte, must
+// give the CPU reference's code exactly, under every transfer and both byte orders.
+class GammaTableTest : public GammaTest {
+  protected:
+    // Runs the pass on a width×height image of `format` holding `texels` (tightly packed).
+    std::vector<std::uint32_t> encode(::vk::Format format, std::uint32_t width,
+                                      std::uint32_t height, const void* texels, std::size_t bytes,
+                                      const render::GammaVariant& variant, double gammaValue) {
+        using Usage = ::vk::ImageUsageFlagBits;
+        vk::Image image =
+            vk::createImage(context(), {.format = format,
+                                        .extent = {width, height},
+                                        .usage = Usage::eSampled | Usage::eTransferDst,
+                                        .flags = ::vk::ImageCreateFlagBits::eMutableFormat});
+        vk::Buffer staging = vk::createBuffer(
+            context(), bytes, ::vk::BufferUsageFlagBits::eTransferSrc, vk::MemoryUse::Upload);
+        std::memcpy(staging.mapped, texels, bytes);
+        const std::size_t pixels = std::size_t(width) * height;
+        vk::Buffer codes =
+            vk::createBuffer(context(), pixels * 4, ::vk::BufferUsageFlagBits::eStorageBuffer,
+                             vk::MemoryUse::Readback);
+        render::GammaPass pass(context(), image, codes, variant, gammaValue);
+        vk::submitAndWait(context(), [&](const ::vk::raii::CommandBuffer& cmd) {
+            vk::imageBarrier(cmd, *image.image, vk::ImageState::Undefined,
+                             vk::ImageState::TransferDst);
+            ::vk::BufferImageCopy region{
+                .imageSubresource = {.aspectMask = ::vk::ImageAspectFlagBits::eColor,
+                                     .layerCount = 1},
+                .imageExtent = {width, height, 1}};
+            cmd.copyBufferToImage(*staging.buffer, *image.image,
+                                  ::vk::ImageLayout::eTransferDstOptimal, region);
+            vk::imageBarrier(cmd, *image.image, vk::ImageState::TransferDst,
+                             vk::ImageState::ComputeSampled);
+            pass.record(cmd);
+            vk::memoryBarrier(cmd, vk::MemoryState::ComputeWrite, vk::MemoryState::HostRead);
+        });
+        std::vector<std::uint32_t> out(pixels);
+        std::memcpy(out.data(), codes.mapped, pixels * 4);
+        return out;
+    }
+
+    struct Case {
+        scene::Transfer transfer;
+        double gammaValue;
+        bool bgra;
+    };
+    static std::vector<Case> cases() {
+        return {{scene::Transfer::Srgb, 2.2, false},     {scene::Transfer::Srgb, 2.2, true},
+                {scene::Transfer::Power, 2.2, false},    {scene::Transfer::Power, 1.7, false},
+                {scene::Transfer::SrgbSqrt, 2.2, false}, {scene::Transfer::SrgbPoly, 2.2, false}};
+    }
+    static std::int32_t transferConstant(scene::Transfer transfer) {
+        return shading::targetTransferConstant(transfer);
+    }
+    // Counts channels whose code differs from `expected(channel value)`, reporting the first few.
+    template <typename Value, typename Expected>
+    static int mismatches(const std::vector<std::uint32_t>& out, const std::vector<Value>& values,
+                          bool bgra, Expected expected) {
+        int wrong = 0;
+        for (std::size_t p = 0; p < out.size(); ++p) {
+            for (int c = 0; c < 3; ++c) {
+                const int byte = bgra ? 2 - c : c;
+                const int code = int((out[p] >> (8 * byte)) & 0xFF);
+                const int want = expected(values[p * 4 + c]);
+                if (code != want && ++wrong <= 5)
+                    ADD_FAILURE() << "channel " << c << " value " << std::hex << +values[p * 4 + c]
+                                  << std::dec << ": code " << code << ", reference " << want;
+            }
+            if ((out[p] >> 24) != 255 && ++wrong <= 5) ADD_FAILURE() << "alpha of pixel " << p;
+        }
+        return wrong;
+    }
+};
+
+// The value of a half's bits (exact in double).
+double halfValue(std::uint16_t bits) {
+    const int exponent = (bits >> 10) & 31;
+    const int mantissa = bits & 1023;
+    double magnitude = exponent == 31  ? (mantissa ? std::numeric_limits<double>::quiet_NaN()
+                                                   : std::numeric_limits<double>::infinity())
+                       : exponent == 0 ? std::ldexp(mantissa, -24)
+                                       : std::ldexp(1024 + mantissa, exponent - 25);
+    return (bits & 0x8000) ? -magnitude : magnitude;
+}
+
+TEST_F(GammaTableTest, EveryHalfGivesTheReferenceCode) {
+    // 256×256 texels; channel c of texel p holds pattern (p + c·21845) mod 65536, so every
+    // pattern passes through every channel.
+    std::vector<std::uint16_t> texels(65536 * 4);
+    for (std::uint32_t p = 0; p < 65536; ++p) {
+        for (std::uint32_t c = 0; c < 3; ++c)
+            texels[p * 4 + c] = std::uint16_t(p + c * 21845);
+        texels[p * 4 + 3] = 0x3C00;
+    }
+    for (const Case& k : cases()) {
+        SCOPED_TRACE("transfer " + std::string(scene::name(k.transfer)) + " G " +
+                     std::to_string(k.gammaValue) + (k.bgra ? " BGRA" : " RGBA"));
+        const scene::ResolvedOutput output{.gamma = scene::GammaMode::Compute,
+                                           .transfer = k.transfer,
+                                           .gammaValue = k.gammaValue,
+                                           .intermediate = scene::Intermediate::Rgba16f};
+        const auto out =
+            encode(::vk::Format::eR16G16B16A16Sfloat, 256, 256, texels.data(), texels.size() * 2,
+                   {.transfer = transferConstant(k.transfer), .bgra = k.bgra ? VK_TRUE : VK_FALSE},
+                   k.gammaValue);
+        EXPECT_EQ(mismatches(out, texels, k.bgra,
+                             [&](std::uint16_t bits) {
+                                 return int(reference::encodeCode(halfValue(bits), output));
+                             }),
+                  0);
+    }
+}
+
+TEST_F(GammaTableTest, EveryByteGivesTheReferenceCode) {
+    std::vector<std::uint8_t> texels(256 * 4);
+    for (std::uint32_t p = 0; p < 256; ++p) {
+        for (std::uint32_t c = 0; c < 3; ++c)
+            texels[p * 4 + c] = std::uint8_t(p + c * 85);
+        texels[p * 4 + 3] = 255;
+    }
+    for (const Case& k : cases()) {
+        SCOPED_TRACE("transfer " + std::string(scene::name(k.transfer)) + " G " +
+                     std::to_string(k.gammaValue) + (k.bgra ? " BGRA" : " RGBA"));
+        const scene::ResolvedOutput output{.gamma = scene::GammaMode::Compute,
+                                           .transfer = k.transfer,
+                                           .gammaValue = k.gammaValue,
+                                           .intermediate = scene::Intermediate::Rgba8};
+        const auto out =
+            encode(::vk::Format::eR8G8B8A8Unorm, 256, 1, texels.data(), texels.size(),
+                   {.transfer = transferConstant(k.transfer), .bgra = k.bgra ? VK_TRUE : VK_FALSE},
+                   k.gammaValue);
+        EXPECT_EQ(mismatches(out, texels, k.bgra,
+                             [&](std::uint8_t byte) {
+                                 return int(reference::encodeCode(byte / 255.0, output));
+                             }),
+                  0);
+    }
 }
 
 } // namespace

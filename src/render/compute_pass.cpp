@@ -90,6 +90,8 @@ ComputePass::ComputePass(const vk::Context& context, std::string_view slotName,
             else if (b.descriptorType == ::vk::DescriptorType::eUniformBuffer ||
                      b.descriptorType == ::vk::DescriptorType::eStorageBuffer)
                 write.pBufferInfo = &resource->buffer;
+            else if (b.descriptorType == ::vk::DescriptorType::eUniformTexelBuffer)
+                write.pTexelBufferView = &resource->texelBuffer;
             else
                 throw std::logic_error(slot_ + ": no compute resource for descriptor type " +
                                        ::vk::to_string(b.descriptorType));

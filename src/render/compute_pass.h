@@ -20,6 +20,7 @@ struct ComputeResource {
     std::uint32_t set = 0, binding = 0;
     ::vk::DescriptorImageInfo image{};   // a combined image sampler
     ::vk::DescriptorBufferInfo buffer{}; // a uniform or storage buffer
+    ::vk::BufferView texelBuffer{};      // a uniform texel buffer
 };
 
 class ComputePass {

@@ -1,8 +1,16 @@
-// Gamma pass set-up: one sampled image in, one storage buffer out, specialized pipeline.
+// Gamma pass set-up: the intermediate's bits through an integer view, the code table, one
+// storage buffer out, specialized pipeline.
 #include "render/gamma_pass.h"
 
+#include <algorithm>
+#include <cmath>
 #include <cstddef>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <stdexcept>
 
+#include "gamma_layout.h"
 #include "shading.h"
 #include "vk/shader_module.h"
 
@@ -19,18 +27,51 @@ constexpr ::vk::SpecializationMapEntry kGammaEntries[] = {
     {HW_SPEC_GAMMA_GROUP_X, offsetof(GammaVariant, groupX), sizeof(std::uint32_t)},
     {HW_SPEC_GAMMA_GROUP_Y, offsetof(GammaVariant, groupY), sizeof(std::uint32_t)},
     {HW_SPEC_GAMMA_BGRA, offsetof(GammaVariant, bgra), sizeof(VkBool32)},
+    {HW_SPEC_GAMMA_READ, offsetof(GammaVariant, read), sizeof(std::int32_t)},
 };
 
+// The value a half's bits stand for (exact in double).
+double halfValue(std::uint32_t bits) {
+    const int exponent = int(bits >> 10) & 31;
+    const double mantissa = double(bits & 1023);
+    const double magnitude =
+        exponent == 0 ? std::ldexp(mantissa, -24) : std::ldexp(1024 + mantissa, exponent - 25);
+    return (bits & 0x8000) ? -magnitude : magnitude;
+}
+
+// How gamma.comp reads an intermediate format: the integer view of the same texel size and
+// the HW_GAMMA_READ_* that decodes its bits.
+struct BitsRead {
+    ::vk::Format view;
+    std::int32_t read;
+};
+
+BitsRead bitsRead(::vk::Format intermediate) {
+    switch (intermediate) {
+    case ::vk::Format::eR16G16B16A16Sfloat:
+        return {::vk::Format::eR16G16B16A16Uint, HW_GAMMA_READ_HALF};
+    case ::vk::Format::eR32G32B32A32Sfloat:
+        return {::vk::Format::eR32G32B32A32Uint, HW_GAMMA_READ_FLOAT};
+    case ::vk::Format::eR8G8B8A8Unorm:
+        return {::vk::Format::eR8G8B8A8Uint, HW_GAMMA_READ_UNORM8};
+    default:
+        throw std::logic_error("gamma pass: no integer view for intermediate " +
+                               ::vk::to_string(intermediate));
+    }
+}
+
 ComputePass createPass(const vk::Context& context, const ::vk::raii::Sampler& sampler,
-                       const vk::Image& linear, const vk::Buffer& codes,
-                       const GammaVariant& variant, const shader::Words& module) {
+                       const ::vk::raii::ImageView& bits, const ::vk::raii::BufferView& table,
+                       const vk::Buffer& codes, const GammaVariant& variant,
+                       const shader::Words& module) {
     const ComputeResource resources[] = {
         {.binding = HW_BINDING_GAMMA_LINEAR,
          .image = {.sampler = *sampler,
-                   .imageView = *linear.view,
+                   .imageView = *bits,
                    .imageLayout = ::vk::ImageLayout::eShaderReadOnlyOptimal}},
         {.binding = HW_BINDING_GAMMA_CODES,
-         .buffer = {.buffer = *codes.buffer, .offset = 0, .range = VK_WHOLE_SIZE}}};
+         .buffer = {.buffer = *codes.buffer, .offset = 0, .range = VK_WHOLE_SIZE}},
+        {.binding = HW_BINDING_GAMMA_TABLE, .texelBuffer = *table}};
     const ::vk::SpecializationInfo specialization{.mapEntryCount = std::size(kGammaEntries),
                                                   .pMapEntries = kGammaEntries,
                                                   .dataSize = sizeof(GammaVariant),
@@ -38,15 +79,76 @@ ComputePass createPass(const vk::Context& context, const ::vk::raii::Sampler& sa
     return ComputePass(context, "gamma.comp", module, resources, &specialization);
 }
 
+// The table as an R8_UINT texel buffer (a float intermediate's is one unused zero word: the
+// binding needs a buffer all the same).
+vk::Buffer uploadTable(const vk::Context& context, const std::vector<std::uint8_t>& codes) {
+    const std::size_t bytes = std::max<std::size_t>((codes.size() + 3) / 4 * 4, 4);
+    vk::Buffer table = vk::createBuffer(
+        context, bytes, ::vk::BufferUsageFlagBits::eUniformTexelBuffer, vk::MemoryUse::Upload);
+    std::memset(table.mapped, 0, bytes);
+    if (!codes.empty()) std::memcpy(table.mapped, codes.data(), codes.size());
+    return table;
+}
+
+// The caller's variant with what the image decides: the read of its format, and one row per
+// workgroup, as narrow as the row allows (a multiple of 8, lavapipe's vector width): a group
+// that overhangs the row wastes its lanes, and 64×4 groups did at 1920 wide.
+GammaVariant specialized(GammaVariant variant, const vk::Context& context, const vk::Image& image) {
+    const auto& limits = context.properties.limits;
+    const std::uint32_t widest =
+        std::min(limits.maxComputeWorkGroupSize[0], limits.maxComputeWorkGroupInvocations) / 8 * 8;
+    const std::uint32_t perRow = (image.desc.extent.width + HW_GAMMA_PIXELS_PER_INVOCATION - 1) /
+                                 HW_GAMMA_PIXELS_PER_INVOCATION;
+    variant.read = bitsRead(image.desc.format).read;
+    variant.groupX = std::min((perRow + 7) / 8 * 8, widest);
+    variant.groupY = 1;
+    return variant;
+}
+
 } // namespace
 
+std::vector<std::uint8_t> gammaCodeTable(::vk::Format intermediate, std::int32_t transfer,
+                                         double gammaValue) {
+    auto code = [&](double x) {
+        return std::uint8_t(std::lround(255 * shading::encodeTransfer(transfer, x, gammaValue)));
+    };
+    std::vector<std::uint8_t> table;
+    switch (bitsRead(intermediate).read) {
+    case HW_GAMMA_READ_HALF:
+        for (std::uint32_t bits = 0; bits < HW_GAMMA_HALF_ENTRIES; ++bits)
+            table.push_back(code(halfValue(bits)));
+        break;
+    case HW_GAMMA_READ_UNORM8:
+        for (int byte = 0; byte < 256; ++byte)
+            table.push_back(code(byte / 255.0));
+        break;
+    default:
+        break;
+    }
+    return table;
+}
+
 GammaPass::GammaPass(const vk::Context& context, const vk::Image& linear, const vk::Buffer& codes,
-                     const GammaVariant& variant, float gammaValue, const shader::Words* module)
+                     const GammaVariant& variant, double gammaValue, const shader::Words* module)
     : sampler_(context.device.createSampler(
           {.magFilter = ::vk::Filter::eNearest, .minFilter = ::vk::Filter::eNearest})),
-      pass_(createPass(context, sampler_, linear, codes, variant,
+      bitsView_(context.device.createImageView(
+          {.image = *linear.image,
+           .viewType = ::vk::ImageViewType::e2D,
+           .format = bitsRead(linear.desc.format).view,
+           .subresourceRange = {.aspectMask = ::vk::ImageAspectFlagBits::eColor,
+                                .baseMipLevel = 0,
+                                .levelCount = 1,
+                                .baseArrayLayer = 0,
+                                .layerCount = 1}})),
+      table_(
+          uploadTable(context, gammaCodeTable(linear.desc.format, variant.transfer, gammaValue))),
+      tableView_(context.device.createBufferView(
+          {.buffer = *table_.buffer, .format = ::vk::Format::eR8Uint, .range = VK_WHOLE_SIZE})),
+      variant_(specialized(variant, context, linear)),
+      pass_(createPass(context, sampler_, bitsView_, tableView_, codes, variant_,
                        module ? *module : vk::loadModule("gamma.comp"))),
-      variant_(variant), extent_(linear.desc.extent), gammaValue_(gammaValue) {}
+      extent_(linear.desc.extent), gammaValue_(float(gammaValue)) {}
 
 void GammaPass::record(const ::vk::raii::CommandBuffer& cmd) const {
     const std::uint32_t groupPixels = variant_.groupX * HW_GAMMA_PIXELS_PER_INVOCATION;
@@ -58,7 +160,8 @@ void GammaPass::record(const ::vk::raii::CommandBuffer& cmd) const {
 std::string GammaPass::describe() const {
     return "pass gamma: compute, transfer=" + std::to_string(variant_.transfer) + ", workgroup " +
            std::to_string(variant_.groupX) + "x" + std::to_string(variant_.groupY) +
-           ", sampled image in, " + (variant_.bgra ? "BGRA8" : "RGBA8") + " storage buffer out";
+           ", integer view in, " + (variant_.read == HW_GAMMA_READ_FLOAT ? "curve" : "code table") +
+           ", " + (variant_.bgra ? "BGRA8" : "RGBA8") + " storage buffer out";
 }
 
 } // namespace halfway::render

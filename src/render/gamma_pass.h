@@ -2,7 +2,9 @@
 // RGBA8 display codes into a host-visible buffer (no readback copy needed).
 #pragma once
 
+#include <cstdint>
 #include <string>
+#include <vector>
 
 #include "render/compute_pass.h"
 #include "shader/spirv.h"
@@ -13,15 +15,27 @@ namespace halfway::render {
 // gamma.comp's specialization data, one member per constant_id (HW_SPEC_GAMMA_*).
 struct GammaVariant {
     std::int32_t transfer = 0;
-    std::uint32_t groupX = 64; // ×4 pixels an invocation: 3–4% faster than 16×16 on lavapipe, 256×4 slower
-    std::uint32_t groupY = 4;
+    // Set by GammaPass from the image: one row per group (docs/performance.md), and how its
+    // format is read (HW_GAMMA_READ_*).
+    std::uint32_t groupX = 0;
+    std::uint32_t groupY = 1;
     VkBool32 bgra = VK_FALSE; // codes in B, G, R, A byte order, for a B8G8R8A8 swapchain copy
+    std::int32_t read = 0;
 };
+
+// The display code of every table entry of an intermediate format (gamma_layout.h): every
+// non-negative half up to 1.0 for R16G16B16A16_SFLOAT, every byte for R8G8B8A8_UNORM, none for
+// R32G32B32A32_SFLOAT (the shader evaluates the curve). shading.h's encode in double, rounded as
+// the CPU reference rounds, so that the pass and the reference cannot drift.
+std::vector<std::uint8_t> gammaCodeTable(::vk::Format intermediate, std::int32_t transfer,
+                                         double gammaValue);
 
 class GammaPass {
   public:
+    // `linear` must be created with eMutableFormat: the pass reads its bits through an
+    // integer view.
     GammaPass(const vk::Context& context, const vk::Image& linear, const vk::Buffer& codes,
-              const GammaVariant& variant, float gammaValue,
+              const GammaVariant& variant, double gammaValue,
               const shader::Words* module = nullptr); // null: vk::loadModule("gamma.comp")
     // Dispatches over the image; the caller puts `linear` in ComputeSampled first.
     void record(const ::vk::raii::CommandBuffer& cmd) const;
@@ -30,8 +44,11 @@ class GammaPass {
   private:
     // Members in creation order; destruction runs bottom-up.
     ::vk::raii::Sampler sampler_;
-    ComputePass pass_;
+    ::vk::raii::ImageView bitsView_;
+    vk::Buffer table_;
+    ::vk::raii::BufferView tableView_;
     GammaVariant variant_;
+    ComputePass pass_;
     ::vk::Extent2D extent_;
     float gammaValue_;
 };

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cstring>
 
+#include "gamma_layout.h"
 #include "shading.h"
 
 namespace halfway::render {
@@ -112,16 +113,21 @@ std::vector<ModuleSlot> makeSlots() {
          .expected = {.entryPoints = {{"main", Stage::Compute}},
                       .bindings = {{0, HW_BINDING_GAMMA_LINEAR,
                                     DescriptorType::CombinedImageSampler},
-                                   {0, HW_BINDING_GAMMA_CODES, DescriptorType::StorageBuffer}},
+                                   {0, HW_BINDING_GAMMA_CODES, DescriptorType::StorageBuffer},
+                                   {0, HW_BINDING_GAMMA_TABLE, DescriptorType::UniformTexelBuffer}},
                       .pushConstantSize = 12, // uvec2 size, float gammaValue
                       .specConstants = {{HW_SPEC_GAMMA_TRANSFER, Scalar::Int, 0},
                                         {HW_SPEC_GAMMA_GROUP_X, Scalar::UInt, 1},
                                         {HW_SPEC_GAMMA_GROUP_Y, Scalar::UInt, 1},
-                                        {HW_SPEC_GAMMA_BGRA, Scalar::Bool, 0}}},
+                                        {HW_SPEC_GAMMA_BGRA, Scalar::Bool, 0},
+                                        {HW_SPEC_GAMMA_READ, Scalar::Int, HW_GAMMA_READ_HALF}}},
          .choices = {{HW_SPEC_GAMMA_TRANSFER, "transfer", {0, 1, 2, 3}},
                      {HW_SPEC_GAMMA_GROUP_X, "workgroup width", {16}},
                      {HW_SPEC_GAMMA_GROUP_Y, "workgroup height", {16}},
-                     {HW_SPEC_GAMMA_BGRA, "BGRA byte order", {0, 1}}}},
+                     {HW_SPEC_GAMMA_BGRA, "BGRA byte order", {0, 1}},
+                     {HW_SPEC_GAMMA_READ,
+                      "intermediate read",
+                      {HW_GAMMA_READ_HALF, HW_GAMMA_READ_FLOAT, HW_GAMMA_READ_UNORM8}}}},
     };
     for (ModuleSlot& slot : slots) {
         auto& e = slot.expected;

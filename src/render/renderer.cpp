@@ -110,11 +110,14 @@ FrameTargets::FrameTargets(const vk::Context& context, const SceneResources& res
     const bool external = spec.targetFormat != ::vk::Format::eUndefined;
     const ForwardTargets& formats = spec.formats;
     if (!external || compute) {
+        // Compute's intermediate is read through an integer view of its bits (GammaPass).
         display =
             vk::createImage(context, {.format = formats.display,
                                       .extent = spec.extent,
                                       .usage = Usage::eColorAttachment |
-                                               (compute ? Usage::eSampled : Usage::eTransferSrc)});
+                                               (compute ? Usage::eSampled : Usage::eTransferSrc),
+                                      .flags = compute ? ::vk::ImageCreateFlagBits::eMutableFormat
+                                                       : ::vk::ImageCreateFlags{}});
         displayRest = compute            ? vk::ImageState::ComputeSampled
                       : spec.readDisplay ? vk::ImageState::TransferSrc
                                          : vk::ImageState::ColorAttachment;
@@ -142,7 +145,7 @@ FrameTargets::FrameTargets(const vk::Context& context, const SceneResources& res
         const shader::Words module = resources.module("gamma.comp");
         gamma.emplace(context, *display, *codes,
                       GammaVariant{.transfer = spec.transfer, .bgra = bgra ? VK_TRUE : VK_FALSE},
-                      float(spec.gammaValue), &module);
+                      spec.gammaValue, &module);
     } else if (spec.readDisplay && !external) {
         displayReadback =
             vk::createBuffer(context, pixels * vk::bytesPerTexel(formats.display),

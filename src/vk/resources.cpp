@@ -68,7 +68,8 @@ Image createImage(const Context& context, const ImageDesc& desc) {
                           "images of usage " + ::vk::to_string(desc.usage));
     Image result;
     result.desc = desc;
-    result.image = context.device.createImage({.imageType = ::vk::ImageType::e2D,
+    result.image = context.device.createImage({.flags = desc.flags,
+                                               .imageType = ::vk::ImageType::e2D,
                                                .format = desc.format,
                                                .extent = {desc.extent.width, desc.extent.height, 1},
                                                .mipLevels = desc.mipLevels,

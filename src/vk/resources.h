@@ -26,6 +26,7 @@ struct ImageDesc {
     std::uint32_t mipLevels = 1;
     ::vk::ImageUsageFlags usage{};
     ::vk::ImageAspectFlags aspect = ::vk::ImageAspectFlagBits::eColor;
+    ::vk::ImageCreateFlags flags{}; // e.g. eMutableFormat for a second view in another format
 };
 
 struct Image {
