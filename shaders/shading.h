@@ -46,8 +46,18 @@ using glm::sqrt;
 #define HW_SPEC_GAMMA_BGRA 3      // bool: write B, G, R, A bytes (the window copies the codes
                                   // into a B8G8R8A8 swapchain image, which a copy cannot swizzle)
 #define HW_GAMMA_PIXELS_PER_INVOCATION 4 // along x, a workgroup width apart
-#define HW_BINDING_GAMMA_LINEAR 0 // sampler2D: the scene pass's linear intermediate
+#define HW_BINDING_GAMMA_LINEAR 0 // usampler2D: the linear intermediate's bits (an integer view)
 #define HW_BINDING_GAMMA_CODES 1  // writeonly buffer uint[]: packed RGBA8 display codes
+#define HW_SPEC_GAMMA_READ 4      // HW_GAMMA_READ_*: what the integer view's bits are
+#define HW_GAMMA_READ_HALF 0      // R16G16B16A16_UINT view of rgba16f: codes by table
+#define HW_GAMMA_READ_FLOAT 1     // R32G32B32A32_UINT view of rgba32f: the curve in float
+#define HW_GAMMA_READ_UNORM8 2    // R8G8B8A8_UINT view of rgba8: codes by table
+// uniform usamplerBuffer (R8_UINT): the code of every non-negative half up to 1.0, or of every
+// byte. Larger halfs (+Inf included) saturate to 1.0's code; negative ones and NaN are 0.
+#define HW_BINDING_GAMMA_TABLE 2
+#define HW_GAMMA_HALF_ONE 0x3C00
+#define HW_GAMMA_HALF_INF 0x7C00
+#define HW_GAMMA_HALF_ENTRIES (HW_GAMMA_HALF_ONE + 1)
 
 #define HW_SET_FRAME 0
 #define HW_BINDING_FRAME 0   // uniform GpuFrame

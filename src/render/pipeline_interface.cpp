@@ -48,6 +48,9 @@ std::vector<ModuleSlot> makeSlots() {
     const Binding objects{HW_SET_FRAME, HW_BINDING_OBJECTS, DescriptorType::StorageBuffer};
     const Binding texture{HW_SET_TEXTURE, HW_BINDING_TEXTURE, DescriptorType::CombinedImageSampler};
     const Binding object{HW_SET_OBJECT, HW_BINDING_OBJECT, DescriptorType::UniformBuffer};
+    const std::vector<std::uint32_t> kTransfers = {
+        shading::kTransferSrgb, shading::kTransferPower, shading::kTransferSrgbSqrt,
+        shading::kTransferSrgbPoly, shading::kTransferSrgbNear};
     std::vector<ModuleSlot> slots = {
         {.name = "forward.vert",
          .expected = {.entryPoints = {{"main", Stage::Vertex}},
@@ -78,8 +81,11 @@ std::vector<ModuleSlot> makeSlots() {
                      {HW_SPEC_LIGHT_COUNT, "light count", range(0, HW_MAX_LIGHTS)},
                      {HW_SPEC_ATTENUATION, "attenuation", {0, 1, 2}},
                      {HW_SPEC_ENCODE, "encode", {0, 1}},
-                     {HW_SPEC_TRANSFER, "transfer", {0, 1, 2, 3}},
-                     {HW_SPEC_TEXTURE, "texture", {0, 1, 2}},
+                     {HW_SPEC_TRANSFER, "transfer", kTransfers},
+                     {HW_SPEC_TEXTURE,
+                      "texture",
+                      {shading::kTextureNone, shading::kTextureSample,
+                       shading::kTextureShaderDecode, shading::kTextureDecodeAfterFilter}},
                      {HW_SPEC_WRITE_LINEAR, "write linear", {0, 1}},
                      // pow, and the squaring path (64: six squarings)
                      {HW_SPEC_EXPONENT, "integer exponent", {0, 64}},
@@ -112,16 +118,21 @@ std::vector<ModuleSlot> makeSlots() {
          .expected = {.entryPoints = {{"main", Stage::Compute}},
                       .bindings = {{0, HW_BINDING_GAMMA_LINEAR,
                                     DescriptorType::CombinedImageSampler},
-                                   {0, HW_BINDING_GAMMA_CODES, DescriptorType::StorageBuffer}},
+                                   {0, HW_BINDING_GAMMA_CODES, DescriptorType::StorageBuffer},
+                                   {0, HW_BINDING_GAMMA_TABLE, DescriptorType::UniformTexelBuffer}},
                       .pushConstantSize = 12, // uvec2 size, float gammaValue
                       .specConstants = {{HW_SPEC_GAMMA_TRANSFER, Scalar::Int, 0},
                                         {HW_SPEC_GAMMA_GROUP_X, Scalar::UInt, 1},
                                         {HW_SPEC_GAMMA_GROUP_Y, Scalar::UInt, 1},
-                                        {HW_SPEC_GAMMA_BGRA, Scalar::Bool, 0}}},
-         .choices = {{HW_SPEC_GAMMA_TRANSFER, "transfer", {0, 1, 2, 3}},
+                                        {HW_SPEC_GAMMA_BGRA, Scalar::Bool, 0},
+                                        {HW_SPEC_GAMMA_READ, Scalar::Int, HW_GAMMA_READ_HALF}}},
+         .choices = {{HW_SPEC_GAMMA_TRANSFER, "transfer", kTransfers},
                      {HW_SPEC_GAMMA_GROUP_X, "workgroup width", {16}},
                      {HW_SPEC_GAMMA_GROUP_Y, "workgroup height", {16}},
-                     {HW_SPEC_GAMMA_BGRA, "BGRA byte order", {0, 1}}}},
+                     {HW_SPEC_GAMMA_BGRA, "BGRA byte order", {0, 1}},
+                     {HW_SPEC_GAMMA_READ,
+                      "intermediate read",
+                      {HW_GAMMA_READ_HALF, HW_GAMMA_READ_FLOAT, HW_GAMMA_READ_UNORM8}}}},
     };
     for (ModuleSlot& slot : slots) {
         auto& e = slot.expected;

@@ -29,6 +29,9 @@ struct PipelineProbe::Resources {
     vk::Buffer scratch;  // what compute modules write
     vk::Buffer readback; // the pixel drawn: display RGBA8 at 0, linear RGBA32F at 16
     vk::Image texture, display, linear;
+    vk::Image textureBits; // for gamma.comp's usampler2D: an integer image
+    vk::Buffer table;      // for a uniform texel buffer: gamma.comp's code table
+    ::vk::raii::BufferView tableView{nullptr};
     ::vk::raii::Sampler sampler{nullptr};
     ForwardLayouts forward;
     ::vk::raii::DescriptorPool pool{nullptr};
@@ -149,6 +152,14 @@ PipelineProbe::PipelineProbe(const vk::Context& context, const shader::Words& ve
     r.texture = vk::createImage(context, {.format = kProbeDisplay,
                                           .extent = {1, 1},
                                           .usage = Usage::eSampled | Usage::eTransferDst});
+    r.textureBits = vk::createImage(context, {.format = ::vk::Format::eR16G16B16A16Uint,
+                                              .extent = {1, 1},
+                                              .usage = Usage::eSampled | Usage::eTransferDst});
+    r.table = vk::createBuffer(context, 256, ::vk::BufferUsageFlagBits::eUniformTexelBuffer,
+                               vk::MemoryUse::Upload);
+    std::memset(r.table.mapped, 0, 256);
+    r.tableView = context.device.createBufferView(
+        {.buffer = *r.table.buffer, .format = ::vk::Format::eR8Uint, .range = VK_WHOLE_SIZE});
     r.display = vk::createImage(context, {.format = kProbeDisplay,
                                           .extent = {1, 1},
                                           .usage = Usage::eColorAttachment | Usage::eTransferSrc});
@@ -169,6 +180,16 @@ PipelineProbe::PipelineProbe(const vk::Context& context, const shader::Words& ve
                 .aspectMask = ::vk::ImageAspectFlagBits::eColor, .levelCount = 1, .layerCount = 1});
         vk::imageBarrier(cmd, *r.texture.image, vk::ImageState::TransferDst,
                          vk::ImageState::FragmentSampled);
+        vk::imageBarrier(cmd, *r.textureBits.image, vk::ImageState::Undefined,
+                         vk::ImageState::TransferDst);
+        cmd.clearColorImage(
+            *r.textureBits.image, ::vk::ImageLayout::eTransferDstOptimal,
+            ::vk::ClearColorValue{.uint32 = std::array<std::uint32_t, 4>{0x3800, 0x3800, 0x3800,
+                                                                         0x3C00}}, // halfs 0.5, 1
+            ::vk::ImageSubresourceRange{
+                .aspectMask = ::vk::ImageAspectFlagBits::eColor, .levelCount = 1, .layerCount = 1});
+        vk::imageBarrier(cmd, *r.textureBits.image, vk::ImageState::TransferDst,
+                         vk::ImageState::ComputeSampled);
     });
 
     r.forward = createForwardLayouts(context);
@@ -263,7 +284,9 @@ void PipelineProbe::drawForward(const shader::Words& fragment, bool writeLinear,
 
 void PipelineProbe::dispatch(const ModuleSlot& slot, const shader::Words& compute) {
     Resources& r = *resources_;
-    // A dummy of each binding's type, as fillSet writes for the forward layouts.
+    // A dummy of each binding's type, as fillSet writes for the forward layouts. gamma.comp
+    // reads its image's bits through an integer view (usampler2D).
+    const bool integerImage = slot.name == "gamma.comp";
     std::vector<ComputeResource> resources;
     for (std::uint32_t set = 0; set < setCount({slot.name}); ++set)
         for (const auto& b : layoutBindings({slot.name}, set))
@@ -271,12 +294,13 @@ void PipelineProbe::dispatch(const ModuleSlot& slot, const shader::Words& comput
                 {.set = set,
                  .binding = b.binding,
                  .image = {.sampler = *r.sampler,
-                           .imageView = *r.texture.view,
+                           .imageView = integerImage ? *r.textureBits.view : *r.texture.view,
                            .imageLayout = ::vk::ImageLayout::eShaderReadOnlyOptimal},
                  .buffer = {.buffer = b.descriptorType == ::vk::DescriptorType::eUniformBuffer
                                           ? *r.frame.buffer
                                           : *r.scratch.buffer,
-                            .range = VK_WHOLE_SIZE}});
+                            .range = VK_WHOLE_SIZE},
+                 .texelBuffer = *r.tableView});
     const ComputePass pass(context_, slot.name, compute, resources);
     const std::vector<std::byte> zeros(pass.pushConstantSize());
     vk::submitAndWait(context_, [&](const ::vk::raii::CommandBuffer& cmd) {

@@ -71,8 +71,8 @@ Image createImage(const Context& context, const ImageDesc& desc) {
     const bool ownViewFormat =
         desc.viewFormat != ::vk::Format::eUndefined && desc.viewFormat != desc.format;
     result.image = context.device.createImage(
-        {.flags =
-             ownViewFormat ? ::vk::ImageCreateFlagBits::eMutableFormat : ::vk::ImageCreateFlags{},
+        {.flags = desc.flags | (ownViewFormat ? ::vk::ImageCreateFlagBits::eMutableFormat
+                                              : ::vk::ImageCreateFlags{}),
          .imageType = ::vk::ImageType::e2D,
          .format = desc.format,
          .extent = {desc.extent.width, desc.extent.height, 1},

@@ -29,6 +29,7 @@ struct ImageDesc {
     // The view's format where it differs from the image's (a mutable-format image, e.g. a UNORM
     // view of sRGB texels); undefined: the image's own.
     ::vk::Format viewFormat = ::vk::Format::eUndefined;
+    ::vk::ImageCreateFlags flags{}; // e.g. eMutableFormat for a second view in another format
 };
 
 struct Image {
