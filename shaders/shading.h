@@ -223,37 +223,39 @@ HW_FN real srgbDecode(real c) {
 
 // Fast approximations of srgbEncode above the linear segment, for speed against error:
 // no pow (exp2 and log2), only square roots and multiply-adds. Max error before rounding,
-// measured over [0.0031308, 1] in double: sqrt fit 0.40 codes, quintic 0.41 codes.
+// measured over [0.0031308, 1] in double: sqrt fit 0.40 codes (the quintics below: their own).
 HW_FN real srgbEncodeSqrt(real x) {
     if (x <= real(0.0031308)) return real(12.92) * x;
     real s1 = sqrt(x), s2 = sqrt(s1), s3 = sqrt(s2);
     return min(real(0.585122381) * s1 + real(0.783140355) * s2 - real(0.368262736) * s3, real(1));
 }
-HW_FN real srgbEncodePoly(real x) {
+
+// Two quintics above the linear segment, one evaluation: a runtime transfer (the uber baseline,
+// where both sides of an `if` run) pays for one polynomial, a specialized one folds to its own.
+// - srgb-poly: least squares in r = x^(1/2), within 0.41 code.
+// - srgb-near: minimax in r = x^(1/4), where the curve is 1.055·r^(5/3) − 0.055 over
+//   r in [0.2365, 1], smooth enough for five multiply-adds. Within 0.0018 code of 255·srgbEncode
+//   before rounding (in double; float adds ~1e-4), so the code is exact except where
+//   255·srgbEncode lies within 0.002 of a tie. Two square roots and five multiply-adds against
+//   pow's log2 and exp2: ~1 ms less on lavapipe at 1920×1080 (docs/performance.md).
+HW_FN real srgbEncodeQuintic(int transfer, real x) {
     if (x <= real(0.0031308)) return real(12.92) * x;
-    real t = sqrt(x); // least-squares quintic in t, fitted over the power segment
-    real p = real(0.2740657839) * t - real(0.9426622314);
-    p = p * t + real(1.3318564971);
-    p = p * t - real(1.0821824755);
-    p = p * t + real(1.4552859116);
-    p = p * t - real(0.0362070254);
+    bool fourthRoot = transfer == kTransferSrgbNear;
+    real t = sqrt(x);
+    real r = fourthRoot ? sqrt(t) : t;
+    real p = fourthRoot ? real(-0.06582602195932816) : real(0.2740657839);
+    p = p * r + (fourthRoot ? real(0.28285534256648276) : real(-0.9426622314));
+    p = p * r + (fourthRoot ? real(-0.5701763013123705) : real(1.3318564971));
+    p = p * r + (fourthRoot ? real(1.2516251781131724) : real(-1.0821824755));
+    p = p * r + (fourthRoot ? real(0.16294615456869152) : real(1.4552859116));
+    p = p * r + (fourthRoot ? real(-0.06142435197664746) : real(-0.0362070254));
     return clamp(p, real(0), real(1));
 }
-
-// Near-exact sRGB above the linear segment: a minimax quintic in q = x^(1/4), where the curve is
-// q^(5/3) over q in [0.2365, 1], smooth enough for five multiply-adds. Within 0.0018 code of
-// 255·srgbEncode before rounding (in double; float adds ~1e-4), so the code is exact except
-// where 255·srgbEncode lies within 0.002 of a tie. Two square roots and five multiply-adds
-// against pow's log2 and exp2: lavapipe pays for it ~1 ms less at 1920×1080 (docs/performance.md).
+HW_FN real srgbEncodePoly(real x) {
+    return srgbEncodeQuintic(kTransferSrgbPoly, x);
+}
 HW_FN real srgbEncodeNear(real x) {
-    if (x <= real(0.0031308)) return real(12.92) * x;
-    real q = sqrt(sqrt(x));
-    real p = real(-0.06582602195932816) * q + real(0.28285534256648276);
-    p = p * q - real(0.5701763013123705);
-    p = p * q + real(1.2516251781131724);
-    p = p * q + real(0.16294615456869152);
-    p = p * q - real(0.06142435197664746);
-    return clamp(p, real(0), real(1));
+    return srgbEncodeQuintic(kTransferSrgbNear, x);
 }
 
 // srgbDecode by a minimax quartic above the linear segment (within 0.17% relative, 1 at 1), for
@@ -284,8 +286,8 @@ HW_FN vec3 decodeTexel(int mode, vec3 texel) {
 HW_FN real encodeTransfer(int transfer, real x, real gammaValue) {
     real s = saturateDisplay(x);
     if (transfer == kTransferSrgbSqrt) return srgbEncodeSqrt(s);
-    if (transfer == kTransferSrgbPoly) return srgbEncodePoly(s);
-    if (transfer == kTransferSrgbNear) return srgbEncodeNear(s);
+    if (transfer == kTransferSrgbPoly || transfer == kTransferSrgbNear)
+        return srgbEncodeQuintic(transfer, s);
     bool power = transfer == kTransferPower;
     real threshold = power ? real(0) : real(0.0031308);
     real slope = power ? real(0) : real(12.92);
