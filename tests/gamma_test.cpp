@@ -331,6 +331,28 @@ class GammaTableTest : public GammaTest {
         }
         return wrong;
     }
+    // Every texel through the pass under every case: each channel's code equals expectedCode of
+    // the texel's value (valueOf: its bits as a number).
+    template <typename Texel, typename ValueOf>
+    void expectEveryCode(::vk::Format format, std::uint32_t width, std::uint32_t height,
+                         const std::vector<Texel>& texels, scene::Intermediate intermediate,
+                         ValueOf valueOf) {
+        for (const Case& k : cases()) {
+            SCOPED_TRACE("transfer " + std::string(scene::name(k.transfer)) + " G " +
+                         std::to_string(k.gammaValue) + (k.bgra ? " BGRA" : " RGBA"));
+            const scene::ResolvedOutput output{.gamma = scene::GammaMode::Compute,
+                                               .transfer = k.transfer,
+                                               .gammaValue = k.gammaValue,
+                                               .intermediate = intermediate};
+            const auto out = encode(
+                format, width, height, texels.data(), texels.size() * sizeof(Texel),
+                {.transfer = transferConstant(k.transfer), .bgra = k.bgra ? VK_TRUE : VK_FALSE},
+                k.gammaValue);
+            EXPECT_EQ(mismatches(out, texels, k.bgra,
+                                 [&](Texel t) { return expectedCode(valueOf(t), output); }),
+                      0);
+        }
+    }
 };
 
 // The value of a half's bits (exact in double).
@@ -353,22 +375,8 @@ TEST_F(GammaTableTest, EveryHalfGivesTheReferenceCode) {
             texels[p * 4 + c] = std::uint16_t(p + c * 21845);
         texels[p * 4 + 3] = 0x3C00;
     }
-    for (const Case& k : cases()) {
-        SCOPED_TRACE("transfer " + std::string(scene::name(k.transfer)) + " G " +
-                     std::to_string(k.gammaValue) + (k.bgra ? " BGRA" : " RGBA"));
-        const scene::ResolvedOutput output{.gamma = scene::GammaMode::Compute,
-                                           .transfer = k.transfer,
-                                           .gammaValue = k.gammaValue,
-                                           .intermediate = scene::Intermediate::Rgba16f};
-        const auto out =
-            encode(::vk::Format::eR16G16B16A16Sfloat, 256, 256, texels.data(), texels.size() * 2,
-                   {.transfer = transferConstant(k.transfer), .bgra = k.bgra ? VK_TRUE : VK_FALSE},
-                   k.gammaValue);
-        EXPECT_EQ(
-            mismatches(out, texels, k.bgra,
-                       [&](std::uint16_t bits) { return expectedCode(halfValue(bits), output); }),
-            0);
-    }
+    expectEveryCode(::vk::Format::eR16G16B16A16Sfloat, 256, 256, texels,
+                    scene::Intermediate::Rgba16f, halfValue);
 }
 
 TEST_F(GammaTableTest, EveryByteGivesTheReferenceCode) {
@@ -378,21 +386,8 @@ TEST_F(GammaTableTest, EveryByteGivesTheReferenceCode) {
             texels[p * 4 + c] = std::uint8_t(p + c * 85);
         texels[p * 4 + 3] = 255;
     }
-    for (const Case& k : cases()) {
-        SCOPED_TRACE("transfer " + std::string(scene::name(k.transfer)) + " G " +
-                     std::to_string(k.gammaValue) + (k.bgra ? " BGRA" : " RGBA"));
-        const scene::ResolvedOutput output{.gamma = scene::GammaMode::Compute,
-                                           .transfer = k.transfer,
-                                           .gammaValue = k.gammaValue,
-                                           .intermediate = scene::Intermediate::Rgba8};
-        const auto out =
-            encode(::vk::Format::eR8G8B8A8Unorm, 256, 1, texels.data(), texels.size(),
-                   {.transfer = transferConstant(k.transfer), .bgra = k.bgra ? VK_TRUE : VK_FALSE},
-                   k.gammaValue);
-        EXPECT_EQ(mismatches(out, texels, k.bgra,
-                             [&](std::uint8_t byte) { return expectedCode(byte / 255.0, output); }),
-                  0);
-    }
+    expectEveryCode(::vk::Format::eR8G8B8A8Unorm, 256, 1, texels, scene::Intermediate::Rgba8,
+                    [](std::uint8_t byte) { return byte / 255.0; });
 }
 
 } // namespace

@@ -113,6 +113,17 @@ class WindowTest : public ::testing::Test {
         return halfway("window " + args, "DISPLAY=" + xvfb_->display());
     }
     std::string file(const std::string& name) const { return (dir_ / name).string(); }
+    // Headless references of the B toggle: phong.png (Phong 8) and blinn.png (Blinn-Phong 32).
+    void renderPhongAndBlinn(const std::string& sceneAndOptions) {
+        ASSERT_EQ(halfway("render " + sceneAndOptions + " --specular phong --shininess 8 --png " +
+                          file("phong.png"))
+                      .code,
+                  0);
+        ASSERT_EQ(halfway("render " + sceneAndOptions +
+                          " --specular blinn-phong --shininess 32 --png " + file("blinn.png"))
+                      .code,
+                  0);
+    }
 
     static Xvfb* xvfb_;
     fs::path dir_;
@@ -179,14 +190,7 @@ TEST_F(WindowTest, BSwitchesPhongToBlinnPhong) {
                        " --specular phong --shininess 8 --keys b:2 --frames 6 --screenshot " +
                        file("window.png"));
     ASSERT_EQ(w.code, 0) << w.err;
-    ASSERT_EQ(halfway("render " + scenePath + common + " --specular phong --shininess 8 --png " +
-                      file("phong.png"))
-                  .code,
-              0);
-    ASSERT_EQ(halfway("render " + scenePath + common +
-                      " --specular blinn-phong --shininess 32 --png " + file("blinn.png"))
-                  .code,
-              0);
+    renderPhongAndBlinn(scenePath + common);
     auto shot = halfway::image::readPng(file("window.png"));
     auto phong = halfway::image::readPng(file("phong.png"));
     auto blinn = halfway::image::readPng(file("blinn.png"));
@@ -447,14 +451,7 @@ TEST_F(WindowTest, SkippedFramesPressTheirKeysOnce) {
                             " HALFWAY_TEST_OUT_OF_DATE_AT=2,4,5");
     ASSERT_EQ(w.code, 0) << w.err;
     EXPECT_EQ(w.err.find("validation"), std::string::npos) << w.err;
-    ASSERT_EQ(halfway("render " + scenePath + common + " --specular phong --shininess 8 --png " +
-                      file("phong.png"))
-                  .code,
-              0);
-    ASSERT_EQ(halfway("render " + scenePath + common +
-                      " --specular blinn-phong --shininess 32 --png " + file("blinn.png"))
-                  .code,
-              0);
+    renderPhongAndBlinn(scenePath + common);
     ASSERT_TRUE(fs::exists(file("window.png"))) << w.err;
     ASSERT_TRUE(fs::exists(file("halfway-window-0.png"))) << w.err;
     EXPECT_FALSE(fs::exists(file("halfway-window-1.png"))) << w.err;
