@@ -46,7 +46,7 @@ MARKERS = [
     ("after-filter", "*", "texture decode after-filter"),
     ("specular", "P", "specular phong"),
 ]
-WORK_SWEEPS = {"size", "lights"}  # change the work, not the encoding: their own panels
+WORK_SWEEPS = {"size", "lights", "shader-lights"}  # change the work, not the encoding: their own panels
 LABEL_POINTS = 8  # font size of the Pareto labels
 
 
