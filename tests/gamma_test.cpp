@@ -29,6 +29,44 @@ bool nearTie(double x, const scene::ResolvedOutput& output) {
 
 class GammaTest : public DeviceTest {
   protected:
+    // Runs the pass on a width×height image of `format` holding `texels` (tightly packed);
+    // returns each pixel's packed RGBA8 codes.
+    std::vector<std::uint32_t> encode(::vk::Format format, std::uint32_t width,
+                                      std::uint32_t height, const void* texels, std::size_t bytes,
+                                      const render::GammaVariant& variant, double gammaValue) {
+        using Usage = ::vk::ImageUsageFlagBits;
+        vk::Image image =
+            vk::createImage(context(), {.format = format,
+                                        .extent = {width, height},
+                                        .usage = Usage::eSampled | Usage::eTransferDst,
+                                        .flags = ::vk::ImageCreateFlagBits::eMutableFormat});
+        vk::Buffer staging = vk::createBuffer(
+            context(), bytes, ::vk::BufferUsageFlagBits::eTransferSrc, vk::MemoryUse::Upload);
+        std::memcpy(staging.mapped, texels, bytes);
+        const std::size_t pixels = std::size_t(width) * height;
+        vk::Buffer codes =
+            vk::createBuffer(context(), pixels * 4, ::vk::BufferUsageFlagBits::eStorageBuffer,
+                             vk::MemoryUse::Readback);
+        render::GammaPass pass(context(), image, codes, variant, gammaValue);
+        vk::submitAndWait(context(), [&](const ::vk::raii::CommandBuffer& cmd) {
+            vk::imageBarrier(cmd, *image.image, vk::ImageState::Undefined,
+                             vk::ImageState::TransferDst);
+            ::vk::BufferImageCopy region{
+                .imageSubresource = {.aspectMask = ::vk::ImageAspectFlagBits::eColor,
+                                     .layerCount = 1},
+                .imageExtent = {width, height, 1}};
+            cmd.copyBufferToImage(*staging.buffer, *image.image,
+                                  ::vk::ImageLayout::eTransferDstOptimal, region);
+            vk::imageBarrier(cmd, *image.image, vk::ImageState::TransferDst,
+                             vk::ImageState::ComputeSampled);
+            pass.record(cmd);
+            vk::memoryBarrier(cmd, vk::MemoryState::ComputeWrite, vk::MemoryState::HostRead);
+        });
+        std::vector<std::uint32_t> out(pixels);
+        std::memcpy(out.data(), codes.mapped, pixels * 4);
+        return out;
+    }
+
     // Largest |device code − exact code of the device's own radiance| over non-tie channels.
     int worstCodeError(const scene::Scene& s, scene::OutputOptions options, int* ties = nullptr) {
         auto output = scene::resolveOutput(s.output, options);
@@ -150,47 +188,18 @@ TEST_F(GammaTest, ComputePassEncodesSyntheticImageExactly) {
     const std::uint32_t width = 256, height = std::uint32_t((values.size() + width - 1) / width);
     values.resize(std::size_t(width) * height, 0.5f);
 
-    using Usage = ::vk::ImageUsageFlagBits;
-    vk::Image image =
-        vk::createImage(context(), {.format = ::vk::Format::eR32G32B32A32Sfloat,
-                                    .extent = {width, height},
-                                    .usage = Usage::eSampled | Usage::eTransferDst,
-                                    .flags = ::vk::ImageCreateFlagBits::eMutableFormat});
-    vk::Buffer staging =
-        vk::createBuffer(context(), values.size() * 16, ::vk::BufferUsageFlagBits::eTransferSrc,
-                         vk::MemoryUse::Upload);
-    auto* texels = static_cast<float*>(staging.mapped);
+    std::vector<float> texels(values.size() * 4);
     for (std::size_t i = 0; i < values.size(); ++i)
         for (int c = 0; c < 4; ++c)
             texels[i * 4 + c] = values[i];
-    vk::Buffer codes =
-        vk::createBuffer(context(), values.size() * 4, ::vk::BufferUsageFlagBits::eStorageBuffer,
-                         vk::MemoryUse::Readback);
     for (auto transfer : {scene::Transfer::Srgb, scene::Transfer::Power}) {
         scene::ResolvedOutput output{.gamma = scene::GammaMode::Compute,
                                      .transfer = transfer,
                                      .gammaValue = 2.2,
                                      .intermediate = scene::Intermediate::Rgba32f};
-        render::GammaPass pass(context(), image, codes,
-                               {.transfer = transfer == scene::Transfer::Power
-                                                ? shading::kTransferPower
-                                                : shading::kTransferSrgb},
-                               2.2f);
-        vk::submitAndWait(context(), [&](const ::vk::raii::CommandBuffer& cmd) {
-            vk::imageBarrier(cmd, *image.image, vk::ImageState::Undefined,
-                             vk::ImageState::TransferDst);
-            ::vk::BufferImageCopy region{
-                .imageSubresource = {.aspectMask = ::vk::ImageAspectFlagBits::eColor,
-                                     .layerCount = 1},
-                .imageExtent = {width, height, 1}};
-            cmd.copyBufferToImage(*staging.buffer, *image.image,
-                                  ::vk::ImageLayout::eTransferDstOptimal, region);
-            vk::imageBarrier(cmd, *image.image, vk::ImageState::TransferDst,
-                             vk::ImageState::ComputeSampled);
-            pass.record(cmd);
-            vk::memoryBarrier(cmd, vk::MemoryState::ComputeWrite, vk::MemoryState::HostRead);
-        });
-        const auto* out = static_cast<const std::uint8_t*>(codes.mapped);
+        const std::vector<std::uint32_t> out = encode(
+            ::vk::Format::eR32G32B32A32Sfloat, width, height, texels.data(),
+            texels.size() * sizeof(float), {.transfer = shading::transferConstant(transfer)}, 2.2);
         int mismatches = 0, ties = 0;
         for (std::size_t i = 0; i < values.size(); ++i) {
             double x = values[i];
@@ -202,10 +211,10 @@ TEST_F(GammaTest, ComputePassEncodesSyntheticImageExactly) {
                 ++ties;
                 continue;
             }
-            if (out[i * 4] != expected || out[i * 4 + 3] != 255) ++mismatches;
-            if (out[i * 4] != expected && mismatches < 5)
-                ADD_FAILURE() << "value " << x << ": code " << int(out[i * 4]) << ", exact "
-                              << expected;
+            const int code = int(out[i] & 0xFF), alpha = int(out[i] >> 24);
+            if (code != expected || alpha != 255) ++mismatches;
+            if (code != expected && mismatches < 5)
+                ADD_FAILURE() << "value " << x << ": code " << code << ", exact " << expected;
         }
         EXPECT_EQ(mismatches, 0);
         EXPECT_LT(ties, int(values.size()) / 100);
@@ -254,43 +263,6 @@ TEST_F(GammaTest, Rgba8IntermediateBandsTheDarkCodes) {
 // give the CPU reference's code exactly, under every transfer and both byte orders.
 class GammaTableTest : public GammaTest {
   protected:
-    // Runs the pass on a width×height image of `format` holding `texels` (tightly packed).
-    std::vector<std::uint32_t> encode(::vk::Format format, std::uint32_t width,
-                                      std::uint32_t height, const void* texels, std::size_t bytes,
-                                      const render::GammaVariant& variant, double gammaValue) {
-        using Usage = ::vk::ImageUsageFlagBits;
-        vk::Image image =
-            vk::createImage(context(), {.format = format,
-                                        .extent = {width, height},
-                                        .usage = Usage::eSampled | Usage::eTransferDst,
-                                        .flags = ::vk::ImageCreateFlagBits::eMutableFormat});
-        vk::Buffer staging = vk::createBuffer(
-            context(), bytes, ::vk::BufferUsageFlagBits::eTransferSrc, vk::MemoryUse::Upload);
-        std::memcpy(staging.mapped, texels, bytes);
-        const std::size_t pixels = std::size_t(width) * height;
-        vk::Buffer codes =
-            vk::createBuffer(context(), pixels * 4, ::vk::BufferUsageFlagBits::eStorageBuffer,
-                             vk::MemoryUse::Readback);
-        render::GammaPass pass(context(), image, codes, variant, gammaValue);
-        vk::submitAndWait(context(), [&](const ::vk::raii::CommandBuffer& cmd) {
-            vk::imageBarrier(cmd, *image.image, vk::ImageState::Undefined,
-                             vk::ImageState::TransferDst);
-            ::vk::BufferImageCopy region{
-                .imageSubresource = {.aspectMask = ::vk::ImageAspectFlagBits::eColor,
-                                     .layerCount = 1},
-                .imageExtent = {width, height, 1}};
-            cmd.copyBufferToImage(*staging.buffer, *image.image,
-                                  ::vk::ImageLayout::eTransferDstOptimal, region);
-            vk::imageBarrier(cmd, *image.image, vk::ImageState::TransferDst,
-                             vk::ImageState::ComputeSampled);
-            pass.record(cmd);
-            vk::memoryBarrier(cmd, vk::MemoryState::ComputeWrite, vk::MemoryState::HostRead);
-        });
-        std::vector<std::uint32_t> out(pixels);
-        std::memcpy(out.data(), codes.mapped, pixels * 4);
-        return out;
-    }
-
     struct Case {
         scene::Transfer transfer;
         double gammaValue;
