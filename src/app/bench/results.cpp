@@ -35,14 +35,11 @@ std::string targetImage(const Row& r) {
 } // namespace
 
 void markPareto(std::vector<Row>& rows) {
-    std::vector<std::string> targets;
-    for (const Row& r : rows)
-        targets.push_back(targetImage(r));
+    for (Row& r : rows)
+        r.target = targetImage(r);
     for (Row& r : rows) {
-        const std::string& target = targets[std::size_t(&r - rows.data())];
-        r.target = target;
         r.pareto = std::none_of(rows.begin(), rows.end(), [&](const Row& o) {
-            if (&o == &r || targets[std::size_t(&o - rows.data())] != target) return false;
+            if (&o == &r || o.target != r.target) return false;
             const double ot = o.gpu.median, rt = r.gpu.median;
             const double oe = o.figures.codeMean, re = r.figures.codeMean;
             return ot <= rt && oe <= re &&

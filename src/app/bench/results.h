@@ -24,7 +24,7 @@ struct Row {
     Size errorSize;
     reference::ErrorFigures figures;
     bool pareto = false;
-    std::string target; // the image the row aims at (markPareto): rows compete within one
+    std::string target; // the image the row aims at (markPareto); rows compete only within one
 
     bool inSweep(const std::string& sweep) const;
 };
