@@ -40,14 +40,19 @@ void main() {
     float shininess = object.specular.w;
     float minDistance2 = frame.params.x;
     float invMinDistance = frame.params.y;
+    // The exit test comes last: llvmpipe leaves a loop only at the end of an iteration in which
+    // no lane is left, so a for loop's test at the top runs the whole body once more after the
+    // last light (docs/performance.md). The `if` is for a scene without lights.
     vec3 radiance = object.albedo.w * albedo;
-    for (int i = 0; i < lightCount; ++i) {
+    int i = 0;
+    do {
         vec3 light = frame.lightPositions[i].xyz;
         float height = dot(N, light) - planeOffset;
-        radiance += lightRadiance(model, attenuation, N, V, light - inPosition, height,
-                                  frame.lightColors[i].rgb, albedo, specularColor, shininess, 0,
-                                  minDistance2, invMinDistance);
-    }
+        if (i < lightCount)
+            radiance += lightRadiance(model, attenuation, N, V, light - inPosition, height,
+                                      frame.lightColors[i].rgb, albedo, specularColor, shininess,
+                                      0, minDistance2, invMinDistance);
+    } while (++i < lightCount);
 
     if (kWriteLinear)
         outLinear = vec4(radiance, 1.0);

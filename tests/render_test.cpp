@@ -32,10 +32,25 @@ class RenderTest : public DeviceTest {
 
 // The uber baseline (--shader uber) shades through the same shading.h with runtime switches:
 // its images equal the specialized pipelines' within one code in every mode, textures and
-// mipmaps included, and it passes the reference comparison like every other mode.
+// mipmaps included, and it passes the reference comparison like every other mode. A scene
+// without lights is among them: the uber's light loop tests its bound at the end.
 TEST_F(RenderTest, UberBaselineEqualsTheSpecializedPipelines) {
-    for (const char* file : {"advanced_lighting.json", "gamma_correction.json"}) {
-        const scene::Scene s = scene::loadScene(sourceDir() / "scenes" / file);
+    struct Case {
+        const char* file;
+        bool lightless;
+    };
+    for (const Case& k :
+         {Case{"advanced_lighting.json", false}, Case{"gamma_correction.json", false},
+          Case{"gamma_correction.json", true}}) {
+        auto prepare = [&](scene::Scene s) {
+            if (k.lightless) {
+                s.lights.clear();
+                s.objects[0].material.ambient = 0.5; // something to see
+            }
+            return s;
+        };
+        const char* file = k.file;
+        const scene::Scene s = prepare(scene::loadScene(sourceDir() / "scenes" / file));
         for (auto gamma : {scene::GammaMode::Off, scene::GammaMode::Srgb, scene::GammaMode::Shader,
                            scene::GammaMode::Compute}) {
             const auto output = scene::resolveOutput(s.output, {.gamma = gamma});
@@ -53,9 +68,10 @@ TEST_F(RenderTest, UberBaselineEqualsTheSpecializedPipelines) {
             int worst = 0;
             for (std::size_t i = 0; i < specialized.rgba.size(); ++i)
                 worst = std::max(worst, std::abs(int(specialized.rgba[i]) - int(uber.rgba[i])));
-            EXPECT_LE(worst, 1) << file << " gamma " << scene::name(gamma);
-            const Comparison c = app::compareWithReference(context(), seed(file), output, kWidth,
-                                                           kHeight, {}, /*uber=*/true);
+            EXPECT_LE(worst, 1) << file << (k.lightless ? " without lights" : "") << " gamma "
+                                << scene::name(gamma);
+            const Comparison c = app::compareWithReference(context(), prepare(seed(file)), output,
+                                                           kWidth, kHeight, {}, /*uber=*/true);
             EXPECT_TRUE(c.figures.within({})) << file << ": " << c.figures.json();
         }
     }
