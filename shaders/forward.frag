@@ -19,6 +19,7 @@ layout(constant_id = HW_SPEC_SPECULAR_ALBEDO) const bool kSpecularAlbedo = false
 layout(constant_id = HW_SPEC_MIN_DISTANCE2) const float kMinDistance2 = 1e-4;
 layout(constant_id = HW_SPEC_INV_MIN_DISTANCE) const float kInvMinDistance = 100.0;
 layout(constant_id = HW_SPEC_GAMMA_VALUE) const float kGammaValue = 2.2;
+layout(constant_id = HW_SPEC_GREY_LIGHTS) const bool kGreyLights = false;
 
 layout(set = HW_SET_FRAME, binding = HW_BINDING_FRAME, std140) uniform Frame { GpuFrame frame; };
 // The draw's own object (a dynamic offset), for lights past HW_VARYING_LIGHTS.
@@ -52,22 +53,31 @@ void main() {
 
     // The light loops are unrolled in SPIR-V once the light count is specialized ([[unroll]]:
     // llvmpipe unrolls only small loops, and a loop that is left indexes the varyings and
-    // buffers per lane), so every light's data sits at a constant offset.
-    vec3 radiance = inAlbedo.w * albedo;
+    // buffers per lane), so every light's data sits at a constant offset. A grey light's colour
+    // is read as one number: its other two varyings are never interpolated.
+    vec3 diffuseSum = vec3(0.0), specularSum = vec3(0.0);
     [[unroll]] for (int i = 0; i < min(kLightCount, HW_VARYING_LIGHTS); ++i) {
         vec2 light = vec2(lightFloat(6 * i), lightFloat(6 * i + 1));
         float height = lightFloat(6 * i + 2);
-        vec3 color = vec3(lightFloat(6 * i + 3), lightFloat(6 * i + 4), lightFloat(6 * i + 5));
-        radiance += lightRadiance(kModel, kAttenuation, N, V, vec3(light - inPlane.xy, height),
-                                  height, color, albedo, specularColor, inSpecular.w, kExponent,
-                                  kMinDistance2, kInvMinDistance);
+        vec3 color = kGreyLights ? vec3(lightFloat(6 * i + 3))
+                                 : vec3(lightFloat(6 * i + 3), lightFloat(6 * i + 4),
+                                        lightFloat(6 * i + 5));
+        LightFactors f = lightFactors(kModel, kAttenuation, N, V, vec3(light - inPlane.xy, height),
+                                      height, inSpecular.w, kExponent, kMinDistance2,
+                                      kInvMinDistance);
+        diffuseSum += color * f.diffuse;
+        specularSum += color * f.specular;
     }
     [[unroll]] for (int i = HW_VARYING_LIGHTS; i < kLightCount; ++i) {
         vec3 light = object.lights[i].xyz;
-        radiance += lightRadiance(kModel, kAttenuation, N, V, vec3(light.xy - inPlane.xy, light.z),
-                                  light.z, frame.lightColors[i].rgb, albedo, specularColor,
-                                  inSpecular.w, kExponent, kMinDistance2, kInvMinDistance);
+        vec3 color = kGreyLights ? frame.lightColors[i].rrr : frame.lightColors[i].rgb;
+        LightFactors f = lightFactors(kModel, kAttenuation, N, V,
+                                      vec3(light.xy - inPlane.xy, light.z), light.z, inSpecular.w,
+                                      kExponent, kMinDistance2, kInvMinDistance);
+        diffuseSum += color * f.diffuse;
+        specularSum += color * f.specular;
     }
+    vec3 radiance = surfaceRadiance(inAlbedo.w, albedo, specularColor, diffuseSum, specularSum);
 
     if (kWriteLinear)
         outLinear = vec4(radiance, 1.0);

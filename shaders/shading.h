@@ -38,6 +38,8 @@ using glm::sqrt;
 #define HW_SPEC_MIN_DISTANCE2 9   // float: min_light_distance²
 #define HW_SPEC_INV_MIN_DISTANCE 10 // float: 1 / min_light_distance
 #define HW_SPEC_GAMMA_VALUE 11    // float: the power transfer's G
+#define HW_SPEC_GREY_LIGHTS 12    // bool: every light's colour has r = g = b, so one number reaches the
+                                  // fragment shader for each and the colour sums fold to one channel
 
 // gamma.comp's constants
 #define HW_SPEC_GAMMA_TRANSFER 0  // kTransfer*
@@ -189,22 +191,43 @@ HW_FN real specularFactor(int model, vec3 N, vec3 V, vec3 toLight, LightGeometry
     return powSafe(base, phong ? shininess : shininess * real(0.5), 0);
 }
 
-// One light's radiance at a surface point (docs/shading.md, "What every pixel equals"). toLight =
-// light − P and height = n·(light − quad centre), the light's height over the quad's plane, so that
-// N·L is exact on the plane and a light in or under the plane lights nothing. The shaders light in
-// each quad's own frame, where N = (0, 0, 1) and the dot products with N fold to one component.
-// minDistance2 is min_light_distance², invMinDistance its reciprocal, both from the caller.
-HW_FN vec3 lightRadiance(int model, int attenuationMode, vec3 N, vec3 V, vec3 toLight, real height,
-                         vec3 lightColor, vec3 albedo, vec3 specularColor, real shininess,
-                         int integerExponent, real minDistance2, real invMinDistance) {
-    if (height <= real(0)) return vec3(0);
+// One light's share of the radiance at a surface point (docs/shading.md, "What every pixel
+// equals") as two factors of its colour: att·N·L, which the albedo scales, and att·spec, which
+// the specular colour scales. Callers sum colour·factor over the lights and apply the albedo
+// and the specular colour once, in surfaceRadiance. toLight = light − P and height = n·(light −
+// quad centre), the light's height over the quad's plane, so that N·L is exact on the plane and a
+// light in or under the plane lights nothing. The shaders light in each quad's own frame, where
+// N = (0, 0, 1) and the dot products with N fold to one component. minDistance2 is
+// min_light_distance², invMinDistance its reciprocal, both from the caller.
+struct LightFactors {
+    real diffuse;
+    real specular;
+};
+
+HW_FN LightFactors lightFactors(int model, int attenuationMode, vec3 N, vec3 V, vec3 toLight,
+                                real height, real shininess, int integerExponent,
+                                real minDistance2, real invMinDistance) {
+    LightFactors f;
+    f.diffuse = real(0);
+    f.specular = real(0);
+    if (height <= real(0)) return f;
     LightGeometry g = lightGeometry(toLight, height);
     real invClamped = g.d2 >= minDistance2 ? g.invD : invMinDistance; // 1/max(d, minDistance)
     real att = attenuationMode == kAttenuationInverse         ? invClamped
                : attenuationMode == kAttenuationInverseSquare ? invClamped * invClamped
                                                               : real(1);
-    real spec = specularFactor(model, N, V, toLight, g, shininess, integerExponent);
-    return lightColor * att * (albedo * g.nl + specularColor * spec);
+    f.diffuse = att * g.nl;
+    f.specular = att * specularFactor(model, N, V, toLight, g, shininess, integerExponent);
+    return f;
+}
+
+// The radiance at a surface point: ambient·albedo plus the albedo times Σ colour·diffuse and the
+// specular colour times Σ colour·specular over the lights (lightFactors). Applying the two
+// colours once, after the sum, saves the shaders two vector products a light; with grey lights
+// each sum is one number.
+HW_FN vec3 surfaceRadiance(real ambient, vec3 albedo, vec3 specularColor, vec3 diffuseSum,
+                           vec3 specularSum) {
+    return ambient * albedo + albedo * diffuseSum + specularColor * specularSum;
 }
 
 // A linear channel clamped to [0, 1] for display, NaN → 0, +Inf → 1.

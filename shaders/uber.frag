@@ -43,16 +43,19 @@ void main() {
     // The exit test comes last: llvmpipe leaves a loop only at the end of an iteration in which
     // no lane is left, so a for loop's test at the top runs the whole body once more after the
     // last light (docs/performance.md). The `if` is for a scene without lights.
-    vec3 radiance = object.albedo.w * albedo;
+    vec3 diffuseSum = vec3(0.0), specularSum = vec3(0.0);
     int i = 0;
     do {
         vec3 light = frame.lightPositions[i].xyz;
         float height = dot(N, light) - planeOffset;
-        if (i < lightCount)
-            radiance += lightRadiance(model, attenuation, N, V, light - inPosition, height,
-                                      frame.lightColors[i].rgb, albedo, specularColor, shininess,
-                                      0, minDistance2, invMinDistance);
+        if (i < lightCount) {
+            LightFactors f = lightFactors(model, attenuation, N, V, light - inPosition, height,
+                                          shininess, 0, minDistance2, invMinDistance);
+            diffuseSum += frame.lightColors[i].rgb * f.diffuse;
+            specularSum += frame.lightColors[i].rgb * f.specular;
+        }
     } while (++i < lightCount);
+    vec3 radiance = surfaceRadiance(object.albedo.w, albedo, specularColor, diffuseSum, specularSum);
 
     if (kWriteLinear)
         outLinear = vec4(radiance, 1.0);

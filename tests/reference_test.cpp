@@ -680,7 +680,7 @@ TEST(ReferenceSlack, EnvelopeSpansTheTexelsWithinTheSlack) {
 }
 
 // With a light and specular colour "albedo", the envelope is the shading of the extreme
-// albedos: pixel (1, 3) of the slack test above, shaded by hand through lightRadiance.
+// albedos: pixel (1, 3) of the slack test above, shaded by hand through lightFactors.
 TEST(ReferenceSlack, EnvelopeShadesTheExtremeAlbedos) {
     scene::Scene s =
         texturedScene(handMadeLinear(scene::TextureFilter::Nearest, "reference_test_shaded.png"));
@@ -700,12 +700,13 @@ TEST(ReferenceSlack, EnvelopeShadesTheExtremeAlbedos) {
     const dvec3 point{2 * (i + 0.5) / 8 - 1, 0, -(1 - 2 * (j + 0.5) / 8)};
     const dvec3 n{0, 1, 0};
     auto shadeByHand = [&](dvec3 albedo) {
-        return floor.material.ambient * albedo +
-               shading::lightRadiance(
-                   shading::kSpecularBlinnPhong, shading::kAttenuationInverseSquare, n,
-                   glm::normalize(s.camera.position - point), lightPosition - point,
-                   lightPosition.y, lightColor, albedo, albedo, floor.material.specular.shininess,
-                   0, s.minLightDistance, 1.0 / s.minLightDistance);
+        const shading::LightFactors f = shading::lightFactors(
+            shading::kSpecularBlinnPhong, shading::kAttenuationInverseSquare, n,
+            glm::normalize(s.camera.position - point), lightPosition - point, lightPosition.y,
+            floor.material.specular.shininess, 0, s.minLightDistance * s.minLightDistance,
+            1.0 / s.minLightDistance);
+        return shading::surfaceRadiance(floor.material.ambient, albedo, albedo,
+                                        lightColor * f.diffuse, lightColor * f.specular);
     };
     dvec3 lo{INFINITY}, hi{-INFINITY};
     for (int y : {1, 2}) {

@@ -141,7 +141,7 @@ struct Hit {
     double a = 0, b = 0;
 };
 
-// The sign of Phong's V·R, formed as lightRadiance forms it; for the cut-off mask only.
+// The sign of Phong's V·R, formed as lightFactors forms it; for the cut-off mask only.
 bool reflectsTowardViewer(dvec3 n, dvec3 v, dvec3 toLight, double height) {
     if (height <= 0) return false;
     return shading::phongCosine(n, v, toLight, shading::lightGeometry(toLight, height)) > 0;
@@ -242,13 +242,17 @@ class Tracer {
         const dvec3 v = glm::normalize(-hit.point);
         const int model = shading::specularConstant(specular.model);
         const int attenuation = shading::attenuationConstant(scene_.attenuation);
-        dvec3 radiance = material.ambient * albedo;
-        for (std::size_t i = 0; i < lights_.size(); ++i)
-            radiance += shading::lightRadiance(
+        dvec3 diffuseSum{0}, specularSum{0};
+        for (std::size_t i = 0; i < lights_.size(); ++i) {
+            const shading::LightFactors f = shading::lightFactors(
                 model, attenuation, o.normal, v, lights_[i].position - hit.point, o.lightHeights[i],
-                lights_[i].color, albedo, specularColor, specular.shininess, /*integerExponent=*/0,
+                specular.shininess, /*integerExponent=*/0,
                 scene_.minLightDistance * scene_.minLightDistance, 1.0 / scene_.minLightDistance);
-        return radiance;
+            diffuseSum += lights_[i].color * f.diffuse;
+            specularSum += lights_[i].color * f.specular;
+        }
+        return shading::surfaceRadiance(material.ambient, albedo, specularColor, diffuseSum,
+                                        specularSum);
     }
 
     // Bit i set where V·R > 0 for light i; 0 unless the object has Phong's cut-off.

@@ -30,6 +30,7 @@ struct ForwardVariant {
     float minDistance2 = 1e-4f; // min_light_distance²
     float invMinDistance = 100.0f;
     float gammaValue = 2.2f;
+    VkBool32 greyLights = VK_FALSE; // every light's colour has r = g = b (as the GPU reads it)
     auto operator<=>(const ForwardVariant&) const = default;
 };
 

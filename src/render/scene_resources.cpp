@@ -47,7 +47,7 @@ std::string describeKey(const PipelineKey& key) {
            " attenuation=" + std::to_string(v.attenuation) + " encode=" + std::to_string(v.encode) +
            " transfer=" + std::to_string(v.transfer) + " texture=" + std::to_string(v.texture) +
            " exponent=" + std::to_string(v.exponent) +
-           (v.specularAlbedo ? " +specular_albedo" : "") +
+           (v.specularAlbedo ? " +specular_albedo" : "") + (v.greyLights ? " +grey_lights" : "") +
            " min_distance2=" + shortNumber(v.minDistance2) +
            " gamma_value=" + shortNumber(v.gammaValue) + (v.writeLinear ? " +linear" : "") +
            " display=" + ::vk::to_string(key.targets.display) +
