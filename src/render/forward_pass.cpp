@@ -28,6 +28,7 @@ constexpr ::vk::SpecializationMapEntry kVariantEntries[] = {
     {HW_SPEC_MIN_DISTANCE2, offsetof(ForwardVariant, minDistance2), sizeof(float)},
     {HW_SPEC_INV_MIN_DISTANCE, offsetof(ForwardVariant, invMinDistance), sizeof(float)},
     {HW_SPEC_GAMMA_VALUE, offsetof(ForwardVariant, gammaValue), sizeof(float)},
+    {HW_SPEC_GREY_LIGHTS, offsetof(ForwardVariant, greyLights), sizeof(VkBool32)},
 };
 
 const char* modelName(int model) {
@@ -184,6 +185,16 @@ std::int32_t integerExponent(double shininess) {
     return 0;
 }
 
+// Whether every light's colour, as the float32 the GPU reads, has r = g = b: the lecture's
+// scenes' lights are all white or grey, and then one number a light reaches the fragment shader.
+bool greyLights(const scene::Scene& scene) {
+    for (const scene::Light& light : scene.lights) {
+        const glm::vec3 c(light.color);
+        if (c.r != c.g || c.g != c.b) return false;
+    }
+    return true;
+}
+
 ForwardVariant variantOf(const scene::Scene& scene, int object, int textureMode,
                          const ForwardOptions& options, bool writeLinear) {
     const auto& material = scene.objects[object].material;
@@ -198,7 +209,8 @@ ForwardVariant variantOf(const scene::Scene& scene, int object, int textureMode,
             .specularAlbedo = material.specular.fromAlbedo ? VK_TRUE : VK_FALSE,
             .minDistance2 = float(options.minLightDistance * options.minLightDistance),
             .invMinDistance = float(1.0 / options.minLightDistance),
-            .gammaValue = float(options.gammaValue)};
+            .gammaValue = float(options.gammaValue),
+            .greyLights = greyLights(scene) ? VK_TRUE : VK_FALSE};
 }
 
 ForwardPass::ForwardPass(SceneResources& resources, const scene::Scene& scene,
