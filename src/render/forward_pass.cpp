@@ -176,6 +176,8 @@ ForwardLayouts createForwardLayouts(const vk::Context& context, bool uber) {
     return out;
 }
 
+namespace {
+
 // A shininess that is a whole number in [1, kMaxIntegerExponent] is baked into the pipeline
 // and raised by squaring, cheaper than pow (docs/performance.md); others use pow.
 std::int32_t integerExponent(double shininess) {
@@ -194,6 +196,8 @@ bool greyLights(const scene::Scene& scene) {
     }
     return true;
 }
+
+} // namespace
 
 ForwardVariant variantOf(const scene::Scene& scene, int object, int textureMode,
                          const ForwardOptions& options, bool writeLinear) {
