@@ -213,6 +213,12 @@ TEST_F(HardCaseTest, ExtremeCameras) {
 
 TEST_F(HardCaseTest, ManyLightsNoLightsManyQuads) {
     check(load("many_lights.json"), "many_lights");
+    // The same 64 lights grey: the grey-lights variant, whose lights past the varyings come
+    // from the uniform block as one channel.
+    scene::Scene grey = load("many_lights.json");
+    for (scene::Light& light : grey.lights)
+        light.color = glm::dvec3(light.color.g);
+    check(grey, "many_grey_lights");
     check(load("no_lights.json"), "no_lights");
     check(load("many_quads.json"), "many_quads");
 }
