@@ -338,27 +338,28 @@ double halfValue(std::uint16_t bits) {
     return (bits & 0x8000) ? -magnitude : magnitude;
 }
 
-TEST_F(GammaTableTest, EveryHalfGivesTheReferenceCode) {
-    // 256×256 texels; channel c of texel p holds pattern (p + c·21845) mod 65536, so every
-    // pattern passes through every channel.
-    std::vector<std::uint16_t> texels(65536 * 4);
-    for (std::uint32_t p = 0; p < 65536; ++p) {
+// One RGBA texel per bit pattern of T; channel c of texel p holds pattern p + c·(count / 3)
+// (mod count), so every pattern passes through every channel. Alpha is `one`.
+template <typename T> std::vector<T> everyPatternInEveryChannel(T one) {
+    constexpr std::uint32_t count = 1u << (8 * sizeof(T));
+    std::vector<T> texels(count * 4);
+    for (std::uint32_t p = 0; p < count; ++p) {
         for (std::uint32_t c = 0; c < 3; ++c)
-            texels[p * 4 + c] = std::uint16_t(p + c * 21845);
-        texels[p * 4 + 3] = 0x3C00;
+            texels[p * 4 + c] = T(p + c * (count / 3));
+        texels[p * 4 + 3] = one;
     }
-    expectEveryCode(::vk::Format::eR16G16B16A16Sfloat, 256, 256, texels,
-                    scene::Intermediate::Rgba16f, halfValue);
+    return texels;
+}
+
+TEST_F(GammaTableTest, EveryHalfGivesTheReferenceCode) {
+    expectEveryCode(::vk::Format::eR16G16B16A16Sfloat, 256, 256,
+                    everyPatternInEveryChannel<std::uint16_t>(0x3C00), scene::Intermediate::Rgba16f,
+                    halfValue);
 }
 
 TEST_F(GammaTableTest, EveryByteGivesTheReferenceCode) {
-    std::vector<std::uint8_t> texels(256 * 4);
-    for (std::uint32_t p = 0; p < 256; ++p) {
-        for (std::uint32_t c = 0; c < 3; ++c)
-            texels[p * 4 + c] = std::uint8_t(p + c * 85);
-        texels[p * 4 + 3] = 255;
-    }
-    expectEveryCode(::vk::Format::eR8G8B8A8Unorm, 256, 1, texels, scene::Intermediate::Rgba8,
+    expectEveryCode(::vk::Format::eR8G8B8A8Unorm, 256, 1,
+                    everyPatternInEveryChannel<std::uint8_t>(255), scene::Intermediate::Rgba8,
                     [](std::uint8_t byte) { return byte / 255.0; });
 }
 
