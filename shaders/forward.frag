@@ -7,19 +7,8 @@
 #extension GL_EXT_control_flow_attributes : require
 #include "gpu_layout.h"
 
-layout(constant_id = HW_SPEC_SPECULAR_MODEL) const int kModel = 1;
-layout(constant_id = HW_SPEC_LIGHT_COUNT) const int kLightCount = 1;
-layout(constant_id = HW_SPEC_ATTENUATION) const int kAttenuation = 2;
-layout(constant_id = HW_SPEC_ENCODE) const int kEncode = 0;
-layout(constant_id = HW_SPEC_TRANSFER) const int kTransfer = 0;
-layout(constant_id = HW_SPEC_TEXTURE) const int kTexture = 0;
-layout(constant_id = HW_SPEC_WRITE_LINEAR) const bool kWriteLinear = false;
-layout(constant_id = HW_SPEC_EXPONENT) const int kExponent = 0;
-layout(constant_id = HW_SPEC_SPECULAR_ALBEDO) const bool kSpecularAlbedo = false;
-layout(constant_id = HW_SPEC_MIN_DISTANCE2) const float kMinDistance2 = 1e-4;
-layout(constant_id = HW_SPEC_INV_MIN_DISTANCE) const float kInvMinDistance = 100.0;
-layout(constant_id = HW_SPEC_GAMMA_VALUE) const float kGammaValue = 2.2;
-layout(constant_id = HW_SPEC_GREY_LIGHTS) const bool kGreyLights = false;
+#define HW_DECLARE_SPEC_CONSTANT(id, type, name, value) layout(constant_id = id) const type name = value;
+HW_FORWARD_CONSTANTS(HW_DECLARE_SPEC_CONSTANT)
 
 layout(set = HW_SET_FRAME, binding = HW_BINDING_FRAME, std140) uniform Frame { GpuFrame frame; };
 // The draw's own object (a dynamic offset), for lights past HW_VARYING_LIGHTS.
@@ -40,51 +29,70 @@ float lightFloat(int f) {
     return inLights[f / 4][f % 4];
 }
 
+// What the view shows instead of the radiance where it shows something else (kView*): the
+// cut-off mask of any light, or the first light's cosine as a ramp.
+struct ViewState {
+    bool cutOff;
+    float cosine;
+};
+
+void viewLight(inout ViewState state, int i, vec3 N, vec3 V, vec3 toLight, float height) {
+    if (view == kViewFinal || height <= 0.0) return;
+    LightCosines c = lightCosines(N, V, toLight, height);
+    state.cutOff = state.cutOff || phongCutOff(c);
+    if (i == 0) state.cosine = view == kViewNDotH ? c.nh : c.vr;
+}
+
 void main() {
     vec3 albedo = inAlbedo.rgb;
-    if (kTexture != kTextureNone) {
+    if (textureMode != kTextureNone) {
         vec3 texel = texture(albedoTexture, inPlane.zw).rgb;
-        albedo *= decodeTexel(kTexture, texel);
+        albedo *= decodeTexel(textureMode, texel);
     }
     const vec3 N = vec3(0.0, 0.0, 1.0);
     vec3 toCamera = vec3(inCamera.xy - inPlane.xy, inCamera.z);
     vec3 V = toCamera * inversesqrt(dot(toCamera, toCamera));
-    vec3 specularColor = kSpecularAlbedo ? albedo : inSpecular.rgb;
+    vec3 specularColor = specularAlbedo ? albedo : inSpecular.rgb;
+    ViewState state = ViewState(false, 0.0);
 
     // The light loops are unrolled in SPIR-V once the light count is specialized ([[unroll]]:
     // llvmpipe unrolls only small loops, and a loop that is left indexes the varyings and
     // buffers per lane), so every light's data sits at a constant offset. A grey light's colour
     // is read as one number: its other two varyings are never interpolated.
     vec3 diffuseSum = vec3(0.0), specularSum = vec3(0.0);
-    [[unroll]] for (int i = 0; i < min(kLightCount, HW_VARYING_LIGHTS); ++i) {
+    [[unroll]] for (int i = 0; i < min(lightCount, HW_VARYING_LIGHTS); ++i) {
         vec2 light = vec2(lightFloat(6 * i), lightFloat(6 * i + 1));
         float height = lightFloat(6 * i + 2);
-        vec3 color = kGreyLights ? vec3(lightFloat(6 * i + 3))
-                                 : vec3(lightFloat(6 * i + 3), lightFloat(6 * i + 4),
-                                        lightFloat(6 * i + 5));
-        LightFactors f = lightFactors(kModel, kAttenuation, N, V, vec3(light - inPlane.xy, height),
-                                      height, inSpecular.w, kExponent, kMinDistance2,
-                                      kInvMinDistance);
+        vec3 color = greyLights ? vec3(lightFloat(6 * i + 3))
+                                : vec3(lightFloat(6 * i + 3), lightFloat(6 * i + 4),
+                                       lightFloat(6 * i + 5));
+        vec3 toLight = vec3(light - inPlane.xy, height);
+        LightFactors f = lightFactors(specularModel, attenuation, N, V, toLight, height,
+                                      inSpecular.w, exponent, minDistance2, invMinDistance);
         diffuseSum += color * f.diffuse;
         specularSum += color * f.specular;
+        viewLight(state, i, N, V, toLight, height);
     }
-    [[unroll]] for (int i = HW_VARYING_LIGHTS; i < kLightCount; ++i) {
+    [[unroll]] for (int i = HW_VARYING_LIGHTS; i < lightCount; ++i) {
         vec3 light = object.lights[i].xyz;
-        vec3 color = kGreyLights ? frame.lightColors[i].rrr : frame.lightColors[i].rgb;
-        LightFactors f = lightFactors(kModel, kAttenuation, N, V,
-                                      vec3(light.xy - inPlane.xy, light.z), light.z, inSpecular.w,
-                                      kExponent, kMinDistance2, kInvMinDistance);
+        vec3 color = greyLights ? frame.lightColors[i].rrr : frame.lightColors[i].rgb;
+        vec3 toLight = vec3(light.xy - inPlane.xy, light.z);
+        LightFactors f = lightFactors(specularModel, attenuation, N, V, toLight, light.z,
+                                      inSpecular.w, exponent, minDistance2, invMinDistance);
         diffuseSum += color * f.diffuse;
         specularSum += color * f.specular;
+        viewLight(state, i, N, V, toLight, light.z);
     }
     vec3 radiance = surfaceRadiance(inAlbedo.w, albedo, specularColor, diffuseSum, specularSum);
+    if (view == kViewCutoff && state.cutOff) radiance = vec3(1.0, 0.0, 1.0);
+    if (view == kViewNDotH || view == kViewVDotR) radiance = signedRamp(state.cosine);
 
-    if (kWriteLinear)
+    if (writeLinear)
         outLinear = vec4(radiance, 1.0);
     vec3 display = radiance;
-    if (kEncode == kEncodeShader)
-        display = vec3(encodeTransfer(kTransfer, radiance.r, kGammaValue),
-                       encodeTransfer(kTransfer, radiance.g, kGammaValue),
-                       encodeTransfer(kTransfer, radiance.b, kGammaValue));
+    if (encode == kEncodeShader)
+        display = vec3(encodeTransfer(transfer, radiance.r, gammaValue),
+                       encodeTransfer(transfer, radiance.g, gammaValue),
+                       encodeTransfer(transfer, radiance.b, gammaValue));
     outDisplay = vec4(display, 1.0);
 }

@@ -26,20 +26,28 @@ using glm::sqrt;
 #endif
 
 // Layout numbers: these appear in GLSL layout() qualifiers, hence macros.
-#define HW_SPEC_SPECULAR_MODEL 0 // kSpecular*
-#define HW_SPEC_LIGHT_COUNT 1    // 0..kMaxLights: the light loop's bound, unrolled
-#define HW_SPEC_ATTENUATION 2    // kAttenuation*
-#define HW_SPEC_ENCODE 3         // kEncode*: what the fragment shader writes to location 0
-#define HW_SPEC_TRANSFER 4       // kTransfer*: the curve of kEncodeShader and the compute pass
-#define HW_SPEC_TEXTURE 5        // kTexture*: where the albedo comes from
-#define HW_SPEC_WRITE_LINEAR 6   // bool: also write float32 radiance to location 1 (for --exr)
-#define HW_SPEC_EXPONENT 7       // 0: pow(x, shininess); n > 0: shininess is the integer n, x^n by squaring
-#define HW_SPEC_SPECULAR_ALBEDO 8 // bool: the specular colour is the albedo ("albedo" in the scene)
-#define HW_SPEC_MIN_DISTANCE2 9   // float: min_light_distance²
-#define HW_SPEC_INV_MIN_DISTANCE 10 // float: 1 / min_light_distance
-#define HW_SPEC_GAMMA_VALUE 11    // float: the power transfer's G
-#define HW_SPEC_GREY_LIGHTS 12    // bool: every light's colour has r = g = b, so one number reaches the
-                                  // fragment shader for each and the colour sums fold to one channel
+// forward.frag's specialization constants, one line each: X(id, type, name, default). The
+// shader declares them from this list (HW_DECLARE_SPEC_CONSTANT below); the C++ side builds the
+// variant's members, its map entries, the expected interface and the variant's description from
+// it (render/forward_pass.h), so a new constant is one line here and its use in the shader.
+#define HW_FORWARD_CONSTANTS(X)                                                                  \
+    X(0, int, specularModel, 1)     /* kSpecular* */                                            \
+    X(1, int, lightCount, 1)        /* 0..HW_MAX_LIGHTS: the light loop's bound, unrolled */    \
+    X(2, int, attenuation, 2)       /* kAttenuation* */                                         \
+    X(3, int, encode, 0)            /* kEncode*: what the shader writes to location 0 */        \
+    X(4, int, transfer, 0)          /* kTransfer*: the curve of kEncodeShader */                \
+    X(5, int, textureMode, 0)       /* kTexture*: where the albedo comes from */                \
+    X(6, bool, writeLinear, false)  /* also write float32 radiance to location 1 (--exr) */     \
+    X(7, int, exponent, 0)          /* n > 0: the shininess is the integer n (powInteger) */    \
+    X(8, bool, specularAlbedo, false) /* the specular colour is the albedo */                   \
+    X(9, float, minDistance2, 1e-4)   /* min_light_distance² */                                 \
+    X(10, float, invMinDistance, 100.0) /* 1 / min_light_distance */                            \
+    X(11, float, gammaValue, 2.2)     /* the power transfer's G */                              \
+    X(12, bool, greyLights, false)    /* every light has r = g = b: one varying its colour */   \
+    X(13, int, view, 0)               /* kView*: what the frame shows */
+// The constants other modules share with forward.frag (forward.vert, uber.frag).
+#define HW_SPEC_LIGHT_COUNT 1
+#define HW_SPEC_WRITE_LINEAR 6
 
 // gamma.comp's constants
 #define HW_SPEC_GAMMA_TRANSFER 0  // kTransfer*
@@ -105,6 +113,11 @@ HW_CONST int kTextureNone = 0;   // constant albedo: no sampler at all
 HW_CONST int kTextureSample = 1; // sampled value is linear (sRGB format decoded it, or linear data)
 HW_CONST int kTextureShaderDecode = 2; // UNORM sRGB data: pow(filtered, 2.2) after filtering
 HW_CONST int kTextureDecodeAfterFilter = 3; // UNORM view of sRGB data: srgbDecodeFit(filtered)
+
+HW_CONST int kViewFinal = 0;  // the lit image
+HW_CONST int kViewCutoff = 1; // (1, 0, 1) where some light cuts Phong off (phongCutOff), else final
+HW_CONST int kViewNDotH = 2;  // the first light's N·H as a signed ramp (signedRamp)
+HW_CONST int kViewVDotR = 3;  // the first light's V·R as a signed ramp
 
 HW_CONST real kShaderDecodeGamma = real(2.2);
 
@@ -172,23 +185,67 @@ HW_FN real phongCosine(vec3 N, vec3 V, vec3 toLight, LightGeometry g) {
     return real(2) * g.nl * dot(N, V) - g.invD * dot(toLight, V);
 }
 
-// The specular factor of one light. V is a unit vector. Both models end in one pow of a base
-// and an exponent chosen by the model, so that a runtime model (the uber baseline, where both
-// sides of an `if` run) pays for one pow, and a specialized one folds to its own formula.
-HW_FN real specularFactor(int model, vec3 N, vec3 V, vec3 toLight, LightGeometry g,
-                          real shininess, int integerExponent) {
-    bool phong = model == kSpecularPhong;
-    // Blinn-Phong: N·H = N·(L + V) / |L + V|, raised to the exponent as (N·H)² = (N·(L + V))² /
-    // |L + V|². L = −V has no halfway vector; it only happens for lights behind the surface,
-    // which never reach here, but a zero vector must not become NaN.
+// Phong: max(V·R, 0)^shininess. integerExponent > 0 says the shininess is that integer.
+HW_FN real phongFactor(vec3 N, vec3 V, vec3 toLight, LightGeometry g, real shininess,
+                       int integerExponent) {
+    real base = max(phongCosine(N, V, toLight, g), real(0));
+    if (integerExponent > 0) return powInteger(base, integerExponent);
+    return powSafe(base, shininess, 0);
+}
+
+// Blinn-Phong: max(N·H, 0)^shininess with H = normalize(L + V), raised as (N·H)² = (N·(L + V))² /
+// |L + V|² to half the exponent, so that no square root is taken. L = −V has no halfway vector;
+// it only happens for lights behind the surface, which never reach here, but a zero vector must
+// not become NaN.
+HW_FN real blinnPhongFactor(vec3 N, vec3 V, vec3 toLight, LightGeometry g, real shininess,
+                            int integerExponent) {
     vec3 h = toLight * g.invD + V;
     real len2 = dot(h, h);
     real c = dot(N, h);
-    if (!phong && (len2 <= real(1e-12) || c <= real(0))) return real(0);
-    real base = phong ? max(phongCosine(N, V, toLight, g), real(0)) : c * c / len2;
-    if (integerExponent > 0)
-        return phong ? powInteger(base, integerExponent) : powHalf(base, shininess, integerExponent);
-    return powSafe(base, phong ? shininess : shininess * real(0.5), 0);
+    if (len2 <= real(1e-12) || c <= real(0)) return real(0);
+    return powHalf(c * c / len2, shininess, integerExponent);
+}
+
+// The specular factor of one light under a model (kSpecular*). V is a unit vector.
+HW_FN real specularFactor(int model, vec3 N, vec3 V, vec3 toLight, LightGeometry g,
+                          real shininess, int integerExponent) {
+    switch (model) {
+    case kSpecularPhong:
+        return phongFactor(N, V, toLight, g, shininess, integerExponent);
+    default:
+        return blinnPhongFactor(N, V, toLight, g, shininess, integerExponent);
+    }
+}
+
+// The cosines the lecture compares, for one light: N·L, V·R and N·H (H = normalize(L + V); 0 when
+// L = −V). The probe prints them and the views draw them.
+struct LightCosines {
+    real nl;
+    real vr;
+    real nh;
+};
+
+HW_FN LightCosines lightCosines(vec3 N, vec3 V, vec3 toLight, real height) {
+    LightGeometry g = lightGeometry(toLight, height);
+    vec3 h = toLight * g.invD + V;
+    real len2 = dot(h, h);
+    LightCosines c;
+    c.nl = g.nl;
+    c.vr = phongCosine(N, V, toLight, g);
+    c.nh = len2 > real(1e-12) ? dot(N, h) * inversesqrt(len2) : real(0);
+    return c;
+}
+
+// Where Phong's term is cut off and Blinn-Phong's is not: the light reaches the surface
+// (N·L > 0), V·R ≤ 0 but N·H > 0.
+HW_FN bool phongCutOff(LightCosines c) {
+    return c.nl > real(0) && c.vr <= real(0) && c.nh > real(0);
+}
+
+// A cosine in [−1, 1] as a colour: green for positive values, red for negative ones, each
+// channel the magnitude. It goes through the output encoding like any radiance.
+HW_FN vec3 signedRamp(real s) {
+    return vec3(max(-s, real(0)), max(s, real(0)), real(0));
 }
 
 // One light's share of the radiance at a surface point (docs/shading.md, "What every pixel
@@ -318,6 +375,16 @@ HW_FN real encodeTransfer(int transfer, real x, real gammaValue) {
     real exponent = power ? real(1) / gammaValue : real(1) / real(2.4);
     real offset = power ? real(0) : real(0.055);
     return s <= threshold ? slope * s : scale * pow(s, exponent) - offset;
+}
+
+// The display value in [0, 1] of a linear channel: the fragment shader's transfer when it
+// encodes (kEncodeShader), then the sRGB attachment's curve when the attachment is sRGB. Both
+// together are the lecture's "encoded twice" (gamma twice); the GPU runs the first step in the
+// shader and the attachment does the second.
+HW_FN real displayEncode(bool shaderEncodes, bool srgbAttachment, int transfer, real x,
+                         real gammaValue) {
+    real s = shaderEncodes ? encodeTransfer(transfer, x, gammaValue) : saturateDisplay(x);
+    return srgbAttachment ? srgbEncode(s) : s;
 }
 
 #ifdef __cplusplus

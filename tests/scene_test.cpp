@@ -686,23 +686,23 @@ TEST_F(SceneFiles, LoadSceneNamesTheFileInErrors) {
 
 TEST(SceneNames, EveryNameRoundTrips) {
     for (auto v : {SpecularModel::Phong, SpecularModel::BlinnPhong}) {
-        EXPECT_EQ(parseSpecularModel(name(v)), v);
+        EXPECT_EQ(parse<SpecularModel>(name(v)), v);
     }
     for (auto v : {Attenuation::None, Attenuation::Inverse, Attenuation::InverseSquare}) {
-        EXPECT_EQ(parseAttenuation(name(v)), v);
+        EXPECT_EQ(parse<Attenuation>(name(v)), v);
     }
     for (auto v : {GammaMode::Off, GammaMode::Srgb, GammaMode::Shader, GammaMode::Compute}) {
-        EXPECT_EQ(parseGammaMode(name(v)), v);
+        EXPECT_EQ(parse<GammaMode>(name(v)), v);
     }
     for (auto v : {Transfer::Srgb, Transfer::Power, Transfer::SrgbSqrt, Transfer::SrgbPoly,
                    Transfer::SrgbNear})
-        EXPECT_EQ(parseTransfer(name(v)), v);
+        EXPECT_EQ(parse<Transfer>(name(v)), v);
     for (auto v : {TextureDecode::Hardware, TextureDecode::Shader, TextureDecode::None,
                    TextureDecode::AfterFilter}) {
-        EXPECT_EQ(parseTextureDecode(name(v)), v);
+        EXPECT_EQ(parse<TextureDecode>(name(v)), v);
     }
     for (auto v : {Intermediate::Rgba16f, Intermediate::Rgba32f, Intermediate::Rgba8}) {
-        EXPECT_EQ(parseIntermediate(name(v)), v);
+        EXPECT_EQ(parse<Intermediate>(name(v)), v);
     }
 }
 
@@ -715,12 +715,12 @@ TEST(SceneNames, ContractNames) {
     EXPECT_EQ(name(TextureDecode::AfterFilter), "after-filter");
     EXPECT_EQ(name(Transfer::SrgbNear), "srgb-near");
     EXPECT_EQ(name(Intermediate::Rgba8), "rgba8");
-    EXPECT_EQ(parseSpecularModel("Phong"), std::nullopt); // names are case-sensitive
-    EXPECT_EQ(parseAttenuation("inverse_square"), std::nullopt);
-    EXPECT_EQ(parseGammaMode(""), std::nullopt);
-    EXPECT_EQ(parseTransfer("gamma"), std::nullopt);
-    EXPECT_EQ(parseTextureDecode("software"), std::nullopt);
-    EXPECT_EQ(parseIntermediate("rgba16"), std::nullopt);
+    EXPECT_EQ(parse<SpecularModel>("Phong"), std::nullopt); // names are case-sensitive
+    EXPECT_EQ(parse<Attenuation>("inverse_square"), std::nullopt);
+    EXPECT_EQ(parse<GammaMode>(""), std::nullopt);
+    EXPECT_EQ(parse<Transfer>("gamma"), std::nullopt);
+    EXPECT_EQ(parse<TextureDecode>("software"), std::nullopt);
+    EXPECT_EQ(parse<Intermediate>("rgba16"), std::nullopt);
 }
 
 TEST(SceneOutput, DefaultsWithNothingSet) {

@@ -250,7 +250,8 @@ std::map<int, int> countPerChange(const std::string& err, const std::string& wha
 
 // Settings changes keep the scene resources: B compiles the Phong variant once and the presses
 // after it compile nothing; a light toggled off and on, the exponent doubled and halved, T's
-// decodes and G's encodings compile only the variants not seen before; only T's first press
+// decodes and G's encodings (shader → compute → twice → off) compile only the variants not seen
+// before; only T's first press
 // (hardware → shader: the texture stored as UNORM) uploads a texture after start-up.
 TEST_F(WindowTest, SettingsChangesReuseTexturesAndPipelines) {
     Outcome w = window(scene("advanced_lighting.json") + kSize +
@@ -261,7 +262,7 @@ TEST_F(WindowTest, SettingsChangesReuseTexturesAndPipelines) {
     // One quad: one variant and one texture (the wood floor) at start-up.
     const std::map<int, int> compiles = {{0, 1},  {2, 1},  {4, 0},  {6, 0},  {8, 1},
                                          {10, 0}, {12, 1}, {14, 0}, {16, 1}, {18, 0},
-                                         {20, 0}, {22, 1}, {24, 1}, {26, 1}, {28, 0}};
+                                         {20, 0}, {22, 1}, {24, 1}, {26, 1}, {28, 1}};
     EXPECT_EQ(countPerChange(w.err, "pipeline compiled"), compiles) << w.err;
     const std::map<int, int> uploads = {{0, 1},  {2, 0},  {4, 0},  {6, 0},  {8, 0},
                                         {10, 0}, {12, 0}, {14, 0}, {16, 1}, {18, 0},

@@ -12,42 +12,23 @@ namespace halfway::app {
 void addRenderOptions(CLI::App& command, RenderOptions& o) {
     command.add_option("--width", o.width, "Image width in pixels [1280]");
     command.add_option("--height", o.height, "Image height in pixels [720]");
-    command.add_option("--specular", o.specular,
-                       "Specular model of every material: phong|blinn-phong");
+    addSetting(command, o.specular, "Specular model of every material");
     command.add_option("--shininess", o.shininess, "Specular exponent of every material, >= 0");
-    command.add_option("--attenuation", o.attenuation,
-                       "Light fall-off: none|inverse|inverse-square");
-    command.add_option("--gamma", o.gamma, "Output encoding: off|srgb|shader|compute [srgb]");
-    command.add_option(
-        "--transfer", o.transfer,
-        "Curve of shader/compute encoding: srgb|power|srgb-sqrt|srgb-poly|srgb-near [srgb]");
+    addSetting(command, o.attenuation, "Light fall-off");
+    addSetting(command, o.gamma, "Output encoding [srgb]");
+    addSetting(command, o.transfer, "Curve of the shader and compute encodings [srgb]");
     command.add_option("--gamma-value", o.gammaValue, "Exponent G of the power curve, > 0 [2.2]");
-    command.add_option(
-        "--texture-decode", o.textureDecode,
-        "sRGB texture decode: hardware|shader|none|after-filter [hardware; none with --gamma off]");
-    command.add_option("--intermediate", o.intermediate,
-                       "Linear image the compute encoding reads: rgba16f|rgba32f|rgba8 [rgba16f]");
-    command.add_option("--shader", o.shader,
-                       "Fragment shading: specialized (a pipeline per variant) or uber (one "
-                       "runtime-switched module, the baseline) [specialized]");
+    addSetting(command, o.textureDecode, "sRGB texture decode [hardware; none with --gamma off]");
+    addSetting(command, o.intermediate, "Linear image the compute encoding reads [rgba16f]");
+    addSetting(command, o.view, "What the frame shows [final]");
+    addSetting(command, o.shader,
+               "Fragment shading: a pipeline per variant, or one runtime-switched module "
+               "(the baseline) [specialized]");
     command.add_option("--device", o.device,
                        "Use the first Vulkan device whose name contains NAME");
     command.add_flag("--verbose", o.verbose,
                      "Say on stderr which variants, images and passes were needed");
 }
-
-namespace {
-
-template <typename T>
-T parseChoice(const std::string& option, const std::string& value,
-              std::optional<T> (*parse)(std::string_view), const char* choices) {
-    auto parsed = parse(value);
-    if (!parsed)
-        throwInput(option + ": unknown value \"" + value + "\" (expected " + choices + ")");
-    return *parsed;
-}
-
-} // namespace
 
 Prepared prepare(const std::string& sceneFile, const RenderOptions& o) {
     // Options are checked before the scene is read, so a usage error never depends on it.
@@ -60,42 +41,25 @@ Prepared prepare(const std::string& sceneFile, const RenderOptions& o) {
     if (o.gammaValue &&
         !(std::isfinite(*o.gammaValue) && *o.gammaValue > 0 && *o.gammaValue <= 1e6))
         throwInput("--gamma-value: must be a finite number > 0");
-    scene::OutputOptions cli;
-    if (!o.gamma.empty())
-        cli.gamma =
-            parseChoice("--gamma", o.gamma, scene::parseGammaMode, "off, srgb, shader, compute");
-    if (!o.transfer.empty())
-        cli.transfer = parseChoice("--transfer", o.transfer, scene::parseTransfer,
-                                   "srgb, power, srgb-sqrt, srgb-poly, srgb-near");
-    if (!o.textureDecode.empty())
-        cli.textureDecode =
-            parseChoice("--texture-decode", o.textureDecode, scene::parseTextureDecode,
-                        "hardware, shader, none, after-filter");
-    if (!o.intermediate.empty())
-        cli.intermediate = parseChoice("--intermediate", o.intermediate, scene::parseIntermediate,
-                                       "rgba16f, rgba32f, rgba8");
-    cli.gammaValue = o.gammaValue;
-    if (!o.shader.empty() && o.shader != "specialized" && o.shader != "uber")
-        throwInput("--shader: unknown value \"" + o.shader + "\" (expected specialized, uber)");
-    std::optional<scene::SpecularModel> specular;
-    if (!o.specular.empty())
-        specular =
-            parseChoice("--specular", o.specular, scene::parseSpecularModel, "phong, blinn-phong");
-    std::optional<scene::Attenuation> attenuation;
-    if (!o.attenuation.empty())
-        attenuation = parseChoice("--attenuation", o.attenuation, scene::parseAttenuation,
-                                  "none, inverse, inverse-square");
-
+    const scene::OutputOptions cli{.gamma = o.gamma,
+                                   .transfer = o.transfer,
+                                   .gammaValue = o.gammaValue,
+                                   .textureDecode = o.textureDecode,
+                                   .intermediate = o.intermediate,
+                                   .view = o.view};
     Prepared p{.scene = scene::loadScene(sceneFile)};
     for (auto& object : p.scene.objects) {
-        if (specular) object.material.specular.model = *specular;
+        if (o.specular) object.material.specular.model = *o.specular;
         if (o.shininess) object.material.specular.shininess = *o.shininess;
     }
-    if (attenuation) p.scene.attenuation = *attenuation;
+    if (o.attenuation) p.scene.attenuation = *o.attenuation;
     p.output = scene::resolveOutput(p.scene.output, cli);
     p.width = o.width.value_or(1280);
     p.height = o.height.value_or(720);
-    p.uber = o.shader == "uber";
+    p.uber = o.shader == scene::ShaderKind::Uber;
+    if (p.uber && p.output.view != scene::View::Final)
+        throwInput("--view " + std::string(scene::name(p.output.view)) +
+                   ": --shader uber draws the final view only (use --shader specialized)");
     return p;
 }
 

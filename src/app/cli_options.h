@@ -15,13 +15,38 @@ namespace halfway::app {
 
 struct RenderOptions {
     std::optional<int> width, height;
-    std::string specular, attenuation, gamma, transfer, textureDecode, intermediate, shader;
+    std::optional<scene::SpecularModel> specular;
+    std::optional<scene::Attenuation> attenuation;
+    std::optional<scene::GammaMode> gamma;
+    std::optional<scene::Transfer> transfer;
+    std::optional<scene::TextureDecode> textureDecode;
+    std::optional<scene::Intermediate> intermediate;
+    std::optional<scene::View> view;
+    std::optional<scene::ShaderKind> shader;
     std::optional<double> shininess, gammaValue;
     std::string device;
     bool verbose = false;
 };
 
 void addRenderOptions(CLI::App& command, RenderOptions& options);
+
+// `--NAME VALUE` for an enumerated setting (scene/settings.h): the help lists the table's names,
+// an unknown value is a usage error that lists them too.
+template <typename E>
+CLI::Option* addSetting(CLI::App& command, std::optional<E>& target, const std::string& help) {
+    const std::string names = scene::names<E>(", ");
+    return command
+        .add_option_function<std::string>(
+            "--" + std::string(scene::setting<E>().name),
+            [&target](const std::string& value) { target = scene::parse<E>(value); },
+            help + ": " + scene::names<E>("|"))
+        ->check(CLI::Validator(
+            [names](std::string& value) -> std::string {
+                if (scene::parse<E>(value)) return {};
+                return "unknown value \"" + value + "\" (expected " + names + ")";
+            },
+            "", "setting"));
+}
 
 // The scene with the command line's overrides applied, and the output settings in force.
 struct Prepared {

@@ -10,7 +10,7 @@ namespace halfway::app {
 namespace {
 
 bool decodesSrgbTextures(const scene::Scene& scene, const scene::ResolvedOutput& output) {
-    if (output.textureDecode != scene::TextureDecode::Hardware) return false;
+    if (!scene::implies(output.textureDecode).srgbView) return false; // the sampler decodes
     return std::any_of(scene.objects.begin(), scene.objects.end(), [](const scene::Quad& q) {
         const auto& texture = q.material.texture;
         return texture && texture->encoding == scene::TextureEncoding::Srgb;

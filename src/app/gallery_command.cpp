@@ -115,7 +115,7 @@ std::vector<Tile> renderTiles(const Gallery& g, const std::string& scene,
     return tiles;
 }
 
-RenderOptions specular(const std::string& model, double shininess) {
+RenderOptions specular(scene::SpecularModel model, double shininess) {
     RenderOptions o;
     o.specular = model;
     o.shininess = shininess;
@@ -133,8 +133,9 @@ std::string fixed(double value, int digits) {
 Sheet cutoffSheet(const Gallery& g) {
     std::vector<TileSpec> specs;
     for (double e : {0.5, 1.0})
-        for (auto [model, name] : {std::pair{"phong", "Phong"}, {"blinn-phong", "Blinn-Phong"}})
-            specs.push_back({std::string(name) + ", exponent " + fixed(e, 1), specular(model, e)});
+        for (auto model : {scene::SpecularModel::Phong, scene::SpecularModel::BlinnPhong})
+            specs.push_back({std::string(scene::label(model)) + ", exponent " + fixed(e, 1),
+                             specular(model, e)});
     return {composeSheet(renderTiles(g, kAdvancedLighting, specs), 2),
             "Phong against Blinn-Phong at low exponents: the cut-off",
             "The advanced_lighting floor (LearnOpenGL 5.1: one white light above a wood floor, "
@@ -168,8 +169,8 @@ constexpr View kViews[] = {{"lecture view", false}, {"overhead view", true}};
 // drops texture, albedo and ambient so that the radiance is the highlight alone (the floor's
 // specular colour is a constant 0.3, so the diffuse term would cancel in the fit anyway; an
 // untextured scene makes each of the search's renders cheaper).
-Prepared floorRender(const Gallery& g, const View& view, const std::string& model, double shininess,
-                     int width, int height, bool specularOnly) {
+Prepared floorRender(const Gallery& g, const View& view, scene::SpecularModel model,
+                     double shininess, int width, int height, bool specularOnly) {
     Prepared p = setup(g.scenes / kAdvancedLighting, specular(model, shininess), width, height);
     if (view.overhead) {
         // Looking down at the floor at about 70 degrees, the light above it ahead of the camera:
@@ -193,15 +194,15 @@ Prepared floorRender(const Gallery& g, const View& view, const std::string& mode
 // radiance, to Phong's at `phong`: golden-section search on log(e) over [p/8, 8p], which holds
 // the lecture's 2-4x and its inverse with room to spare.
 double matchBlinnExponent(const Gallery& g, const View& view, double phong) {
-    auto probe = [&](const char* model, double e) {
+    auto probe = [&](scene::SpecularModel model, double e) {
         return renderTile(g, floorRender(g, view, model, e, kMatchWidth, kMatchHeight, true), true)
             .linear;
     };
-    const image::ImageF target = probe("phong", phong);
+    const image::ImageF target = probe(scene::SpecularModel::Phong, phong);
     double bestError = INFINITY, best = phong;
     auto error = [&](double logE) {
         double e = std::exp(logE);
-        double err = squaredError(probe("blinn-phong", e), target);
+        double err = squaredError(probe(scene::SpecularModel::BlinnPhong, e), target);
         if (err < bestError) bestError = err, best = e;
         return err;
     };
@@ -227,15 +228,15 @@ double matchBlinnExponent(const Gallery& g, const View& view, double phong) {
 // lecture's Phong 8 against Blinn-Phong 32, then each Phong exponent with its best match.
 Sheet exponentSheet(const Gallery& g) {
     std::vector<Tile> tiles;
-    auto tile = [&](const View& view, const char* model, double e, std::string label) {
+    auto tile = [&](const View& view, scene::SpecularModel model, double e, std::string label) {
         tiles.push_back(
             {renderTile(g, floorRender(g, view, model, e, kTileWidth, kTileHeight, false), false)
                  .display,
              std::move(label)});
     };
     for (const View& view : kViews) {
-        tile(view, "phong", 8, std::string("Phong 8, ") + view.name);
-        tile(view, "blinn-phong", 32, "Blinn-Phong 32 (the lecture's pair)");
+        tile(view, scene::SpecularModel::Phong, 8, std::string("Phong 8, ") + view.name);
+        tile(view, scene::SpecularModel::BlinnPhong, 32, "Blinn-Phong 32 (the lecture's pair)");
     }
     std::string list;
     for (double p : {4.0, 8.0, 16.0, 32.0, 64.0})
@@ -246,8 +247,8 @@ Sheet exponentSheet(const Gallery& g) {
                       << fixed(e, 1) << " (ratio " << ratio << ")" << std::endl;
             list += "- " + std::string(view.name) + ", Phong " + fixed(p, 0) + ": Blinn-Phong " +
                     fixed(e, 1) + ", ratio " + ratio + "\n";
-            tile(view, "phong", p, "Phong " + fixed(p, 0) + ", " + view.name);
-            tile(view, "blinn-phong", e,
+            tile(view, scene::SpecularModel::Phong, p, "Phong " + fixed(p, 0) + ", " + view.name);
+            tile(view, scene::SpecularModel::BlinnPhong, e,
                  "Blinn-Phong " + fixed(e, 1) + " = " + ratio + " x Phong " + fixed(p, 0));
         }
     return {composeSheet(tiles, 4), "Matching exponents: the 2-4x rule and where it fails",
@@ -274,20 +275,23 @@ Sheet exponentSheet(const Gallery& g) {
 }
 
 Sheet attenuationSheet(const Gallery& g) {
-    auto options = [](const char* gamma, const char* attenuation) {
+    using scene::Attenuation, scene::GammaMode;
+    auto options = [](GammaMode gamma, Attenuation attenuation) {
         RenderOptions o;
         o.gamma = gamma;
         o.attenuation = attenuation;
         // LearnOpenGL's uncorrected image samples the wood as it is stored; its corrected one
         // decodes it (the scene file asks for hardware decoding, which `off` must not keep).
-        o.textureDecode = std::string(gamma) == "off" ? "none" : "hardware";
+        o.textureDecode =
+            gamma == GammaMode::Off ? scene::TextureDecode::None : scene::TextureDecode::Hardware;
         return o;
     };
     std::vector<TileSpec> specs = {
-        {"gamma off, 1/d (texture not decoded)", options("off", "inverse")},
-        {"gamma off, 1/d^2 (texture not decoded)", options("off", "inverse-square")},
-        {"gamma srgb, 1/d", options("srgb", "inverse")},
-        {"gamma srgb, 1/d^2", options("srgb", "inverse-square")}};
+        {"gamma off, 1/d (texture not decoded)", options(GammaMode::Off, Attenuation::Inverse)},
+        {"gamma off, 1/d^2 (texture not decoded)",
+         options(GammaMode::Off, Attenuation::InverseSquare)},
+        {"gamma srgb, 1/d", options(GammaMode::Srgb, Attenuation::Inverse)},
+        {"gamma srgb, 1/d^2", options(GammaMode::Srgb, Attenuation::InverseSquare)}};
     return {composeSheet(renderTiles(g, kGammaCorrection, specs), 2),
             "Attenuation with and without gamma correction",
             "The gamma_correction scene (LearnOpenGL 5.2: four lights of grey 0.25, 0.5, 0.75 "
@@ -301,15 +305,17 @@ Sheet attenuationSheet(const Gallery& g) {
 }
 
 Sheet textureSheet(const Gallery& g) {
-    auto decode = [](const char* how) {
+    using scene::TextureDecode;
+    auto decode = [](TextureDecode how) {
         RenderOptions o;
-        o.gamma = "srgb";
+        o.gamma = scene::GammaMode::Srgb;
         o.textureDecode = how;
         return o;
     };
-    std::vector<TileSpec> specs = {{"texture decode: hardware (sRGB image)", decode("hardware")},
-                                   {"texture decode: shader (pow 2.2)", decode("shader")},
-                                   {"texture decode: none", decode("none")}};
+    std::vector<TileSpec> specs = {
+        {"texture decode: hardware (sRGB image)", decode(TextureDecode::Hardware)},
+        {"texture decode: shader (pow 2.2)", decode(TextureDecode::Shader)},
+        {"texture decode: none", decode(TextureDecode::None)}};
     return {composeSheet(renderTiles(g, kGammaCorrection, specs), 3), "Decoding the sRGB texture",
             "The gamma_correction scene with an sRGB framebuffer and the sRGB wood texture "
             "decoded three ways: by the hardware (an R8G8B8A8_SRGB image, decoded per texel "
@@ -322,17 +328,18 @@ Sheet textureSheet(const Gallery& g) {
 }
 
 Sheet displaySheet(const Gallery& g) {
-    auto curve = [](const char* transfer, double value) {
+    using scene::Transfer;
+    auto curve = [](Transfer transfer, double value) {
         RenderOptions o;
-        o.gamma = "shader";
+        o.gamma = scene::GammaMode::Shader;
         o.transfer = transfer;
         o.gammaValue = value;
         return o;
     };
-    std::vector<TileSpec> specs = {{"shader, power G = 1.0", curve("power", 1.0)},
-                                   {"shader, power G = 2.2", curve("power", 2.2)},
-                                   {"shader, power G = 2.8", curve("power", 2.8)},
-                                   {"shader, exact sRGB", curve("srgb", 2.2)}};
+    std::vector<TileSpec> specs = {{"shader, power G = 1.0", curve(Transfer::Power, 1.0)},
+                                   {"shader, power G = 2.2", curve(Transfer::Power, 2.2)},
+                                   {"shader, power G = 2.8", curve(Transfer::Power, 2.8)},
+                                   {"shader, exact sRGB", curve(Transfer::Srgb, 2.2)}};
     return {composeSheet(renderTiles(g, kGammaCorrection, specs), 2), "Output curves",
             "The gamma_correction scene encoded in the fragment shader with x^(1/G) for G = "
             "1.0, 2.2 and 2.8, and with the exact sRGB curve. G = 1 encodes nothing: the "
@@ -379,7 +386,8 @@ int darkCodes(const render::RenderOutput& out) {
 
 Sheet bandingSheet(const Gallery& g) {
     fs::path scene = writeRampScene(g);
-    auto mode = [](const char* gamma, const char* intermediate, const char* transfer) {
+    using scene::GammaMode, scene::Intermediate, scene::Transfer;
+    auto mode = [](GammaMode gamma, Intermediate intermediate, Transfer transfer) {
         RenderOptions o;
         o.gamma = gamma;
         o.intermediate = intermediate;
@@ -387,11 +395,13 @@ Sheet bandingSheet(const Gallery& g) {
         return o;
     };
     std::vector<TileSpec> specs = {
-        {"off", mode("off", "rgba16f", "srgb")},
-        {"srgb framebuffer", mode("srgb", "rgba16f", "srgb")},
-        {"shader, power 2.2", mode("shader", "rgba16f", "power")},
-        {"compute, sRGB from rgba16f", mode("compute", "rgba16f", "srgb")},
-        {"compute, sRGB from rgba8", mode("compute", "rgba8", "srgb")}};
+        {"off", mode(GammaMode::Off, Intermediate::Rgba16f, Transfer::Srgb)},
+        {"srgb framebuffer", mode(GammaMode::Srgb, Intermediate::Rgba16f, Transfer::Srgb)},
+        {"shader, power 2.2", mode(GammaMode::Shader, Intermediate::Rgba16f, Transfer::Power)},
+        {"compute, sRGB from rgba16f",
+         mode(GammaMode::Compute, Intermediate::Rgba16f, Transfer::Srgb)},
+        {"compute, sRGB from rgba8",
+         mode(GammaMode::Compute, Intermediate::Rgba8, Transfer::Srgb)}};
     std::vector<Tile> tiles;
     std::string list;
     for (const TileSpec& spec : specs) {

@@ -82,15 +82,14 @@ std::string describeSide(const Prepared& side) {
     std::ostringstream t;
     if (!side.scene.objects.empty()) {
         const auto& s = side.scene.objects.front().material.specular;
-        t << (s.model == scene::SpecularModel::Phong ? "Phong " : "Blinn-Phong ") << s.shininess
-          << ", ";
+        t << scene::label(s.model) << " " << s.shininess << ", ";
     }
     const auto& out = side.output;
-    t << "gamma " << scene::name(out.gamma);
-    if (out.gamma == scene::GammaMode::Shader || out.gamma == scene::GammaMode::Compute)
+    t << scene::label(out.gamma);
+    if (scene::implies(out.gamma).shaderEncodes || scene::implies(out.gamma).computePass)
         t << " " << scene::name(out.transfer);
-    t << ", decode " << scene::name(out.textureDecode) << ", "
-      << attenuationLabel(side.scene.attenuation);
+    t << ", " << scene::label(out.textureDecode) << ", " << scene::label(side.scene.attenuation);
+    if (out.view != scene::View::Final) t << ", " << scene::label(out.view);
     if (side.uber) t << ", uber";
     return t.str();
 }

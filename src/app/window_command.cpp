@@ -222,7 +222,7 @@ int runWindow(const WindowArgs& args) {
         // Only what changed is rebuilt: the swapchain for a new size or encoding, the targets
         // with it; new settings look their pipelines up in the renderer's scene resources.
         const bool swapchainNew =
-            presenter.prepare(extent, !split && controls.output().gamma == scene::GammaMode::Srgb,
+            presenter.prepare(extent, !split && scene::implies(controls.output().gamma).srgbAttachment,
                               r.swapchain || splitToggled);
         splitToggled = false;
         if (split) {

@@ -108,9 +108,11 @@ Sampler makeSampler(const scene::Texture& texture, const image::TextureData& dat
     const bool srgb8 = !data.isFloat() && texture.encoding == scene::TextureEncoding::Srgb;
     // An approximate decode is judged against what it approximates (after-filter: hardware).
     const scene::TextureDecode decode = shading::targetTextureDecode(options.output.textureDecode);
-    if (srgb8 && decode == scene::TextureDecode::Hardware)
-        sampler.decodeTable = &options.srgbDecode;
-    if (srgb8 && decode == scene::TextureDecode::Shader) sampler.powAfterFilter = true;
+    // The sampler decodes where the image is read through an sRGB view (hardware, twice); the
+    // shader raises the filtered value to 2.2 where its texture mode says so (shader, twice).
+    if (srgb8 && scene::implies(decode).srgbView) sampler.decodeTable = &options.srgbDecode;
+    if (srgb8 && scene::constant(decode) == shading::kTextureShaderDecode)
+        sampler.powAfterFilter = true;
     if (!data.isFloat() && !sampler.decodeTable)
         sampler.filteredQuantum = options.filteredUnormSlack;
     return sampler;
@@ -149,7 +151,8 @@ bool reflectsTowardViewer(dvec3 n, dvec3 v, dvec3 toLight, double height) {
 
 class Tracer {
   public:
-    Tracer(const scene::Scene& scene, const Options& options) : scene_(scene) {
+    Tracer(const scene::Scene& scene, const Options& options)
+        : scene_(scene), view_(shading::viewConstant(options.output.view)) {
         const dvec3 origin = scene.camera.position;
         for (const scene::Light& light : scene.lights)
             lights_.push_back({light.position - origin, light.color});
@@ -164,7 +167,9 @@ class Tracer {
             // One-sided and planar: the sign of n·(camera − P) is that of n·(camera − centre).
             o.frontFacing = glm::dot(o.normal, -o.center) > 0;
             const scene::Specular& specular = quad.material.specular;
-            o.cutOff = specular.model == scene::SpecularModel::Phong && specular.shininess < 1;
+            // The cut-off view's mask flips where V·R changes sign, as Phong's term does below 1.
+            o.cutOff = (specular.model == scene::SpecularModel::Phong && specular.shininess < 1) ||
+                       view_ == shading::kViewCutoff;
             for (const Light& light : lights_)
                 o.lightHeights.push_back(glm::dot(o.normal, light.position - o.center));
             if (quad.material.texture) {
@@ -251,25 +256,51 @@ class Tracer {
             diffuseSum += lights_[i].color * f.diffuse;
             specularSum += lights_[i].color * f.specular;
         }
-        return shading::surfaceRadiance(material.ambient, albedo, specularColor, diffuseSum,
-                                        specularSum);
+        return viewed(hit, v,
+                      shading::surfaceRadiance(material.ambient, albedo, specularColor, diffuseSum,
+                                               specularSum));
     }
 
-    // Bit i set where V·R > 0 for light i; 0 unless the object has Phong's cut-off.
+    // What the view shows at a hit instead of the radiance (forward.frag's viewLight): the
+    // cut-off mask, or the first light's N·H or V·R as a ramp.
+    dvec3 viewed(const Hit& hit, dvec3 v, dvec3 radiance) const {
+        if (view_ == shading::kViewFinal) return radiance;
+        const Object& o = objects_[hit.object];
+        bool cutOff = false;
+        double cosine = 0;
+        for (std::size_t i = 0; i < lights_.size(); ++i) {
+            if (o.lightHeights[i] <= 0) continue;
+            const shading::LightCosines c = shading::lightCosines(
+                o.normal, v, lights_[i].position - hit.point, o.lightHeights[i]);
+            cutOff = cutOff || shading::phongCutOff(c);
+            if (i == 0) cosine = view_ == shading::kViewNDotH ? c.nh : c.vr;
+        }
+        if (view_ == shading::kViewCutoff) return cutOff ? dvec3(1, 0, 1) : radiance;
+        return shading::signedRamp(cosine);
+    }
+
+    // Bit i set where V·R > 0 for light i (in the cut-off view: where light i cuts Phong off);
+    // 0 unless the object has Phong's cut-off or the view shows it.
     std::uint64_t cutOffSigns(const Hit& hit) const {
         const Object& o = objects_[hit.object];
         std::uint64_t signs = 0;
         if (!o.cutOff) return signs;
         const dvec3 v = glm::normalize(-hit.point);
-        for (std::size_t i = 0; i < lights_.size() && i < kSignBits; ++i)
-            if (reflectsTowardViewer(o.normal, v, lights_[i].position - hit.point,
-                                     o.lightHeights[i]))
-                signs |= std::uint64_t{1} << i;
+        for (std::size_t i = 0; i < lights_.size() && i < kSignBits; ++i) {
+            const dvec3 toLight = lights_[i].position - hit.point;
+            const bool bit =
+                view_ == shading::kViewCutoff
+                    ? o.lightHeights[i] > 0 && shading::phongCutOff(shading::lightCosines(
+                                                   o.normal, v, toLight, o.lightHeights[i]))
+                    : reflectsTowardViewer(o.normal, v, toLight, o.lightHeights[i]);
+            if (bit) signs |= std::uint64_t{1} << i;
+        }
         return signs;
     }
 
   private:
     const scene::Scene& scene_;
+    int view_;
     TextureCache textures_;
     std::vector<Light> lights_;
     std::vector<Object> objects_;
@@ -300,23 +331,15 @@ void markEdges(Result& result, const std::vector<std::uint64_t>& cutOffSigns,
 
 // The display value in [0, 1] of a linear channel under the output's encoding.
 double displayValue(double linear, const scene::ResolvedOutput& output) {
-    switch (output.gamma) {
-    case scene::GammaMode::Off:
-        return shading::saturateDisplay(linear);
-    case scene::GammaMode::Srgb:
-        return shading::srgbEncode(shading::saturateDisplay(linear));
-    case scene::GammaMode::Compute:
-        // The rgba8 intermediate (a UNORM attachment) stores round(255·x)/255 before the compute
-        // pass encodes: docs/shading.md's x̃. Quantizing twice changes nothing, so callers that
-        // already hold x̃ get the same code.
-        if (output.intermediate == scene::Intermediate::Rgba8)
-            linear = std::nearbyint(shading::saturateDisplay(linear) * 255.0) / 255.0;
-        [[fallthrough]];
-    case scene::GammaMode::Shader:
-        return shading::encodeTransfer(shading::targetTransferConstant(output.transfer), linear,
-                                       output.gammaValue);
-    }
-    return 0;
+    const scene::GammaImplies gamma = scene::implies(output.gamma);
+    // The rgba8 intermediate (a UNORM attachment) stores round(255·x)/255 before the compute
+    // pass encodes: docs/shading.md's x̃. Quantizing twice changes nothing, so callers that
+    // already hold x̃ get the same code.
+    if (gamma.computePass && output.intermediate == scene::Intermediate::Rgba8)
+        linear = std::nearbyint(shading::saturateDisplay(linear) * 255.0) / 255.0;
+    return shading::displayEncode(gamma.shaderEncodes || gamma.computePass, gamma.srgbAttachment,
+                                  shading::targetTransferConstant(output.transfer), linear,
+                                  output.gammaValue);
 }
 
 } // namespace

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstddef>
 #include <cstring>
+#include <sstream>
 
 #include "render/frame_inputs.h"
 #include "render/pipeline_interface.h"
@@ -16,36 +17,11 @@ namespace {
 
 // Map entries from offsetof, so the struct and the shader's constant_ids cannot disagree silently.
 constexpr ::vk::SpecializationMapEntry kVariantEntries[] = {
-    {HW_SPEC_SPECULAR_MODEL, offsetof(ForwardVariant, specularModel), sizeof(std::int32_t)},
-    {HW_SPEC_LIGHT_COUNT, offsetof(ForwardVariant, lightCount), sizeof(std::int32_t)},
-    {HW_SPEC_ATTENUATION, offsetof(ForwardVariant, attenuation), sizeof(std::int32_t)},
-    {HW_SPEC_ENCODE, offsetof(ForwardVariant, encode), sizeof(std::int32_t)},
-    {HW_SPEC_TRANSFER, offsetof(ForwardVariant, transfer), sizeof(std::int32_t)},
-    {HW_SPEC_TEXTURE, offsetof(ForwardVariant, texture), sizeof(std::int32_t)},
-    {HW_SPEC_WRITE_LINEAR, offsetof(ForwardVariant, writeLinear), sizeof(VkBool32)},
-    {HW_SPEC_EXPONENT, offsetof(ForwardVariant, exponent), sizeof(std::int32_t)},
-    {HW_SPEC_SPECULAR_ALBEDO, offsetof(ForwardVariant, specularAlbedo), sizeof(VkBool32)},
-    {HW_SPEC_MIN_DISTANCE2, offsetof(ForwardVariant, minDistance2), sizeof(float)},
-    {HW_SPEC_INV_MIN_DISTANCE, offsetof(ForwardVariant, invMinDistance), sizeof(float)},
-    {HW_SPEC_GAMMA_VALUE, offsetof(ForwardVariant, gammaValue), sizeof(float)},
-    {HW_SPEC_GREY_LIGHTS, offsetof(ForwardVariant, greyLights), sizeof(VkBool32)},
+#define HW_VARIANT_ENTRY(id, kind, name, value)                                                    \
+    {id, offsetof(ForwardVariant, name), sizeof(ForwardVariant::name)},
+    HW_FORWARD_CONSTANTS(HW_VARIANT_ENTRY)
+#undef HW_VARIANT_ENTRY
 };
-
-const char* modelName(int model) {
-    return model == shading::kSpecularPhong ? "phong" : "blinn-phong";
-}
-const char* textureName(int mode) {
-    switch (mode) {
-    case shading::kTextureSample:
-        return "sampled";
-    case shading::kTextureShaderDecode:
-        return "sampled+pow2.2";
-    case shading::kTextureDecodeAfterFilter:
-        return "sampled-unorm+srgb-fit";
-    default:
-        return "constant";
-    }
-}
 
 // The uber baseline's frame block: the lights camera-relative, the switches as values.
 gpu::GpuUberFrame uberFrame(const scene::Scene& scene, const GpuScene& gpuScene,
@@ -76,6 +52,15 @@ gpu::GpuUberObject uberObject(const scene::Scene& scene, int k, int textureMode)
 }
 
 } // namespace
+
+std::string describeVariant(const ForwardVariant& variant) {
+    std::ostringstream text;
+#define HW_DESCRIBE_CONSTANT(id, kind, name, value)                                                \
+    text << (id == 0 ? "" : " ") << #name << "=" << variant.name;
+    HW_FORWARD_CONSTANTS(HW_DESCRIBE_CONSTANT)
+#undef HW_DESCRIBE_CONSTANT
+    return text.str();
+}
 
 // Read through the map entries, so the values are exactly what VkSpecializationInfo would pass.
 std::vector<shader::SpecValue> specValues(const ForwardVariant& variant) {
@@ -207,14 +192,15 @@ ForwardVariant variantOf(const scene::Scene& scene, int object, int textureMode,
             .attenuation = options.attenuation,
             .encode = options.encode,
             .transfer = options.transfer,
-            .texture = textureMode,
+            .textureMode = textureMode,
             .writeLinear = writeLinear ? VK_TRUE : VK_FALSE,
             .exponent = integerExponent(material.specular.shininess),
             .specularAlbedo = material.specular.fromAlbedo ? VK_TRUE : VK_FALSE,
             .minDistance2 = float(options.minLightDistance * options.minLightDistance),
             .invMinDistance = float(1.0 / options.minLightDistance),
             .gammaValue = float(options.gammaValue),
-            .greyLights = greyLights(scene) ? VK_TRUE : VK_FALSE};
+            .greyLights = greyLights(scene) ? VK_TRUE : VK_FALSE,
+            .view = options.view};
 }
 
 ForwardPass::ForwardPass(SceneResources& resources, const scene::Scene& scene,
@@ -294,6 +280,19 @@ void ForwardPass::record(const ::vk::raii::CommandBuffer& cmd, const FrameInputs
     }
 }
 
+static const char* textureName(int mode) {
+    switch (mode) {
+    case shading::kTextureSample:
+        return "sampled";
+    case shading::kTextureShaderDecode:
+        return "sampled+pow2.2";
+    case shading::kTextureDecodeAfterFilter:
+        return "sampled-unorm+srgb-fit";
+    default:
+        return "constant";
+    }
+}
+
 std::vector<std::string> ForwardPass::describe() const {
     std::vector<std::string> lines;
     for (const auto& [v, pipeline] : variants_) {
@@ -302,12 +301,18 @@ std::vector<std::string> ForwardPass::describe() const {
                             (v.writeLinear ? " +linear" : ""));
             continue;
         }
-        lines.push_back(std::string("pipeline forward: specular=") + modelName(v.specularModel) +
-                        " lights=" + std::to_string(v.lightCount) +
-                        " attenuation=" + std::to_string(v.attenuation) +
-                        " encode=" + (v.encode == shading::kEncodeShader ? "shader" : "none") +
-                        " transfer=" + std::to_string(v.transfer) +
-                        " albedo=" + textureName(v.texture) + (v.writeLinear ? " +linear" : ""));
+        using scene::fromConstant;
+        lines.push_back(
+            "pipeline forward: specular=" +
+            std::string(scene::name(fromConstant<scene::SpecularModel>(v.specularModel))) +
+            " lights=" + std::to_string(v.lightCount) +
+            " attenuation=" + std::to_string(v.attenuation) +
+            " encode=" + (v.encode == shading::kEncodeShader ? "shader" : "none") +
+            " transfer=" + std::to_string(v.transfer) + " albedo=" + textureName(v.textureMode) +
+            (v.view != shading::kViewFinal
+                 ? " view=" + std::string(scene::name(fromConstant<scene::View>(v.view)))
+                 : "") +
+            (v.writeLinear ? " +linear" : ""));
     }
     return lines;
 }

@@ -11,28 +11,29 @@
 #include "render/gpu_scene.h"
 #include "render/textures.h"
 #include "shader/spirv.h"
+#include "shading.h"
 #include "vk/resources.h"
 
 namespace halfway::render {
 
-// The fragment shader's specialization data: one member per constant_id of forward.frag
-// (shaders/shading.h, HW_SPEC_*), in that order.
+// How a constant of HW_FORWARD_CONSTANTS is stored for VkSpecializationInfo: bools as VkBool32.
+template <typename T> struct SpecStorage { using type = T; };
+template <> struct SpecStorage<bool> { using type = VkBool32; };
+template <> struct SpecStorage<int> { using type = std::int32_t; };
+
+// The fragment shader's specialization data: one member per entry of shading.h's
+// HW_FORWARD_CONSTANTS, in that order, with the shader's defaults.
 struct ForwardVariant {
-    std::int32_t specularModel = 0;
-    std::int32_t lightCount = 0;
-    std::int32_t attenuation = 0;
-    std::int32_t encode = 0;
-    std::int32_t transfer = 0;
-    std::int32_t texture = 0;
-    VkBool32 writeLinear = VK_FALSE;
-    std::int32_t exponent = 0; // the shininess when it is an integer in [1, kMaxIntegerExponent]
-    VkBool32 specularAlbedo = VK_FALSE;
-    float minDistance2 = 1e-4f; // min_light_distance²
-    float invMinDistance = 100.0f;
-    float gammaValue = 2.2f;
-    VkBool32 greyLights = VK_FALSE; // every light's colour has r = g = b (as the GPU reads it)
+#define HW_VARIANT_MEMBER(id, kind, name, value)                                                   \
+    SpecStorage<kind>::type name = SpecStorage<kind>::type(value);
+    HW_FORWARD_CONSTANTS(HW_VARIANT_MEMBER)
+#undef HW_VARIANT_MEMBER
     auto operator<=>(const ForwardVariant&) const = default;
 };
+
+// Every constant of a variant as NAME=VALUE, in HW_FORWARD_CONSTANTS' order: two variants are
+// never described alike.
+std::string describeVariant(const ForwardVariant& variant);
 
 // The formats of the pass's attachments.
 struct ForwardTargets {
@@ -50,6 +51,7 @@ struct ForwardOptions {
     std::int32_t attenuation = 0;
     std::int32_t encode = 0;
     std::int32_t transfer = 0;
+    std::int32_t view = 0; // kView*
     double minLightDistance = 0.01;
     double gammaValue = 2.2;
     // The uber baseline: uber.vert/uber.frag, one pipeline whose switches are runtime values

@@ -3,7 +3,9 @@
 
 #include <algorithm>
 #include <cstring>
+#include <type_traits>
 
+#include "scene/settings.h"
 #include "shading.h"
 
 namespace halfway::render {
@@ -36,6 +38,32 @@ std::uint32_t floatBits(float value) {
     return bits;
 }
 
+template <typename T> constexpr Scalar scalarOf() {
+    if constexpr (std::is_same_v<T, bool>) return Scalar::Bool;
+    if constexpr (std::is_same_v<T, int>) return Scalar::Int;
+    return Scalar::Float;
+}
+template <typename T> std::uint32_t bitsOf(double value) {
+    if constexpr (std::is_same_v<T, float>) return floatBits(float(value));
+    return std::uint32_t(std::int32_t(value));
+}
+
+// forward.frag's constants as declared (HW_FORWARD_CONSTANTS), with the GLSL defaults: what an
+// unspecialized pipeline would run.
+const std::vector<SpecConstant> kForwardConstants = {
+#define HW_EXPECTED_CONSTANT(id, kind, name, value) {id, scalarOf<kind>(), bitsOf<kind>(value)},
+    HW_FORWARD_CONSTANTS(HW_EXPECTED_CONSTANT)
+#undef HW_EXPECTED_CONSTANT
+};
+
+// The values of a setting's shading constants, as validate sweeps them.
+template <typename E> std::vector<std::uint32_t> settingValues() {
+    std::vector<std::uint32_t> values;
+    for (int c : scene::constants<E>())
+        values.push_back(std::uint32_t(c));
+    return values;
+}
+
 std::vector<std::uint32_t> range(std::uint32_t first, std::uint32_t last) {
     std::vector<std::uint32_t> values;
     for (std::uint32_t v = first; v <= last; ++v)
@@ -48,9 +76,10 @@ std::vector<ModuleSlot> makeSlots() {
     const Binding objects{HW_SET_FRAME, HW_BINDING_OBJECTS, DescriptorType::StorageBuffer};
     const Binding texture{HW_SET_TEXTURE, HW_BINDING_TEXTURE, DescriptorType::CombinedImageSampler};
     const Binding object{HW_SET_OBJECT, HW_BINDING_OBJECT, DescriptorType::UniformBuffer};
-    const std::vector<std::uint32_t> kTransfers = {
-        shading::kTransferSrgb, shading::kTransferPower, shading::kTransferSrgbSqrt,
-        shading::kTransferSrgbPoly, shading::kTransferSrgbNear};
+    const std::vector<std::uint32_t> kTransfers = settingValues<scene::Transfer>();
+    std::vector<std::uint32_t> textureModes = {std::uint32_t(shading::kTextureNone)};
+    for (std::uint32_t mode : settingValues<scene::TextureDecode>())
+        textureModes.push_back(mode);
     std::vector<ModuleSlot> slots = {
         {.name = "forward.vert",
          .expected = {.entryPoints = {{"main", Stage::Vertex}},
@@ -61,44 +90,28 @@ std::vector<ModuleSlot> makeSlots() {
         {.name = "forward.frag",
          .expected = {.entryPoints = {{"main", Stage::Fragment}},
                       .bindings = {frame, texture, object},
-                      // The GLSL defaults: what an unspecialized pipeline would run.
-                      .specConstants = {{HW_SPEC_SPECULAR_MODEL, Scalar::Int, 1},
-                                        {HW_SPEC_LIGHT_COUNT, Scalar::Int, 1},
-                                        {HW_SPEC_ATTENUATION, Scalar::Int, 2},
-                                        {HW_SPEC_ENCODE, Scalar::Int, 0},
-                                        {HW_SPEC_TRANSFER, Scalar::Int, 0},
-                                        {HW_SPEC_TEXTURE, Scalar::Int, 0},
-                                        {HW_SPEC_WRITE_LINEAR, Scalar::Bool, 0},
-                                        {HW_SPEC_EXPONENT, Scalar::Int, 0},
-                                        {HW_SPEC_SPECULAR_ALBEDO, Scalar::Bool, 0},
-                                        {HW_SPEC_MIN_DISTANCE2, Scalar::Float, floatBits(1e-4f)},
-                                        {HW_SPEC_INV_MIN_DISTANCE, Scalar::Float,
-                                         floatBits(100.0f)},
-                                        {HW_SPEC_GAMMA_VALUE, Scalar::Float, floatBits(2.2f)},
-                                        {HW_SPEC_GREY_LIGHTS, Scalar::Bool, 0}},
+                      .specConstants = kForwardConstants,
                       .inputs = kForwardVaryings,
                       .outputs = {{0, Scalar::Float, 4}, {1, Scalar::Float, 4}}},
-         .choices = {{HW_SPEC_SPECULAR_MODEL, "specular model", {0, 1}},
-                     {HW_SPEC_LIGHT_COUNT, "light count", range(0, HW_MAX_LIGHTS)},
-                     {HW_SPEC_ATTENUATION, "attenuation", {0, 1, 2}},
-                     {HW_SPEC_ENCODE, "encode", {0, 1}},
-                     {HW_SPEC_TRANSFER, "transfer", kTransfers},
-                     {HW_SPEC_TEXTURE,
-                      "texture",
-                      {shading::kTextureNone, shading::kTextureSample,
-                       shading::kTextureShaderDecode, shading::kTextureDecodeAfterFilter}},
-                     {HW_SPEC_WRITE_LINEAR, "write linear", {0, 1}},
+         // In the order of HW_FORWARD_CONSTANTS.
+         .choices = {{0, "specular model", settingValues<scene::SpecularModel>()},
+                     {1, "light count", range(0, HW_MAX_LIGHTS)},
+                     {2, "attenuation", settingValues<scene::Attenuation>()},
+                     {3, "encode", settingValues<scene::GammaMode>()},
+                     {4, "transfer", kTransfers},
+                     {5, "texture", textureModes},
+                     {6, "write linear", {0, 1}},
                      // pow, and the squaring path (64: six squarings)
-                     {HW_SPEC_EXPONENT, "integer exponent", {0, 64}},
-                     {HW_SPEC_SPECULAR_ALBEDO, "specular colour from albedo", {0, 1}},
-                     {HW_SPEC_MIN_DISTANCE2, "min_light_distance²", {floatBits(1e-4f)}},
-                     {HW_SPEC_INV_MIN_DISTANCE, "1/min_light_distance", {floatBits(100.0f)}},
-                     {HW_SPEC_GAMMA_VALUE, "gamma value", {floatBits(2.2f)}},
-                     // Only the default is swept: both values doubled the full sweep past
-                     // CTest's timeout. The grey variants are drawn, under the validation
-                     // layer, by every test render of a grey-lit scene (the lecture's scenes,
-                     // and 64 grey lights among the hard cases).
-                     {HW_SPEC_GREY_LIGHTS, "grey lights", {0}}}},
+                     {7, "integer exponent", {0, 64}},
+                     {8, "specular colour from albedo", {0, 1}},
+                     {9, "min_light_distance²", {floatBits(1e-4f)}},
+                     {10, "1/min_light_distance", {floatBits(100.0f)}},
+                     {11, "gamma value", {floatBits(2.2f)}},
+                     // Only the default is swept; the grey variants are drawn, under the
+                     // validation layer, by every test render of a grey-lit scene (the
+                     // lecture's scenes, and 64 grey lights among the hard cases).
+                     {12, "grey lights", {0}},
+                     {13, "view", settingValues<scene::View>()}}},
         {.name = "uber.vert",
          .expected = {.entryPoints = {{"main", Stage::Vertex}},
                       .bindings = {frame, objects},

@@ -29,7 +29,8 @@ using shading::transferConstant;
     std::array<float, 4> value{0, 0, 0, 1};
     for (int c = 0; c < 3; ++c) {
         double x = scene.background[c];
-        if (gamma == scene::GammaMode::Shader) x = shading::encodeTransfer(transfer, x, gammaValue);
+        if (scene::implies(gamma).shaderEncodes)
+            x = shading::encodeTransfer(transfer, x, gammaValue);
         value[c] = float(x);
     }
     return ::vk::ClearColorValue{.float32 = value};
@@ -38,15 +39,9 @@ using shading::transferConstant;
 } // namespace
 
 ::vk::Format displayFormat(const scene::ResolvedOutput& output) {
-    switch (output.gamma) {
-    case scene::GammaMode::Srgb:
-        return ::vk::Format::eR8G8B8A8Srgb;
-    case scene::GammaMode::Off:
-    case scene::GammaMode::Shader:
-        return ::vk::Format::eR8G8B8A8Unorm;
-    case scene::GammaMode::Compute:
-        break;
-    }
+    const scene::GammaImplies gamma = scene::implies(output.gamma);
+    if (gamma.srgbAttachment) return ::vk::Format::eR8G8B8A8Srgb;
+    if (!gamma.computePass) return ::vk::Format::eR8G8B8A8Unorm;
     switch (output.intermediate) {
     case scene::Intermediate::Rgba32f:
         return ::vk::Format::eR32G32B32A32Sfloat;
@@ -66,6 +61,7 @@ ForwardOptions forwardOptions(const scene::Scene& scene, const scene::ResolvedOu
     return {.attenuation = attenuationConstant(scene.attenuation),
             .encode = shading::encodeConstant(output.gamma),
             .transfer = transferConstant(output.transfer),
+            .view = shading::viewConstant(output.view),
             .minLightDistance = scene.minLightDistance,
             .gammaValue = output.gammaValue,
             .uber = uber};
@@ -106,7 +102,7 @@ FrameTargets::FrameTargets(const vk::Context& context, const SceneResources& res
       linearClear{.float32 = {{float(scene.background.r), float(scene.background.g),
                                float(scene.background.b), 1.0f}}} {
     using Usage = ::vk::ImageUsageFlagBits;
-    const bool compute = spec.gamma == scene::GammaMode::Compute;
+    const bool compute = scene::implies(spec.gamma).computePass;
     const bool external = spec.targetFormat != ::vk::Format::eUndefined;
     const ForwardTargets& formats = spec.formats;
     if (!external || compute) {
@@ -399,11 +395,12 @@ LiveRenderer::~LiveRenderer() = default;
 bool LiveRenderer::configure(const scene::Scene& scene, const LiveSettings& settings) {
     if (scene.objects.size() != resources_->objectCount())
         throw std::logic_error("live renderer: the scene's objects changed");
-    const bool compute = settings.output.gamma == scene::GammaMode::Compute;
-    // Encoding twice (or never) would be silent: refuse a target of the wrong kind.
+    const bool compute = scene::implies(settings.output.gamma).computePass;
+    // An sRGB target where the mode does not ask for one would encode once more, silently:
+    // refuse a target of the wrong kind.
     const bool srgbTarget = settings.targetFormat == ::vk::Format::eB8G8R8A8Srgb ||
                             settings.targetFormat == ::vk::Format::eR8G8B8A8Srgb;
-    if (srgbTarget != (settings.output.gamma == scene::GammaMode::Srgb))
+    if (srgbTarget != scene::implies(settings.output.gamma).srgbAttachment)
         throwIo("render target " + ::vk::to_string(settings.targetFormat) +
                 " does not suit --gamma " + std::string(scene::name(settings.output.gamma)));
     const ForwardTargets formats{.display = compute ? displayFormat(settings.output)

@@ -32,25 +32,10 @@ vk::Image blankTexture(const vk::Context& context) {
     return image;
 }
 
-std::string shortNumber(float value) {
-    std::ostringstream text;
-    text << value;
-    return text.str();
-}
-
-// Every value the key specializes, so that two variants are never described alike.
+// The variant and the attachments it was built for.
 std::string describeKey(const PipelineKey& key) {
-    const ForwardVariant& v = key.variant;
-    if (key.uber) return std::string("uber") + (v.writeLinear ? " +linear" : "");
-    return "specular=" + std::to_string(v.specularModel) +
-           " lights=" + std::to_string(v.lightCount) +
-           " attenuation=" + std::to_string(v.attenuation) + " encode=" + std::to_string(v.encode) +
-           " transfer=" + std::to_string(v.transfer) + " texture=" + std::to_string(v.texture) +
-           " exponent=" + std::to_string(v.exponent) +
-           (v.specularAlbedo ? " +specular_albedo" : "") + (v.greyLights ? " +grey_lights" : "") +
-           " min_distance2=" + shortNumber(v.minDistance2) +
-           " gamma_value=" + shortNumber(v.gammaValue) + (v.writeLinear ? " +linear" : "") +
-           " display=" + ::vk::to_string(key.targets.display) +
+    if (key.uber) return std::string("uber") + (key.variant.writeLinear ? " +linear" : "");
+    return describeVariant(key.variant) + " display=" + ::vk::to_string(key.targets.display) +
            (key.targets.depth ? " +depth" : "");
 }
 
@@ -101,9 +86,7 @@ bool SceneResources::serves(const scene::Scene& scene, const std::vector<int>& v
 }
 
 const TextureSet& SceneResources::textures(scene::TextureDecode decode) {
-    // `none` stores every texture as `shader` does (textureBinding: UNORM, the same mips); only
-    // the shader's reading differs (textureMode), so the two share one upload.
-    if (decode == scene::TextureDecode::None) decode = scene::TextureDecode::Shader;
+    decode = uploadDecode(decode); // only the shader's reading differs (textureMode)
     auto found = textures_.find(decode);
     if (found == textures_.end()) {
         found = textures_.emplace(decode, TextureSet(context_, scene_, drawable_, decode)).first;
@@ -136,8 +119,7 @@ const ForwardLayouts& SceneResources::layouts(bool uber) {
 
 const ::vk::raii::DescriptorSet* SceneResources::textureSet(scene::TextureDecode decode, bool uber,
                                                             int object) {
-    if (decode == scene::TextureDecode::None)
-        decode = scene::TextureDecode::Shader; // as textures()
+    decode = uploadDecode(decode); // as textures()
     auto& entry = textureSets_[{decode, uber}];
     if (!entry) {
         const TextureSet& textures = this->textures(decode);

@@ -15,20 +15,21 @@ TextureBinding textureBinding(const scene::Texture& texture, bool isFloat,
     if (isFloat) return {shading::kTextureSample, ::vk::Format::eR32G32B32A32Sfloat};
     if (texture.encoding == scene::TextureEncoding::Linear)
         return {shading::kTextureSample, ::vk::Format::eR8G8B8A8Unorm};
-    switch (decode) {
-    case scene::TextureDecode::Hardware:
-        return {shading::kTextureSample, ::vk::Format::eR8G8B8A8Srgb};
-    case scene::TextureDecode::Shader:
-        return {shading::kTextureShaderDecode, ::vk::Format::eR8G8B8A8Unorm};
-    case scene::TextureDecode::AfterFilter:
-        // The sRGB image keeps the gamma-correct mip chain (blits filter sRGB in linear); the
-        // UNORM view samples it on lavapipe's 8-bit path, the shader decodes the result.
-        return {shading::kTextureDecodeAfterFilter, ::vk::Format::eR8G8B8A8Srgb,
-                ::vk::Format::eR8G8B8A8Unorm};
-    case scene::TextureDecode::None:
-        break;
-    }
-    return {shading::kTextureSample, ::vk::Format::eR8G8B8A8Unorm};
+    const scene::DecodeImplies implies = scene::implies(decode);
+    // after-filter: the sRGB image keeps the gamma-correct mip chain (blits filter sRGB in
+    // linear); its UNORM view samples it on lavapipe's 8-bit path and the shader decodes.
+    if (implies.srgbImage)
+        return {scene::constant(decode), ::vk::Format::eR8G8B8A8Srgb,
+                implies.srgbView ? ::vk::Format::eUndefined : ::vk::Format::eR8G8B8A8Unorm};
+    return {scene::constant(decode), ::vk::Format::eR8G8B8A8Unorm};
+}
+
+scene::TextureDecode uploadDecode(scene::TextureDecode decode) {
+    for (const auto& row : scene::setting<scene::TextureDecode>().choices)
+        if (row.implies.srgbImage == scene::implies(decode).srgbImage &&
+            row.implies.srgbView == scene::implies(decode).srgbView)
+            return row.value;
+    return decode;
 }
 
 namespace {

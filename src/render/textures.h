@@ -19,6 +19,10 @@ struct TextureBinding {
     ::vk::Format viewFormat = ::vk::Format::eUndefined; // what the shader samples, when not format
 };
 
+// The decode whose upload `decode` shares: decodes that store the same image and view (none
+// and shader: UNORM; twice and hardware: sRGB) differ only in the shader's reading.
+scene::TextureDecode uploadDecode(scene::TextureDecode decode);
+
 struct DeviceTexture {
     vk::Image image;
     std::string label; // for --verbose

@@ -24,13 +24,8 @@ namespace {
 using Json = nlohmann::json;
 
 // Names of the enumerations' values, indexed by the value (the enums count up from 0).
-constexpr std::string_view kSpecularModelNames[] = {"phong", "blinn-phong"};
-constexpr std::string_view kAttenuationNames[] = {"none", "inverse", "inverse-square"};
-constexpr std::string_view kGammaModeNames[] = {"off", "srgb", "shader", "compute"};
-constexpr std::string_view kTransferNames[] = {"srgb", "power", "srgb-sqrt", "srgb-poly",
-                                               "srgb-near"};
-constexpr std::string_view kTextureDecodeNames[] = {"hardware", "shader", "none", "after-filter"};
-constexpr std::string_view kIntermediateNames[] = {"rgba16f", "rgba32f", "rgba8"};
+// Names of the scene file's own enumerations, indexed by the value (the enums count up from 0);
+// the settings' names are in settings.h's tables.
 constexpr std::string_view kTextureEncodingNames[] = {"srgb", "linear"};
 constexpr std::string_view kTextureFilterNames[] = {"linear", "nearest"};
 constexpr std::string_view kBuiltinTextureNames[] = {"wood", "checker"};
@@ -42,12 +37,6 @@ std::optional<E> parseName(const std::string_view (&names)[N], std::string_view 
         if (names[i] == name) return static_cast<E>(i);
     }
     return std::nullopt;
-}
-
-template <typename E, std::size_t N>
-std::string_view nameOf(const std::string_view (&names)[N], E value) {
-    const auto index = static_cast<std::size_t>(value);
-    return index < N ? names[index] : std::string_view("?");
 }
 
 template <typename Names> std::string joinNames(const Names& names) {
@@ -396,6 +385,14 @@ class Value {
         fail("expected one of " + joinNames(names) + ", got " + typeName(*json_));
     }
 
+    // One value of a setting (settings.h), by its name.
+    template <typename E> E setting() const {
+        if (json_->is_string()) {
+            if (auto value = parse<E>(json_->get<std::string>())) return *value;
+        }
+        fail("expected one of " + names<E>(", ") + ", got " + typeName(*json_));
+    }
+
   private:
     const Json* json_;
     std::string path_;
@@ -439,17 +436,14 @@ Light readLight(const Value& value) {
 }
 
 OutputOptions readOutput(const Value& value) {
-    value.object({"gamma", "transfer", "gamma_value", "texture_decode", "intermediate"});
+    value.object({"gamma", "transfer", "gamma_value", "texture_decode", "intermediate", "view"});
     OutputOptions output;
-    if (auto v = value.get("gamma")) output.gamma = v->choice<GammaMode>(kGammaModeNames);
-    if (auto v = value.get("transfer")) output.transfer = v->choice<Transfer>(kTransferNames);
+    if (auto v = value.get("gamma")) output.gamma = v->setting<GammaMode>();
+    if (auto v = value.get("transfer")) output.transfer = v->setting<Transfer>();
     if (auto v = value.get("gamma_value")) output.gammaValue = v->number(kGammaValue);
-    if (auto v = value.get("texture_decode")) {
-        output.textureDecode = v->choice<TextureDecode>(kTextureDecodeNames);
-    }
-    if (auto v = value.get("intermediate")) {
-        output.intermediate = v->choice<Intermediate>(kIntermediateNames);
-    }
+    if (auto v = value.get("texture_decode")) output.textureDecode = v->setting<TextureDecode>();
+    if (auto v = value.get("intermediate")) output.intermediate = v->setting<Intermediate>();
+    if (auto v = value.get("view")) output.view = v->setting<View>();
     return output;
 }
 
@@ -491,7 +485,7 @@ Texture readTexture(const Value& value, const std::filesystem::path& folder) {
 Specular readSpecular(const Value& value) {
     value.object({"model", "shininess", "color"});
     Specular specular;
-    if (auto v = value.get("model")) specular.model = v->choice<SpecularModel>(kSpecularModelNames);
+    if (auto v = value.get("model")) specular.model = v->setting<SpecularModel>();
     if (auto v = value.get("shininess")) specular.shininess = v->number(kMagnitude);
     if (auto v = value.get("color")) {
         if (!v->isString()) {
@@ -563,7 +557,7 @@ Scene parseScene(std::string_view json, const std::filesystem::path& origin) {
     scene.camera = readCamera(root.require("camera"));
     if (auto v = root.get("background")) scene.background = v->vec3(kMagnitude);
     if (auto v = root.get("attenuation")) {
-        scene.attenuation = v->choice<Attenuation>(kAttenuationNames);
+        scene.attenuation = v->setting<Attenuation>();
     }
     if (auto v = root.get("min_light_distance")) {
         scene.minLightDistance = v->number(kMinLightDistance);
@@ -608,43 +602,6 @@ std::vector<std::filesystem::path> inputFiles(const Scene& scene) {
     return files;
 }
 
-std::optional<SpecularModel> parseSpecularModel(std::string_view s) {
-    return parseName<SpecularModel>(kSpecularModelNames, s);
-}
-std::optional<Attenuation> parseAttenuation(std::string_view s) {
-    return parseName<Attenuation>(kAttenuationNames, s);
-}
-std::optional<GammaMode> parseGammaMode(std::string_view s) {
-    return parseName<GammaMode>(kGammaModeNames, s);
-}
-std::optional<Transfer> parseTransfer(std::string_view s) {
-    return parseName<Transfer>(kTransferNames, s);
-}
-std::optional<TextureDecode> parseTextureDecode(std::string_view s) {
-    return parseName<TextureDecode>(kTextureDecodeNames, s);
-}
-std::optional<Intermediate> parseIntermediate(std::string_view s) {
-    return parseName<Intermediate>(kIntermediateNames, s);
-}
-std::string_view name(SpecularModel v) {
-    return nameOf(kSpecularModelNames, v);
-}
-std::string_view name(Attenuation v) {
-    return nameOf(kAttenuationNames, v);
-}
-std::string_view name(GammaMode v) {
-    return nameOf(kGammaModeNames, v);
-}
-std::string_view name(Transfer v) {
-    return nameOf(kTransferNames, v);
-}
-std::string_view name(TextureDecode v) {
-    return nameOf(kTextureDecodeNames, v);
-}
-std::string_view name(Intermediate v) {
-    return nameOf(kIntermediateNames, v);
-}
-
 ResolvedOutput resolveOutput(const OutputOptions& scene, const OutputOptions& commandLine) {
     const ResolvedOutput defaults;
     ResolvedOutput out;
@@ -658,6 +615,7 @@ ResolvedOutput resolveOutput(const OutputOptions& scene, const OutputOptions& co
     out.textureDecode = commandLine.textureDecode.value_or(scene.textureDecode.value_or(decode));
     out.intermediate =
         commandLine.intermediate.value_or(scene.intermediate.value_or(defaults.intermediate));
+    out.view = commandLine.view.value_or(scene.view.value_or(defaults.view));
     return out;
 }
 

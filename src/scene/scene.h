@@ -10,17 +10,10 @@
 
 #include <glm/glm.hpp>
 
+#include "scene/settings.h"
+
 namespace halfway::scene {
 
-enum class SpecularModel { Phong, BlinnPhong };
-enum class Attenuation { None, Inverse, InverseSquare };
-enum class GammaMode { Off, Srgb, Shader, Compute };
-// SrgbSqrt, SrgbPoly and SrgbNear: fast approximations of Srgb (shaders/shading.h), for speed vs
-// error; SrgbNear rounds to the exact code except within 0.002 code of a tie.
-enum class Transfer { Srgb, Power, SrgbSqrt, SrgbPoly, SrgbNear };
-// AfterFilter: a fast approximation of Hardware (a UNORM view, decoded after filtering).
-enum class TextureDecode { Hardware, Shader, None, AfterFilter };
-enum class Intermediate { Rgba16f, Rgba32f, Rgba8 };
 enum class TextureEncoding { Srgb, Linear };
 enum class TextureFilter { Linear, Nearest };
 
@@ -76,6 +69,7 @@ struct OutputOptions {
     std::optional<double> gammaValue;
     std::optional<TextureDecode> textureDecode;
     std::optional<Intermediate> intermediate;
+    std::optional<View> view;
 };
 
 struct Scene {
@@ -102,21 +96,6 @@ Scene loadScene(const std::filesystem::path& file);
 // its objects reference, once each, in order.
 std::vector<std::filesystem::path> inputFiles(const Scene& scene);
 
-// Parsing of the enumerations' contract names ("blinn-phong", "inverse-square", ...); nullopt
-// for an unknown name. Used by the scene loader and the command line alike.
-std::optional<SpecularModel> parseSpecularModel(std::string_view);
-std::optional<Attenuation> parseAttenuation(std::string_view);
-std::optional<GammaMode> parseGammaMode(std::string_view);
-std::optional<Transfer> parseTransfer(std::string_view);
-std::optional<TextureDecode> parseTextureDecode(std::string_view);
-std::optional<Intermediate> parseIntermediate(std::string_view);
-std::string_view name(SpecularModel);
-std::string_view name(Attenuation);
-std::string_view name(GammaMode);
-std::string_view name(Transfer);
-std::string_view name(TextureDecode);
-std::string_view name(Intermediate);
-
 // The output settings in force: command line over scene over defaults (README's "The command line",
 // docs/shading.md).
 struct ResolvedOutput {
@@ -125,6 +104,7 @@ struct ResolvedOutput {
     double gammaValue = 2.2;
     TextureDecode textureDecode = TextureDecode::Hardware; // `none` by default when gamma is off
     Intermediate intermediate = Intermediate::Rgba16f;
+    View view = View::Final;
 };
 ResolvedOutput resolveOutput(const OutputOptions& scene, const OutputOptions& commandLine);
 

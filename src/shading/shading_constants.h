@@ -1,5 +1,5 @@
-// The one mapping from the scene's settings to shaders/shading.h's constants: the renderer's
-// specialization constants and the CPU reference's shading both come from here.
+// The scene's settings as shaders/shading.h's constants, for the renderer's specialization
+// constants and the CPU reference alike: each is its row's `constant` in scene/settings.h.
 #pragma once
 
 #include "scene/scene.h"
@@ -8,52 +8,31 @@
 namespace halfway::shading {
 
 inline int specularConstant(scene::SpecularModel model) {
-    return model == scene::SpecularModel::Phong ? kSpecularPhong : kSpecularBlinnPhong;
+    return scene::constant(model);
 }
-
 inline int attenuationConstant(scene::Attenuation attenuation) {
-    switch (attenuation) {
-    case scene::Attenuation::None:
-        return kAttenuationNone;
-    case scene::Attenuation::Inverse:
-        return kAttenuationInverse;
-    case scene::Attenuation::InverseSquare:
-        break;
-    }
-    return kAttenuationInverseSquare;
+    return scene::constant(attenuation);
 }
-
-// What the fragment shader writes: only `shader` encodes there (srgb: the attachment does,
-// compute: the gamma pass does, off: nothing does).
+// What the fragment shader writes: it encodes only when the gamma mode says so.
 inline int encodeConstant(scene::GammaMode gamma) {
-    return gamma == scene::GammaMode::Shader ? kEncodeShader : kEncodeNone;
+    return scene::constant(gamma);
 }
-
 inline int transferConstant(scene::Transfer transfer) {
-    switch (transfer) {
-    case scene::Transfer::Power:
-        return kTransferPower;
-    case scene::Transfer::SrgbSqrt:
-        return kTransferSrgbSqrt;
-    case scene::Transfer::SrgbPoly:
-        return kTransferSrgbPoly;
-    case scene::Transfer::SrgbNear:
-        return kTransferSrgbNear;
-    case scene::Transfer::Srgb:
-        break;
-    }
-    return kTransferSrgb;
+    return scene::constant(transfer);
+}
+inline int viewConstant(scene::View view) {
+    return scene::constant(view);
 }
 
 // The curve a transfer aims at: the fast sRGB approximations are judged against exact sRGB.
 inline int targetTransferConstant(scene::Transfer transfer) {
-    return transfer == scene::Transfer::Power ? kTransferPower : kTransferSrgb;
+    return scene::constant(scene::target(transfer));
 }
 
 // The decode an approximation aims at: after-filter is judged against the hardware decode's
 // meaning, filter(srgb⁻¹(texel)) with the exact curve.
 inline scene::TextureDecode targetTextureDecode(scene::TextureDecode decode) {
-    return decode == scene::TextureDecode::AfterFilter ? scene::TextureDecode::Hardware : decode;
+    return scene::target(decode);
 }
 
 } // namespace halfway::shading

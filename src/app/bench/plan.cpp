@@ -10,37 +10,25 @@
 namespace halfway::app::bench {
 namespace {
 
-// Every value of an enumeration that the scene's names know, found through them, so that
-// curves and decodes added to scene::Transfer or scene::TextureDecode join the sweeps without a
-// change here.
-template <typename Enum, typename Parse> std::vector<Enum> allValues(Parse parse) {
-    std::vector<Enum> values;
-    for (int i = 0; i < 64; ++i) {
-        const auto v = static_cast<Enum>(i);
-        const auto parsed = parse(scene::name(v));
-        if (!parsed || *parsed != v) break;
-        values.push_back(v);
-    }
-    return values;
-}
-
-std::vector<scene::Transfer> allTransfers() {
-    return allValues<scene::Transfer>(scene::parseTransfer);
-}
-
-// The output encodings of the encoding sweep: off, the sRGB framebuffer, the shader with every
-// curve, the compute pass with every intermediate and every curve.
+// The output encodings of the encoding sweep, from the gamma modes' table: each mode, with
+// every curve where a curve is applied (shader, compute, twice) and every intermediate where
+// the compute pass reads one.
 std::vector<scene::ResolvedOutput> allEncodings() {
-    using scene::GammaMode;
-    std::vector<scene::ResolvedOutput> encodings = {{.gamma = GammaMode::Off},
-                                                    {.gamma = GammaMode::Srgb}};
-    for (auto transfer : allTransfers())
-        encodings.push_back({.gamma = GammaMode::Shader, .transfer = transfer});
-    for (auto intermediate :
-         {scene::Intermediate::Rgba16f, scene::Intermediate::Rgba32f, scene::Intermediate::Rgba8})
-        for (auto transfer : allTransfers())
-            encodings.push_back(
-                {.gamma = GammaMode::Compute, .transfer = transfer, .intermediate = intermediate});
+    std::vector<scene::ResolvedOutput> encodings;
+    for (auto gamma : scene::values<scene::GammaMode>()) {
+        const scene::GammaImplies implies = scene::implies(gamma);
+        const std::vector<scene::Intermediate> intermediates =
+            implies.computePass ? scene::values<scene::Intermediate>()
+                                : std::vector<scene::Intermediate>{scene::Intermediate::Rgba16f};
+        const std::vector<scene::Transfer> transfers =
+            implies.shaderEncodes || implies.computePass
+                ? scene::values<scene::Transfer>()
+                : std::vector<scene::Transfer>{scene::Transfer::Srgb};
+        for (auto intermediate : intermediates)
+            for (auto transfer : transfers)
+                encodings.push_back(
+                    {.gamma = gamma, .transfer = transfer, .intermediate = intermediate});
+    }
     return encodings;
 }
 
@@ -84,9 +72,9 @@ std::vector<Size> parseSizes(const std::string& text) {
 
 std::string encodingLabel(const scene::ResolvedOutput& o) {
     std::string label(scene::name(o.gamma));
-    if (o.gamma == scene::GammaMode::Compute)
-        label += "/" + std::string(scene::name(o.intermediate));
-    if (o.gamma == scene::GammaMode::Shader || o.gamma == scene::GammaMode::Compute) {
+    const scene::GammaImplies implies = scene::implies(o.gamma);
+    if (implies.computePass) label += "/" + std::string(scene::name(o.intermediate));
+    if (implies.shaderEncodes || implies.computePass) {
         label += "/" + std::string(scene::name(o.transfer));
         if (o.transfer == scene::Transfer::Power) {
             char value[32];
@@ -133,12 +121,12 @@ Plan makePlan(const std::vector<Size>& sizes, const std::vector<Size>& scalingSi
             c.size = size;
             plan.add(c, "encoding");
         }
-    for (auto decode : allValues<scene::TextureDecode>(scene::parseTextureDecode)) {
+    for (auto decode : scene::values<scene::TextureDecode>()) {
         Config c = base;
         c.decode = decode;
         plan.add(c, "decode");
     }
-    for (auto model : {scene::SpecularModel::BlinnPhong, scene::SpecularModel::Phong}) {
+    for (auto model : scene::values<scene::SpecularModel>()) {
         Config c = base;
         c.specular = model;
         plan.add(c, "specular");

@@ -20,13 +20,13 @@ namespace {
 // encoding approximates and the decode its texture decode approximates.
 std::string targetImage(const Row& r) {
     const scene::ResolvedOutput& o = r.config.output;
+    const scene::GammaImplies implies = scene::implies(o.gamma);
     std::string encoding = "off";
-    if (o.gamma == scene::GammaMode::Srgb) {
-        encoding = "srgb";
-    } else if (o.gamma != scene::GammaMode::Off) {
+    if (implies.shaderEncodes || implies.computePass) {
         const int curve = shading::targetTransferConstant(o.transfer);
         encoding = curve == shading::kTransferPower ? "power" + number(o.gammaValue, "%g") : "srgb";
     }
+    if (implies.srgbAttachment) encoding = implies.shaderEncodes ? "srgb of " + encoding : "srgb";
     return r.scene + " " + r.config.size.text() + ", " + std::to_string(r.lightCount) +
            " lights, " + std::string(scene::name(r.config.specular)) + ", encoding " + encoding +
            ", decode " + std::string(scene::name(shading::targetTextureDecode(r.config.decode)));

@@ -14,25 +14,6 @@
 #include "base/error.h"
 
 namespace halfway::app {
-namespace {
-
-template <typename E> E next(E value, int count) {
-    return E((int(value) + 1) % count);
-}
-
-} // namespace
-
-const char* attenuationLabel(scene::Attenuation a) {
-    switch (a) {
-    case scene::Attenuation::None:
-        return "att 1";
-    case scene::Attenuation::Inverse:
-        return "att 1/d";
-    case scene::Attenuation::InverseSquare:
-        break;
-    }
-    return "att 1/d^2";
-}
 
 Controls::Controls(Prepared prepared)
     : initial_(std::move(prepared)), current_(initial_),
@@ -66,18 +47,22 @@ Reaction Controls::key(int key) {
         break;
     case GLFW_KEY_G:
     case GLFW_KEY_SPACE: {
-        const bool wasSrgb = out.gamma == scene::GammaMode::Srgb;
-        out.gamma = next(out.gamma, 4); // off → srgb → shader → compute
+        const bool wasSrgb = scene::implies(out.gamma).srgbAttachment;
+        out.gamma = scene::next(out.gamma);
         r.rebuild = true;
-        r.swapchain = wasSrgb != (out.gamma == scene::GammaMode::Srgb);
+        r.swapchain = wasSrgb != scene::implies(out.gamma).srgbAttachment;
         break;
     }
     case GLFW_KEY_T:
-        out.textureDecode = next(out.textureDecode, 3); // hardware → shader → none
+        out.textureDecode = scene::next(out.textureDecode);
         r.rebuild = true;
         break;
     case GLFW_KEY_A:
-        current_.scene.attenuation = next(current_.scene.attenuation, 3);
+        current_.scene.attenuation = scene::next(current_.scene.attenuation);
+        r.rebuild = true;
+        break;
+    case GLFW_KEY_C:
+        out.view = scene::next(out.view);
         r.rebuild = true;
         break;
     case GLFW_KEY_LEFT_BRACKET:
@@ -175,11 +160,14 @@ std::string Controls::describe() const {
     const auto& objects = current_.scene.objects;
     if (!objects.empty()) {
         const auto& s = objects.front().material.specular;
-        t << (s.model == scene::SpecularModel::Phong ? "Phong " : "Blinn-Phong ") << s.shininess;
+        t << scene::label(s.model) << " " << s.shininess;
     }
-    t << " | gamma " << scene::name(current_.output.gamma) << " | decode "
-      << scene::name(current_.output.textureDecode) << " | "
-      << attenuationLabel(current_.scene.attenuation) << " | lights ";
+    t << " | " << scene::label(current_.output.gamma) << " | "
+      << scene::label(current_.output.textureDecode) << " | "
+      << scene::label(current_.scene.attenuation);
+    if (current_.output.view != scene::View::Final)
+        t << " | " << scene::label(current_.output.view);
+    t << " | lights ";
     for (std::size_t i = 0; i < lightOn_.size(); ++i)
         t << (lightOn_[i] ? char('1' + std::min<std::size_t>(i, 8)) : '-');
     t << " | fov " << current_.scene.camera.fovY;
@@ -190,9 +178,18 @@ std::string controlsHelp() {
     return "halfway window controls:\n"
            "  B          Phong <-> Blinn-Phong; the exponent follows the 4x rule (Phong e <-> "
            "Blinn-Phong 4e)\n"
-           "  G, Space   gamma: off -> srgb -> shader -> compute\n"
-           "  T          texture decode: hardware -> shader -> none\n"
-           "  A          attenuation: none -> 1/d -> 1/d^2\n"
+           "  G, Space   gamma: " +
+           scene::cycleNames<scene::GammaMode>() +
+           "\n"
+           "  T          texture decode: " +
+           scene::cycleNames<scene::TextureDecode>() +
+           "\n"
+           "  A          attenuation: " +
+           scene::cycleNames<scene::Attenuation>() +
+           "\n"
+           "  C          view: " +
+           scene::cycleNames<scene::View>() +
+           "\n"
            "  [ / ]      halve / double the shininess\n"
            "  1-9        toggle light 1-9\n"
            "  right drag look around, and W A S D move meanwhile (so A alone stays attenuation)\n"

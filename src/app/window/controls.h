@@ -49,9 +49,6 @@ class Controls {
 // The controls, for H and --help.
 std::string controlsHelp();
 
-// The attenuation as a title names it ("att 1/d^2").
-const char* attenuationLabel(scene::Attenuation a);
-
 // "b:10,g:20" → (frame, GLFW key) pairs; throws (exit 2) naming a bad entry.
 struct ScriptedKey {
     int frame;

@@ -79,7 +79,7 @@ void SplitView::build(Half& half, const Controls& controls, ::vk::Format format,
                       ::vk::Extent2D extent) {
     half.image.reset();
     half.codes.reset();
-    const bool srgb = controls.output().gamma == scene::GammaMode::Srgb;
+    const bool srgb = scene::implies(controls.output().gamma).srgbAttachment;
     const ::vk::Format target = srgb ? srgbSibling(format) : format;
     if (srgb || difference_) {
         using Usage = ::vk::ImageUsageFlagBits; // TransferDst: compute's codes are copied in
