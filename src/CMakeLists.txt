@@ -1,6 +1,7 @@
 # One library per module; a module links only what is below it, so the direction is enforced:
 #   base  ←  scene, image  ←  reference           (no Vulkan)
 #   base  ←  shader (SPIR-V, no Vulkan)  ←  vk  ←  render (+ scene, image)  ←  present  ←  app
+#   render  ←  validate (the checks of `halfway validate`)  ←  app
 # (present: swapchain, frames in flight, submit/present; GLFW stays in app).
 add_subdirectory(base)
 add_subdirectory(shading)
@@ -10,5 +11,6 @@ add_subdirectory(reference)
 add_subdirectory(shader)
 add_subdirectory(vk)
 add_subdirectory(render)
+add_subdirectory(validate)
 add_subdirectory(present)
 add_subdirectory(app)

@@ -125,13 +125,16 @@ target_compile_definitions(window_test PRIVATE HALFWAY_BINARY="$<TARGET_FILE:hal
 add_dependencies(window_test halfway)
 
 # `halfway validate`: fixtures are compiled at test time from edited copies of the shaders and
-# from GLSL of the test's own; the full --variants sweep is `long` (the pairwise one is not).
+# from GLSL of the test's own; the --variants sweep at strength 3 is `long` (the pairwise one
+# and the full products of the small modules are not).
 halfway_add_gtest(validate_test SOURCES validate_test.cpp LIBS nlohmann_json::nlohmann_json
-                  LONG "ValidateTest.VariantsCoverEveryClaimedCombination")
+                  LONG "ValidateTest.VariantsCoverEveryTripleAndCoupledCombination")
 target_compile_definitions(validate_test PRIVATE HALFWAY_BINARY="$<TARGET_FILE:halfway>"
   HALFWAY_SPIRV_DIR="${HALFWAY_SPIRV_DIR}" HALFWAY_SHADER_DIR="${CMAKE_SOURCE_DIR}/shaders"
   HALFWAY_GLSLANG="${GLSLANG_VALIDATOR}")
 add_dependencies(validate_test halfway)
+# The covering arrays the sweep runs, as a pure function of the choice lists.
+halfway_add_gtest(covering_test SOURCES covering_test.cpp LIBS halfway_validate)
 
 # Seeded random scenes at the ends of the scene format's ranges against the reference.
 halfway_add_gtest(property_test SOURCES property_test.cpp LIBS halfway_device_fixture)

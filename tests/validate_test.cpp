@@ -21,6 +21,9 @@ namespace fs = std::filesystem;
 using halfway::test::Outcome;
 using halfway::test::runHalfway;
 
+// A halfway module given as a file is compared with halfway's interface only when asked.
+const std::string kCompared = "validate --interface halfway ";
+
 std::string slurp(const fs::path& p) {
     std::ifstream in(p, std::ios::binary);
     return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
@@ -45,6 +48,15 @@ class ValidateTest : public halfway::test::ScratchTest {
                               HALFWAY_SHADER_DIR + " -o " + out.string() + " " + edited.string();
         EXPECT_EQ(std::system(command.c_str()), 0) << command;
         return out;
+    }
+    // GLSL `source` compiled to `out` (its folders made); `name` ("x.frag") gives the stage.
+    void compileGlsl(const std::string& name, const std::string& source, const fs::path& out) {
+        fs::create_directories(dir_ / "glsl");
+        fs::create_directories(out.parent_path());
+        fs::path glsl = write("glsl/" + name, source);
+        std::string command = std::string(HALFWAY_GLSLANG) + " --target-env vulkan1.3 --quiet -o " +
+                              out.string() + " " + glsl.string();
+        EXPECT_EQ(std::system(command.c_str()), 0) << command;
     }
     // A failure's message: one line on stderr, "halfway: FILE: ...", containing every word.
     static void expectMessage(const Outcome& run, const fs::path& file,
@@ -101,7 +113,7 @@ TEST_F(ValidateTest, WrongMagicNumber) {
 
 TEST_F(ValidateTest, ModuleOfAnotherStage) {
     auto file = write("forward.frag.spv", module("forward.vert"));
-    expectMessage(runHalfway("validate " + file.string()), file,
+    expectMessage(runHalfway(kCompared + file.string()), file,
                   {"vertex shader", "forward.frag must be a fragment shader"});
 }
 
@@ -132,7 +144,7 @@ TEST_F(ValidateTest, UnknownNameIsValidatedAlone) {
 
 TEST_F(ValidateTest, WrongBindingIsCaught) {
     auto file = compileEdited("forward.frag", "binding = HW_BINDING_TEXTURE", "binding = 5");
-    expectMessage(runHalfway("validate " + file.string()), file,
+    expectMessage(runHalfway(kCompared + file.string()), file,
                   {"interface differs", "set 1 binding 0 is missing",
                    "set 1 binding 5 (combined image sampler) is not in halfway's layout"});
 }
@@ -140,36 +152,59 @@ TEST_F(ValidateTest, WrongBindingIsCaught) {
 TEST_F(ValidateTest, WrongDescriptorTypeIsCaught) {
     auto file =
         compileEdited("forward.vert", "std140) uniform Frame", "std430) readonly buffer Frame");
-    expectMessage(runHalfway("validate " + file.string()), file,
+    expectMessage(runHalfway(kCompared + file.string()), file,
                   {"set 0 binding 0 is storage buffer, expected uniform buffer"});
 }
 
 TEST_F(ValidateTest, MissingSpecConstantIsCaught) {
     auto file =
         compileEdited("forward.frag", "layout(constant_id = HW_SPEC_WRITE_LINEAR) const", "const");
-    expectMessage(runHalfway("validate " + file.string()), file,
+    expectMessage(runHalfway(kCompared + file.string()), file,
                   {"specialization constant 6 is missing (expected bool default 0)"});
 }
 
 TEST_F(ValidateTest, WrongSpecDefaultIsCaught) {
     auto file =
         compileEdited("forward.frag", "const int kAttenuation = 2;", "const int kAttenuation = 1;");
-    expectMessage(runHalfway("validate " + file.string()), file,
+    expectMessage(runHalfway(kCompared + file.string()), file,
                   {"specialization constant 2 is int default 1, expected int default 2"});
 }
 
 TEST_F(ValidateTest, WrongPushConstantSizeIsCaught) {
     auto file =
         compileEdited("gamma.comp", "float gammaValue;", "float gammaValue;\n    float extra;");
-    expectMessage(runHalfway("validate " + file.string()), file,
+    expectMessage(runHalfway(kCompared + file.string()), file,
                   {"push-constant block is 16 bytes, expected 12"});
 }
 
 TEST_F(ValidateTest, WrongOutputIsCaught) {
     auto file = compileEdited("forward.vert", "flat out vec4 outAlbedo;",
                               "flat out vec4 outAlbedo; layout(location = 30) out uint outStray;");
-    expectMessage(runHalfway("validate " + file.string()), file,
+    expectMessage(runHalfway(kCompared + file.string()), file,
                   {"output location 30 (uint) is not in halfway's layout"});
+}
+
+// A module named like halfway's is compared with it when asked, and only then.
+TEST_F(ValidateTest, HalfwayModuleByFileIsComparedWhenAsked) {
+    auto file = compileEdited("forward.frag", "binding = HW_BINDING_TEXTURE", "binding = 5");
+    Outcome plain = runHalfway("validate " + file.string());
+    EXPECT_EQ(plain.code, 0) << plain.err;
+    EXPECT_NE(plain.out.find("interface not compared with halfway's forward.frag (--interface "
+                             "halfway compares it)"),
+              std::string::npos)
+        << plain.out;
+    Outcome none = runHalfway("validate --interface none " + file.string());
+    EXPECT_EQ(none.code, 0) << none.err;
+    // halfway's own modules are compared by default, and not with --interface none.
+    Outcome builtin = runHalfway("validate --interface none --json");
+    ASSERT_EQ(builtin.code, 0) << builtin.err;
+    const auto builtinReport = nlohmann::json::parse(builtin.out);
+    EXPECT_GE(builtinReport["modules"].size(), 5u);
+    for (const auto& m : builtinReport["modules"])
+        EXPECT_TRUE(m["slot"].is_null()) << m.dump();
+    Outcome bad = runHalfway("validate --interface theirs " + file.string());
+    EXPECT_EQ(bad.code, 2);
+    EXPECT_NE(bad.err.find("--interface"), std::string::npos) << bad.err;
 }
 
 // Modules of another project, compiled here from GLSL written for the test.
@@ -376,6 +411,101 @@ TEST_F(ForeignModulesTest, InvalidBeatsNotChecked) {
         }
 }
 
+// Another project's uber shaders: other bindings, inputs and push constants than halfway's.
+const char* const kTheirUberFrag = R"(#version 450
+layout(set = 0, binding = 0) uniform sampler2D colourMap;
+layout(set = 0, binding = 1) uniform UBO { vec4 tint; } ubo;
+layout(location = 0) in vec2 inUV;
+layout(location = 0) out vec4 outFragColor;
+void main() { outFragColor = texture(colourMap, inUV) * ubo.tint; })";
+const char* const kTheirUberVert = R"(#version 450
+layout(set = 0, binding = 0) uniform UBO { mat4 projection; mat4 view; } ubo;
+layout(push_constant) uniform PushConsts { mat4 model; } push;
+layout(location = 0) in vec3 inPos;
+layout(location = 1) in vec2 inUV;
+layout(location = 0) out vec2 outUV;
+void main() {
+    outUV = inUV;
+    gl_Position = ubo.projection * ubo.view * push.model * vec4(inPos, 1.0);
+})";
+
+// A module named like one of halfway's is another project's: valid, its interface its own.
+TEST_F(ValidateTest, ForeignModuleNamedLikeHalfwaysIsNotJudgedByHalfwaysInterface) {
+    const fs::path frag = dir_ / "theirs" / "uber.frag.spv";
+    compileGlsl("uber.frag", kTheirUberFrag, frag);
+    Outcome run = runHalfway("validate " + frag.string());
+    EXPECT_EQ(run.code, 0) << run.err;
+    EXPECT_EQ(run.err, "");
+    EXPECT_EQ(run.out.rfind(frag.string() + ": OK (valid for Vulkan 1.3; interface not compared "
+                                            "with halfway's uber.frag",
+                            0),
+              0u)
+        << run.out;
+    // Asked for, the comparison finds what halfway's uber.frag has and theirs need not.
+    expectMessage(runHalfway(kCompared + frag.string()), frag,
+                  {"interface differs from halfway's uber.frag", "push-constant block is 0 bytes"});
+}
+
+// A tree laid out like SaschaWillems/Vulkan's shaders/glsl/: modules only in subfolders, named
+// like halfway's or not, one that SPIRV-Tools cannot check, sources beside them.
+TEST_F(ForeignModulesTest, FoldersAreSearchedInFullInPathOrder) {
+    const fs::path mods = compileForeign();
+    const fs::path tree = dir_ / "shaders" / "glsl";
+    compileGlsl("uber.frag", kTheirUberFrag, tree / "texture" / "uber.frag.spv");
+    compileGlsl("uber.vert", kTheirUberVert, tree / "texture" / "uber.vert.spv");
+    std::ofstream(tree / "texture" / "uber.frag") << kTheirUberFrag; // not a module
+    fs::create_directories(tree / "compute" / "deeper");
+    fs::copy_file(mods / "other.comp.spv", tree / "compute" / "deeper" / "other.comp.spv");
+    fs::copy_file(mods / "future_capability.comp.spv",
+                  tree / "compute" / "future_capability.comp.spv");
+    // A folder named like a module is searched, not read.
+    fs::create_directories(tree / "odd.spv");
+    fs::copy_file(mods / "other.frag.spv", tree / "odd.spv" / "inside.frag.spv");
+    const std::vector<fs::path> expected = {
+        tree / "compute" / "deeper" / "other.comp.spv",
+        tree / "compute" / "future_capability.comp.spv", tree / "odd.spv" / "inside.frag.spv",
+        tree / "texture" / "uber.frag.spv", tree / "texture" / "uber.vert.spv"};
+
+    Outcome run = runHalfway("validate " + tree.string());
+    EXPECT_EQ(run.code, 5) << "4 OK, 1 not checked: exit 5\n" << run.out << run.err;
+    std::vector<fs::path> order;
+    std::istringstream lines(run.out + run.err);
+    for (std::string line; std::getline(lines, line);)
+        for (const fs::path& file : expected)
+            if (line.rfind(file.string() + ": OK", 0) == 0) order.push_back(file);
+    EXPECT_EQ(run.err.rfind("halfway: " + expected[1].string() + ": capability 4473", 0), 0u)
+        << run.err;
+    const std::vector<fs::path> ok = {expected[0], expected[2], expected[3], expected[4]};
+    EXPECT_EQ(order, ok) << run.out;
+    EXPECT_NE(run.out.find("validate: 5 modules, 4 OK, 1 not checked (SPIRV-Tools v"),
+              std::string::npos)
+        << run.out;
+    EXPECT_NE(run.out.find("), 0 failed"), std::string::npos) << run.out;
+
+    Outcome json = runHalfway("validate --json " + (dir_ / "shaders").string());
+    EXPECT_EQ(json.code, 5) << json.err;
+    std::vector<fs::path> paths;
+    const auto jsonReport = nlohmann::json::parse(json.out);
+    for (const auto& m : jsonReport["modules"])
+        paths.push_back(m["path"].get<std::string>());
+    EXPECT_TRUE(std::is_sorted(expected.begin(), expected.end()));
+    EXPECT_EQ(paths, expected);
+
+    // Compared with halfway's interface, their two uber modules differ from halfway's.
+    Outcome compared = runHalfway(kCompared + "--json " + tree.string());
+    EXPECT_EQ(compared.code, 2) << compared.err;
+    std::set<std::string> invalid;
+    const auto comparedReport = nlohmann::json::parse(compared.out);
+    for (const auto& m : comparedReport["modules"])
+        if (m["status"] == "invalid") invalid.insert(m["path"].get<std::string>());
+    EXPECT_EQ(invalid, (std::set<std::string>{expected[3].string(), expected[4].string()}));
+
+    // Subfolders without modules are still an empty folder.
+    fs::create_directories(dir_ / "hollow" / "sub" / "subsub");
+    expectMessage(runHalfway("validate " + (dir_ / "hollow").string()), dir_ / "hollow",
+                  {"folder holds no .spv modules"});
+}
+
 // --variants --pairwise: every pair of values of two constants occurs in a variant that passes,
 // and the covered values are the full sweep's (the quick tier of the variants check).
 TEST_F(ValidateTest, VariantsPairwiseCoverEveryPair) {
@@ -423,7 +553,8 @@ TEST_F(ValidateTest, VariantsRunTheFragmentShader) {
                               "    if (kAttenuation == kAttenuationNone)\n"
                               "        radiance = vec3(uintBitsToFloat(0x7fc00000u));\n"
                               "    if (kWriteLinear)\n");
-    Outcome run = runHalfway("validate --variants --pairwise --json " + file.string());
+    Outcome run =
+        runHalfway("validate --variants --pairwise --json --interface halfway " + file.string());
     EXPECT_EQ(run.code, 2) << run.err;
     auto report = nlohmann::json::parse(run.out);
     int discarded = 0, nan = 0, passed = 0;
@@ -463,13 +594,102 @@ TEST_F(ValidateTest, FailedOptimizeLeavesNoTemporaryFolder) {
         ADD_FAILURE() << "left behind: " << entry.path();
 }
 
-// Every combination of the values --variants says it covered is run exactly once and passes;
-// this is the suite's `halfway validate --variants` run over the project's modules (the label
-// `long`: minutes under the validation layer; .ci/run runs it).
-TEST_F(ValidateTest, VariantsCoverEveryClaimedCombination) {
-    Outcome run = runHalfway("validate --variants --json");
+// The combinations of the covered values of `names` that no run (constants by name) has.
+std::vector<std::string> missingCombinations(const std::vector<nlohmann::json>& runs,
+                                             const nlohmann::json& choices,
+                                             const std::vector<std::string>& names) {
+    std::set<std::string> seen;
+    for (const auto& c : runs) {
+        nlohmann::json tuple = nlohmann::json::array();
+        for (const auto& name : names)
+            tuple.push_back(c[name]);
+        seen.insert(tuple.dump());
+    }
+    std::vector<std::string> out;
+    std::vector<std::size_t> index(names.size(), 0);
+    for (bool more = !names.empty(); more;) {
+        nlohmann::json tuple = nlohmann::json::array();
+        for (std::size_t i = 0; i < names.size(); ++i)
+            tuple.push_back(choices[names[i]][index[i]]);
+        if (!seen.count(tuple.dump())) out.push_back(tuple.dump());
+        more = false;
+        for (std::size_t i = names.size(); i-- > 0;) {
+            if (++index[i] < choices[names[i]].size()) {
+                more = true;
+                break;
+            }
+            index[i] = 0;
+        }
+    }
+    return out;
+}
+
+// Each module's variants in a report: every one passed, ran once, within the claimed values.
+std::map<std::string, std::vector<nlohmann::json>> checkedRuns(const nlohmann::json& report) {
+    std::map<std::string, std::vector<nlohmann::json>> runs;
+    const auto& covered = report["covered"];
+    for (const auto& v : report["variants"]) {
+        const std::string module = v["module"];
+        EXPECT_TRUE(v["ok"].get<bool>()) << v.dump();
+        for (const auto& [name, value] : v["constants"].items()) {
+            const auto& claimed = covered[module][name];
+            EXPECT_NE(std::find(claimed.begin(), claimed.end(), value), claimed.end())
+                << module << " " << name << "=" << value << " not in " << claimed;
+        }
+        for (const auto& earlier : runs[module])
+            EXPECT_NE(earlier, v["constants"]) << "run twice: " << v["constants"];
+        runs[module].push_back(v["constants"]);
+    }
+    return runs;
+}
+
+// Plain --variants runs every combination of the covered values once; here of the two small
+// modules' (gamma.comp's 30, uber.frag's 2), given as files and compared with halfway's.
+TEST_F(ValidateTest, VariantsRunEveryCombination) {
+    const fs::path spirv = HALFWAY_SPIRV_DIR;
+    Outcome run =
+        runHalfway(kCompared + "--variants --json " + (spirv / "gamma.comp.spv").string() + " " +
+                   (spirv / "uber.frag.spv").string());
     ASSERT_EQ(run.code, 0) << run.err << run.out.substr(0, 2000);
     auto report = nlohmann::json::parse(run.out);
+    EXPECT_TRUE(report["strength"].is_null());
+    const auto& covered = report["covered"];
+    EXPECT_EQ(covered.size(), 2u) << covered;
+    EXPECT_EQ(covered["gamma.comp"]["transfer"], nlohmann::json({0, 1, 2, 3, 4}));
+    EXPECT_EQ(covered["gamma.comp"]["intermediate read"].size(), 3u);
+    auto runs = checkedRuns(report);
+    for (const auto& [module, choices] : covered.items()) {
+        std::vector<std::string> names;
+        std::size_t product = 1;
+        for (const auto& [name, values] : choices.items())
+            names.push_back(name), product *= values.size();
+        EXPECT_EQ(runs[module].size(), product) << module;
+        for (const auto& gap : missingCombinations(runs[module], choices, names))
+            ADD_FAILURE() << module << ": no variant " << gap;
+    }
+    EXPECT_EQ(runs["gamma.comp"].size(), 30u);
+}
+
+TEST_F(ValidateTest, StrengthNeedsVariantsAndARange) {
+    for (const char* args : {"--strength 3", "--variants --strength 0", "--variants --strength x",
+                             "--variants --strength 3 --pairwise"}) {
+        Outcome run = runHalfway(std::string("validate ") + args);
+        EXPECT_EQ(run.code, 2) << args << ": " << run.err;
+        EXPECT_EQ(run.err.rfind("halfway: ", 0), 0u) << args << ": " << run.err;
+        EXPECT_NE(run.err.find("--strength"), std::string::npos) << args << ": " << run.err;
+        EXPECT_EQ(run.out, "") << args;
+    }
+}
+
+// The suite's `halfway validate --variants --strength 3` over the project's modules (the label
+// `long`: minutes under the validation layer; .ci/run runs it): every triple of covered values
+// occurs in a variant that passes, and so does every combination of the constants of
+// forward.frag's per-light arithmetic, in far fewer variants than the full product.
+TEST_F(ValidateTest, VariantsCoverEveryTripleAndCoupledCombination) {
+    Outcome run = runHalfway("validate --variants --strength 3 --json");
+    ASSERT_EQ(run.code, 0) << run.err << run.out.substr(0, 2000);
+    auto report = nlohmann::json::parse(run.out);
+    EXPECT_EQ(report["strength"], 3);
     const auto& covered = report["covered"];
     ASSERT_TRUE(covered.contains("forward.frag"));
     const auto& frag = covered["forward.frag"];
@@ -481,24 +701,35 @@ TEST_F(ValidateTest, VariantsCoverEveryClaimedCombination) {
     EXPECT_EQ(frag["texture"], nlohmann::json({0, 1, 2, 3}));
     EXPECT_EQ(frag["write linear"], nlohmann::json({0, 1}));
     EXPECT_EQ(frag["light count"], nlohmann::json({0, 1, 2, 4, 16, 64}));
+    const std::vector<std::string> perLight = {"specular model", "integer exponent", "attenuation",
+                                               "light count"};
+    ASSERT_EQ(report["coupled"]["forward.frag"].size(), 1u) << report["coupled"];
+    std::vector<std::string> coupled = report["coupled"]["forward.frag"][0];
+    std::sort(coupled.begin(), coupled.end());
+    std::vector<std::string> expected = perLight;
+    std::sort(expected.begin(), expected.end());
+    EXPECT_EQ(coupled, expected);
+
+    auto runs = checkedRuns(report);
+    std::size_t full = 1;
+    for (const auto& [name, values] : frag.items())
+        full *= values.size();
+    EXPECT_LT(runs["forward.frag"].size() * 10, full)
+        << "strength 3 is hardly smaller than the full sweep";
     for (const auto& [module, choices] : covered.items()) {
-        std::size_t expected = 1;
+        std::vector<std::string> names;
         for (const auto& [name, values] : choices.items())
-            expected *= values.size();
-        std::set<std::string> seen;
-        for (const auto& v : report["variants"]) {
-            if (v["module"] != module) continue;
-            EXPECT_TRUE(v["ok"].get<bool>()) << v.dump();
-            for (const auto& [name, value] : v["constants"].items()) {
-                const auto& claimed = choices[name];
-                EXPECT_NE(std::find(claimed.begin(), claimed.end(), value), claimed.end())
-                    << module << " " << name << "=" << value << " not in " << claimed;
-            }
-            EXPECT_TRUE(seen.insert(v["constants"].dump()).second)
-                << "run twice: " << v["constants"];
-        }
-        EXPECT_EQ(seen.size(), expected) << module;
+            names.push_back(name);
+        for (std::size_t a = 0; a < names.size(); ++a)
+            for (std::size_t b = a + 1; b < names.size(); ++b)
+                for (std::size_t c = b + 1; c < names.size(); ++c)
+                    for (const auto& gap :
+                         missingCombinations(runs[module], choices, {names[a], names[b], names[c]}))
+                        ADD_FAILURE() << module << ": no variant with " << names[a] << ", "
+                                      << names[b] << ", " << names[c] << " = " << gap;
     }
+    for (const auto& gap : missingCombinations(runs["forward.frag"], frag, perLight))
+        ADD_FAILURE() << "forward.frag: no variant with the per-light constants = " << gap;
 }
 
 } // namespace

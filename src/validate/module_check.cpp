@@ -1,0 +1,96 @@
+// Checking one module against the validator and halfway's slot table, and finding the modules
+// a list of paths names.
+#include "validate/module_check.h"
+
+#include <algorithm>
+
+#include "base/error.h"
+
+namespace halfway::validate {
+namespace {
+
+namespace fs = std::filesystem;
+
+// `words`: the module's words when they are already in memory (a built-in module), else it is
+// read from `path`.
+ModuleReport check(ModuleReport m, const shader::Words* words, InterfaceCheck interface) {
+    m.slotName =
+        m.fileName.ends_with(".spv") ? m.fileName.substr(0, m.fileName.size() - 4) : m.fileName;
+    if (interface == InterfaceCheck::Halfway) m.slot = render::findSlot(m.slotName);
+    try {
+        m.words = words ? *words : shader::readSpirv(m.path);
+        // What SPIRV-Tools does not know is named, not called invalid; the validator runs
+        // when its parser knows every instruction, the interface is read from what it knows.
+        shader::KnownPart known = shader::knownPart(m.words);
+        m.unknown = known.unknown;
+        if (!known.stripped) {
+            std::string invalid = shader::validate(m.words);
+            if (!invalid.empty()) {
+                m.problems.push_back("invalid SPIR-V: " + invalid);
+                return m;
+            }
+        }
+        m.interface = shader::reflect(known.words, m.fileName);
+        if (m.slot) {
+            auto problems = render::compareInterface(*m.slot, *m.interface);
+            if (!problems.empty())
+                m.problems.push_back("interface differs from halfway's " + m.slotName + ": " +
+                                     joinProblems(problems));
+        }
+    } catch (const Error& e) {
+        // readSpirv's and reflect's messages already start with the file.
+        std::string message = e.what();
+        std::string prefix = m.path.string() + ": ";
+        m.problems.push_back(message.starts_with(prefix) ? message.substr(prefix.size()) : message);
+    }
+    return m;
+}
+
+} // namespace
+
+std::string joinProblems(const std::vector<std::string>& problems) {
+    std::string out;
+    for (const auto& p : problems)
+        out += (out.empty() ? "" : "; ") + p;
+    return out;
+}
+
+ModuleReport checkModule(const fs::path& file, InterfaceCheck interface) {
+    return check({.path = file, .fileName = file.filename().string()}, nullptr, interface);
+}
+
+ModuleReport checkBuiltin(const std::string& name, const shader::Words& words,
+                          InterfaceCheck interface) {
+    return check({.path = "built-in " + name + ".spv", .builtin = true, .fileName = name + ".spv"},
+                 &words, interface);
+}
+
+std::vector<fs::path> modulesIn(const fs::path& folder, bool subfolders) {
+    std::vector<fs::path> files;
+    std::error_code ec;
+    // Symbolic links to folders are not followed, so a link back up cannot loop.
+    for (fs::recursive_directory_iterator it(folder, ec), end; !ec && it != end; it.increment(ec)) {
+        if (!subfolders) it.disable_recursion_pending();
+        if (it->path().extension() == ".spv" && !it->is_directory()) files.push_back(it->path());
+    }
+    if (ec) throwInput(folder.string() + ": cannot list the folder (" + ec.message() + ")");
+    if (files.empty()) throwInput(folder.string() + ": folder holds no .spv modules");
+    std::sort(files.begin(), files.end());
+    return files;
+}
+
+std::vector<fs::path> inputs(const std::vector<std::string>& paths) {
+    std::vector<fs::path> files;
+    for (const fs::path p : paths) {
+        std::error_code ec;
+        if (fs::is_directory(p, ec)) {
+            auto inFolder = modulesIn(p);
+            files.insert(files.end(), inFolder.begin(), inFolder.end());
+        } else {
+            files.push_back(p); // readSpirv names what is wrong with it
+        }
+    }
+    return files;
+}
+
+} // namespace halfway::validate
