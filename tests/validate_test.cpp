@@ -189,8 +189,8 @@ TEST_F(ValidateTest, HalfwayModuleByFileIsComparedWhenAsked) {
     auto file = compileEdited("forward.frag", "binding = HW_BINDING_TEXTURE", "binding = 5");
     Outcome plain = runHalfway("validate " + file.string());
     EXPECT_EQ(plain.code, 0) << plain.err;
-    EXPECT_NE(plain.out.find("interface not compared with halfway's forward.frag (--interface "
-                             "halfway compares it)"),
+    EXPECT_NE(plain.out.find("interface not compared with halfway's forward.frag without "
+                             "--interface halfway)"),
               std::string::npos)
         << plain.out;
     Outcome none = runHalfway("validate --interface none " + file.string());

@@ -288,7 +288,7 @@ void runOptimize(const ValidateArgs& args, Report& report) {
 std::string interfaceVerdict(const ModuleReport& m) {
     if (m.slot) return "matches halfway's " + m.slotName;
     if (!render::findSlot(m.slotName)) return "not checked: no module slot named " + m.slotName;
-    return "not compared with halfway's " + m.slotName + " (--interface halfway compares it)";
+    return "not compared with halfway's " + m.slotName + " without --interface halfway";
 }
 
 int runValidate(const ValidateArgs& args) {
@@ -413,7 +413,7 @@ void addValidateCommand(CLI::App& app, Action& action) {
                      "constants occur together, and every combination of the constants that "
                      "share arithmetic (forward.frag's specular model, integer exponent, "
                      "attenuation and light count); 3 is the test suite's sweep")
-        ->check(CLI::Range(1, 8))
+        ->check(CLI::Range(1, 64))
         ->needs(variants)
         ->excludes(pairwise);
     command->add_flag("--optimize", args->optimize,
