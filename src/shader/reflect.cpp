@@ -1,39 +1,38 @@
-// A small reflection pass over SPIRV-Tools' binary parser: the instructions that declare a
-// module's interface are collected, then types are resolved through their result ids.
+// A module's interface through SPIRV-Cross's reflection. SPIRV-Cross trusts its input to split
+// into well-formed instructions, so SPIRV-Tools' parser checks that first; a module both accept
+// that SPIRV-Cross still cannot reflect is bad input too.
 #include "shader/reflect.h"
 
 #include <algorithm>
 #include <map>
 #include <optional>
-#include <set>
 
 #include <spirv-tools/libspirv.h>
-#include <spirv/unified1/spirv.hpp>
+#include <spirv_cross/spirv_cross.hpp>
 
 #include "base/error.h"
 
 namespace halfway::shader {
 namespace {
 
-struct Instruction {
-    spv::Op op;
-    std::vector<std::uint32_t> words; // words[0] is the opcode word
-};
+using spirv_cross::Resource;
+using spirv_cross::SPIRType;
 
-// A literal string operand starting at word `first`: packed little-endian, NUL-terminated.
-std::string literalString(const std::vector<std::uint32_t>& words, std::size_t first) {
-    std::string text;
-    for (std::size_t w = first; w < words.size(); ++w)
-        for (int byte = 0; byte < 4; ++byte) {
-            char c = char((words[w] >> (8 * byte)) & 0xffu);
-            if (c == '\0') return text;
-            text += c;
-        }
-    return text;
+// Says why the words do not split into SPIR-V instructions; empty when they do.
+std::string parseError(const Words& module) {
+    spv_context context = spvContextCreate(SPV_ENV_VULKAN_1_3);
+    spv_diagnostic diagnostic = nullptr;
+    spv_result_t result = spvBinaryParse(context, nullptr, module.data(), module.size(), nullptr,
+                                         nullptr, &diagnostic);
+    std::string message = diagnostic && diagnostic->error ? diagnostic->error : "";
+    spvDiagnosticDestroy(diagnostic);
+    spvContextDestroy(context);
+    if (result == SPV_SUCCESS) return "";
+    return message.empty() ? "code " + std::to_string(int(result)) : message;
 }
 
-Stage stageOf(std::uint32_t model) {
-    switch (spv::ExecutionModel(model)) {
+Stage stageOf(spv::ExecutionModel model) {
+    switch (model) {
     case spv::ExecutionModelVertex:
         return Stage::Vertex;
     case spv::ExecutionModelTessellationControl:
@@ -64,260 +63,142 @@ Stage stageOf(std::uint32_t model) {
     }
 }
 
-// The module's declarations indexed by result id.
-class Module {
+// Integers of every width by signedness, floats of every width as Float.
+Scalar scalarOf(const SPIRType& type) {
+    switch (type.basetype) {
+    case SPIRType::Boolean:
+        return Scalar::Bool;
+    case SPIRType::SByte:
+    case SPIRType::Short:
+    case SPIRType::Int:
+    case SPIRType::Int64:
+        return Scalar::Int;
+    case SPIRType::UByte:
+    case SPIRType::UShort:
+    case SPIRType::UInt:
+    case SPIRType::UInt64:
+        return Scalar::UInt;
+    case SPIRType::Half:
+    case SPIRType::Float:
+    case SPIRType::Double:
+        return Scalar::Float;
+    default:
+        return Scalar::Other;
+    }
+}
+
+// A located scalar or vector takes one location, and so does anything else (a matrix, a struct)
+// as one location of kind Other; an array takes one location per element, unless its length is
+// a specialization constant or over 64, when it counts as one.
+void addLocated(std::vector<Located>& list, std::uint32_t location, const SPIRType& type) {
+    auto element = [&](std::uint32_t at, bool nested) -> Located {
+        if (nested || type.columns != 1) return {at, Scalar::Other, 1};
+        return {at, scalarOf(type), type.vecsize};
+    };
+    if (type.array.empty()) {
+        list.push_back(element(location, false));
+    } else if (!type.array_size_literal.back() || type.array.back() > 64) {
+        list.push_back({location, Scalar::Other, 1});
+    } else {
+        // SPIRV-Cross keeps the outermost length last: more lengths mean elements are arrays.
+        for (std::uint32_t i = 0; i < type.array.back(); ++i)
+            list.push_back(element(location + i, type.array.size() > 1));
+    }
+}
+
+// SPIRV-Cross answers for one entry point at a time; a module with several declares what any of
+// them uses, so each entry point's resources are gathered, each variable once (by its id).
+class Reflection {
   public:
-    explicit Module(const std::vector<Instruction>& instructions) {
-        for (const Instruction& in : instructions) {
-            const auto& w = in.words;
-            switch (in.op) {
-            case spv::OpDecorate:
-                if (w.size() >= 3) decorations_[w[1]][w[2]] = w.size() >= 4 ? w[3] : 0;
-                break;
-            case spv::OpMemberDecorate:
-                if (w.size() >= 4)
-                    memberDecorations_[{w[1], w[2]}][w[3]] = w.size() >= 5 ? w[4] : 0;
-                break;
-            case spv::OpTypeBool:
-            case spv::OpTypeInt:
-            case spv::OpTypeFloat:
-            case spv::OpTypeVector:
-            case spv::OpTypeMatrix:
-            case spv::OpTypeImage:
-            case spv::OpTypeSampler:
-            case spv::OpTypeSampledImage:
-            case spv::OpTypeArray:
-            case spv::OpTypeRuntimeArray:
-            case spv::OpTypeStruct:
-                if (w.size() >= 2) types_[w[1]] = &in;
-                break;
-            case spv::OpTypePointer:
-                if (w.size() >= 4) pointers_[w[1]] = w[3];
-                break;
-            case spv::OpConstant:
-                if (w.size() >= 4) constants_[w[2]] = w[3];
-                break;
-            default:
-                break;
-            }
+    explicit Reflection(const Words& module) : compiler_(module) {
+        for (const spirv_cross::EntryPoint& entry : compiler_.get_entry_points_and_stages()) {
+            interface_.entryPoints.push_back({entry.name, stageOf(entry.execution_model)});
+            compiler_.set_entry_point(entry.name, entry.execution_model);
+            gather(compiler_.get_shader_resources());
+        }
+        for (const auto& [id, typeId] : pushConstants_) {
+            const SPIRType& block = compiler_.get_type(typeId);
+            if (!block.member_types.empty())
+                interface_.pushConstantSize +=
+                    std::uint32_t(compiler_.get_declared_struct_size(block));
+        }
+        for (const auto& [id, typeId] : inputs_)
+            addLocated(interface_.inputs, compiler_.get_decoration(id, spv::DecorationLocation),
+                       compiler_.get_type(typeId));
+        for (const auto& [id, typeId] : outputs_)
+            addLocated(interface_.outputs, compiler_.get_decoration(id, spv::DecorationLocation),
+                       compiler_.get_type(typeId));
+        for (const auto& [id, binding] : bindings_)
+            interface_.bindings.push_back(binding);
+        for (const spirv_cross::SpecializationConstant& constant :
+             compiler_.get_specialization_constants()) {
+            const spirv_cross::SPIRConstant& value = compiler_.get_constant(constant.id);
+            interface_.specConstants.push_back({constant.constant_id,
+                                                scalarOf(compiler_.get_type(value.constant_type)),
+                                                value.scalar()});
         }
     }
 
-    std::optional<std::uint32_t> decoration(std::uint32_t id, spv::Decoration d) const {
-        auto found = decorations_.find(id);
-        if (found == decorations_.end()) return std::nullopt;
-        auto value = found->second.find(d);
-        if (value == found->second.end()) return std::nullopt;
-        return value->second;
-    }
-    std::optional<std::uint32_t> memberDecoration(std::uint32_t id, std::uint32_t member,
-                                                  spv::Decoration d) const {
-        auto found = memberDecorations_.find({id, member});
-        if (found == memberDecorations_.end()) return std::nullopt;
-        auto value = found->second.find(d);
-        if (value == found->second.end()) return std::nullopt;
-        return value->second;
-    }
-    const Instruction* type(std::uint32_t id) const {
-        auto found = types_.find(id);
-        return found == types_.end() ? nullptr : found->second;
-    }
-    std::uint32_t pointee(std::uint32_t pointer) const {
-        auto found = pointers_.find(pointer);
-        return found == pointers_.end() ? 0 : found->second;
-    }
-
-    Scalar scalarOf(std::uint32_t id) const {
-        const Instruction* t = type(id);
-        if (!t) return Scalar::Other;
-        switch (t->op) {
-        case spv::OpTypeBool:
-            return Scalar::Bool;
-        case spv::OpTypeInt:
-            return t->words.size() >= 4 && t->words[3] ? Scalar::Int : Scalar::UInt;
-        case spv::OpTypeFloat:
-            return Scalar::Float;
-        default:
-            return Scalar::Other;
-        }
-    }
-
-    // A located variable's type: a scalar or a vector of one.
-    Located located(std::uint32_t location, std::uint32_t typeId) const {
-        const Instruction* t = type(typeId);
-        if (t && t->op == spv::OpTypeVector && t->words.size() >= 4)
-            return {location, scalarOf(t->words[2]), t->words[3]};
-        return {location, scalarOf(typeId), 1};
-    }
-
-    // A located variable, or each element of a located array of scalars or vectors (one
-    // location each; an array whose length is not a plain constant counts as one).
-    std::vector<Located> locatedArray(std::uint32_t location, std::uint32_t typeId) const {
-        const Instruction* t = type(typeId);
-        if (t && t->op == spv::OpTypeArray && t->words.size() >= 4) {
-            auto length = constants_.find(t->words[3]);
-            if (length != constants_.end() && length->second <= 64) {
-                std::vector<Located> elements;
-                for (std::uint32_t i = 0; i < length->second; ++i)
-                    elements.push_back(located(location + i, t->words[2]));
-                return elements;
-            }
-        }
-        return {located(location, typeId)};
-    }
-
-    // A descriptor variable's type after arrays of descriptors are unwrapped.
-    DescriptorType descriptorType(std::uint32_t typeId, spv::StorageClass storage) const {
-        const Instruction* t = type(typeId);
-        for (int depth = 0; t && (t->op == spv::OpTypeArray || t->op == spv::OpTypeRuntimeArray);
-             ++depth)
-            t = depth < 64 && t->words.size() >= 3 ? type(t->words[2]) : nullptr;
-        if (!t) return DescriptorType::Other;
-        if (storage == spv::StorageClassStorageBuffer) return DescriptorType::StorageBuffer;
-        if (storage == spv::StorageClassUniform) {
-            if (decoration(t->words[1], spv::DecorationBufferBlock))
-                return DescriptorType::StorageBuffer;
-            return DescriptorType::UniformBuffer;
-        }
-        switch (t->op) {
-        case spv::OpTypeSampledImage:
-            return DescriptorType::CombinedImageSampler;
-        case spv::OpTypeSampler:
-            return DescriptorType::Sampler;
-        case spv::OpTypeImage: {
-            if (t->words.size() < 8) return DescriptorType::Other;
-            bool buffer = t->words[3] == spv::DimBuffer;
-            if (t->words[7] == 2)
-                return buffer ? DescriptorType::StorageTexelBuffer : DescriptorType::StorageImage;
-            return buffer ? DescriptorType::UniformTexelBuffer : DescriptorType::SampledImage;
-        }
-        default:
-            return DescriptorType::Other;
-        }
-    }
-
-    // Bytes a value of the type occupies under its explicit layout decorations; `matrixStride`
-    // comes from the enclosing struct member.
-    // Types nest at most `depth` deep: a module that was not validated may hold a cycle.
-    std::uint32_t size(std::uint32_t typeId, std::uint32_t matrixStride = 0, int depth = 64) const {
-        const Instruction* t = type(typeId);
-        if (!t || depth == 0) return 0;
-        const auto& w = t->words;
-        const std::size_t needed = t->op == spv::OpTypeBool                               ? 2
-                                   : t->op == spv::OpTypeInt || t->op == spv::OpTypeFloat ? 3
-                                                                                          : 4;
-        if (t->op != spv::OpTypeStruct && w.size() < needed) return 0;
-        switch (t->op) {
-        case spv::OpTypeBool:
-            return 4;
-        case spv::OpTypeInt:
-        case spv::OpTypeFloat:
-            return w[2] / 8;
-        case spv::OpTypeVector:
-            return w[3] * size(w[2], 0, depth - 1);
-        case spv::OpTypeMatrix:
-            return w[3] * (matrixStride ? matrixStride : size(w[2], 0, depth - 1));
-        case spv::OpTypeArray: {
-            auto length = constants_.find(w[3]);
-            std::uint32_t stride = decoration(w[1], spv::DecorationArrayStride)
-                                       .value_or(size(w[2], matrixStride, depth - 1));
-            return length == constants_.end() ? 0 : length->second * stride;
-        }
-        case spv::OpTypeStruct: {
-            std::uint32_t end = 0;
-            for (std::uint32_t m = 0; m + 2 < w.size(); ++m) {
-                std::uint32_t offset =
-                    memberDecoration(w[1], m, spv::DecorationOffset).value_or(end);
-                std::uint32_t stride =
-                    memberDecoration(w[1], m, spv::DecorationMatrixStride).value_or(0);
-                end = std::max(end, offset + size(w[m + 2], stride, depth - 1));
-            }
-            return end;
-        }
-        default:
-            return 0;
-        }
-    }
+    Interface interface() && { return std::move(interface_); }
 
   private:
-    std::map<std::uint32_t, std::map<std::uint32_t, std::uint32_t>> decorations_;
-    std::map<std::pair<std::uint32_t, std::uint32_t>, std::map<std::uint32_t, std::uint32_t>>
-        memberDecorations_;
-    std::map<std::uint32_t, const Instruction*> types_;
-    std::map<std::uint32_t, std::uint32_t> pointers_;
-    std::map<std::uint32_t, std::uint32_t> constants_;
-};
+    void gather(const spirv_cross::ShaderResources& resources) {
+        addBindings(resources.uniform_buffers, DescriptorType::UniformBuffer);
+        addBindings(resources.storage_buffers, DescriptorType::StorageBuffer);
+        addBindings(resources.sampled_images, DescriptorType::CombinedImageSampler);
+        addBindings(resources.separate_samplers, DescriptorType::Sampler);
+        addBindings(resources.separate_images, DescriptorType::SampledImage,
+                    DescriptorType::UniformTexelBuffer);
+        addBindings(resources.storage_images, DescriptorType::StorageImage,
+                    DescriptorType::StorageTexelBuffer);
+        // An input attachment has no type of its own in Interface: it is the storage image its
+        // declaration (Sampled 2) makes it.
+        addBindings(resources.subpass_inputs, DescriptorType::StorageImage);
+        addBindings(resources.acceleration_structures, DescriptorType::Other);
+        for (const Resource& r : resources.push_constant_buffers)
+            pushConstants_.emplace(r.id, r.base_type_id);
+        // Built-ins, and blocks whose members carry the locations, have none of their own.
+        for (const Resource& r : resources.stage_inputs)
+            if (compiler_.has_decoration(r.id, spv::DecorationLocation))
+                inputs_.emplace(r.id, r.type_id);
+        for (const Resource& r : resources.stage_outputs)
+            if (compiler_.has_decoration(r.id, spv::DecorationLocation))
+                outputs_.emplace(r.id, r.type_id);
+    }
 
-spv_result_t collect(void* user, const spv_parsed_instruction_t* parsed) {
-    auto* instructions = static_cast<std::vector<Instruction>*>(user);
-    instructions->push_back(
-        {spv::Op(parsed->opcode), {parsed->words, parsed->words + parsed->num_words}});
-    return SPV_SUCCESS;
-}
+    // Descriptors that declare both a set and a binding; `texel` is the type when the image's
+    // dimension is Buffer.
+    void addBindings(const spirv_cross::SmallVector<Resource>& resources, DescriptorType type,
+                     std::optional<DescriptorType> texel = std::nullopt) {
+        for (const Resource& r : resources) {
+            if (!compiler_.has_decoration(r.id, spv::DecorationDescriptorSet) ||
+                !compiler_.has_decoration(r.id, spv::DecorationBinding))
+                continue;
+            const bool buffer = compiler_.get_type(r.type_id).image.dim == spv::DimBuffer;
+            bindings_.emplace(r.id,
+                              Binding{compiler_.get_decoration(r.id, spv::DecorationDescriptorSet),
+                                      compiler_.get_decoration(r.id, spv::DecorationBinding),
+                                      texel && buffer ? *texel : type});
+        }
+    }
+
+    spirv_cross::Compiler compiler_;
+    Interface interface_;
+    // Variable ids, to their binding or their type.
+    std::map<std::uint32_t, Binding> bindings_;
+    std::map<std::uint32_t, spirv_cross::TypeID> pushConstants_, inputs_, outputs_;
+};
 
 } // namespace
 
 Interface reflect(const Words& module, const std::string& name) {
-    std::vector<Instruction> instructions;
-    spv_context context = spvContextCreate(SPV_ENV_VULKAN_1_3);
-    spv_diagnostic diagnostic = nullptr;
-    spv_result_t result = spvBinaryParse(context, &instructions, module.data(), module.size(),
-                                         nullptr, collect, &diagnostic);
-    std::string message = diagnostic && diagnostic->error ? diagnostic->error : "";
-    spvDiagnosticDestroy(diagnostic);
-    spvContextDestroy(context);
-    if (result != SPV_SUCCESS)
-        throwInput(name + ": does not parse as SPIR-V (" +
-                   (message.empty() ? "code " + std::to_string(int(result)) : message) + ")");
-
-    Module types(instructions);
+    if (std::string error = parseError(module); !error.empty())
+        throwInput(name + ": does not parse as SPIR-V (" + error + ")");
     Interface out;
-    for (const Instruction& in : instructions) {
-        const auto& w = in.words;
-        switch (in.op) {
-        case spv::OpEntryPoint:
-            if (w.size() >= 4) out.entryPoints.push_back({literalString(w, 3), stageOf(w[1])});
-            break;
-        case spv::OpSpecConstantTrue:
-        case spv::OpSpecConstantFalse:
-        case spv::OpSpecConstant: {
-            if (w.size() < 3) break;
-            auto id = types.decoration(w[2], spv::DecorationSpecId);
-            if (!id) break;
-            std::uint32_t bits = in.op == spv::OpSpecConstantTrue    ? 1
-                                 : in.op == spv::OpSpecConstantFalse ? 0
-                                 : w.size() >= 4                     ? w[3]
-                                                                     : 0;
-            out.specConstants.push_back({*id, types.scalarOf(w[1]), bits});
-            break;
-        }
-        case spv::OpVariable: {
-            if (w.size() < 4) break;
-            auto storage = spv::StorageClass(w[3]);
-            std::uint32_t pointee = types.pointee(w[1]);
-            if (storage == spv::StorageClassPushConstant) {
-                out.pushConstantSize += types.size(pointee);
-            } else if (storage == spv::StorageClassInput || storage == spv::StorageClassOutput) {
-                auto location = types.decoration(w[2], spv::DecorationLocation);
-                if (!location) break; // built-ins and blocks of built-ins
-                auto& list = storage == spv::StorageClassInput ? out.inputs : out.outputs;
-                // An array of scalars or vectors takes one location per element.
-                for (const Located& element : types.locatedArray(*location, pointee))
-                    list.push_back(element);
-            } else if (storage == spv::StorageClassUniformConstant ||
-                       storage == spv::StorageClassUniform ||
-                       storage == spv::StorageClassStorageBuffer) {
-                auto set = types.decoration(w[2], spv::DecorationDescriptorSet);
-                auto binding = types.decoration(w[2], spv::DecorationBinding);
-                if (set && binding)
-                    out.bindings.push_back(
-                        {*set, *binding, types.descriptorType(pointee, storage)});
-            }
-            break;
-        }
-        default:
-            break;
-        }
+    try {
+        out = Reflection(module).interface();
+    } catch (const spirv_cross::CompilerError& e) {
+        throwInput(name + ": SPIRV-Cross cannot reflect it (" + e.what() + ")");
     }
     std::sort(out.entryPoints.begin(), out.entryPoints.end());
     std::sort(out.bindings.begin(), out.bindings.end());
