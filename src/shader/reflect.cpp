@@ -1,6 +1,6 @@
-// A module's interface through SPIRV-Cross's reflection. SPIRV-Cross trusts its input to split
-// into well-formed instructions, so SPIRV-Tools' parser checks that first; a module both accept
-// that SPIRV-Cross still cannot reflect is bad input too.
+// A module's interface through SPIRV-Cross's reflection. SPIRV-Cross trusts its input (its parser
+// can crash on words that merely split into instructions), so it is given only a module that
+// SPIRV-Tools' validator accepts; one it still cannot reflect is bad input too.
 #include "shader/reflect.h"
 
 #include <algorithm>
@@ -29,6 +29,20 @@ std::string parseError(const Words& module) {
     spvContextDestroy(context);
     if (result == SPV_SUCCESS) return "";
     return message.empty() ? "code " + std::to_string(int(result)) : message;
+}
+
+// The validator's messages (each a line of text, then the instruction) joined with "; ".
+std::string oneLine(const std::string& text) {
+    std::string line;
+    std::size_t start = 0;
+    while (start < text.size()) {
+        std::size_t end = std::min(text.find('\n', start), text.size());
+        std::string part = text.substr(start, end - start);
+        part.erase(0, part.find_first_not_of(' '));
+        if (!part.empty()) line += (line.empty() ? "" : "; ") + part;
+        start = end + 1;
+    }
+    return line;
 }
 
 Stage stageOf(spv::ExecutionModel model) {
@@ -194,6 +208,9 @@ class Reflection {
 Interface reflect(const Words& module, const std::string& name) {
     if (std::string error = parseError(module); !error.empty())
         throwInput(name + ": does not parse as SPIR-V (" + error + ")");
+    if (std::string invalid = validate(module); !invalid.empty())
+        throwInput(name + ": cannot be reflected, SPIRV-Cross needs a valid module (" +
+                   oneLine(invalid) + ")");
     Interface out;
     try {
         out = Reflection(module).interface();

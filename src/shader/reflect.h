@@ -78,10 +78,10 @@ struct Interface {
     std::vector<Located> inputs, outputs;
 };
 
-// Reads the interface with SPIRV-Cross's reflection, once SPIRV-Tools' parser has checked that
-// the words split into instructions; each list holds what any entry point uses (a module without
-// entry points declares only its specialization constants). Throws Error(BadInput) naming `name`
-// when the words do not parse as SPIR-V or SPIRV-Cross cannot reflect them.
+// Reads the interface with SPIRV-Cross's reflection; each list holds what any entry point uses (a
+// module without entry points declares only its specialization constants). Throws
+// Error(BadInput) naming `name` when the words do not parse as SPIR-V, are not valid for Vulkan
+// 1.3 (validate() says why) or SPIRV-Cross cannot reflect them.
 Interface reflect(const Words& module, const std::string& name);
 
 // Short names for messages: "fragment", "combined image sampler", "vec3", "int".
