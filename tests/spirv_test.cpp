@@ -1,11 +1,13 @@
 // Writing SPIR-V: every write error is reported with the file's name (a full disk shows only when
-// the file is closed, so the close is checked too).
+// the file is closed, so the close is checked too). Reflecting: words that are not a valid module
+// are refused with one line naming the module, before SPIRV-Cross sees them.
 #include <filesystem>
 #include <fstream>
 
 #include <gtest/gtest.h>
 
 #include "base/error.h"
+#include "shader/reflect.h"
 #include "shader/spirv.h"
 
 namespace {
@@ -46,6 +48,30 @@ TEST(SpirvTest, WrittenModuleReadsBack) {
     halfway::shader::writeSpirv(file, kModule);
     EXPECT_EQ(halfway::shader::readSpirv(file), kModule);
     fs::remove(file);
+}
+
+void expectReflectError(const halfway::shader::Words& words, const std::string& reason) {
+    try {
+        halfway::shader::reflect(words, "probe.spv");
+        ADD_FAILURE() << "no error for " << reason;
+    } catch (const Error& e) {
+        EXPECT_EQ(e.code(), ExitCode::BadInput);
+        const std::string message = e.what();
+        EXPECT_EQ(message.rfind("probe.spv: " + reason, 0), 0u) << message;
+        EXPECT_EQ(message.find('\n'), std::string::npos) << message;
+    }
+}
+
+// A header alone splits into instructions (none) but declares no capability or memory model.
+TEST(SpirvTest, ReflectRefusesAnInvalidModule) {
+    expectReflectError(kModule, "cannot be reflected, SPIRV-Cross needs a valid module (");
+}
+
+// An instruction claiming more words than the module holds.
+TEST(SpirvTest, ReflectRefusesWordsThatDoNotParse) {
+    halfway::shader::Words words = kModule;
+    words.push_back((9u << 16) | 17u); // OpCapability of 9 words, 1 present
+    expectReflectError(words, "does not parse as SPIR-V (");
 }
 
 } // namespace
