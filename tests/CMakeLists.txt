@@ -71,6 +71,12 @@ halfway_add_gtest(hard_cases_test SOURCES hard_cases_test.cpp LIBS halfway_devic
 halfway_add_gtest(cli_test SOURCES cli_test.cpp LIBS)
 target_compile_definitions(cli_test PRIVATE HALFWAY_BINARY="$<TARGET_FILE:halfway>")
 add_dependencies(cli_test halfway)
+# The pixel probe and the cut-off mask against closed forms and the reference; `halfway probe`.
+halfway_add_gtest(probe_test SOURCES probe_test.cpp
+  LIBS halfway_reference nlohmann_json::nlohmann_json)
+target_compile_definitions(probe_test PRIVATE HALFWAY_BINARY="$<TARGET_FILE:halfway>"
+  HALFWAY_TEST_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+add_dependencies(probe_test halfway)
 halfway_add_gtest(gamma_test SOURCES gamma_test.cpp LIBS halfway_device_fixture)
 # The bench's analysis (compiled from the command's sources: bench is part of the executable).
 halfway_add_gtest(bench_results_test SOURCES bench_results_test.cpp

@@ -17,5 +17,6 @@ void addValidateCommand(CLI::App& app, Action& action);
 void addGalleryCommand(CLI::App& app, Action& action);
 void addWindowCommand(CLI::App& app, Action& action);
 void addBenchCommand(CLI::App& app, Action& action);
+void addProbeCommand(CLI::App& app, Action& action);
 
 } // namespace halfway::app

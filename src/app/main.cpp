@@ -28,6 +28,7 @@ int main(int argc, char** argv) {
     halfway::app::addGalleryCommand(app, action);
     halfway::app::addWindowCommand(app, action);
     halfway::app::addBenchCommand(app, action);
+    halfway::app::addProbeCommand(app, action);
     if (argc < 2) { // no subcommand: the usage, not one line about what is missing
         std::fputs(app.help().c_str(), stdout);
         return int(ExitCode::BadInput);

@@ -268,12 +268,43 @@ class Tracer {
         return signs;
     }
 
+    // Light i's camera-relative position, and its height over object k's plane.
+    dvec3 lightPosition(std::size_t i) const { return lights_.at(i).position; }
+    double lightHeight(int k, std::size_t i) const { return objects_.at(k).lightHeights.at(i); }
+
   private:
     const scene::Scene& scene_;
     TextureCache textures_;
     std::vector<Light> lights_;
     std::vector<Object> objects_;
 };
+
+// docs/shading.md's ray through the centre of pixel (x, y) of a w×h image, row 0 at the top.
+class PixelRays {
+  public:
+    PixelRays(const scene::Camera& camera, int w, int h)
+        : frame_(scene::cameraFrame(camera)), t_(std::tan(glm::radians(camera.fovY) / 2)),
+          aspect_(static_cast<double>(w) / h), w_(w), h_(h) {}
+    dvec3 ray(int x, int y) const {
+        const double ndcX = 2 * (x + 0.5) / w_ - 1, ndcY = 1 - 2 * (y + 0.5) / h_;
+        return frame_.forward + ndcX * t_ * aspect_ * frame_.right + ndcY * t_ * frame_.up;
+    }
+
+  private:
+    scene::CameraFrame frame_;
+    double t_, aspect_;
+    int w_, h_;
+};
+
+// The checks render() makes of its options.
+void checkOptions(const Options& options) {
+    if (options.width < 1 || options.height < 1)
+        throw Error(ExitCode::Internal, "reference: image size must be at least 1×1");
+    if (!(options.uvSlackTexels >= 0) || !std::isfinite(options.uvSlackTexels))
+        throw Error(ExitCode::Internal, "reference: uvSlackTexels must be finite and ≥ 0");
+    if (options.subTexelBits < 0 || options.subTexelBits > 30)
+        throw Error(ExitCode::Internal, "reference: subTexelBits must be in 0..30");
+}
 
 // Marks pixels whose 3×3 neighbourhood (clamped) holds another object, or for cut-off objects
 // another sign pattern of V·R, and pixels where a device's visibility is uncertain.
@@ -329,18 +360,11 @@ std::array<double, 256> Options::exactSrgbDecodeTable() {
 }
 
 Result render(const scene::Scene& scene, const Options& options) {
-    if (options.width < 1 || options.height < 1)
-        throw Error(ExitCode::Internal, "reference: image size must be at least 1×1");
-    if (!(options.uvSlackTexels >= 0) || !std::isfinite(options.uvSlackTexels))
-        throw Error(ExitCode::Internal, "reference: uvSlackTexels must be finite and ≥ 0");
-    if (options.subTexelBits < 0 || options.subTexelBits > 30)
-        throw Error(ExitCode::Internal, "reference: subTexelBits must be in 0..30");
+    checkOptions(options);
     const int w = options.width, h = options.height;
     const Tracer tracer(scene, options);
     const VisibilityMargin margin(scene, w, h);
-    const scene::CameraFrame frame = scene::cameraFrame(scene.camera);
-    const double t = std::tan(glm::radians(scene.camera.fovY) / 2);
-    const double aspect = static_cast<double>(w) / h;
+    const PixelRays rays(scene.camera, w, h);
 
     Result result;
     result.width = w;
@@ -358,12 +382,9 @@ Result render(const scene::Scene& scene, const Options& options) {
     std::vector<std::uint8_t> uncertain(pixels, 0);
 
     auto renderRow = [&](int y) {
-        const double ndcY = 1 - 2 * (y + 0.5) / h;
         for (int x = 0; x < w; ++x) {
-            const double ndcX = 2 * (x + 0.5) / w - 1;
-            const dvec3 dir = frame.forward + ndcX * t * aspect * frame.right + ndcY * t * frame.up;
             const std::size_t p = static_cast<std::size_t>(y) * w + x;
-            const Hit hit = tracer.trace(dir);
+            const Hit hit = tracer.trace(rays.ray(x, y));
             Tracer::Shaded shaded{scene.background, scene.background, scene.background};
             if (hit.object >= 0) {
                 shaded = tracer.shade(hit, options.uvSlackTexels);
@@ -395,6 +416,46 @@ Result render(const scene::Scene& scene, const Options& options) {
     }
     markEdges(result, cutOffSigns, uncertain);
     return result;
+}
+
+struct PixelTracer::Impl {
+    Impl(const scene::Scene& scene, const Options& options)
+        : scene(scene), tracer(scene, options), rays(scene.camera, options.width, options.height),
+          width(options.width), height(options.height) {}
+    const scene::Scene& scene;
+    Tracer tracer;
+    PixelRays rays;
+    int width, height;
+};
+
+PixelTracer::PixelTracer(const scene::Scene& scene, const Options& options) {
+    checkOptions(options);
+    impl_ = std::make_unique<const Impl>(scene, options);
+}
+
+PixelTracer::~PixelTracer() = default;
+
+SurfaceHit PixelTracer::trace(int x, int y) const {
+    if (x < 0 || y < 0 || x >= impl_->width || y >= impl_->height)
+        throw Error(ExitCode::Internal, "reference: pixel (" + std::to_string(x) + ", " +
+                                            std::to_string(y) + ") is outside the image");
+    const dvec3 ray = impl_->rays.ray(x, y);
+    const Hit hit = impl_->tracer.trace(ray);
+    return {.object = hit.object, .ray = ray, .point = hit.point, .plane = {hit.a, hit.b}};
+}
+
+glm::dvec3 PixelTracer::radiance(const SurfaceHit& hit) const {
+    if (hit.object < 0) return impl_->scene.background;
+    // Slack 0: the exact sample position, whose radiance render() keeps whatever its envelope.
+    return impl_->tracer.shade({hit.object, hit.point, hit.plane.x, hit.plane.y}, 0).radiance;
+}
+
+glm::dvec3 PixelTracer::toLight(const SurfaceHit& hit, std::size_t light) const {
+    return impl_->tracer.lightPosition(light) - hit.point;
+}
+
+double PixelTracer::lightHeight(const SurfaceHit& hit, std::size_t light) const {
+    return impl_->tracer.lightHeight(hit.object, light);
 }
 
 image::Image8 encodeDisplay(const Result& result, const scene::ResolvedOutput& output) {

@@ -4,6 +4,7 @@
 
 #include <array>
 #include <cstdint>
+#include <memory>
 #include <vector>
 
 #include "image/image.h"
@@ -50,6 +51,40 @@ struct Result {
 // without mipmaps, nearest or bilinear with wrap-repeat, decoded per texture_decode
 // (docs/shading.md), with the options' sub-texel rounding and envelope.
 Result render(const scene::Scene& scene, const Options& options);
+
+// One pixel as render() traces it: the ray through the pixel's centre and what it hits.
+// Positions are camera-relative, as render() forms them (the world position is point +
+// camera.position).
+struct SurfaceHit {
+    int object = -1;     // index in scene.objects; −1: the background
+    glm::dvec3 ray{0};   // docs/shading.md's ray through the centre (its component along f is 1)
+    glm::dvec3 point{0}; // P
+    glm::dvec2 plane{0}; // P − the quad's centre along its tangent and bitangent
+};
+
+// render()'s tracing and shading of single pixels, for those who ask about one pixel at a time
+// (reference/probe.h): the same code render() runs, so its answers are render()'s. Textures are
+// loaded once, by the constructor; `scene` must outlive the tracer.
+class PixelTracer {
+  public:
+    PixelTracer(const scene::Scene& scene, const Options& options);
+    ~PixelTracer();
+    PixelTracer(const PixelTracer&) = delete;
+    PixelTracer& operator=(const PixelTracer&) = delete;
+
+    // Pixel (x, y) of options.width × options.height, row 0 at the top.
+    SurfaceHit trace(int x, int y) const;
+    // The pixel's radiance as render() gives it: the background where nothing is hit.
+    glm::dvec3 radiance(const SurfaceHit& hit) const;
+    // Light i's position − P and its height n·(light − centre) over the hit quad's plane, as the
+    // shading forms them (a hit only).
+    glm::dvec3 toLight(const SurfaceHit& hit, std::size_t light) const;
+    double lightHeight(const SurfaceHit& hit, std::size_t light) const;
+
+  private:
+    struct Impl;
+    std::unique_ptr<const Impl> impl_;
+};
 
 // docs/shading.md's exact display encoding of the reference radiance (round to nearest).
 image::Image8 encodeDisplay(const Result& result, const scene::ResolvedOutput& output);

@@ -1,0 +1,164 @@
+// The pixel probe and the cut-off mask: reference::PixelTracer's hit and radiance, each light's
+// terms through shaders/shading.h's functions.
+#include "reference/probe.h"
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <string>
+#include <thread>
+#include <utility>
+
+#include "base/error.h"
+#include "shading.h"
+#include "shading/shading_constants.h"
+
+namespace halfway::reference {
+namespace {
+
+using glm::dvec3;
+
+// A hit surface as the shading sees it.
+struct Surface {
+    dvec3 normal, view;
+    double shininess;
+};
+
+// One light's terms at the surface, from toLight = light − P and the light's height over the
+// plane as the reference forms them. Every term comes from shading.h's functions, so that the
+// numbers are those the radiance (and the GPU) use; none is NaN (see LightProbe's degenerate
+// cases).
+LightProbe probeLight(const scene::Scene& scene, const Surface& s, dvec3 toLight, double height) {
+    const shading::LightGeometry g = shading::lightGeometry(toLight, height);
+    const double minDistance2 = scene.minLightDistance * scene.minLightDistance;
+    const double invMinDistance = 1.0 / scene.minLightDistance;
+    LightProbe p;
+    p.toLight = toLight * g.invD;
+    p.distance = std::sqrt(glm::dot(toLight, toLight));
+    // lightFactors' att(d): 1/max(d, min_light_distance) to the mode's power.
+    const double invClamped = g.d2 >= minDistance2 ? g.invD : invMinDistance;
+    switch (shading::attenuationConstant(scene.attenuation)) {
+    case shading::kAttenuationInverse:
+        p.attenuation = invClamped;
+        break;
+    case shading::kAttenuationInverseSquare:
+        p.attenuation = invClamped * invClamped;
+        break;
+    default:
+        p.attenuation = 1;
+    }
+    p.nDotL = g.nl;
+    p.reflect = 2 * g.nl * s.normal - p.toLight;
+    p.vDotR = shading::phongCosine(s.normal, s.view, toLight, g);
+    const dvec3 sum = p.toLight + s.view;
+    // The threshold is specularFactor's: below it the shading has no halfway vector either.
+    if (glm::dot(sum, sum) > 1e-12) {
+        p.halfway = glm::normalize(sum);
+        p.nDotH = glm::dot(s.normal, p.halfway);
+    }
+    // Each model's factor alone: lightFactors without attenuation gives spec as docs/shading.md
+    // defines it (0 for a light in or under the plane).
+    auto factor = [&](int model) {
+        return shading::lightFactors(model, shading::kAttenuationNone, s.normal, s.view, toLight,
+                                     height, s.shininess, /*integerExponent=*/0, minDistance2,
+                                     invMinDistance)
+            .specular;
+    };
+    p.phong = factor(shading::kSpecularPhong);
+    p.blinnPhong = factor(shading::kSpecularBlinnPhong);
+    p.cutOff = p.nDotL > 0 && p.vDotR <= 0 && p.nDotH > 0;
+    return p;
+}
+
+Surface surfaceAt(const scene::Scene& scene, const SurfaceHit& hit) {
+    const scene::Quad& quad = scene.objects.at(hit.object);
+    // V as the reference's radiance forms it.
+    return {quad.normal, glm::normalize(-hit.point), quad.material.specular.shininess};
+}
+
+} // namespace
+
+PixelProber::PixelProber(const scene::Scene& scene, const Options& options,
+                         std::vector<bool> lightOn)
+    : scene_(scene), options_(options), lightOn_(std::move(lightOn)) {
+    if (!lightOn_.empty() && lightOn_.size() != scene.lights.size())
+        throw Error(ExitCode::Internal, "probe: " + std::to_string(lightOn_.size()) +
+                                            " light switches for " +
+                                            std::to_string(scene.lights.size()) + " lights");
+    if (std::find(lightOn_.begin(), lightOn_.end(), false) == lightOn_.end()) lightOn_.clear();
+    tracer_ = std::make_unique<PixelTracer>(scene_, options_);
+    if (!lightOn_.empty()) {
+        lit_ = std::make_unique<scene::Scene>(scene);
+        lit_->lights.clear();
+        for (std::size_t i = 0; i < scene.lights.size(); ++i)
+            if (lightOn_[i]) lit_->lights.push_back(scene.lights[i]);
+        litTracer_ = std::make_unique<PixelTracer>(*lit_, options_);
+    }
+}
+
+PixelProber::~PixelProber() = default;
+
+PixelProbe PixelProber::probe(int x, int y) const {
+    const SurfaceHit hit = tracer_->trace(x, y);
+    PixelProbe probe{.x = x, .y = y};
+    probe.view = -glm::normalize(hit.ray);
+    if (hit.object >= 0) {
+        const Surface surface = surfaceAt(scene_, hit);
+        probe.object = hit.object;
+        probe.position = hit.point + scene_.camera.position;
+        probe.normal = surface.normal;
+        probe.view = surface.view;
+        for (std::size_t i = 0; i < scene_.lights.size(); ++i) {
+            LightProbe light =
+                probeLight(scene_, surface, tracer_->toLight(hit, i), tracer_->lightHeight(hit, i));
+            light.index = static_cast<int>(i);
+            light.enabled = lightOn_.empty() || lightOn_[i];
+            probe.lights.push_back(light);
+        }
+    }
+    // The lit scene has the same camera and objects, so its trace of the pixel is this one.
+    probe.radiance = litTracer_ ? litTracer_->radiance(hit) : tracer_->radiance(hit);
+    for (int c = 0; c < 3; ++c)
+        probe.code[c] = encodeCode(probe.radiance[c], options_.output);
+    return probe;
+}
+
+PixelProbe probePixel(const scene::Scene& scene, const Options& options, int x, int y,
+                      const std::vector<bool>& lightOn) {
+    return PixelProber(scene, options, lightOn).probe(x, y);
+}
+
+std::vector<std::uint8_t> cutOffMask(const scene::Scene& scene, const Options& options) {
+    const PixelTracer tracer(scene, options);
+    const int w = options.width, h = options.height;
+    std::vector<std::uint8_t> mask(static_cast<std::size_t>(w) * h, 0);
+    auto maskRow = [&](int y) {
+        for (int x = 0; x < w; ++x) {
+            const SurfaceHit hit = tracer.trace(x, y);
+            if (hit.object < 0) continue;
+            const Surface surface = surfaceAt(scene, hit);
+            for (std::size_t i = 0; i < scene.lights.size(); ++i) {
+                if (probeLight(scene, surface, tracer.toLight(hit, i), tracer.lightHeight(hit, i))
+                        .cutOff) {
+                    mask[static_cast<std::size_t>(y) * w + x] = 1;
+                    break;
+                }
+            }
+        }
+    };
+    // Rows handed out one at a time, as reference::render() does: disjoint pixels per worker.
+    std::atomic<int> nextRow{0};
+    auto worker = [&] {
+        for (int y = nextRow++; y < h; y = nextRow++)
+            maskRow(y);
+    };
+    const unsigned count = std::clamp(std::thread::hardware_concurrency(), 1u, 64u);
+    std::vector<std::jthread> workers;
+    for (unsigned k = 1; k < count; ++k)
+        workers.emplace_back(worker);
+    worker();
+    workers.clear(); // joins
+    return mask;
+}
+
+} // namespace halfway::reference
