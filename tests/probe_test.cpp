@@ -363,4 +363,13 @@ TEST_F(ProbeCli, PixelOutsideOrMalformedIsAUsageError) {
     EXPECT_NE(missing.err.find("--pixel"), std::string::npos) << missing.err;
 }
 
+TEST_F(ProbeCli, IsListedAndHasHelp) {
+    const Outcome usage = halfway::test::runHalfway("");
+    EXPECT_NE(usage.out.find("\n  probe"), std::string::npos) << usage.out;
+    const Outcome help = halfway::test::runHalfway("probe --help");
+    EXPECT_EQ(help.code, 0) << help.err;
+    for (const char* word : {"--pixel", "--json", "--gamma", "--width"})
+        EXPECT_NE(help.out.find(word), std::string::npos) << word << " missing:\n" << help.out;
+}
+
 } // namespace
