@@ -25,9 +25,10 @@ struct Surface {
 };
 
 // One light's terms at the surface, from toLight = light − P and the light's height over the
-// plane as the reference forms them. Every term comes from shading.h's functions, so that the
-// numbers are those the radiance (and the GPU) use; none is NaN (see LightProbe's degenerate
-// cases).
+// plane as the reference forms them. The distance terms, V·R and both factors come from
+// shading.h's functions, so that they are the numbers the radiance (and the GPU) use; the
+// attenuation, which lightFactors keeps inside, is its formula restated. None is NaN (see
+// LightProbe's degenerate cases).
 LightProbe probeLight(const scene::Scene& scene, const Surface& s, dvec3 toLight, double height) {
     const shading::LightGeometry g = shading::lightGeometry(toLight, height);
     const double minDistance2 = scene.minLightDistance * scene.minLightDistance;
