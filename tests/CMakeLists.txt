@@ -51,6 +51,11 @@ endif()
 
 halfway_add_gtest(spirv_test SOURCES spirv_test.cpp LIBS halfway_shader)
 
+# The documentation against the code: scene-format.md and cli.md name every value the loader
+# accepts; every relative link in README.md and docs/ resolves.
+halfway_add_gtest(docs_test SOURCES docs_test.cpp LIBS halfway_scene nlohmann_json::nlohmann_json)
+target_compile_definitions(docs_test PRIVATE HALFWAY_TEST_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+
 # SPIR-V: the committed modules are current and valid.
 add_test(NAME spirv_stale COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/spirv_stale.sh ${CMAKE_SOURCE_DIR}
          ${HALFWAY_SPIRV_DIR} ${GLSLANG_VALIDATOR})
@@ -117,6 +122,12 @@ halfway_add_gtest(gallery_test SOURCES gallery_test.cpp LIBS halfway_image
                   PROPERTIES ${HALFWAY_ALL_CORES})
 target_compile_definitions(gallery_test PRIVATE HALFWAY_BINARY="$<TARGET_FILE:halfway>")
 add_dependencies(gallery_test halfway)
+# The committed docs/gallery/ is what the gallery makes now, within one code a sheet.
+halfway_add_gtest(gallery_stale_test SOURCES gallery_stale_test.cpp LIBS halfway_image
+                  PROPERTIES ${HALFWAY_ALL_CORES})
+target_compile_definitions(gallery_stale_test PRIVATE HALFWAY_BINARY="$<TARGET_FILE:halfway>"
+  HALFWAY_TEST_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+add_dependencies(gallery_stale_test halfway)
 
 # `halfway window` under its own Xvfb (started and stopped by the test).
 halfway_add_gtest(window_test SOURCES window_test.cpp LIBS halfway_image)
