@@ -1,7 +1,8 @@
 // The command line as a user meets it: exit codes, one-line messages that name the problem,
-// and no output file left behind on failure (README's exit codes).
+// and no output file left behind on failure (docs/cli.md's exit codes).
 #include <array>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <regex>
@@ -224,6 +225,37 @@ TEST_F(CliTest, WidthZeroAndHuge) {
     EXPECT_EQ(huge.code, 2);
     expectMessage(huge, {"--width", "100000", "maxImageDimension2D"});
     expectNoOutput();
+}
+
+// Images that cannot fit in memory are refused before they are allocated, with a message that
+// names the size, each image and the bytes (exit 1), never a bare std::bad_alloc. The child's
+// address space is limited to 8 GiB, under what 16384×16384 with --png and --exr needs (16 GiB).
+TEST_F(CliTest, ImagesTooLargeForMemoryNameWhatTheyNeed) {
+    auto scene = write("ok.json", kValidScene);
+    const std::string exr = (dir_ / "out.exr").string();
+    auto limited = [&](const std::string& args) {
+        const fs::path out = dir_ / "stdout.txt", err = dir_ / "stderr.txt";
+        const std::string command = "ulimit -v 8388608 && " + std::string(HALFWAY_BINARY) + " " +
+                                    args + " >" + out.string() + " 2>" + err.string();
+        const int status = std::system(command.c_str());
+        Outcome run{WIFEXITED(status) ? WEXITSTATUS(status) : -1, read(out), read(err)};
+        fs::remove(out);
+        fs::remove(err);
+        return run;
+    };
+    Outcome render = limited("render " + scene.string() + " --width 16384 --height 16384 --png " +
+                             png() + " --exr " + exr);
+    EXPECT_EQ(render.code, 1) << render.err;
+    expectMessage(render, {"--width 16384 --height 16384", "the display image (1 GiB",
+                           "the float target (4 GiB", "need 16 GiB", "this process can have"});
+    EXPECT_EQ(render.err.find("internal error"), std::string::npos) << render.err;
+    EXPECT_FALSE(fs::exists(exr));
+    expectNoOutput();
+
+    Outcome compare = limited("compare " + scene.string() + " --width 16384 --height 16384");
+    EXPECT_EQ(compare.code, 1) << compare.err;
+    expectMessage(compare, {"--width 16384 --height 16384", "the CPU reference", "GiB"});
+    EXPECT_EQ(compare.out, "");
 }
 
 TEST_F(CliTest, NoOutputRequested) {

@@ -370,9 +370,10 @@ TEST(DocsTest, EveryRelativeLinkResolves) {
                     ADD_FAILURE() << where << ": no such file";
                     continue;
                 }
-                if (hash != std::string::npos && resolved.extension() == ".md")
+                if (hash != std::string::npos && resolved.extension() == ".md") {
                     EXPECT_TRUE(anchors(resolved).count(target.substr(hash + 1)))
                         << where << ": no such heading";
+                }
             }
         }
     }

@@ -92,7 +92,7 @@ TEST_F(RenderTest, GammaCorrectionSeedMatchesReference) {
     check(seed("gamma_correction.json"), "gamma_correction");
 }
 
-// Far inside the contract's 2e-3: docs/accuracy.md gives 2.4e-6–2.7e-6 at p99.9 for the lecture
+// Far inside the contract's 2e-3: docs/accuracy.md gives 1.8e-6–2.1e-6 at p99.9 for the lecture
 // scenes at 640×360. A regression to ~3e-4 (the floor cut into thin triangles at the view's
 // sides) passed the contract's tolerance unnoticed; this bound catches it. (At 320×180 the
 // far floor is minified so far that the worst 0.1% sit between very different texels.)

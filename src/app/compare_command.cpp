@@ -12,6 +12,7 @@
 #include "app/commands.h"
 #include "app/comparison.h"
 #include "app/output_paths.h"
+#include "app/render_memory.h"
 #include "base/error.h"
 #include "image/image.h"
 
@@ -87,12 +88,18 @@ int runCompare(const CompareArgs& args) {
     Prepared prepared = prepare(args.scene, args.options);
     checkOutputs(sceneInputs(prepared.scene), outputs);
     vk::Context context = openDevice(args.options, prepared);
+    // The reference holds at least its radiance in double and its edge data, 38 bytes a pixel.
+    checkRenderMemory(prepared.width, prepared.height,
+                      {.display = true, .linear = true, .referenceBytes = 38});
     Comparison c = compareWithReference(context, prepared.scene, prepared.output, prepared.width,
                                         prepared.height, args.tolerances, prepared.uber);
     const bool within = c.figures.within(args.tolerances);
     print(c, args, prepared, within);
     if (!args.report.empty())
-        image::writeFile(args.report, report(c, args, prepared, context, within).dump(2) + "\n");
+        image::writeFile(args.report,
+                         report(c, args, prepared, context, within)
+                                 .dump(2, ' ', false, nlohmann::json::error_handler_t::replace) +
+                             "\n");
     if (!args.diff.empty())
         image::writePng(args.diff, reference::errorMap(c.reference, c.referenceDisplay,
                                                        c.device.display, &prepared.output));

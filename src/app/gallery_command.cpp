@@ -51,8 +51,9 @@ struct GalleryArgs {
 struct TempFolder {
     fs::path path;
     TempFolder() {
-        path = fs::temp_directory_path() / ("halfway_gallery_" + std::to_string(::getpid()));
         std::error_code ec;
+        path = fs::temp_directory_path(ec) / ("halfway_gallery_" + std::to_string(::getpid()));
+        if (ec) throwIo("no temporary folder for the gallery (TMPDIR): " + ec.message());
         fs::remove_all(path, ec);
         if (!fs::create_directories(path, ec))
             throwIo(path.string() +

@@ -2,6 +2,7 @@
 // the documented exit code with a one-line "halfway: ..." message.
 #include <cstdio>
 #include <exception>
+#include <new>
 
 #include <vulkan/vulkan_raii.hpp>
 
@@ -53,6 +54,10 @@ int main(int argc, char** argv) {
         // Vulkan-Hpp names the failing call, e.g. "vk::Device::createImage:
         // ErrorOutOfDeviceMemory".
         std::fprintf(stderr, "halfway: Vulkan call failed: %s\n", e.what());
+        return int(ExitCode::Internal);
+    } catch (const std::bad_alloc&) {
+        // Large allocations name themselves (base/memory.h); this is any other.
+        std::fputs("halfway: out of memory (a smaller --width and --height need less)\n", stderr);
         return int(ExitCode::Internal);
     } catch (const std::exception& e) {
         std::fprintf(stderr, "halfway: internal error: %s\n", e.what());

@@ -10,6 +10,7 @@
 #include "app/commands.h"
 #include "app/frame_stats.h"
 #include "app/output_paths.h"
+#include "app/render_memory.h"
 #include "app/split.h"
 #include "base/error.h"
 #include "image/image.h"
@@ -65,6 +66,8 @@ int runSplit(const RenderArgs& args) {
     SplitSides sides = prepareSplit(args.scene, args.options, args.split);
     checkOutputs(sceneInputs(sides.prepared[0].scene), outputs);
     vk::Context context = openDevice(args.options, sides.prepared[0]);
+    checkRenderMemory(sides.prepared[0].width, sides.prepared[0].height,
+                      {.display = true, .copies = 2});
 
     image::Image8 images[2];
     for (int i = 0; i < 2; ++i) {
@@ -110,6 +113,8 @@ int runRender(const RenderArgs& args) {
     Prepared prepared = prepare(args.scene, args.options);
     checkOutputs(sceneInputs(prepared.scene), outputs);
     vk::Context context = openDevice(args.options, prepared);
+    checkRenderMemory(prepared.width, prepared.height,
+                      {.display = !args.png.empty(), .linear = !args.exr.empty()});
     if (args.timing && context.properties.limits.timestampComputeAndGraphics == VK_FALSE)
         throwDevice(std::string(context.properties.deviceName.data()) +
                     " has no timestamps (--timing)");

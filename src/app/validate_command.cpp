@@ -607,7 +607,7 @@ int runValidate(const ValidateArgs& args) {
                               {"summary", summary}};
         if (args.variants) out["variants"] = report.variants, out["covered"] = report.covered;
         if (args.optimize) out["optimize"] = report.optimized;
-        printLine(stdout, out.dump());
+        printLine(stdout, out.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace));
     } else {
         printLine(stdout, summary);
     }

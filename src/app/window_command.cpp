@@ -73,7 +73,7 @@ int runWindow(const WindowArgs& args) {
     if (args.frames < 0) throwInput("--frames: must be at least 0");
     const auto script = parseKeyScript(args.keys);
     const auto resize = parseResize(args.resizeAt);
-    present::TestFaults faults = present::TestFaults::fromEnvironment(); // tests only (README)
+    present::TestFaults faults = present::TestFaults::fromEnvironment(); // tests only (window.md)
     std::vector<NamedFile> shotOutputs;
     if (!args.screenshot.empty()) {
         checkExtension("--screenshot", args.screenshot, {".png", ".exr"});

@@ -6,7 +6,7 @@
 
 namespace halfway {
 
-// Exit codes of the command line (README, "The command line": exit codes).
+// Exit codes of the command line (docs/cli.md, "Exit codes").
 enum class ExitCode : int {
     Ok = 0,
     Internal = 1, // internal or I/O failure, or a validation-layer message

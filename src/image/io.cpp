@@ -2,6 +2,7 @@
 #include "image/image.h"
 
 #include "base/error.h"
+#include "base/memory.h"
 
 #include <ImfChannelList.h>
 #include <ImfChromaticities.h>
@@ -386,7 +387,10 @@ void writePng(const fs::path& file, const Image8& image) {
     if (std::int64_t(image.width) * 3 * image.height > (std::int64_t{1} << 30))
         throwIo(name(file) + ": cannot write: image too large for PNG output");
 
-    std::vector<std::uint8_t> rgb(std::size_t(image.width) * std::size_t(image.height) * 3);
+    const std::size_t rgbBytes = std::size_t(image.width) * std::size_t(image.height) * 3;
+    const std::string what = name(file) + ": the " + pixelsText(image.width, image.height) + " PNG";
+    std::vector<std::uint8_t> rgb =
+        allocating(what, rgbBytes, [&] { return std::vector<std::uint8_t>(rgbBytes); });
     for (std::size_t i = 0, n = rgb.size() / 3; i < n; ++i)
         std::copy_n(&image.rgba[i * 4], 3, &rgb[i * 3]);
 
@@ -395,9 +399,11 @@ void writePng(const fs::path& file, const Image8& image) {
         static_cast<std::string*>(context)->append(static_cast<const char*>(data),
                                                    std::size_t(size));
     };
-    if (!stbi_write_png_to_func(append, &png, image.width, image.height, 3, rgb.data(),
-                                image.width * 3))
-        throwIo(name(file) + ": cannot write: PNG encoding failed");
+    const bool encoded = allocating(what, 2 * rgbBytes, [&] {
+        return stbi_write_png_to_func(append, &png, image.width, image.height, 3, rgb.data(),
+                                      image.width * 3) != 0;
+    });
+    if (!encoded) throwIo(name(file) + ": cannot write: PNG encoding failed");
     writeAtomically(file, png);
 }
 
@@ -427,6 +433,9 @@ void writeExr(const fs::path& file, const ImageF& image) {
             output.writePixels(image.height);
         } // the destructor completes the file (its line offset table)
         exr = stream.str();
+    } catch (const std::bad_alloc&) {
+        throwOutOfMemory(name(file) + ": the " + pixelsText(image.width, image.height) + " EXR",
+                         std::uint64_t(image.width) * image.height * 12);
     } catch (const std::exception& e) {
         throwIo(name(file) + ": cannot write: " + e.what());
     }

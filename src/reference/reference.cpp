@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "base/error.h"
+#include "base/memory.h"
 #include "reference/visibility_margin.h"
 #include "shading.h"
 #include "shading/shading_constants.h"
@@ -346,16 +347,23 @@ Result render(const scene::Scene& scene, const Options& options) {
     result.width = w;
     result.height = h;
     const std::size_t pixels = static_cast<std::size_t>(w) * h;
-    result.radiance.resize(3 * pixels);
-    result.hit.resize(pixels);
-    result.edge.resize(pixels);
     const bool envelope = options.uvSlackTexels > 0;
-    if (envelope) {
-        result.radianceLow.resize(3 * pixels);
-        result.radianceHigh.resize(3 * pixels);
-    }
-    std::vector<std::uint64_t> cutOffSigns(pixels, 0);
-    std::vector<std::uint8_t> uncertain(pixels, 0);
+    std::vector<std::uint64_t> cutOffSigns;
+    std::vector<std::uint8_t> uncertain;
+    // Per pixel: the radiance in double (thrice with the texture envelope) and what else the
+    // edge test needs.
+    const std::size_t bytesPerPixel = (envelope ? 9 : 3) * sizeof(double) + sizeof(int) + 10;
+    allocating("the " + pixelsText(w, h) + " reference image", pixels * bytesPerPixel, [&] {
+        result.radiance.resize(3 * pixels);
+        result.hit.resize(pixels);
+        result.edge.resize(pixels);
+        if (envelope) {
+            result.radianceLow.resize(3 * pixels);
+            result.radianceHigh.resize(3 * pixels);
+        }
+        cutOffSigns.assign(pixels, 0);
+        uncertain.assign(pixels, 0);
+    });
 
     auto renderRow = [&](int y) {
         const double ndcY = 1 - 2 * (y + 0.5) / h;

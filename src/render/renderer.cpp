@@ -6,6 +6,7 @@
 #include <cstring>
 
 #include "base/error.h"
+#include "base/memory.h"
 #include "render/gamma_pass.h"
 #include "shading/shading_constants.h"
 #include "vk/commands.h"
@@ -91,7 +92,10 @@ std::vector<int> allObjects(const scene::Scene& scene) {
 
 image::ImageF readLinear(const FrameTargets& t) {
     const int w = int(t.spec.extent.width), h = int(t.spec.extent.height);
-    image::ImageF out{w, h, std::vector<float>(std::size_t(w) * h * 4)};
+    const std::size_t floats = std::size_t(w) * h * 4;
+    image::ImageF out{w, h,
+                      allocating("a " + pixelsText(w, h) + " float image (read back)", floats * 4,
+                                 [&] { return std::vector<float>(floats); })};
     if (t.linearReadback)
         std::memcpy(out.rgba.data(), t.linearReadback->mapped, out.rgba.size() * sizeof(float));
     return out;
@@ -348,7 +352,10 @@ RenderOutput Renderer::render(int frames) {
     const int w = settings_.width, h = settings_.height;
     const std::optional<vk::Buffer>& codes = t.gamma ? t.codes : t.displayReadback;
     if (codes && settings_.readDisplay) {
-        out.display = {w, h, std::vector<std::uint8_t>(std::size_t(w) * h * 4)};
+        const std::size_t bytes = std::size_t(w) * h * 4;
+        out.display = {w, h,
+                       allocating("a " + pixelsText(w, h) + " display image (read back)", bytes,
+                                  [&] { return std::vector<std::uint8_t>(bytes); })};
         std::memcpy(out.display.rgba.data(), codes->mapped, out.display.rgba.size());
     }
     if (t.linearReadback) out.linear = readLinear(t);

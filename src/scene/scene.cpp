@@ -121,7 +121,7 @@ std::string describe(const Range& range) {
 
 // A JSON string literal: keeps messages on one line whatever the text holds.
 std::string quoted(const std::string& text) {
-    return Json(text).dump();
+    return Json(text).dump(-1, ' ', false, Json::error_handler_t::replace); // any path's bytes
 }
 
 // At most about 40 bytes, cut between UTF-8 characters.
@@ -591,7 +591,12 @@ Scene loadScene(const std::filesystem::path& file) {
     if (std::filesystem::is_directory(file, error)) cannotRead("is a directory");
     std::ifstream in(file, std::ios::binary);
     if (!in) cannotRead(std::generic_category().message(errno));
-    const std::string text{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+    std::string text;
+    try { // libstdc++'s filebuf throws on a read error (EIO) whatever the stream's mask
+        text.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+    } catch (const std::ios_base::failure&) {
+        cannotRead(std::generic_category().message(EIO));
+    }
     if (in.bad()) cannotRead(std::generic_category().message(errno));
     return parseScene(text, file);
 }

@@ -117,7 +117,7 @@ std::string_view name(Transfer);
 std::string_view name(TextureDecode);
 std::string_view name(Intermediate);
 
-// The output settings in force: command line over scene over defaults (README's "The command line",
+// The output settings in force: command line over scene over defaults (docs/cli.md, Render options;
 // docs/shading.md).
 struct ResolvedOutput {
     GammaMode gamma = GammaMode::Srgb;

@@ -32,7 +32,12 @@ Words readSpirv(const std::filesystem::path& file) {
     if (!std::filesystem::is_regular_file(file, ec))
         throwInput(file.string() + ": no such SPIR-V file");
     std::ifstream in(file, std::ios::binary);
-    std::vector<char> bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    std::vector<char> bytes;
+    try { // libstdc++'s filebuf throws on a read error (EIO) whatever the stream's mask
+        bytes.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+    } catch (const std::ios_base::failure&) {
+        throwInput(file.string() + ": cannot read");
+    }
     if (in.bad()) throwInput(file.string() + ": cannot read");
     if (bytes.empty()) throwInput(file.string() + ": empty file, not a SPIR-V module");
     // Source passed by mistake is the likely text input; say so rather than "wrong magic".

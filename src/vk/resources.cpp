@@ -2,12 +2,14 @@
 #include "vk/resources.h"
 
 #include "base/error.h"
+#include "base/memory.h"
 
 namespace halfway::vk {
 namespace {
 
+// `what` names the buffer or image in the out-of-memory message.
 ::vk::raii::DeviceMemory allocate(const Context& context, const ::vk::MemoryRequirements& needs,
-                                  MemoryUse use) {
+                                  MemoryUse use, const std::string& what) {
     using Flag = ::vk::MemoryPropertyFlagBits;
     ::vk::MemoryPropertyFlags flags = Flag::eDeviceLocal;
     if (use != MemoryUse::Device) flags = Flag::eHostVisible | Flag::eHostCoherent;
@@ -19,7 +21,14 @@ namespace {
     } catch (const Error&) {
         type = findMemoryType(context, needs.memoryTypeBits, flags);
     }
-    return context.device.allocateMemory({.allocationSize = needs.size, .memoryTypeIndex = type});
+    try {
+        return context.device.allocateMemory(
+            {.allocationSize = needs.size, .memoryTypeIndex = type});
+    } catch (const ::vk::OutOfDeviceMemoryError&) {
+        throwOutOfMemory(what, needs.size);
+    } catch (const ::vk::OutOfHostMemoryError&) {
+        throwOutOfMemory(what, needs.size);
+    }
 }
 
 } // namespace
@@ -29,7 +38,8 @@ Buffer createBuffer(const Context& context, ::vk::DeviceSize size, ::vk::BufferU
     Buffer result;
     result.size = size;
     result.buffer = context.device.createBuffer({.size = size, .usage = usage});
-    result.memory = allocate(context, result.buffer.getMemoryRequirements(), use);
+    result.memory =
+        allocate(context, result.buffer.getMemoryRequirements(), use, "a device buffer");
     result.buffer.bindMemory(*result.memory, 0);
     if (use != MemoryUse::Device) result.mapped = result.memory.mapMemory(0, VK_WHOLE_SIZE);
     return result;
@@ -82,7 +92,9 @@ Image createImage(const Context& context, const ImageDesc& desc) {
          .tiling = ::vk::ImageTiling::eOptimal,
          .usage = desc.usage,
          .initialLayout = ::vk::ImageLayout::eUndefined});
-    result.memory = allocate(context, result.image.getMemoryRequirements(), MemoryUse::Device);
+    result.memory = allocate(context, result.image.getMemoryRequirements(), MemoryUse::Device,
+                             "a " + pixelsText(desc.extent.width, desc.extent.height) + " " +
+                                 ::vk::to_string(desc.format) + " image");
     result.image.bindMemory(*result.memory, 0);
     result.view =
         context.device.createImageView({.image = *result.image,

@@ -54,8 +54,8 @@ Reaction Controls::key(int key) {
     auto& out = current_.output;
     switch (key) {
     case GLFW_KEY_B:
-        // Same highlight size across the switch: Blinn-Phong's N·H exponent is about four
-        // times Phong's V·R exponent.
+        // The lecture's rule of thumb: Blinn-Phong's N·H exponent about four times Phong's V·R
+        // one. The gallery measures ~4 seen from above; at a grazing view no exponent matches.
         for (auto& o : objects) {
             auto& s = o.material.specular;
             const bool phong = s.model == scene::SpecularModel::Phong;
@@ -188,8 +188,8 @@ std::string Controls::describe() const {
 
 std::string controlsHelp() {
     return "halfway window controls:\n"
-           "  B          Phong <-> Blinn-Phong; the exponent follows the 4x rule (Phong e <-> "
-           "Blinn-Phong 4e)\n"
+           "  B          Phong <-> Blinn-Phong, Phong e <-> Blinn-Phong 4e (the 4x rule: holds "
+           "seen from above, not at a grazing view)\n"
            "  G, Space   gamma: off -> srgb -> shader -> compute\n"
            "  T          texture decode: hardware -> shader -> none\n"
            "  A          attenuation: none -> 1/d -> 1/d^2\n"
