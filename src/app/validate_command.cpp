@@ -378,7 +378,7 @@ int runValidate(const ValidateArgs& args) {
             out["coupled"] = report.coupled;
         }
         if (args.optimize) out["optimize"] = report.optimized;
-        printLine(stdout, out.dump());
+        printLine(stdout, out.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace));
     } else {
         printLine(stdout, summary);
     }

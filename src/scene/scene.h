@@ -96,7 +96,7 @@ Scene loadScene(const std::filesystem::path& file);
 // its objects reference, once each, in order.
 std::vector<std::filesystem::path> inputFiles(const Scene& scene);
 
-// The output settings in force: command line over scene over defaults (README's "The command line",
+// The output settings in force: command line over scene over defaults (docs/cli.md, Render options;
 // docs/shading.md).
 struct ResolvedOutput {
     GammaMode gamma = GammaMode::Srgb;
