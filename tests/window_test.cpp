@@ -1,5 +1,6 @@
-// `halfway window` under a private Xvfb: its frames equal the headless renderer's, B switches
-// the specular model, a resize recreates the swapchain cleanly, and no display means exit 3.
+// `halfway window` under a private Xvfb: its frames equal the headless renderer's through
+// either presenter (the swapchain, shared memory), B switches the specular model, resizes
+// recreate the presented images cleanly and leak none, and no display means exit 3.
 #include <fcntl.h>
 #include <signal.h>
 #include <spawn.h>
@@ -13,6 +14,8 @@
 #include <map>
 #include <sstream>
 #include <string>
+#include <tuple>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -28,18 +31,23 @@ namespace fs = std::filesystem;
 // so parallel test processes never race for the same one.
 class Xvfb {
   public:
-    Xvfb() {
+    // `extra`: more arguments, e.g. "-extension MIT-SHM" for a server that shares no memory.
+    explicit Xvfb(std::vector<std::string> extra = {}) {
         int fds[2];
         if (pipe(fds) != 0) return;
         std::string fd = std::to_string(fds[1]);
-        const char* argv[] = {"Xvfb",         "-displayfd", fd.c_str(), "-screen", "0",
-                              "1280x1024x24", "-nolisten",  "tcp",      nullptr};
+        std::vector<const char*> argv = {"Xvfb", "-displayfd",   fd.c_str(),  "-screen",
+                                         "0",    "1280x1024x24", "-nolisten", "tcp"};
+        for (const auto& arg : extra)
+            argv.push_back(arg.c_str());
+        argv.push_back(nullptr);
         posix_spawn_file_actions_t actions;
         posix_spawn_file_actions_init(&actions);
         posix_spawn_file_actions_addclose(&actions, fds[0]);
         // Xvfb's chatter would drown the test's own messages.
         posix_spawn_file_actions_addopen(&actions, 2, "/dev/null", O_WRONLY, 0);
-        int rc = posix_spawnp(&pid_, "Xvfb", &actions, nullptr, const_cast<char**>(argv), environ);
+        int rc = posix_spawnp(&pid_, "Xvfb", &actions, nullptr, const_cast<char**>(argv.data()),
+                              environ);
         posix_spawn_file_actions_destroy(&actions);
         close(fds[1]);
         if (rc != 0) {
@@ -155,15 +163,24 @@ Difference difference(const halfway::image::Image8& a, const halfway::image::Ima
 
 const char* kSize = " --width 480 --height 270";
 
-class WindowModeTest : public WindowTest, public ::testing::WithParamInterface<const char*> {};
+// The presenters: `--present swapchain` and `--present shm` (auto on lavapipe under Xvfb).
+const char* const kPresenters[] = {"swapchain", "shm"};
+std::string presentArg(const char* presenter) {
+    return std::string(" --present ") + presenter;
+}
+
+class WindowModeTest : public WindowTest,
+                       public ::testing::WithParamInterface<std::tuple<const char*, const char*>> {
+};
 
 // 30 frames in the window, screenshot of the last: the headless image of the same scene, mode
-// and size within 1 code in every pixel (`srgb` goes through a B8G8R8A8_SRGB swapchain, the
-// others through B8G8R8A8_UNORM; `compute` copies BGRA-ordered codes into it).
+// and size within 1 code in every pixel (`srgb` goes through a B8G8R8A8_SRGB image, the others
+// through B8G8R8A8_UNORM; `compute` copies BGRA-ordered codes into it), through each presenter.
 TEST_P(WindowModeTest, ScreenshotEqualsHeadlessRender) {
-    const std::string mode = std::string(" --gamma ") + GetParam() + kSize;
-    Outcome w = window(scene("gamma_correction.json") + mode + " --frames 30 --screenshot " +
-                       file("window.png"));
+    const auto [gamma, presenter] = GetParam();
+    const std::string mode = std::string(" --gamma ") + gamma + kSize;
+    Outcome w = window(scene("gamma_correction.json") + mode + presentArg(presenter) +
+                       " --frames 30 --screenshot " + file("window.png"));
     ASSERT_EQ(w.code, 0) << w.err;
     EXPECT_EQ(w.err.find("validation"), std::string::npos) << w.err;
     Outcome r =
@@ -179,7 +196,12 @@ TEST_P(WindowModeTest, ScreenshotEqualsHeadlessRender) {
     EXPECT_LE(d.max, 1) << d.pixelsOver << " pixels differ by more than 1 code";
 }
 INSTANTIATE_TEST_SUITE_P(Gamma, WindowModeTest,
-                         ::testing::Values("off", "srgb", "shader", "compute"));
+                         ::testing::Combine(::testing::Values("off", "srgb", "shader", "compute"),
+                                            ::testing::ValuesIn(kPresenters)),
+                         [](const auto& info) {
+                             return std::string(std::get<0>(info.param)) + "_" +
+                                    std::get<1>(info.param);
+                         });
 
 // B at frame 2: Phong 8 becomes Blinn-Phong 32 (the 4× rule), so the window's image equals the
 // headless Blinn-Phong 32 image and differs measurably from Phong 8 around the highlight.
@@ -274,10 +296,13 @@ TEST_F(WindowTest, SettingsChangesReuseTexturesAndPipelines) {
     EXPECT_EQ(builds, 1u) << w.err;
 }
 
-// A resize through GLFW at frame 5: the swapchain is recreated (the screenshot has the new
-// size) and the validation layer stays silent (exit 0 with it on).
-TEST_F(WindowTest, ResizeRecreatesTheSwapchain) {
-    Outcome w = window(scene("gamma_correction.json") + kSize +
+class WindowPresenterTest : public WindowTest, public ::testing::WithParamInterface<const char*> {};
+INSTANTIATE_TEST_SUITE_P(Presenters, WindowPresenterTest, ::testing::ValuesIn(kPresenters));
+
+// A resize through GLFW at frame 5: the presented images are recreated (the screenshot has the
+// new size) and the validation layer stays silent (exit 0 with it on).
+TEST_P(WindowPresenterTest, ResizeRecreatesThePresentedImages) {
+    Outcome w = window(scene("gamma_correction.json") + kSize + presentArg(GetParam()) +
                        " --gamma compute --resize-at 5:320x200 --frames 15 --screenshot " +
                        file("resized.png"));
     ASSERT_EQ(w.code, 0) << w.err;
@@ -285,6 +310,106 @@ TEST_F(WindowTest, ResizeRecreatesTheSwapchain) {
     auto shot = halfway::image::readPng(file("resized.png"));
     EXPECT_EQ(shot.width, 320);
     EXPECT_EQ(shot.height, 200);
+}
+
+// The numbers in the --verbose lines that contain `what`, each read just before `before` (e.g.
+// "segments held" in "..., 2 segments held").
+std::vector<int> numbersBefore(const std::string& err, const std::string& what,
+                               const std::string& before) {
+    std::vector<int> numbers;
+    std::istringstream lines(err);
+    for (std::string line; std::getline(lines, line);) {
+        const std::size_t at = line.find(before);
+        if (line.find(what) == std::string::npos || at == std::string::npos || at == 0) continue;
+        std::size_t start = line.find_last_not_of("0123456789", at - 2);
+        start = start == std::string::npos ? 0 : start + 1;
+        if (start + 1 >= at) continue; // no number there
+        numbers.push_back(std::stoi(line.substr(start, at - 1 - start)));
+    }
+    return numbers;
+}
+
+// 50 resizes, two frames apart, between two sizes: each recreation leaves the shared-memory
+// presenter's process holding its two segments, as the system counts them (a segment not
+// detached by either side would add one), the validation layer (which reports images,
+// buffers and memory not freed at device destruction) stays silent, and the last frame still
+// equals the headless render at its size.
+TEST_F(WindowTest, FiftyResizesLeakNoSegments) {
+    std::string resizes;
+    for (int i = 0; i < 50; ++i)
+        resizes += (i ? "," : "") + std::to_string(2 + 2 * i) + (i % 2 ? ":480x270" : ":320x200");
+    Outcome w = window(scene("gamma_correction.json") + kSize +
+                       " --present shm --no-vsync --verbose --gamma srgb --resize-at " + resizes +
+                       " --frames 106 --screenshot " + file("window.png"));
+    ASSERT_EQ(w.code, 0) << w.err;
+    EXPECT_EQ(w.err.find("validation"), std::string::npos) << w.err;
+    const std::vector<int> held = numbersBefore(w.err, "shm presenter: ", "segments held");
+    EXPECT_GE(held.size(), 51u) << w.err; // the first size and one per resize
+    for (int n : held)
+        EXPECT_EQ(n, 2) << w.err;
+    Outcome r = halfway("render " + scene("gamma_correction.json") + kSize +
+                        " --gamma srgb --png " + file("render.png"));
+    ASSERT_EQ(r.code, 0) << r.err;
+    auto a = halfway::image::readPng(file("window.png"));
+    auto b = halfway::image::readPng(file("render.png"));
+    ASSERT_EQ(a.width, b.width);
+    ASSERT_EQ(a.height, b.height);
+    EXPECT_LE(difference(a, b, 1).max, 1);
+}
+
+// The same 50 resizes through the swapchain: every recreated swapchain has as many images as
+// the first, and the validation layer stays silent.
+TEST_F(WindowTest, FiftyResizesKeepTheSwapchainsImageCount) {
+    std::string resizes;
+    for (int i = 0; i < 50; ++i)
+        resizes += (i ? "," : "") + std::to_string(2 + 2 * i) + (i % 2 ? ":480x270" : ":320x200");
+    Outcome w = window(scene("gamma_correction.json") + kSize +
+                       " --present swapchain --no-vsync --verbose --resize-at " + resizes +
+                       " --frames 106");
+    ASSERT_EQ(w.code, 0) << w.err;
+    EXPECT_EQ(w.err.find("validation"), std::string::npos) << w.err;
+    const std::vector<int> images = numbersBefore(w.err, "swapchain presenter: ", "images");
+    ASSERT_GE(images.size(), 51u) << w.err;
+    for (int n : images)
+        EXPECT_EQ(n, images.front()) << w.err;
+}
+
+// On a CPU device under X11, auto takes the shared-memory presenter, and Xvfb shares memory.
+TEST_F(WindowTest, AutoPresentsThroughSharedMemoryOnLavapipe) {
+    Outcome w = window(scene("gamma_correction.json") + kSize + " --frames 3 --verbose");
+    ASSERT_EQ(w.code, 0) << w.err;
+    EXPECT_NE(w.err.find("present: auto takes shm (a CPU device, an X11 display)"),
+              std::string::npos)
+        << w.err;
+    EXPECT_NE(w.err.find("XShmPutImage (the server maps the images)"), std::string::npos) << w.err;
+}
+
+// A server without MIT-SHM: the shared-memory presenter falls back to XPutImage by itself,
+// and the window's frame is still the headless render's.
+TEST_F(WindowTest, NoSharedMemoryFallsBackToPutImage) {
+    Xvfb plain({"-extension", "MIT-SHM"});
+    ASSERT_FALSE(plain.display().empty()) << "Xvfb -extension MIT-SHM did not start";
+    const std::string common = scene("gamma_correction.json") + kSize + " --gamma shader";
+    Outcome w =
+        halfway("window " + common + " --frames 5 --verbose --screenshot " + file("window.png"),
+                "DISPLAY=" + plain.display());
+    ASSERT_EQ(w.code, 0) << w.err;
+    EXPECT_EQ(w.err.find("validation"), std::string::npos) << w.err;
+    EXPECT_NE(w.err.find("XPutImage (the server has no MIT-SHM extension)"), std::string::npos)
+        << w.err;
+    EXPECT_NE(w.err.find("images for XPutImage, 0 segments held"), std::string::npos) << w.err;
+    Outcome r = halfway("render " + common + " --png " + file("render.png"));
+    ASSERT_EQ(r.code, 0) << r.err;
+    auto a = halfway::image::readPng(file("window.png"));
+    auto b = halfway::image::readPng(file("render.png"));
+    ASSERT_EQ(a.width, b.width);
+    EXPECT_LE(difference(a, b, 1).max, 1);
+}
+
+TEST_F(WindowTest, BadPresentIsUsageError) {
+    Outcome w = window("--present gl --frames 1");
+    EXPECT_EQ(w.code, 2) << w.err;
+    EXPECT_NE(w.err.find("--present"), std::string::npos) << w.err;
 }
 
 // The screenshot's EXR is the linear radiance of the same frame: the headless EXR.
@@ -318,7 +443,8 @@ struct SplitPair {
     const char* rightOptions;
 };
 
-class WindowSplitTest : public WindowTest, public ::testing::WithParamInterface<SplitPair> {
+class WindowSplitTest : public WindowTest,
+                        public ::testing::WithParamInterface<std::tuple<SplitPair, const char*>> {
   protected:
     // Columns [x0, x1) of a and b: the pixels that differ in any code.
     static long differing(const halfway::image::Image8& a, const halfway::image::Image8& b, int x0,
@@ -328,8 +454,9 @@ class WindowSplitTest : public WindowTest, public ::testing::WithParamInterface<
 };
 
 TEST_P(WindowSplitTest, EachHalfEqualsAFullWindowOfItsSide) {
-    const SplitPair& p = GetParam();
-    const std::string common = scene(p.scene) + kSize + " --frames 3 --screenshot ";
+    const SplitPair& p = std::get<0>(GetParam());
+    const std::string common =
+        scene(p.scene) + kSize + presentArg(std::get<1>(GetParam())) + " --frames 3 --screenshot ";
     Outcome split = window(common + file("split.png") + " --split " + p.left + " " + p.right);
     ASSERT_EQ(split.code, 0) << split.err;
     Outcome left = window(common + file("left.png") + " " + p.leftOptions);
@@ -350,15 +477,19 @@ TEST_P(WindowSplitTest, EachHalfEqualsAFullWindowOfItsSide) {
 
 INSTANTIATE_TEST_SUITE_P(
     Pairs, WindowSplitTest,
-    ::testing::Values(SplitPair{"PhongBlinnExponent1", "advanced_lighting.json",
-                                "specular=phong,shininess=1", "specular=blinn-phong,shininess=1",
-                                "--specular phong --shininess 1",
-                                "--specular blinn-phong --shininess 1"},
-                      SplitPair{"GammaOffSrgb", "advanced_lighting.json", "gamma=off", "gamma=srgb",
-                                "--gamma off", "--gamma srgb"},
-                      SplitPair{"SrgbCompute", "gamma_correction.json", "gamma=srgb",
-                                "gamma=compute", "--gamma srgb", "--gamma compute"}),
-    [](const ::testing::TestParamInfo<SplitPair>& info) { return std::string(info.param.name); });
+    ::testing::Combine(
+        ::testing::Values(
+            SplitPair{"PhongBlinnExponent1", "advanced_lighting.json", "specular=phong,shininess=1",
+                      "specular=blinn-phong,shininess=1", "--specular phong --shininess 1",
+                      "--specular blinn-phong --shininess 1"},
+            SplitPair{"GammaOffSrgb", "advanced_lighting.json", "gamma=off", "gamma=srgb",
+                      "--gamma off", "--gamma srgb"},
+            SplitPair{"SrgbCompute", "gamma_correction.json", "gamma=srgb", "gamma=compute",
+                      "--gamma srgb", "--gamma compute"}),
+        ::testing::ValuesIn(kPresenters)),
+    [](const auto& info) {
+        return std::string(std::get<0>(info.param).name) + "_" + std::get<1>(info.param);
+    });
 
 // V splits the window with both halves as they were, Tab hands the keys to the right half, and
 // G there changes only its gamma (not its texture decode, as a G press never does).
@@ -423,14 +554,16 @@ TEST_F(WindowTest, ErrorInTheFrameLoopExitsWithOneLine) {
 // until the application has seen it finish, so without the idle wait it reports the renderer's
 // descriptor sets and pipelines destroyed in use, however fast the device was; 64 lights at
 // 1280x720 also keep frame 3 busy on lavapipe's queue thread for tens of milliseconds.
-TEST_F(WindowTest, FailedAcquireWaitsForTheFrameInFlight) {
-    Outcome w = halfway("window " + scene("hard/many_lights.json") +
+// The shared-memory presenter fails its frame 4 at the same point (its begin()), where it has
+// already waited for frame 3; the same exit and silence hold.
+TEST_P(WindowPresenterTest, FailedAcquireWaitsForTheFrameInFlight) {
+    Outcome w = halfway("window " + scene("hard/many_lights.json") + presentArg(GetParam()) +
                             " --width 1280 --height 720 --no-vsync --frames 8",
                         "DISPLAY=" + xvfb_->display() + " HALFWAY_TEST_ACQUIRE_ERROR_AT=4");
     EXPECT_EQ(w.code, 1) << w.err;
     EXPECT_EQ(w.err.find("validation"), std::string::npos) << w.err;
     EXPECT_EQ(w.err.rfind("halfway: ", 0), 0u) << w.err;
-    EXPECT_NE(w.err.find("acquireNextImage"), std::string::npos) << w.err;
+    EXPECT_NE(w.err.find("HALFWAY_TEST_ACQUIRE_ERROR_AT"), std::string::npos) << w.err;
     EXPECT_EQ(std::count(w.err.begin(), w.err.end(), '\n'), 1) << w.err;
 }
 
@@ -438,15 +571,15 @@ TEST_F(WindowTest, FailedAcquireWaitsForTheFrameInFlight) {
 // HALFWAY_TEST_OUT_OF_DATE_AT) come back to the same frame: its scripted keys are pressed
 // once, not again. B at frame 2 toggles once (Phong 8 -> Blinn-Phong 32; twice would be Phong
 // 8 again), the P screenshot asked for at frame 4 and --screenshot's at the last frame, 5,
-// are both written, each once.
-TEST_F(WindowTest, SkippedFramesPressTheirKeysOnce) {
+// are both written, each once. Out of date, the shared-memory presenter recreates its images.
+TEST_P(WindowPresenterTest, SkippedFramesPressTheirKeysOnce) {
     const std::string scenePath = scene("advanced_lighting.json");
     const std::string common = std::string(kSize) + " --gamma shader";
     // P saves halfway-window-N.png and .exr in the working folder.
     Outcome w = halfway("window " + scenePath + common +
                             " --specular phong --shininess 8 --keys b:2,p:4 --frames 6 "
-                            "--no-vsync --screenshot " +
-                            file("window.png"),
+                            "--no-vsync" +
+                            presentArg(GetParam()) + " --screenshot " + file("window.png"),
                         "cd " + dir_.string() + " && DISPLAY=" + xvfb_->display() +
                             " HALFWAY_TEST_OUT_OF_DATE_AT=2,4,5");
     ASSERT_EQ(w.code, 0) << w.err;

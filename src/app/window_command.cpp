@@ -1,5 +1,6 @@
-// `halfway window`: the interactive demo. The live renderer draws each frame into a swapchain
-// image that present::Presenter acquires and presents; the loop here reacts to input.
+// `halfway window`: the interactive demo. The live renderer draws each frame into an image that
+// a present::Presenter (a swapchain's, or shared memory on X11) presents; the loop here reacts
+// to input.
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -30,24 +31,31 @@ struct WindowArgs {
     std::string scene = (sceneDirectory() / "gamma_correction.json").string();
     RenderOptions options;
     int frames = 0; // 0: until closed
-    std::string keys, resizeAt, screenshot;
+    std::string keys, resizeAt, screenshot, present = "auto";
     std::vector<std::string> split; // --split LEFT RIGHT
     bool screenshotExr = false, noVsync = false;
     double orbit = 0; // degrees per frame about the target (--orbit)
 };
 
-// "FRAME:WxH" for --resize-at.
+// "FRAME:WxH[,FRAME:WxH...]" for --resize-at.
 struct ScriptedResize {
     int frame = -1, width = 0, height = 0;
 };
-ScriptedResize parseResize(const std::string& text) {
-    ScriptedResize r;
-    char tail = 0;
-    if (!text.empty() &&
-        (std::sscanf(text.c_str(), "%d:%dx%d%c", &r.frame, &r.width, &r.height, &tail) != 3 ||
-         r.frame < 0 || r.width < 1 || r.height < 1))
-        throwInput("--resize-at: \"" + text + "\" is not FRAME:WxH (e.g. 10:640x480)");
-    return r;
+std::vector<ScriptedResize> parseResize(const std::string& text) {
+    std::vector<ScriptedResize> resizes;
+    std::size_t from = 0;
+    while (from < text.size()) {
+        const std::size_t comma = std::min(text.find(',', from), text.size());
+        const std::string item = text.substr(from, comma - from);
+        ScriptedResize r;
+        char tail = 0;
+        if (std::sscanf(item.c_str(), "%d:%dx%d%c", &r.frame, &r.width, &r.height, &tail) != 3 ||
+            r.frame < 0 || r.width < 1 || r.height < 1)
+            throwInput("--resize-at: \"" + item + "\" is not FRAME:WxH (e.g. 10:640x480)");
+        resizes.push_back(r);
+        from = comma + 1;
+    }
+    return resizes;
 }
 
 // Input the GLFW callbacks collect between two polls.
@@ -74,6 +82,10 @@ int runWindow(const WindowArgs& args) {
     const auto script = parseKeyScript(args.keys);
     const auto resize = parseResize(args.resizeAt);
     present::TestFaults faults = present::TestFaults::fromEnvironment(); // tests only (README)
+    const auto presentPath = parsePresentPath(args.present);
+    if (!presentPath)
+        throwInput("--present: unknown value \"" + args.present +
+                   "\" (expected auto, swapchain, shm)");
     std::vector<NamedFile> shotOutputs;
     if (!args.screenshot.empty()) {
         checkExtension("--screenshot", args.screenshot, {".png", ".exr"});
@@ -93,9 +105,10 @@ int runWindow(const WindowArgs& args) {
 
     GlfwSession glfw;
     Window window = createWindow(prepared.width, prepared.height, "halfway");
-    vk::Context context =
-        openDevice(args.options, prepared,
-                   {.instanceExtensions = glfw.instanceExtensions(), .swapchain = true});
+    vk::Context context = openDevice(args.options, prepared,
+                                     {.instanceExtensions = glfw.instanceExtensions(),
+                                      .swapchain = true,
+                                      .hostMemoryImport = true});
     Controls controls(std::move(prepared));
 
     Input input;
@@ -108,8 +121,17 @@ int runWindow(const WindowArgs& args) {
         static_cast<Input*>(glfwGetWindowUserPointer(w))->scroll += y;
     });
 
-    present::Presenter presenter(context, createSurface(context, window.get()), kFramesInFlight,
-                                 !args.noVsync, std::move(faults));
+    const auto verboseLine = [&](const std::string& line) {
+        if (args.options.verbose) std::fprintf(stderr, "halfway: window: %s\n", line.c_str());
+    };
+    const std::unique_ptr<present::Presenter> presenterOwned =
+        createPresenter(context, window.get(),
+                        {.path = *presentPath,
+                         .framesInFlight = kFramesInFlight,
+                         .vsync = !args.noVsync,
+                         .faults = std::move(faults),
+                         .log = verboseLine});
+    present::Presenter& presenter = *presenterOwned;
     // Built once for the scene file: settings changes reuse its textures and pipelines.
     render::LiveRenderer renderer(context, controls.scene(), controls.uber(), kFramesInFlight, {},
                                   [&](const std::string& line) {
@@ -176,7 +198,8 @@ int runWindow(const WindowArgs& args) {
             r.quit |= k.quit;
         }
         if (r.quit) break;
-        if (frame == resize.frame) glfwSetWindowSize(window.get(), resize.width, resize.height);
+        for (const ScriptedResize& to : resize)
+            if (frame == to.frame) glfwSetWindowSize(window.get(), to.width, to.height);
 
         // The LearnOpenGL camera: look while the right button is held, move with WASD meanwhile.
         double x = 0, y = 0;
@@ -303,12 +326,17 @@ void addWindowCommand(CLI::App& app, Action& action) {
                      "specular=blinn-phong,shininess=4)")
         ->expected(2);
     command->add_option("--resize-at", args->resizeAt,
-                        "Resize the window at a frame, FRAME:WxH (e.g. 10:640x480)");
+                        "Resize the window at frames, FRAME:WxH[,...] (e.g. 10:640x480)");
     command->add_option("--screenshot", args->screenshot,
                         "Save the last frame of --frames: FILE.png, or FILE.exr and its .png");
     command->add_flag("--screenshot-exr", args->screenshotExr,
                       "Also save the last frame's linear radiance as EXR next to the PNG");
-    command->add_flag("--no-vsync", args->noVsync, "Present with IMMEDIATE or MAILBOX, not FIFO");
+    command->add_flag("--no-vsync", args->noVsync,
+                      "Present with IMMEDIATE or MAILBOX, not FIFO (shm: without waiting for "
+                      "the server to show each frame)");
+    command->add_option("--present", args->present,
+                        "How frames reach the window: auto|swapchain|shm [auto: shm for a CPU "
+                        "device on X11, else swapchain]");
     command->add_option("--orbit", args->orbit,
                         "Turn the camera about its target by DEG degrees every frame (tests, "
                         "benchmarks); with --frames, prints {\"frames\":N,\"frame_ms\":{...}} "

@@ -1,13 +1,15 @@
-// Presentation: the swapchain of a surface, the frames in flight with their commands and sync
-// objects, submit and present, and the screenshot copy of a presented image.
+// Presentation: what the window loop asks of a presenter (a surface's swapchain, or shared
+// memory put into an X11 window), the frame it records into, test faults and the idle guard.
 #pragma once
 
+#include <chrono>
+#include <functional>
 #include <optional>
 #include <set>
+#include <string>
 #include <vector>
 
 #include "image/image.h"
-#include "present/swapchain.h"
 #include "render/renderer.h"
 #include "vk/commands.h"
 #include "vk/context.h"
@@ -21,6 +23,10 @@ struct IdleGuard {
     ~IdleGuard();
 };
 
+// device.waitIdle(), where a lost device (nothing left to wait for) is not an error: for
+// destructors.
+void waitIdleQuietly(const ::vk::raii::Device& device);
+
 // Test-only faults, from HALFWAY_TEST_OUT_OF_DATE_AT=FRAME[,FRAME] and
 // HALFWAY_TEST_ACQUIRE_ERROR_AT=FRAME: what lavapipe under Xvfb never does (an out-of-date
 // acquire, a failed one), so that the window's tests reach the paths that handle them.
@@ -31,57 +37,60 @@ struct TestFaults {
     static TestFaults fromEnvironment();
 };
 
-// One frame being recorded: its commands (begun), its frame-in-flight slot, and the acquired
-// image to draw into, to be left in `after`.
+// One frame being recorded: its commands (begun), its frame-in-flight slot, and the image to
+// draw into, to be left in `after`.
 struct Frame {
     const ::vk::raii::CommandBuffer& cmd;
     int slot;
-    std::uint32_t image;
+    std::uint32_t image; // the presenter's own index of `target`
     render::ColorTarget target;
     vk::ImageState after;
     bool screenshot;
 };
 
+// --verbose lines of a presenter (without the "halfway: window: " prefix).
+using Log = std::function<void(const std::string&)>;
+
 class Presenter {
   public:
-    // The surface is created by the caller (the window system's, app/) and kept here.
-    Presenter(const vk::Context& context, ::vk::raii::SurfaceKHR surface, int framesInFlight,
-              bool vsync, TestFaults faults = {});
-    ~Presenter();
-    Presenter(const Presenter&) = delete;
-    Presenter& operator=(const Presenter&) = delete;
+    virtual ~Presenter() = default;
 
-    // (Re)creates the swapchain when it is stale (suboptimal or out of date), when `force`, or
-    // when the framebuffer's extent differs; waits for the device first. True when it did.
-    bool prepare(::vk::Extent2D framebuffer, bool srgb, bool force);
-    ::vk::Format format() const { return swapchain_.format; }
-    ::vk::Extent2D extent() const { return swapchain_.extent; }
+    // (Re)creates the images presented when they are stale (out of date), when `force`, or when
+    // the framebuffer's extent differs; waits for the device first. True when it did.
+    virtual bool prepare(::vk::Extent2D framebuffer, bool srgb, bool force) = 0;
+    virtual ::vk::Format format() const = 0;
+    virtual ::vk::Extent2D extent() const = 0;
 
-    // Waits for frame `number`'s slot to be free and acquires an image; null when the swapchain
-    // is out of date (the next prepare() recreates it). `screenshot`: the frame is copied out.
-    std::optional<Frame> begin(int number, bool screenshot);
-    // Records the screenshot copy (when asked), ends the commands, submits and presents.
-    void present(const Frame& frame);
+    // Waits for frame `number`'s slot to be free and takes an image to draw into; null when the
+    // images are out of date (the next prepare() recreates them). `screenshot`: the frame is
+    // copied out.
+    virtual std::optional<Frame> begin(int number, bool screenshot) = 0;
+    // Ends the commands, submits them and presents the image.
+    virtual void present(const Frame& frame) = 0;
     // The display codes of the last screenshot frame, as RGBA; waits for that frame.
-    image::Image8 screenshot();
+    virtual image::Image8 screenshot() = 0;
+};
+
+// Where a presenter's frames spend their time: milliseconds per named stage and frame, summed
+// over the stage's laps within the frame, for the --verbose summary at the end.
+class StageClock {
+  public:
+    explicit StageClock(std::vector<std::string> stages);
+    void mark() { mark_ = Clock::now(); }
+    // Adds the time since the last mark (or lap) to `stage`'s share of this frame.
+    void lap(std::size_t stage);
+    void endFrame();
+    // "NAME MEDIAN ..." per stage, in milliseconds, over the frames after the first two (the
+    // frames of the window's exit line); empty before any such frame.
+    std::string summary() const;
 
   private:
-    struct FrameSync {
-        ::vk::raii::CommandBuffer cmd;
-        ::vk::raii::Semaphore acquired;
-        ::vk::raii::Fence done;
-    };
-    const vk::Context& context_;
-    bool vsync_;
-    TestFaults faults_;
-    bool stale_ = true;
-    bool srgb_ = false;
-    int shotSlot_ = -1;
-    // Members in creation order; destruction runs bottom-up.
-    ::vk::raii::SurfaceKHR surface_;
-    std::vector<FrameSync> frames_;
-    Swapchain swapchain_;
-    std::optional<vk::Buffer> shotBuffer_;
+    using Clock = std::chrono::steady_clock;
+    std::vector<std::string> names_;
+    std::vector<double> current_;
+    std::vector<std::vector<double>> frames_;
+    int ended_ = 0;
+    Clock::time_point mark_ = Clock::now();
 };
 
 } // namespace halfway::present

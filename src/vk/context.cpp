@@ -160,6 +160,13 @@ Context createContext(const ContextOptions& options) {
     ::vk::PhysicalDeviceFeatures2 features{.pNext = &features13};
     std::vector<const char*> extensions;
     if (options.swapchain) extensions.push_back(VK_KHR_SWAPCHAIN_EXTENSION_NAME);
+    if (options.hostMemoryImport)
+        for (const auto& offered : context.physicalDevice.enumerateDeviceExtensionProperties())
+            if (std::strcmp(offered.extensionName, VK_EXT_EXTERNAL_MEMORY_HOST_EXTENSION_NAME) ==
+                0) {
+                extensions.push_back(VK_EXT_EXTERNAL_MEMORY_HOST_EXTENSION_NAME);
+                context.hostMemoryImport = true;
+            }
     context.device = context.physicalDevice.createDevice(
         {.pNext = &features,
          .queueCreateInfoCount = 1,

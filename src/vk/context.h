@@ -17,6 +17,9 @@ struct ContextOptions {
     bool validation = false; // Khronos validation layer + messenger
     std::vector<const char*> instanceExtensions; // e.g. the window's surface extensions
     bool swapchain = false;                      // enable VK_KHR_swapchain on the device
+    // Enable VK_EXT_external_memory_host where the device offers it (a window presenting from
+    // memory it shares with the X server); Context::hostMemoryImport says whether it did.
+    bool hostMemoryImport = false;
 };
 
 struct DeviceInfo {
@@ -43,6 +46,7 @@ struct Context {
     ::vk::raii::PhysicalDevice physicalDevice{nullptr};
     ::vk::PhysicalDeviceProperties properties{};
     std::uint32_t queueFamily = 0;
+    bool hostMemoryImport = false; // VK_EXT_external_memory_host is enabled
     ::vk::raii::Device device{nullptr};
     ::vk::raii::Queue queue{nullptr};
     ::vk::raii::CommandPool commandPool{nullptr};

@@ -1,10 +1,16 @@
-// GLFW start-up, the window and its surface.
+// GLFW start-up, the window, its surface and the choice of presenter.
 #include "app/window/surface.h"
 
 #include <cstdio>
 #include <cstdlib>
 
 #include "base/error.h"
+#include "present/shm_presenter.h"
+#include "present/swapchain_presenter.h"
+
+// Xlib through GLFW's native access, last: its macros would clash with the headers above.
+#define GLFW_EXPOSE_NATIVE_X11
+#include <GLFW/glfw3native.h>
 
 namespace halfway::app {
 
@@ -54,6 +60,47 @@ Window createWindow(int width, int height, const char* title) {
         throwDevice(std::string(context.properties.deviceName.data()) +
                     " cannot present to this window from its graphics queue");
     return surface;
+}
+
+std::optional<PresentPath> parsePresentPath(std::string_view text) {
+    if (text == "auto") return PresentPath::Auto;
+    if (text == "swapchain") return PresentPath::Swapchain;
+    if (text == "shm") return PresentPath::Shm;
+    return std::nullopt;
+}
+
+std::unique_ptr<present::Presenter> createPresenter(const vk::Context& context, GLFWwindow* window,
+                                                    PresenterRequest request) {
+    auto log = [&](const std::string& line) {
+        if (request.log) request.log(line);
+    };
+    // This GLFW (3.3) draws through X11 only; glfwGetX11Display is null when it has none.
+    Display* display = glfwGetX11Display();
+    const bool x11 = display != nullptr;
+    const bool cpu = context.properties.deviceType == ::vk::PhysicalDeviceType::eCpu;
+    bool shm = request.path == PresentPath::Shm;
+    if (request.path == PresentPath::Auto) {
+        shm = cpu && x11;
+        log(std::string("present: auto takes ") + (shm ? "shm" : "the swapchain") + " (" +
+            (cpu ? "a CPU device" : "not a CPU device") + ", " +
+            (x11 ? "an X11 display" : "not an X11 display") + ")");
+    }
+    if (shm) {
+        if (!x11) throwDevice("--present shm: the window is not on an X11 display");
+        try {
+            return std::make_unique<present::ShmPresenter>(
+                context,
+                present::X11Target{.display = DisplayString(display),
+                                   .window = glfwGetX11Window(window)},
+                request.framesInFlight, request.vsync, request.faults, request.log);
+        } catch (const Error& e) {
+            if (request.path == PresentPath::Shm || e.code() != ExitCode::NoDevice) throw;
+            log(std::string("present: shm cannot present here, the swapchain does: ") + e.what());
+        }
+    }
+    return std::make_unique<present::SwapchainPresenter>(
+        context, createSurface(context, window), request.framesInFlight, request.vsync,
+        std::move(request.faults), std::move(request.log));
 }
 
 } // namespace halfway::app

@@ -1,12 +1,16 @@
-// The GLFW window and its Vulkan surface (handed to present::Presenter).
+// The GLFW window, and the presenter that shows frames in it: a Vulkan surface's swapchain, or
+// shared memory put into the X11 window.
 #pragma once
 
 #include <memory>
+#include <optional>
+#include <string_view>
 #include <vector>
 
 #define GLFW_INCLUDE_NONE
 #include <GLFW/glfw3.h>
 
+#include "present/presenter.h"
 #include "vk/context.h"
 
 namespace halfway::app {
@@ -31,5 +35,22 @@ Window createWindow(int width, int height, const char* title);
 
 // Throws (exit 3) when the device's queue cannot present to it.
 ::vk::raii::SurfaceKHR createSurface(const vk::Context& context, GLFWwindow* window);
+
+// --present: auto takes shared memory for a CPU device on an X11 display (lavapipe's swapchain
+// there sends every frame down the X socket, waiting for each), the swapchain anywhere else.
+enum class PresentPath { Auto, Swapchain, Shm };
+std::optional<PresentPath> parsePresentPath(std::string_view text);
+
+struct PresenterRequest {
+    PresentPath path = PresentPath::Auto;
+    int framesInFlight = 2;
+    bool vsync = true;
+    present::TestFaults faults;
+    present::Log log; // --verbose: which presenter, and why
+};
+// Throws (exit 3) when shm is asked for where it cannot work (not X11, no host-memory import,
+// an unusual visual); auto then takes the swapchain and logs why.
+std::unique_ptr<present::Presenter> createPresenter(const vk::Context& context, GLFWwindow* window,
+                                                    PresenterRequest request);
 
 } // namespace halfway::app
