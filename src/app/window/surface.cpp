@@ -69,6 +69,20 @@ std::optional<PresentPath> parsePresentPath(std::string_view text) {
     return std::nullopt;
 }
 
+namespace {
+
+// Where lavapipe's swapchain shares memory with the server itself (Mesa's wsi_common_x11.c
+// does for a software device only when the server has DRI3, Present and MIT-SHM), and paces
+// with Present: auto leaves such a display to the swapchain.
+bool swapchainSharesMemory(Display* display) {
+    int opcode = 0, event = 0, error = 0;
+    for (const char* extension : {"DRI3", "Present", "MIT-SHM"})
+        if (!XQueryExtension(display, extension, &opcode, &event, &error)) return false;
+    return true;
+}
+
+} // namespace
+
 std::unique_ptr<present::Presenter> createPresenter(const vk::Context& context, GLFWwindow* window,
                                                     PresenterRequest request) {
     auto log = [&](const std::string& line) {
@@ -80,10 +94,14 @@ std::unique_ptr<present::Presenter> createPresenter(const vk::Context& context, 
     const bool cpu = context.properties.deviceType == ::vk::PhysicalDeviceType::eCpu;
     bool shm = request.path == PresentPath::Shm;
     if (request.path == PresentPath::Auto) {
-        shm = cpu && x11;
+        const bool dri3 = x11 && swapchainSharesMemory(display);
+        shm = cpu && x11 && !dri3;
         log(std::string("present: auto takes ") + (shm ? "shm" : "the swapchain") + " (" +
             (cpu ? "a CPU device" : "not a CPU device") + ", " +
-            (x11 ? "an X11 display" : "not an X11 display") + ")");
+            (x11 ? (dri3 ? "an X11 display with DRI3, where the swapchain shares memory"
+                         : "an X11 display")
+                 : "not an X11 display") +
+            ")");
     }
     if (shm) {
         if (!x11) throwDevice("--present shm: the window is not on an X11 display");

@@ -36,8 +36,9 @@ Window createWindow(int width, int height, const char* title);
 // Throws (exit 3) when the device's queue cannot present to it.
 ::vk::raii::SurfaceKHR createSurface(const vk::Context& context, GLFWwindow* window);
 
-// --present: auto takes shared memory for a CPU device on an X11 display (lavapipe's swapchain
-// there sends every frame down the X socket, waiting for each), the swapchain anywhere else.
+// --present: auto takes shared memory for a CPU device on an X11 display without DRI3 (lavapipe's
+// swapchain there sends every frame down the X socket, waiting for each), the swapchain anywhere
+// else (a GPU; a server with DRI3, where lavapipe shares memory itself).
 enum class PresentPath { Auto, Swapchain, Shm };
 std::optional<PresentPath> parsePresentPath(std::string_view text);
 
