@@ -192,6 +192,7 @@ ShmPresenter::ShmPresenter(const vk::Context& context, const X11Target& target, 
         } catch (const Error& e) {
             x.shm = false;
             x.why = e.what();
+            if (x.why.rfind("window: ", 0) == 0) x.why.erase(0, 8); // inside the log's line
         }
         XSync(x.display, False);
         x.completionType = XShmGetEventBase(x.display) + ShmCompletion;
