@@ -443,6 +443,11 @@ struct SplitPair {
     const char* rightOptions;
 };
 
+// Test names and failure messages show the pair by name, not as bytes.
+void PrintTo(const SplitPair& pair, std::ostream* out) {
+    *out << pair.name;
+}
+
 class WindowSplitTest : public WindowTest,
                         public ::testing::WithParamInterface<std::tuple<SplitPair, const char*>> {
   protected:
