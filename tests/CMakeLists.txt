@@ -123,6 +123,11 @@ halfway_add_gtest(window_test SOURCES window_test.cpp LIBS halfway_image)
 target_compile_definitions(window_test PRIVATE HALFWAY_BINARY="$<TARGET_FILE:halfway>"
   HALFWAY_TEST_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 add_dependencies(window_test halfway)
+# The window's panel (Dear ImGui) under its own Xvfb: drawn, kept out of --screenshot, F1.
+halfway_add_gtest(panel_test SOURCES panel_test.cpp LIBS halfway_image)
+target_compile_definitions(panel_test PRIVATE HALFWAY_BINARY="$<TARGET_FILE:halfway>"
+  HALFWAY_TEST_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+add_dependencies(panel_test halfway)
 
 # `halfway validate`: fixtures are compiled at test time from edited copies of the shaders and
 # from GLSL of the test's own; the full --variants sweep is `long` (the pairwise one is not).

@@ -55,8 +55,9 @@ target_link_libraries(halfway PRIVATE halfway_comparison)
 # GLFW only here: the window is an app concern, render/ and vk/ never see it.
 find_package(glfw3 CONFIG REQUIRED)
 target_sources(halfway PRIVATE window_command.cpp window/surface.cpp window/controls.cpp
-  window/split_view.cpp)
-target_link_libraries(halfway PRIVATE glfw halfway_present)
+  window/split_view.cpp window/panel.cpp)
+# GLFW after libimgui.a (from halfway_overlay), whose GLFW backend the panel uses.
+target_link_libraries(halfway PRIVATE halfway_present halfway_overlay glfw)
 
 # Installed: bin/halfway (SPIR-V built in) and share/halfway/ with the seed scenes and the plot
 # script, found relative to the executable (app/data_dir.h); the build tree's binary uses the

@@ -13,10 +13,12 @@
 #include "app/frame_stats.h"
 #include "app/output_paths.h"
 #include "app/window/controls.h"
+#include "app/window/panel.h"
 #include "app/window/split_view.h"
 #include "app/window/surface.h"
 #include "base/error.h"
 #include "image/image.h"
+#include "overlay/overlay.h"
 #include "present/presenter.h"
 #include "render/renderer.h"
 
@@ -30,7 +32,8 @@ struct WindowArgs {
     std::string scene = (sceneDirectory() / "gamma_correction.json").string();
     RenderOptions options;
     int frames = 0; // 0: until closed
-    std::string keys, resizeAt, screenshot;
+    std::string keys, resizeAt, screenshot, screenshotUi;
+    std::string ui = "on";          // the panel at start-up (F1 toggles it)
     std::vector<std::string> split; // --split LEFT RIGHT
     bool screenshotExr = false, noVsync = false;
     double orbit = 0; // degrees per frame about the target (--orbit)
@@ -84,6 +87,12 @@ int runWindow(const WindowArgs& args) {
     if (!args.split.empty() && shotOutputs.size() > 1)
         throwInput("--screenshot: the EXR holds one setting's radiance; with --split give "
                    "FILE.png alone");
+    if (!args.screenshotUi.empty()) {
+        checkExtension("--screenshot-ui", args.screenshotUi, {".png"});
+        shotOutputs.push_back({"--screenshot-ui's PNG", args.screenshotUi});
+    }
+    if (args.ui != "on" && args.ui != "off")
+        throwInput("--ui: unknown value \"" + args.ui + "\" (expected on, off)");
     // With --split, the window's controls are the left side's; the right side's go to the
     // split view.
     std::optional<SplitSides> sides;
@@ -107,22 +116,30 @@ int runWindow(const WindowArgs& args) {
     glfwSetScrollCallback(window.get(), [](GLFWwindow* w, double, double y) {
         static_cast<Input*>(glfwGetWindowUserPointer(w))->scroll += y;
     });
+    // After the window's callbacks: ImGui's chain to them. A scripted run ignores the pointer.
+    Panel panel(window.get(), args.ui == "on", args.frames > 0);
+    const ProbeReport probe; // the pixel probe's section, empty until a probe fills it
 
     present::Presenter presenter(context, createSurface(context, window.get()), kFramesInFlight,
                                  !args.noVsync, std::move(faults));
-    // Built once for the scene file: settings changes reuse its textures and pipelines.
-    render::LiveRenderer renderer(context, controls.scene(), controls.uber(), kFramesInFlight, {},
-                                  [&](const std::string& line) {
-                                      if (args.options.verbose)
-                                          std::fprintf(stderr, "halfway: window: %s\n",
-                                                       line.c_str());
-                                  });
+    // Built once for the scene file: settings changes reuse its textures and pipelines (a
+    // shader change too: the other shader's renderer draws over the same resources).
+    int frame = 0;
+    std::optional<render::LiveRenderer> renderer;
+    renderer.emplace(context, controls.scene(), controls.uber(), kFramesInFlight,
+                     render::ModuleSource{}, [&](const std::string& line) {
+                         panel.log(frame, line);
+                         if (args.options.verbose)
+                             std::fprintf(stderr, "halfway: window: %s\n", line.c_str());
+                     });
+    bool rendererUber = controls.uber();
+    overlay::Overlay overlay(context, kFramesInFlight);
     if (args.options.verbose) std::fprintf(stderr, "halfway: window: renderer built at frame 0\n");
     bool configured = false, rendererLinear = false;
     // V or --split: two live renderers over `renderer`'s scene resources draw instead of it.
     std::optional<SplitView> split;
     if (sides)
-        split.emplace(context, renderer.sharedResources(), controls,
+        split.emplace(context, renderer->sharedResources(), controls,
                       Controls(std::move(sides->prepared[1])), kFramesInFlight);
     bool splitToggled = false; // a split view's swapchain is UNORM: recreate it
     // Declared after what the frames in flight use, so destroyed before it: however the loop
@@ -136,7 +153,7 @@ int runWindow(const WindowArgs& args) {
     int shots = 0, scriptedUpTo = -1;
     bool pendingShot = false;        // P or F12 pressed, not yet saved
     std::vector<double> timedFrames; // frame times of frames 2..N, for the exit line
-    for (int frame = 0; args.frames == 0 || frame < args.frames;) {
+    while (args.frames == 0 || frame < args.frames) {
         glfwPollEvents();
         if (glfwWindowShouldClose(window.get())) break;
         const auto now = Clock::now();
@@ -144,7 +161,9 @@ int runWindow(const WindowArgs& args) {
         last = now;
 
         Reaction r;
-        std::vector<int> keys = std::move(input.pressed);
+        // The keys typed while the panel edits a value are the panel's; scripted keys are not.
+        std::vector<int> keys;
+        if (!panel.wantsKeyboard()) keys = std::move(input.pressed);
         input.pressed.clear();
         // Scripted keys are pressed once per frame number, though an iteration that presents
         // nothing (minimized, out of date) comes back to the same frame.
@@ -154,8 +173,13 @@ int runWindow(const WindowArgs& args) {
             scriptedUpTo = frame;
         }
         const bool rightHeld =
+            !panel.wantsMouse() &&
             glfwGetMouseButton(window.get(), GLFW_MOUSE_BUTTON_RIGHT) == GLFW_PRESS;
         for (int key : keys) {
+            if (key == GLFW_KEY_F1) {
+                panel.toggle();
+                continue;
+            }
             if (rightHeld && (key == GLFW_KEY_A || key == GLFW_KEY_D))
                 continue;            // strafing, not attenuation or the difference view
             if (key == GLFW_KEY_V) { // split view on or off; the left half keeps these settings
@@ -163,7 +187,7 @@ int runWindow(const WindowArgs& args) {
                 if (split)
                     split.reset();
                 else
-                    split.emplace(context, renderer.sharedResources(), controls, controls,
+                    split.emplace(context, renderer->sharedResources(), controls, controls,
                                   kFramesInFlight);
                 splitToggled = true;
                 configured = false; // leaving the split view, the renderer takes the swapchain's
@@ -191,7 +215,7 @@ int runWindow(const WindowArgs& args) {
         looking = rightHeld;
         lastX = x;
         lastY = y;
-        if (split) {
+        if (split && !panel.wantsMouse()) {
             int windowWidth = 0, windowHeight = 0, fbWidth = 0, fbHeight = 0;
             glfwGetWindowSize(window.get(), &windowWidth, &windowHeight);
             glfwGetFramebufferSize(window.get(), &fbWidth, &fbHeight);
@@ -200,7 +224,7 @@ int runWindow(const WindowArgs& args) {
                            glfwGetMouseButton(window.get(), GLFW_MOUSE_BUTTON_LEFT) == GLFW_PRESS);
         }
         // The camera is per-frame data: looking, moving, zooming and orbiting rebuild nothing.
-        controls.zoom(input.scroll);
+        if (!panel.wantsMouse()) controls.zoom(input.scroll);
         input.scroll = 0;
         if (args.orbit != 0) controls.orbit(args.orbit);
 
@@ -211,12 +235,22 @@ int runWindow(const WindowArgs& args) {
             continue;
         }
         const ::vk::Extent2D extent{std::uint32_t(fbWidth), std::uint32_t(fbHeight)};
+        // The panel's widgets change the settings as keys do, before this frame is configured.
+        const Reaction edited =
+            panel.build(controls, split ? &*split : nullptr, fbWidth, fbHeight, probe);
+        r.rebuild |= edited.rebuild;
+        r.swapchain |= edited.swapchain;
         const bool lastFrame = args.frames != 0 && frame == args.frames - 1;
-        const bool shot = pendingShot || (lastFrame && !args.screenshot.empty());
-        const ShotFiles files = shotFiles(
-            pendingShot ? std::filesystem::path("halfway-window-" + std::to_string(shots) + ".png")
-                        : std::filesystem::path(args.screenshot),
-            (args.screenshotExr || pendingShot) && !split);
+        const bool lastShot = lastFrame && !args.screenshot.empty();
+        const bool uiShot = lastFrame && !args.screenshotUi.empty();
+        const bool shot = pendingShot || lastShot || uiShot;
+        const ShotFiles files =
+            pendingShot || lastShot
+                ? shotFiles(pendingShot ? std::filesystem::path("halfway-window-" +
+                                                                std::to_string(shots) + ".png")
+                                        : std::filesystem::path(args.screenshot),
+                            (args.screenshotExr || pendingShot) && !split)
+                : ShotFiles{};
         const bool wantLinear = shot && !files.exr.empty() && !split; // one setting's radiance
 
         // Only what changed is rebuilt: the swapchain for a new size or encoding, the targets
@@ -225,42 +259,75 @@ int runWindow(const WindowArgs& args) {
             presenter.prepare(extent, !split && controls.output().gamma == scene::GammaMode::Srgb,
                               r.swapchain || splitToggled);
         splitToggled = false;
+        overlay.prepare(presenter.format(), presenter.extent(), swapchainNew);
+        if (!split && controls.uber() != rendererUber) {
+            context.device.waitIdle(); // the frames in flight use the old renderer
+            const auto resources = renderer->sharedResources();
+            renderer.emplace(context, resources, controls.uber(), kFramesInFlight);
+            rendererUber = controls.uber();
+            configured = false;
+        }
         if (split) {
             split->prepare(controls, presenter.format(), presenter.extent());
         } else if (!configured || swapchainNew || r.rebuild || wantLinear != rendererLinear) {
             // Said before: what the new settings build (--verbose) follows it.
             if (args.options.verbose)
                 std::fprintf(stderr, "halfway: window: settings applied at frame %d\n", frame);
+            const auto start = Clock::now();
             const bool targetsNew =
-                renderer.configure(controls.scene(), {.extent = presenter.extent(),
-                                                      .targetFormat = presenter.format(),
-                                                      .output = controls.output(),
-                                                      .readLinear = wantLinear});
+                renderer->configure(controls.scene(), {.extent = presenter.extent(),
+                                                       .targetFormat = presenter.format(),
+                                                       .output = controls.output(),
+                                                       .readLinear = wantLinear});
             if (args.options.verbose && targetsNew)
                 std::fprintf(stderr, "halfway: window: targets built at frame %d\n", frame);
+            char took[96];
+            std::snprintf(took, sizeof took, "settings applied%s in %.1f ms",
+                          targetsNew ? ", targets built," : "",
+                          std::chrono::duration<double, std::milli>(Clock::now() - start).count());
+            panel.log(frame, took);
             configured = true;
             rendererLinear = wantLinear;
         }
 
         const std::optional<present::Frame> f = presenter.begin(frame, shot);
         if (!f) continue; // out of date: the next pass recreates the swapchain
+        // With the panel, the frame stays a colour attachment for the overlay, which leaves
+        // the image where the presenter wants it.
+        const bool overlaid = panel.visible();
+        const vk::ImageState drawn = overlaid ? vk::ImageState::ColorAttachment : f->after;
         if (split)
-            split->record(f->cmd, f->target, f->after, f->slot, controls);
+            split->record(f->cmd, f->target, drawn, f->slot, controls);
         else
-            renderer.record(f->cmd, controls.scene(), f->slot, f->target, f->after);
+            renderer->record(f->cmd, controls.scene(), f->slot, f->target, drawn);
+        // A screenshot's frame is copied before the panel is drawn over it: the presenter's
+        // copy of the presented image is then the frame with the panel (--screenshot-ui).
+        if (overlaid)
+            overlay.record(
+                f->cmd, {f->target.image, f->target.view, presenter.extent(), presenter.format()},
+                drawn, f->after, shot);
         presenter.present(*f);
 
         if (shot) {
-            image::writePng(files.png, presenter.screenshot());
-            if (wantLinear) image::writeExr(files.exr, renderer.linear());
-            std::fprintf(stderr, "halfway: saved %s%s%s\n", files.png.string().c_str(),
-                         wantLinear ? " and " : "", wantLinear ? files.exr.string().c_str() : "");
+            const image::Image8 presented = presenter.screenshot();
+            if (!files.png.empty()) {
+                image::writePng(files.png, overlaid ? overlay.copied() : presented);
+                if (wantLinear) image::writeExr(files.exr, renderer->linear());
+                std::fprintf(stderr, "halfway: saved %s%s%s\n", files.png.string().c_str(),
+                             wantLinear ? " and " : "",
+                             wantLinear ? files.exr.string().c_str() : "");
+            }
+            if (uiShot) {
+                image::writePng(args.screenshotUi, presented);
+                std::fprintf(stderr, "halfway: saved %s\n", args.screenshotUi.c_str());
+            }
             shots += pendingShot;
             pendingShot = false;
         }
 
         // dt is the time since the previous frame began: the previous frame's length.
         if (frame >= 2) timedFrames.push_back(dt * 1e3);
+        panel.frameTime(dt * 1e3);
         frameMs.push_back(dt * 1e3);
         if (frameMs.size() > 60) frameMs.pop_front();
         const double median = frameStats({frameMs.begin(), frameMs.end()}).median;
@@ -295,7 +362,7 @@ void addWindowCommand(CLI::App& app, Action& action) {
     command->add_option("--frames", args->frames, "Quit after N frames [0: when closed]");
     command->add_option("--keys", args->keys,
                         "Press keys at given frames, e.g. \"b:10,g:20\" (a-z, 0-9, [, ], space, "
-                        "tab, f12, esc)");
+                        "tab, f1, f12, esc)");
     command
         ->add_option("--split", args->split,
                      "Start in the split view: LEFT RIGHT, each NAME=VALUE,... of the render "
@@ -308,6 +375,10 @@ void addWindowCommand(CLI::App& app, Action& action) {
                         "Save the last frame of --frames: FILE.png, or FILE.exr and its .png");
     command->add_flag("--screenshot-exr", args->screenshotExr,
                       "Also save the last frame's linear radiance as EXR next to the PNG");
+    command->add_option("--screenshot-ui", args->screenshotUi,
+                        "Save the last frame of --frames with the panel drawn over it: FILE.png "
+                        "(--screenshot never shows the panel)");
+    command->add_option("--ui", args->ui, "The panel at start-up, on|off (F1 toggles it) [on]");
     command->add_flag("--no-vsync", args->noVsync, "Present with IMMEDIATE or MAILBOX, not FIFO");
     command->add_option("--orbit", args->orbit,
                         "Turn the camera about its target by DEG degrees every frame (tests, "

@@ -49,71 +49,144 @@ void Controls::resetCamera() {
 }
 
 Reaction Controls::key(int key) {
-    Reaction r;
-    auto& objects = current_.scene.objects;
-    auto& out = current_.output;
+    const auto& out = current_.output;
     switch (key) {
     case GLFW_KEY_B:
-        // Same highlight size across the switch: Blinn-Phong's N·H exponent is about four
-        // times Phong's V·R exponent.
-        for (auto& o : objects) {
-            auto& s = o.material.specular;
-            const bool phong = s.model == scene::SpecularModel::Phong;
-            s.model = phong ? scene::SpecularModel::BlinnPhong : scene::SpecularModel::Phong;
-            s.shininess = phong ? s.shininess * 4 : s.shininess / 4;
-        }
-        r.rebuild = true;
-        break;
+        return switchModelFourTimes();
     case GLFW_KEY_G:
-    case GLFW_KEY_SPACE: {
-        const bool wasSrgb = out.gamma == scene::GammaMode::Srgb;
-        out.gamma = next(out.gamma, 4); // off → srgb → shader → compute
-        r.rebuild = true;
-        r.swapchain = wasSrgb != (out.gamma == scene::GammaMode::Srgb);
-        break;
-    }
+    case GLFW_KEY_SPACE:
+        return setGamma(next(out.gamma, 4)); // off → srgb → shader → compute
     case GLFW_KEY_T:
-        out.textureDecode = next(out.textureDecode, 3); // hardware → shader → none
-        r.rebuild = true;
-        break;
+        return setTextureDecode(next(out.textureDecode, 3)); // hardware → shader → none
     case GLFW_KEY_A:
-        current_.scene.attenuation = next(current_.scene.attenuation, 3);
-        r.rebuild = true;
-        break;
+        return setAttenuation(next(current_.scene.attenuation, 3));
     case GLFW_KEY_LEFT_BRACKET:
     case GLFW_KEY_RIGHT_BRACKET:
-        for (auto& o : objects)
-            o.material.specular.shininess = std::clamp(
-                o.material.specular.shininess * (key == GLFW_KEY_RIGHT_BRACKET ? 2.0 : 0.5), 0.0,
-                1e6);
-        r.rebuild = true;
-        break;
+        return scaleShininess(key == GLFW_KEY_RIGHT_BRACKET ? 2.0 : 0.5);
     case GLFW_KEY_R:
-        current_ = initial_;
-        lightOn_.assign(lightOn_.size(), true);
-        resetCamera();
-        r.rebuild = true;
-        r.swapchain = true;
-        break;
+        return reset();
     case GLFW_KEY_P:
     case GLFW_KEY_F12:
-        r.screenshot = true;
-        break;
+        return {.screenshot = true};
     case GLFW_KEY_H:
         std::fputs(controlsHelp().c_str(), stdout);
         std::fflush(stdout);
-        break;
+        return {};
     case GLFW_KEY_ESCAPE:
-        r.quit = true;
-        break;
+        return {.quit = true};
     default:
         if (key >= GLFW_KEY_1 && key <= GLFW_KEY_9 &&
-            std::size_t(key - GLFW_KEY_1) < lightOn_.size()) {
-            lightOn_[key - GLFW_KEY_1] = !lightOn_[key - GLFW_KEY_1];
-            r.rebuild = true;
-        }
+            std::size_t(key - GLFW_KEY_1) < lightOn_.size())
+            return setLight(std::size_t(key - GLFW_KEY_1), !lightOn_[key - GLFW_KEY_1]);
+    }
+    return {};
+}
+
+Reaction Controls::setSpecularModel(scene::SpecularModel model) {
+    Reaction r;
+    for (auto& o : current_.scene.objects) {
+        r.rebuild |= o.material.specular.model != model;
+        o.material.specular.model = model;
     }
     return r;
+}
+
+Reaction Controls::switchModelFourTimes() {
+    // Same highlight size across the switch: Blinn-Phong's N·H exponent is about four
+    // times Phong's V·R exponent.
+    for (auto& o : current_.scene.objects) {
+        auto& s = o.material.specular;
+        const bool phong = s.model == scene::SpecularModel::Phong;
+        s.model = phong ? scene::SpecularModel::BlinnPhong : scene::SpecularModel::Phong;
+        s.shininess = phong ? s.shininess * 4 : s.shininess / 4;
+    }
+    return {.rebuild = true};
+}
+
+Reaction Controls::setShininess(double exponent) {
+    Reaction r;
+    for (auto& o : current_.scene.objects) {
+        r.rebuild |= o.material.specular.shininess != exponent;
+        o.material.specular.shininess = exponent;
+    }
+    return r;
+}
+
+Reaction Controls::scaleShininess(double factor) {
+    for (auto& o : current_.scene.objects)
+        o.material.specular.shininess =
+            std::clamp(o.material.specular.shininess * factor, 0.0, 1e6);
+    return {.rebuild = true};
+}
+
+Reaction Controls::setGamma(scene::GammaMode gamma) {
+    auto& out = current_.output;
+    const bool wasSrgb = out.gamma == scene::GammaMode::Srgb;
+    Reaction r{.rebuild = out.gamma != gamma};
+    out.gamma = gamma;
+    // The swapchain's format follows the encoding: sRGB for srgb, UNORM for the others.
+    r.swapchain = wasSrgb != (gamma == scene::GammaMode::Srgb);
+    return r;
+}
+
+Reaction Controls::setTransfer(scene::Transfer transfer) {
+    Reaction r{.rebuild = current_.output.transfer != transfer};
+    current_.output.transfer = transfer;
+    return r;
+}
+
+Reaction Controls::setGammaValue(double value) {
+    Reaction r{.rebuild = current_.output.gammaValue != value};
+    current_.output.gammaValue = value;
+    return r;
+}
+
+Reaction Controls::setTextureDecode(scene::TextureDecode decode) {
+    Reaction r{.rebuild = current_.output.textureDecode != decode};
+    current_.output.textureDecode = decode;
+    return r;
+}
+
+Reaction Controls::setAttenuation(scene::Attenuation attenuation) {
+    Reaction r{.rebuild = current_.scene.attenuation != attenuation};
+    current_.scene.attenuation = attenuation;
+    return r;
+}
+
+Reaction Controls::setIntermediate(scene::Intermediate intermediate) {
+    Reaction r{.rebuild = current_.output.intermediate != intermediate};
+    current_.output.intermediate = intermediate;
+    return r;
+}
+
+Reaction Controls::setUber(bool uber) {
+    Reaction r{.rebuild = current_.uber != uber};
+    current_.uber = uber;
+    return r;
+}
+
+Reaction Controls::setLight(std::size_t index, bool on) {
+    Reaction r{.rebuild = lightOn_.at(index) != on};
+    lightOn_[index] = on;
+    return r;
+}
+
+Reaction Controls::reset() {
+    current_ = initial_;
+    lightOn_.assign(lightOn_.size(), true);
+    resetCamera();
+    return {.rebuild = true, .swapchain = true};
+}
+
+scene::SpecularModel Controls::specularModel() const {
+    const auto& objects = current_.scene.objects;
+    return objects.empty() ? scene::SpecularModel::BlinnPhong
+                           : objects.front().material.specular.model;
+}
+
+double Controls::shininess() const {
+    const auto& objects = current_.scene.objects;
+    return objects.empty() ? 0 : objects.front().material.specular.shininess;
 }
 
 bool Controls::look(double yawDegrees, double pitchDegrees) {
@@ -160,7 +233,7 @@ scene::Scene Controls::scene() const {
     scene::Scene s = current_.scene;
     s.lights.clear();
     for (std::size_t i = 0; i < lightOn_.size(); ++i)
-        if (lightOn_[i] || i >= 9) s.lights.push_back(current_.scene.lights[i]);
+        if (lightOn_[i]) s.lights.push_back(current_.scene.lights[i]);
     return s;
 }
 
@@ -203,6 +276,8 @@ std::string controlsHelp() {
            "  Tab        split view: the keys act on the other half\n"
            "  R          reset everything\n"
            "  P, F12     save the frame: PNG (display codes) and EXR (linear radiance)\n"
+           "  F1         show or hide the panel (its widgets change what the keys change; the\n"
+           "             keys go to the panel while it edits a value, the mouse while over it)\n"
            "  H          print these controls\n"
            "  Esc        quit\n";
 }
@@ -240,11 +315,13 @@ std::vector<ScriptedKey> parseKeyScript(const std::string& script) {
             key = GLFW_KEY_TAB;
         else if (name == "f12")
             key = GLFW_KEY_F12;
+        else if (name == "f1")
+            key = GLFW_KEY_F1;
         else if (name == "esc" || name == "escape")
             key = GLFW_KEY_ESCAPE;
         if (key == GLFW_KEY_UNKNOWN)
             throwInput("--keys: unknown key \"" + name +
-                       "\" (a-z, 0-9, [, ], space, tab, f12, esc)");
+                       "\" (a-z, 0-9, [, ], space, tab, f1, f12, esc)");
         keys.push_back({frame, key});
     }
     return keys;

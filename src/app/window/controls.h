@@ -22,6 +22,24 @@ class Controls {
     explicit Controls(Prepared prepared);
 
     Reaction key(int glfwKey); // one press
+
+    // The settings one at a time: the keys and the panel's widgets change them through these
+    // (each material of the scene alike). Each asks for a rebuild only when something changed.
+    Reaction setSpecularModel(scene::SpecularModel model);
+    // B: the other model, the exponent following the 4x rule (Phong e <-> Blinn-Phong 4e).
+    Reaction switchModelFourTimes();
+    Reaction setShininess(double exponent);
+    Reaction scaleShininess(double factor); // [ and ]
+    Reaction setGamma(scene::GammaMode gamma);
+    Reaction setTransfer(scene::Transfer transfer);
+    Reaction setGammaValue(double value);
+    Reaction setTextureDecode(scene::TextureDecode decode);
+    Reaction setAttenuation(scene::Attenuation attenuation);
+    Reaction setIntermediate(scene::Intermediate intermediate);
+    // The uber baseline or the specialized variants: the window draws with another renderer.
+    Reaction setUber(bool uber);
+    Reaction setLight(std::size_t index, bool on);
+    Reaction reset(); // R: everything as loaded, the camera included
     // Mouse look (degrees of yaw and pitch), movement (units along forward, right), zoom.
     bool look(double yawDegrees, double pitchDegrees);
     bool move(double forward, double right);
@@ -33,6 +51,13 @@ class Controls {
     scene::Scene scene() const;
     const scene::ResolvedOutput& output() const { return current_.output; }
     bool uber() const { return current_.uber; }
+    // The first object's specular model and exponent (the panel's; the setters set every one).
+    scene::SpecularModel specularModel() const;
+    double shininess() const;
+    scene::Attenuation attenuation() const { return current_.scene.attenuation; }
+    const std::vector<scene::Light>& lights() const { return current_.scene.lights; } // all
+    std::size_t lightCount() const { return lightOn_.size(); }
+    bool lightOn(std::size_t index) const { return lightOn_[index]; }
     std::string title(double frameMs) const;
     // The settings as the title names them, e.g. "Phong 8 | gamma off | decode none | ...".
     std::string describe() const;

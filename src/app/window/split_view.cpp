@@ -43,16 +43,20 @@ Reaction SplitView::key(int key, Controls& left) {
         halves_[0].stale = halves_[1].stale = true; // each needs its own image now, or not
         return {};
     }
-    Reaction r;
     if (key == GLFW_KEY_R) { // the camera is shared: both sides start over
-        r = left.key(key);
+        Reaction r = left.key(key);
         right_.key(key);
         halves_[0].stale = halves_[1].stale = true;
-    } else {
-        const int side = active();
-        r = (side == 0 ? left : right_).key(key);
-        halves_[side].stale |= r.rebuild;
+        r.rebuild = r.swapchain = false; // the window's swapchain stays UNORM
+        return r;
     }
+    return edit(active(), left, [key](Controls& side) { return side.key(key); });
+}
+
+Reaction SplitView::edit(int side, Controls& left,
+                         const std::function<Reaction(Controls&)>& change) {
+    Reaction r = change(side == 0 ? left : right_);
+    halves_[side].stale |= r.rebuild;
     r.rebuild = r.swapchain = false; // the window's swapchain stays UNORM
     return r;
 }

@@ -5,6 +5,7 @@
 // the right side's are held here.
 #pragma once
 
+#include <functional>
 #include <memory>
 #include <optional>
 
@@ -27,6 +28,9 @@ class SplitView {
     // renderer takes its new settings at the next frame. The returned Reaction asks the window
     // for no rebuild of its own.
     Reaction key(int glfwKey, Controls& left);
+    // A panel widget's change of one side's settings (0: `left`, the window's controls; 1: the
+    // right side's), taken as key() takes a key's.
+    Reaction edit(int side, Controls& left, const std::function<Reaction(Controls&)>& change);
     // The cursor in framebuffer pixels and the left button: pressed on the divider it drags
     // it; the side under the cursor (the left one until it enters the window) gets the keys
     // until Tab is pressed.
@@ -41,6 +45,7 @@ class SplitView {
 
     std::string title(const Controls& left, double frameMs) const;
     const Controls& right() const { return right_; }
+    int keysSide() const { return active(); } // the side the keys act on: 0 left, 1 right
 
   private:
     // One half: its renderer and, for an `srgb` side (or either in the difference view), an

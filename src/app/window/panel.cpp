@@ -1,0 +1,302 @@
+// The panel's widgets over the Controls, its graph and log, drawn with Dear ImGui.
+#include "app/window/panel.h"
+
+#include <algorithm>
+#include <cfloat>
+#include <cstdio>
+#include <filesystem>
+#include <optional>
+#include <stdexcept>
+#include <string_view>
+
+#include <backends/imgui_impl_glfw.h>
+#include <imgui.h>
+
+#include "app/window/split_view.h"
+
+namespace halfway::app {
+namespace {
+
+// A TrueType font reads better than ImGui's built-in 13-pixel bitmap font at 720 lines; Debian's
+// fonts-dejavu-core installs this one. Without it the built-in font is used.
+constexpr const char* kFont = "/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf";
+constexpr float kFontPixels = 15;
+constexpr std::size_t kLogLines = 200;
+
+// The choices of an enumerated setting, read from the scene's name tables: the values E(0),
+// E(1), ... for as long as scene::name() and the parser agree on them. A value added to a table
+// appears in the panel's combo box without an edit here; these overloads are the one place that
+// knows which parser belongs to which setting.
+std::optional<scene::SpecularModel> parsed(scene::SpecularModel, std::string_view name) {
+    return scene::parseSpecularModel(name);
+}
+std::optional<scene::Attenuation> parsed(scene::Attenuation, std::string_view name) {
+    return scene::parseAttenuation(name);
+}
+std::optional<scene::GammaMode> parsed(scene::GammaMode, std::string_view name) {
+    return scene::parseGammaMode(name);
+}
+std::optional<scene::Transfer> parsed(scene::Transfer, std::string_view name) {
+    return scene::parseTransfer(name);
+}
+std::optional<scene::TextureDecode> parsed(scene::TextureDecode, std::string_view name) {
+    return scene::parseTextureDecode(name);
+}
+std::optional<scene::Intermediate> parsed(scene::Intermediate, std::string_view name) {
+    return scene::parseIntermediate(name);
+}
+
+template <typename E> struct Choices {
+    std::vector<E> values;
+    std::vector<std::string> labels; // NUL-terminated for ImGui
+};
+
+template <typename E> const Choices<E>& choicesOf() {
+    static const Choices<E> choices = [] {
+        Choices<E> c;
+        for (int i = 0;; ++i) {
+            const E value = E(i);
+            const std::string_view name = scene::name(value);
+            if (parsed(value, name) != value) break;
+            c.values.push_back(value);
+            c.labels.emplace_back(name);
+        }
+        return c;
+    }();
+    return choices;
+}
+
+// A combo box over a setting's choices; true with `chosen` set when the user picked another.
+template <typename E> bool combo(const char* label, E current, E& chosen) {
+    const Choices<E>& c = choicesOf<E>();
+    const auto at = std::find(c.values.begin(), c.values.end(), current);
+    const char* shown =
+        at == c.values.end() ? "?" : c.labels[std::size_t(at - c.values.begin())].c_str();
+    bool changed = false;
+    if (ImGui::BeginCombo(label, shown)) {
+        for (std::size_t i = 0; i < c.values.size(); ++i) {
+            const bool selected = c.values[i] == current;
+            if (ImGui::Selectable(c.labels[i].c_str(), selected) && !selected) {
+                chosen = c.values[i];
+                changed = true;
+            }
+            if (selected) ImGui::SetItemDefaultFocus();
+        }
+        ImGui::EndCombo();
+    }
+    return changed;
+}
+
+// A widget's change, applied to the window's controls or through the split view to a side.
+template <typename Change>
+void apply(Reaction& r, int side, Controls& controls, SplitView* split, Change change) {
+    const Reaction k = split ? split->edit(side, controls, change) : change(controls);
+    r.rebuild |= k.rebuild;
+    r.swapchain |= k.swapchain;
+}
+
+} // namespace
+
+Panel::Panel(GLFWwindow* window, bool visible, bool scripted)
+    : visible_(visible), scripted_(scripted) {
+    IMGUI_CHECKVERSION();
+    ImGui::CreateContext();
+    ImGuiIO& io = ImGui::GetIO();
+    io.IniFilename = nullptr; // no imgui.ini in the working folder: the layout is fixed
+    io.LogFilename = nullptr;
+    ImGui::StyleColorsDark();
+    ImGuiStyle& style = ImGui::GetStyle();
+    style.WindowRounding = 0;
+    style.WindowBorderSize = 0;
+    style.Colors[ImGuiCol_WindowBg].w = 0.88f;
+    std::error_code error;
+    if (std::filesystem::exists(kFont, error))
+        io.Fonts->AddFontFromFileTTF(kFont, kFontPixels);
+    else
+        io.Fonts->AddFontDefault();
+    io.Fonts->Build(); // the overlay uploads it once it knows the target's format
+    if (!ImGui_ImplGlfw_InitForVulkan(window, true)) {
+        ImGui::DestroyContext();
+        throw std::runtime_error("panel: ImGui's GLFW backend did not start");
+    }
+}
+
+Panel::~Panel() {
+    ImGui_ImplGlfw_Shutdown(); // puts the window's own callbacks back
+    ImGui::DestroyContext();
+}
+
+bool Panel::wantsKeyboard() const {
+    return visible_ && ImGui::GetIO().WantCaptureKeyboard;
+}
+
+bool Panel::wantsMouse() const {
+    return visible_ && ImGui::GetIO().WantCaptureMouse;
+}
+
+void Panel::frameTime(double ms) {
+    frameMs_[std::size_t(graphNext_)] = float(ms);
+    graphNext_ = (graphNext_ + 1) % kGraphFrames;
+    graphCount_ = std::min(graphCount_ + 1, kGraphFrames);
+}
+
+void Panel::log(int frame, std::string line) {
+    char number[16];
+    std::snprintf(number, sizeof number, "%5d  ", frame);
+    log_.push_back(number + std::move(line));
+    if (log_.size() > kLogLines) log_.pop_front();
+    logGrew_ = true;
+}
+
+Reaction Panel::build(Controls& controls, SplitView* split, int width, int height,
+                      const ProbeReport& probe) {
+    if (!visible_) return {};
+    ImGui_ImplGlfw_NewFrame();
+    ImGuiIO& io = ImGui::GetIO();
+    // In the target's pixels, whatever the window's size was when GLFW was last asked.
+    const ImVec2 scale = io.DisplayFramebufferScale;
+    io.DisplaySize = {float(width) / std::max(scale.x, 1e-3f),
+                      float(height) / std::max(scale.y, 1e-3f)};
+    if (scripted_) {
+        io.MousePos = {-FLT_MAX, -FLT_MAX};
+        std::fill(std::begin(io.MouseDown), std::end(io.MouseDown), false);
+        io.MouseWheel = io.MouseWheelH = 0;
+    }
+    ImGui::NewFrame();
+
+    // A column at the left edge, the full height: the scene's highlights are mostly central.
+    const float panelWidth =
+        std::min(io.DisplaySize.x, std::clamp(io.DisplaySize.x * 0.3f, 250.0f, 340.0f));
+    ImGui::SetNextWindowPos({0, 0});
+    ImGui::SetNextWindowSize({panelWidth, io.DisplaySize.y});
+    ImGui::Begin("halfway", nullptr,
+                 ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize | ImGuiWindowFlags_NoCollapse |
+                     ImGuiWindowFlags_NoSavedSettings);
+    ImGui::TextDisabled("F1 hides this panel, H prints the keys");
+    ImGui::PushItemWidth(-ImGui::GetFontSize() * 7);
+
+    Reaction r;
+    if (ImGui::CollapsingHeader("Settings", ImGuiTreeNodeFlags_DefaultOpen)) {
+        if (!split) {
+            settings(controls, 0, false, r, controls, split);
+        } else if (ImGui::BeginTabBar("sides")) {
+            const int keys = split->keysSide();
+            for (int side = 0; side < 2; ++side) {
+                const char* label = side == 0
+                                        ? (keys == 0 ? "left (keys)###left" : "left###left")
+                                        : (keys == 1 ? "right (keys)###right" : "right###right");
+                if (ImGui::BeginTabItem(label)) {
+                    settings(side == 0 ? controls : split->right(), side, true, r, controls, split);
+                    ImGui::EndTabItem();
+                }
+            }
+            ImGui::EndTabBar();
+        }
+    }
+    if (ImGui::CollapsingHeader("Frame time", ImGuiTreeNodeFlags_DefaultOpen)) frameGraph();
+    if (ImGui::CollapsingHeader("Built", ImGuiTreeNodeFlags_DefaultOpen)) logLines();
+    // The pixel probe's numbers, as the probe fills them in.
+    if (ImGui::CollapsingHeader("Probe", ImGuiTreeNodeFlags_DefaultOpen)) {
+        if (probe.rows.empty()) {
+            ImGui::TextDisabled("no pixel probed");
+        } else {
+            ImGui::TextUnformatted(probe.pixel.c_str());
+            if (ImGui::BeginTable("probe", 2, ImGuiTableFlags_SizingStretchProp)) {
+                for (const auto& [name, value] : probe.rows) {
+                    ImGui::TableNextRow();
+                    ImGui::TableNextColumn();
+                    ImGui::TextUnformatted(name.c_str());
+                    ImGui::TableNextColumn();
+                    ImGui::TextUnformatted(value.c_str());
+                }
+                ImGui::EndTable();
+            }
+        }
+    }
+    ImGui::PopItemWidth();
+    ImGui::End();
+    ImGui::Render();
+    return r;
+}
+
+void Panel::settings(const Controls& side, int sideIndex, bool splitView, Reaction& r,
+                     Controls& controls, SplitView* split) {
+    ImGui::PushID(sideIndex);
+    auto change = [&](auto edit) { apply(r, sideIndex, controls, split, edit); };
+
+    scene::SpecularModel model = side.specularModel();
+    if (combo("specular", model, model))
+        change([model](Controls& c) { return c.setSpecularModel(model); });
+    float exponent = float(side.shininess());
+    if (ImGui::SliderFloat("exponent", &exponent, 0.1f, 1024.0f, "%.3g",
+                           ImGuiSliderFlags_Logarithmic | ImGuiSliderFlags_AlwaysClamp))
+        change([exponent](Controls& c) { return c.setShininess(exponent); });
+    // B's behaviour: the other model at the exponent that keeps the highlight's size.
+    if (ImGui::Button(model == scene::SpecularModel::Phong ? "Blinn-Phong, exponent x4 (B)"
+                                                           : "Phong, exponent / 4 (B)"))
+        change([](Controls& c) { return c.switchModelFourTimes(); });
+
+    const scene::ResolvedOutput& out = side.output();
+    scene::GammaMode gamma = out.gamma;
+    if (combo("gamma", gamma, gamma)) change([gamma](Controls& c) { return c.setGamma(gamma); });
+    scene::Transfer transfer = out.transfer;
+    if (combo("transfer", transfer, transfer))
+        change([transfer](Controls& c) { return c.setTransfer(transfer); });
+    float gammaValue = float(out.gammaValue);
+    if (ImGui::SliderFloat("gamma value", &gammaValue, 0.1f, 10.0f, "%.3g",
+                           ImGuiSliderFlags_Logarithmic | ImGuiSliderFlags_AlwaysClamp))
+        change([gammaValue](Controls& c) { return c.setGammaValue(gammaValue); });
+    scene::TextureDecode decode = out.textureDecode;
+    if (combo("texture decode", decode, decode))
+        change([decode](Controls& c) { return c.setTextureDecode(decode); });
+    scene::Attenuation attenuation = side.attenuation();
+    if (combo("attenuation", attenuation, attenuation))
+        change([attenuation](Controls& c) { return c.setAttenuation(attenuation); });
+    scene::Intermediate intermediate = out.intermediate;
+    if (combo("intermediate", intermediate, intermediate))
+        change([intermediate](Controls& c) { return c.setIntermediate(intermediate); });
+    // A split view's halves keep the shader they were made with.
+    ImGui::BeginDisabled(splitView);
+    int shader = side.uber() ? 1 : 0;
+    if (ImGui::Combo("shader", &shader, "specialized\0uber\0"))
+        change([shader](Controls& c) { return c.setUber(shader == 1); });
+    ImGui::EndDisabled();
+
+    const auto& lights = side.lights();
+    for (std::size_t i = 0; i < side.lightCount(); ++i) {
+        char label[96];
+        const auto& p = lights[i].position;
+        std::snprintf(label, sizeof label, "light %zu at (%.3g, %.3g, %.3g)", i + 1, p.x, p.y, p.z);
+        bool on = side.lightOn(i);
+        if (ImGui::Checkbox(label, &on)) change([i, on](Controls& c) { return c.setLight(i, on); });
+    }
+    ImGui::PopID();
+}
+
+void Panel::frameGraph() {
+    if (graphCount_ == 0) return;
+    std::array<float, kGraphFrames> sorted;
+    std::copy_n(frameMs_.begin(), graphCount_, sorted.begin());
+    const auto middle = sorted.begin() + graphCount_ / 2;
+    std::nth_element(sorted.begin(), middle, sorted.begin() + graphCount_);
+    const float top = *std::max_element(sorted.begin(), sorted.begin() + graphCount_);
+    char overlay[64];
+    std::snprintf(overlay, sizeof overlay, "median %.2f ms, max %.2f", *middle, top);
+    const int offset = graphCount_ == kGraphFrames ? graphNext_ : 0;
+    ImGui::PlotLines("##frames", frameMs_.data(), graphCount_, offset, overlay, 0.0f, top * 1.2f,
+                     {ImGui::GetContentRegionAvail().x, ImGui::GetFontSize() * 4});
+    ImGui::TextDisabled("CPU frame time, last %d frames", kGraphFrames);
+    // The live renderer records no timestamp queries (only the headless one does).
+    ImGui::TextDisabled("GPU pass times: not measured in the window");
+}
+
+void Panel::logLines() {
+    ImGui::BeginChild("log", {0, ImGui::GetTextLineHeightWithSpacing() * 6}, true);
+    for (const std::string& line : log_)
+        ImGui::TextWrapped("%s", line.c_str());
+    if (logGrew_) ImGui::SetScrollHereY(1.0f);
+    logGrew_ = false;
+    ImGui::EndChild();
+}
+
+} // namespace halfway::app

@@ -1,0 +1,69 @@
+// The window's panel (Dear ImGui): a widget for every setting, over the same Controls the keys
+// change; the CPU frame-time graph; the log of what each change built; the probe's section.
+#pragma once
+
+#include <array>
+#include <deque>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "app/window/controls.h"
+
+struct GLFWwindow;
+
+namespace halfway::app {
+
+class SplitView;
+
+// What the pixel probe reports, shown in the panel's Probe section: filled by the probe, empty
+// while there is none.
+struct ProbeReport {
+    std::string pixel;                                     // e.g. "640, 360 (pinned)"
+    std::vector<std::pair<std::string, std::string>> rows; // quantity, value
+};
+
+class Panel {
+  public:
+    // Creates the ImGui context and its GLFW backend, whose callbacks chain to those the window
+    // installed before. `scripted`: the panel ignores the pointer (a --frames run draws the
+    // same panel wherever the pointer is).
+    Panel(GLFWwindow* window, bool visible, bool scripted);
+    ~Panel();
+    Panel(const Panel&) = delete;
+    Panel& operator=(const Panel&) = delete;
+
+    bool visible() const { return visible_; }
+    void toggle() { visible_ = !visible_; } // F1
+    // Whether the keyboard and the mouse are the panel's (a value being edited, the pointer over
+    // it), as of the last panel built; never while hidden.
+    bool wantsKeyboard() const;
+    bool wantsMouse() const;
+
+    void frameTime(double ms); // one frame's CPU time, for the graph of the last 240
+    void log(int frame, std::string line);
+
+    // Builds this frame's panel for a target of `width` x `height` pixels (ImGui::Render()
+    // included: the overlay records its draw data), over `controls` or, with `split`, over both
+    // of its sides. The widgets change the settings through the Controls' setters (a side's
+    // through SplitView::edit()); returns what the frame loop must do about it. Nothing while
+    // hidden.
+    Reaction build(Controls& controls, SplitView* split, int width, int height,
+                   const ProbeReport& probe);
+
+  private:
+    void settings(const Controls& side, int sideIndex, bool splitView, Reaction& r,
+                  Controls& controls, SplitView* split);
+    void frameGraph();
+    void logLines();
+
+    bool visible_;
+    bool scripted_;
+    static constexpr int kGraphFrames = 240;
+    std::array<float, kGraphFrames> frameMs_{};
+    int graphNext_ = 0, graphCount_ = 0;
+    std::deque<std::string> log_;
+    bool logGrew_ = false;
+};
+
+} // namespace halfway::app

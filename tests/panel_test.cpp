@@ -1,0 +1,212 @@
+// The window's panel under a private Xvfb: drawn over the frame inside one rectangle,
+// never in --screenshot, hidden and shown by F1, rebuilt cleanly when the swapchain changes.
+#include <sys/wait.h>
+
+#include <algorithm>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include <gtest/gtest.h>
+
+#include "image/image.h"
+#include "xvfb.h"
+
+namespace {
+
+namespace fs = std::filesystem;
+using halfway::image::Image8;
+
+struct Outcome {
+    int code = -1;
+    std::string err, out;
+};
+
+std::string scene(const std::string& name) {
+    return std::string(HALFWAY_TEST_SOURCE_DIR) + "/scenes/" + name;
+}
+
+// Large enough for the panel's column to leave most of the frame to the scene.
+const char* kSize = " --width 960 --height 540";
+
+class PanelTest : public ::testing::Test {
+  protected:
+    static void SetUpTestSuite() { xvfb_ = new halfway::test::Xvfb; }
+    static void TearDownTestSuite() {
+        delete xvfb_;
+        xvfb_ = nullptr;
+    }
+    void SetUp() override {
+        ASSERT_FALSE(xvfb_->display().empty()) << "Xvfb did not start (Debian: xvfb)";
+        const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+        std::string name = std::string(info->test_suite_name()) + "_" + info->name();
+        std::replace(name.begin(), name.end(), '/', '_');
+        dir_ = fs::temp_directory_path() / ("halfway_panel_" + name);
+        fs::remove_all(dir_);
+        fs::create_directories(dir_);
+    }
+    void TearDown() override {
+        if (!HasFailure()) fs::remove_all(dir_);
+    }
+
+    // Runs `halfway ARGS` (lavapipe and validation come from the test environment).
+    Outcome halfway(const std::string& args, const std::string& env = "") {
+        const fs::path errFile = dir_ / "stderr.txt", outFile = dir_ / "stdout.txt";
+        const std::string command = env + " " + HALFWAY_BINARY + " " + args + " >" +
+                                    outFile.string() + " 2>" + errFile.string();
+        const int status = std::system(command.c_str());
+        auto read = [](const fs::path& path) {
+            std::ifstream in(path);
+            return std::string(std::istreambuf_iterator<char>(in),
+                               std::istreambuf_iterator<char>());
+        };
+        return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, read(errFile), read(outFile)};
+    }
+    Outcome window(const std::string& args) {
+        return halfway("window " + args, "DISPLAY=" + xvfb_->display());
+    }
+    // A window run that must succeed with the validation layer silent.
+    void runClean(const std::string& args) {
+        const Outcome w = window(args);
+        ASSERT_EQ(w.code, 0) << w.err;
+        EXPECT_EQ(w.err.find("validation"), std::string::npos) << w.err;
+    }
+    std::string file(const std::string& name) const { return (dir_ / name).string(); }
+    Image8 png(const std::string& name) const { return halfway::image::readPng(file(name)); }
+
+    static halfway::test::Xvfb* xvfb_;
+    fs::path dir_;
+};
+halfway::test::Xvfb* PanelTest::xvfb_ = nullptr;
+
+// The pixels where two images of one size differ in any code, and the smallest rectangle
+// holding them all.
+struct Changed {
+    long pixels = 0;
+    int x0 = 0, y0 = 0, x1 = 0, y1 = 0; // [x0, x1) x [y0, y1); empty when pixels == 0
+    long area() const { return long(x1 - x0) * (y1 - y0); }
+};
+Changed changed(const Image8& a, const Image8& b) {
+    Changed c{.x0 = a.width, .y0 = a.height};
+    for (int y = 0; y < a.height; ++y)
+        for (int x = 0; x < a.width; ++x) {
+            const std::size_t i = (std::size_t(y) * a.width + x) * 4;
+            if (!std::equal(&a.rgba[i], &a.rgba[i] + 3, &b.rgba[i])) {
+                ++c.pixels;
+                c.x0 = std::min(c.x0, x);
+                c.y0 = std::min(c.y0, y);
+                c.x1 = std::max(c.x1, x + 1);
+                c.y1 = std::max(c.y1, y + 1);
+            }
+        }
+    if (c.pixels == 0) c.x0 = c.y0 = 0;
+    return c;
+}
+
+// The largest per-channel code difference between two images of one size.
+int maxDifference(const Image8& a, const Image8& b) {
+    int worst = 0;
+    for (std::size_t i = 0; i < a.rgba.size(); ++i)
+        if (i % 4 != 3) worst = std::max(worst, std::abs(int(a.rgba[i]) - int(b.rgba[i])));
+    return worst;
+}
+
+// The panel is drawn: the frame with it differs from the frame without it in thousands of
+// pixels, all inside one rectangle of at most half the window.
+void expectPanelDrawn(const Image8& plain, const Image8& ui) {
+    ASSERT_EQ(plain.width, ui.width);
+    ASSERT_EQ(plain.height, ui.height);
+    const Changed c = changed(plain, ui);
+    EXPECT_GE(c.pixels, 2000);
+    EXPECT_LE(c.area(), long(plain.width) * plain.height / 2)
+        << "changed pixels span [" << c.x0 << ", " << c.x1 << ") x [" << c.y0 << ", " << c.y1
+        << ")";
+}
+
+class PanelModeTest : public PanelTest, public ::testing::WithParamInterface<const char*> {};
+
+// In each encoding (sRGB and UNORM swapchains, compute's copy into one): --screenshot-ui shows
+// the panel, and --screenshot with the panel on is the frame without it: the same codes as with
+// --ui off, and the headless render's within the window's 1 code (window_test).
+TEST_P(PanelModeTest, ScreenshotUiHasThePanelAndScreenshotHasNot) {
+    const std::string common = scene("gamma_correction.json") + kSize + " --gamma " + GetParam() +
+                               " --frames 4 --no-vsync";
+    runClean(common + " --screenshot " + file("plain.png") + " --screenshot-ui " + file("ui.png"));
+    runClean(common + " --ui off --screenshot " + file("off.png"));
+    const Outcome r = halfway("render " + scene("gamma_correction.json") + kSize + " --gamma " +
+                              GetParam() + " --png " + file("render.png"));
+    ASSERT_EQ(r.code, 0) << r.err;
+    const Image8 plain = png("plain.png"), ui = png("ui.png"), off = png("off.png"),
+                 render = png("render.png");
+    ASSERT_EQ(plain.width, 960);
+    expectPanelDrawn(plain, ui);
+    EXPECT_EQ(changed(plain, off).pixels, 0);
+    ASSERT_EQ(render.width, plain.width);
+    EXPECT_LE(maxDifference(plain, render), 1);
+}
+INSTANTIATE_TEST_SUITE_P(Gamma, PanelModeTest,
+                         ::testing::Values("off", "srgb", "shader", "compute"));
+
+// F1 hides the panel (then the two screenshots are the same image); under --ui off it shows it.
+TEST_F(PanelTest, F1TogglesThePanel) {
+    const std::string common = scene("gamma_correction.json") + kSize + " --frames 4 --no-vsync";
+    runClean(common + " --keys f1:1 --screenshot " + file("plain.png") + " --screenshot-ui " +
+             file("ui.png"));
+    EXPECT_EQ(changed(png("plain.png"), png("ui.png")).pixels, 0);
+    runClean(common + " --ui off --screenshot " + file("offPlain.png") + " --screenshot-ui " +
+             file("offUi.png"));
+    EXPECT_EQ(changed(png("offPlain.png"), png("offUi.png")).pixels, 0);
+    runClean(common + " --ui off --keys f1:1 --screenshot " + file("shownPlain.png") +
+             " --screenshot-ui " + file("shownUi.png"));
+    expectPanelDrawn(png("shownPlain.png"), png("shownUi.png"));
+}
+
+// G through every encoding and back to sRGB: the swapchain changes between sRGB and UNORM, so
+// the overlay's render pass and ImGui's pipeline are rebuilt, with the validation layer silent;
+// the keys reach the scene while the panel is shown (the last frame is srgb's again).
+TEST_F(PanelTest, EncodingChangesRebuildTheOverlay) {
+    runClean(scene("gamma_correction.json") + kSize +
+             " --gamma srgb --keys g:1,g:2,g:3,g:4 --frames 6 --no-vsync --screenshot " +
+             file("plain.png") + " --screenshot-ui " + file("ui.png"));
+    const Outcome r = halfway("render " + scene("gamma_correction.json") + kSize +
+                              " --gamma srgb --png " + file("render.png"));
+    ASSERT_EQ(r.code, 0) << r.err;
+    const Image8 plain = png("plain.png");
+    expectPanelDrawn(plain, png("ui.png"));
+    EXPECT_LE(maxDifference(plain, png("render.png")), 1);
+}
+
+// A resize recreates the swapchain at another extent: the overlay's framebuffers follow.
+TEST_F(PanelTest, ResizeKeepsThePanel) {
+    runClean(scene("gamma_correction.json") + kSize +
+             " --resize-at 2:800x450 --frames 6 --no-vsync --screenshot " + file("plain.png") +
+             " --screenshot-ui " + file("ui.png"));
+    const Image8 plain = png("plain.png");
+    EXPECT_EQ(plain.width, 800);
+    EXPECT_EQ(plain.height, 450);
+    expectPanelDrawn(plain, png("ui.png"));
+}
+
+// The split view draws into the same target: the panel goes over both halves' frame.
+TEST_F(PanelTest, SplitViewHasThePanel) {
+    runClean(scene("advanced_lighting.json") + kSize +
+             " --split gamma=off gamma=srgb --frames 4 --no-vsync --screenshot " +
+             file("plain.png") + " --screenshot-ui " + file("ui.png"));
+    expectPanelDrawn(png("plain.png"), png("ui.png"));
+}
+
+TEST_F(PanelTest, BadUiValueIsUsageError) {
+    const Outcome w = window("--ui maybe --frames 1");
+    EXPECT_EQ(w.code, 2) << w.err;
+    EXPECT_NE(w.err.find("--ui"), std::string::npos) << w.err;
+}
+
+TEST_F(PanelTest, ScreenshotUiIsAPng) {
+    const Outcome w = window("--frames 1 --screenshot-ui " + file("shot.exr"));
+    EXPECT_EQ(w.code, 2) << w.err;
+    EXPECT_NE(w.err.find("--screenshot-ui"), std::string::npos) << w.err;
+    EXPECT_FALSE(fs::exists(file("shot.exr")));
+}
+
+} // namespace
