@@ -259,7 +259,7 @@ int runWindow(const WindowArgs& args) {
             presenter.prepare(extent, !split && controls.output().gamma == scene::GammaMode::Srgb,
                               r.swapchain || splitToggled);
         splitToggled = false;
-        overlay.prepare(presenter.format(), presenter.extent(), swapchainNew);
+        overlay.prepare(presenter.format(), presenter.extent());
         if (!split && controls.uber() != rendererUber) {
             context.device.waitIdle(); // the frames in flight use the old renderer
             const auto resources = renderer->sharedResources();

@@ -1,6 +1,8 @@
 // The overlay: ImGui_ImplVulkan over halfway's device, its render pass and framebuffers.
 #include "overlay/overlay.h"
 
+#include <algorithm>
+#include <cfloat>
 #include <cmath>
 #include <string>
 
@@ -49,12 +51,12 @@ void Overlay::startBackend(::vk::Format format) {
                                         .descriptorCount = 1};
     pool_ = context_.device.createDescriptorPool(
         {.maxSets = 1, .poolSizeCount = 1, .pPoolSizes = &size});
-    // The frame's codes are kept (LOAD) and the panel drawn over them; the layout stays that of
-    // a colour attachment, the barriers around the pass move the image in and out of it.
+    // The panel's image starts clear each time the panel is drawn into it; the barriers around
+    // the pass move it in and out of the colour attachment layout.
     const ::vk::AttachmentDescription attachment{
         .format = format,
         .samples = ::vk::SampleCountFlagBits::e1,
-        .loadOp = ::vk::AttachmentLoadOp::eLoad,
+        .loadOp = ::vk::AttachmentLoadOp::eClear,
         .storeOp = ::vk::AttachmentStoreOp::eStore,
         .stencilLoadOp = ::vk::AttachmentLoadOp::eDontCare,
         .stencilStoreOp = ::vk::AttachmentStoreOp::eDontCare,
@@ -104,35 +106,149 @@ void Overlay::stopBackend() {
     if (!backend_) return;
     ImGui_ImplVulkan_Shutdown();
     backend_ = false;
-    framebuffers_.clear();
+    framebuffer_ = nullptr;
+    image_.reset();
     renderPass_ = nullptr;
     pool_ = nullptr; // with it the font's descriptor set, which the backend does not free
 }
 
-void Overlay::prepare(::vk::Format format, ::vk::Extent2D extent, bool targetsNew) {
-    const bool formatNew = format != format_;
-    if (!formatNew && !targetsNew && extent == extent_) return;
-    context_.device.waitIdle(); // frames in flight may still use the framebuffers
-    framebuffers_.clear();
-    if (formatNew) {
+void Overlay::prepare(::vk::Format format, ::vk::Extent2D extent) {
+    if (format == format_ && extent == extent_) return;
+    context_.device.waitIdle(); // frames in flight may still copy from the panel's image
+    if (format != format_) {
         stopBackend();
         startBackend(format);
     }
     format_ = format;
     extent_ = extent;
+    buildImage();
 }
 
-const ::vk::raii::Framebuffer& Overlay::framebuffer(const Target& target) {
-    for (const auto& [view, framebuffer] : framebuffers_)
-        if (view == target.view) return framebuffer;
-    framebuffers_.emplace_back(target.view,
-                               context_.device.createFramebuffer({.renderPass = *renderPass_,
-                                                                  .attachmentCount = 1,
-                                                                  .pAttachments = &target.view,
-                                                                  .width = target.extent.width,
-                                                                  .height = target.extent.height,
-                                                                  .layers = 1}));
-    return framebuffers_.back().second;
+void Overlay::buildImage() {
+    framebuffer_ = nullptr;
+    image_.reset();
+    using Usage = ::vk::ImageUsageFlagBits;
+    image_ = vk::createImage(context_, {.format = format_,
+                                        .extent = extent_,
+                                        .usage = Usage::eColorAttachment | Usage::eTransferSrc});
+    const ::vk::ImageView view = *image_->view;
+    framebuffer_ = context_.device.createFramebuffer({.renderPass = *renderPass_,
+                                                      .attachmentCount = 1,
+                                                      .pAttachments = &view,
+                                                      .width = extent_.width,
+                                                      .height = extent_.height,
+                                                      .layers = 1});
+    vk::submitAndWait(context_, [&](const ::vk::raii::CommandBuffer& cmd) {
+        vk::imageBarrier(cmd, *image_->image, vk::ImageState::Undefined,
+                         vk::ImageState::TransferSrc);
+    });
+    drawn_ = 0;
+    windows_.clear();
+}
+
+namespace {
+
+// FNV-1a over the draw data: equal hashes, the same panel (to the hash's odds).
+std::uint64_t hashOf(const ImDrawData& draw) {
+    std::uint64_t h = 14695981039346656037ull;
+    auto add = [&h](const void* data, std::size_t bytes) {
+        const auto* p = static_cast<const unsigned char*>(data);
+        for (std::size_t i = 0; i < bytes; ++i)
+            h = (h ^ p[i]) * 1099511628211ull;
+    };
+    add(&draw.DisplaySize, sizeof draw.DisplaySize);
+    for (int l = 0; l < draw.CmdListsCount; ++l) {
+        const ImDrawList& list = *draw.CmdLists[l];
+        add(list.VtxBuffer.Data, std::size_t(list.VtxBuffer.Size) * sizeof(ImDrawVert));
+        add(list.IdxBuffer.Data, std::size_t(list.IdxBuffer.Size) * sizeof(ImDrawIdx));
+        for (const ImDrawCmd& c : list.CmdBuffer) {
+            add(&c.ClipRect, sizeof c.ClipRect);
+            add(&c.ElemCount, sizeof c.ElemCount);
+        }
+    }
+    return h;
+}
+
+} // namespace
+
+void Overlay::drawPanel(const ::vk::raii::CommandBuffer& cmd, ImDrawData* draw) {
+    vk::imageBarrier(cmd, *image_->image, vk::ImageState::TransferSrc,
+                     vk::ImageState::ColorAttachment);
+    const ::vk::ClearValue clear{.color = {.float32 = std::array<float, 4>{0, 0, 0, 0}}};
+    cmd.beginRenderPass({.renderPass = *renderPass_,
+                         .framebuffer = *framebuffer_,
+                         .renderArea = {.extent = extent_},
+                         .clearValueCount = 1,
+                         .pClearValues = &clear},
+                        ::vk::SubpassContents::eInline);
+    ImGui_ImplVulkan_RenderDrawData(draw, *cmd);
+    cmd.endRenderPass();
+    vk::imageBarrier(cmd, *image_->image, vk::ImageState::ColorAttachment,
+                     vk::ImageState::TransferSrc);
+    // Each ImGui window (a draw list) covers the bounding box of its vertices.
+    windows_.clear();
+    const ImVec2 origin = draw->DisplayPos, scale = draw->FramebufferScale;
+    const ::vk::ImageSubresourceLayers color{.aspectMask = ::vk::ImageAspectFlagBits::eColor,
+                                             .layerCount = 1};
+    for (int l = 0; l < draw->CmdListsCount; ++l) {
+        float x0 = FLT_MAX, y0 = FLT_MAX, x1 = -FLT_MAX, y1 = -FLT_MAX;
+        for (const ImDrawVert& v : draw->CmdLists[l]->VtxBuffer) {
+            x0 = std::min(x0, v.pos.x);
+            y0 = std::min(y0, v.pos.y);
+            x1 = std::max(x1, v.pos.x);
+            y1 = std::max(y1, v.pos.y);
+        }
+        const int left =
+            std::clamp(int(std::floor((x0 - origin.x) * scale.x)), 0, int(extent_.width));
+        const int top =
+            std::clamp(int(std::floor((y0 - origin.y) * scale.y)), 0, int(extent_.height));
+        const int right =
+            std::clamp(int(std::ceil((x1 - origin.x) * scale.x)), 0, int(extent_.width));
+        const int bottom =
+            std::clamp(int(std::ceil((y1 - origin.y) * scale.y)), 0, int(extent_.height));
+        if (right <= left || bottom <= top) continue;
+        const ::vk::Offset3D at{left, top, 0};
+        windows_.push_back(
+            {.srcSubresource = color,
+             .srcOffset = at,
+             .dstSubresource = color,
+             .dstOffset = at,
+             .extent = {std::uint32_t(right - left), std::uint32_t(bottom - top), 1}});
+    }
+    // A copy's destination regions must not overlap: a window inside another (a combo's list
+    // over the panel) goes, two that overlap otherwise become their bounding box.
+    auto inside = [](const ::vk::ImageCopy& a, const ::vk::ImageCopy& b) {
+        return a.dstOffset.x >= b.dstOffset.x && a.dstOffset.y >= b.dstOffset.y &&
+               a.dstOffset.x + a.extent.width <= b.dstOffset.x + b.extent.width &&
+               a.dstOffset.y + a.extent.height <= b.dstOffset.y + b.extent.height;
+    };
+    auto overlap = [](const ::vk::ImageCopy& a, const ::vk::ImageCopy& b) {
+        return a.dstOffset.x < b.dstOffset.x + int(b.extent.width) &&
+               b.dstOffset.x < a.dstOffset.x + int(a.extent.width) &&
+               a.dstOffset.y < b.dstOffset.y + int(b.extent.height) &&
+               b.dstOffset.y < a.dstOffset.y + int(a.extent.height);
+    };
+    for (bool merged = true; merged;) {
+        merged = false;
+        for (std::size_t i = 0; i < windows_.size() && !merged; ++i)
+            for (std::size_t j = 0; j < windows_.size() && !merged; ++j) {
+                if (i == j || !overlap(windows_[i], windows_[j])) continue;
+                ::vk::ImageCopy& a = windows_[i];
+                const ::vk::ImageCopy b = windows_[j];
+                if (!inside(b, a)) {
+                    const int x0 = std::min(a.dstOffset.x, b.dstOffset.x);
+                    const int y0 = std::min(a.dstOffset.y, b.dstOffset.y);
+                    const int x1 = std::max(a.dstOffset.x + int(a.extent.width),
+                                            b.dstOffset.x + int(b.extent.width));
+                    const int y1 = std::max(a.dstOffset.y + int(a.extent.height),
+                                            b.dstOffset.y + int(b.extent.height));
+                    a.srcOffset = a.dstOffset = ::vk::Offset3D{x0, y0, 0};
+                    a.extent = ::vk::Extent3D{std::uint32_t(x1 - x0), std::uint32_t(y1 - y0), 1};
+                }
+                windows_.erase(windows_.begin() + std::ptrdiff_t(j));
+                merged = true;
+            }
+    }
 }
 
 void Overlay::record(const ::vk::raii::CommandBuffer& cmd, const Target& target,
@@ -141,10 +257,10 @@ void Overlay::record(const ::vk::raii::CommandBuffer& cmd, const Target& target,
         throw std::logic_error("overlay: record() for a target prepare() was not given");
     vk::ImageState state = before;
     if (copyFirst) {
-        if (vk::bytesPerTexel(target.format) != 4)
-            throw std::logic_error("overlay: the copy needs a 4-byte format");
         const ::vk::DeviceSize bytes =
             ::vk::DeviceSize(target.extent.width) * target.extent.height * 4;
+        if (vk::bytesPerTexel(target.format) != 4)
+            throw std::logic_error("overlay: the copy needs a 4-byte format");
         if (!copy_ || copy_->size != bytes) {
             context_.device.waitIdle(); // an earlier frame may still copy into the old one
             copy_.reset();
@@ -163,21 +279,24 @@ void Overlay::record(const ::vk::raii::CommandBuffer& cmd, const Target& target,
         copied_ = target;
     }
     // Draw data laid out for a larger target (built before a resize reached the swapchain)
-    // would draw outside this one: the next frame's fits.
+    // would not fit in this one: the panel as last drawn stays, and the next frame's fits.
     ImDrawData* draw = ImGui::GetDrawData();
     const bool fits =
         draw &&
         draw->DisplaySize.x * draw->FramebufferScale.x <= float(target.extent.width) + 0.5f &&
         draw->DisplaySize.y * draw->FramebufferScale.y <= float(target.extent.height) + 0.5f;
-    if (fits && draw->CmdListsCount > 0) {
-        vk::imageBarrier(cmd, target.image, state, vk::ImageState::ColorAttachment);
-        state = vk::ImageState::ColorAttachment;
-        cmd.beginRenderPass({.renderPass = *renderPass_,
-                             .framebuffer = *framebuffer(target),
-                             .renderArea = {.extent = target.extent}},
-                            ::vk::SubpassContents::eInline);
-        ImGui_ImplVulkan_RenderDrawData(draw, *cmd);
-        cmd.endRenderPass();
+    if (fits) {
+        const std::uint64_t hash = hashOf(*draw);
+        if (hash != drawn_) {
+            drawPanel(cmd, draw);
+            drawn_ = hash;
+        }
+    }
+    if (!windows_.empty()) {
+        vk::imageBarrier(cmd, target.image, state, vk::ImageState::TransferDst);
+        state = vk::ImageState::TransferDst;
+        cmd.copyImage(*image_->image, ::vk::ImageLayout::eTransferSrcOptimal, target.image,
+                      ::vk::ImageLayout::eTransferDstOptimal, windows_);
     }
     if (state != after) vk::imageBarrier(cmd, target.image, state, after);
 }

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <array>
+#include <cstdint>
 #include <optional>
 #include <vector>
 
@@ -23,9 +24,12 @@ struct Target {
     ::vk::Format format = ::vk::Format::eUndefined;
 };
 
-// Owns ImGui_ImplVulkan's state: its descriptor pool, the render pass it draws in and a
-// framebuffer per target view. ImGui 1.86's Vulkan backend builds its pipeline for one render
-// pass, so the render pass (and with it the backend) follows the targets' format.
+// Owns ImGui_ImplVulkan's state: its descriptor pool, the render pass it draws in (ImGui 1.86's
+// Vulkan backend builds its pipeline for one render pass, so the pass and the backend follow
+// the targets' format) and an image of the targets' format and extent that the panel is drawn
+// into. The panel is drawn only when its draw data changes; every frame copies the panel's
+// windows from that image into the target (a software rasterizer spends far more on drawing
+// ImGui's triangles each frame than on one copy). ImGui's window backgrounds must be opaque.
 class Overlay {
   public:
     // Over the current ImGui context, which must outlive the overlay. `framesInFlight`: how
@@ -35,11 +39,9 @@ class Overlay {
     Overlay(const Overlay&) = delete;
     Overlay& operator=(const Overlay&) = delete;
 
-    // Targets of `format` and `extent` from now on; `targetsNew`: their images and views were
-    // recreated (a new swapchain of the same format and extent keeps nothing either). Rebuilds
-    // the backend when the format changes, the framebuffers when anything does; waits for the
-    // device only then.
-    void prepare(::vk::Format format, ::vk::Extent2D extent, bool targetsNew);
+    // Targets of `format` and `extent` from now on. Rebuilds the backend when the format
+    // changes, the panel's image when either does; waits for the device only then.
+    void prepare(::vk::Format format, ::vk::Extent2D extent);
 
     // Records ImGui's current draw data (after ImGui::Render()) over `target`, which the frame
     // left in `before`, and leaves it in `after`. With `copyFirst`, the target as the frame left
@@ -53,7 +55,8 @@ class Overlay {
   private:
     void startBackend(::vk::Format format);
     void stopBackend();
-    const ::vk::raii::Framebuffer& framebuffer(const Target& target);
+    void buildImage();
+    void drawPanel(const ::vk::raii::CommandBuffer& cmd, ImDrawData* draw);
 
     const vk::Context& context_;
     int framesInFlight_;
@@ -66,7 +69,10 @@ class Overlay {
     // Members in creation order; destruction runs bottom-up.
     ::vk::raii::DescriptorPool pool_{nullptr};
     ::vk::raii::RenderPass renderPass_{nullptr};
-    std::vector<std::pair<::vk::ImageView, ::vk::raii::Framebuffer>> framebuffers_;
+    std::optional<vk::Image> image_; // the panel as last drawn, in TransferSrc between frames
+    ::vk::raii::Framebuffer framebuffer_{nullptr};
+    std::uint64_t drawn_ = 0;              // the draw data's hash when the image was drawn
+    std::vector<::vk::ImageCopy> windows_; // ImGui's windows' rectangles in the image
     std::optional<vk::Buffer> copy_;
     Target copied_{};
 };

@@ -108,7 +108,9 @@ Panel::Panel(GLFWwindow* window, bool visible, bool scripted)
     ImGuiStyle& style = ImGui::GetStyle();
     style.WindowRounding = 0;
     style.WindowBorderSize = 0;
-    style.Colors[ImGuiCol_WindowBg].w = 0.88f;
+    // Opaque: the overlay copies the panel's windows into the frame rather than blending them.
+    style.Colors[ImGuiCol_WindowBg].w = 1;
+    style.Colors[ImGuiCol_PopupBg].w = 1;
     std::error_code error;
     if (std::filesystem::exists(kFont, error))
         io.Fonts->AddFontFromFileTTF(kFont, kFontPixels);
@@ -274,16 +276,24 @@ void Panel::settings(const Controls& side, int sideIndex, bool splitView, Reacti
 }
 
 void Panel::frameGraph() {
-    if (graphCount_ == 0) return;
-    std::array<float, kGraphFrames> sorted;
-    std::copy_n(frameMs_.begin(), graphCount_, sorted.begin());
-    const auto middle = sorted.begin() + graphCount_ / 2;
-    std::nth_element(sorted.begin(), middle, sorted.begin() + graphCount_);
-    const float top = *std::max_element(sorted.begin(), sorted.begin() + graphCount_);
-    char overlay[64];
-    std::snprintf(overlay, sizeof overlay, "median %.2f ms, max %.2f", *middle, top);
-    const int offset = graphCount_ == kGraphFrames ? graphNext_ : 0;
-    ImGui::PlotLines("##frames", frameMs_.data(), graphCount_, offset, overlay, 0.0f, top * 1.2f,
+    // The graph shown changes four times a second, not every frame: an unchanged panel is not
+    // drawn again (the overlay copies the last one).
+    if (graphCount_ > 0 && ImGui::GetTime() - shownAt_ >= 0.25) {
+        shownAt_ = ImGui::GetTime();
+        const int offset = graphCount_ == kGraphFrames ? graphNext_ : 0;
+        for (int i = 0; i < graphCount_; ++i)
+            shownMs_[std::size_t(i)] = frameMs_[std::size_t((offset + i) % kGraphFrames)];
+        shownCount_ = graphCount_;
+        std::array<float, kGraphFrames> sorted = shownMs_;
+        const auto middle = sorted.begin() + shownCount_ / 2;
+        std::nth_element(sorted.begin(), middle, sorted.begin() + shownCount_);
+        shownTop_ = *std::max_element(sorted.begin(), sorted.begin() + shownCount_);
+        std::snprintf(shownText_, sizeof shownText_, "median %.2f ms, max %.2f", *middle,
+                      shownTop_);
+    }
+    if (shownCount_ == 0) return;
+    ImGui::PlotLines("##frames", shownMs_.data(), shownCount_, 0, shownText_, 0.0f,
+                     shownTop_ * 1.2f,
                      {ImGui::GetContentRegionAvail().x, ImGui::GetFontSize() * 4});
     ImGui::TextDisabled("CPU frame time, last %d frames", kGraphFrames);
     // The live renderer records no timestamp queries (only the headless one does).

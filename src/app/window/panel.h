@@ -62,6 +62,11 @@ class Panel {
     static constexpr int kGraphFrames = 240;
     std::array<float, kGraphFrames> frameMs_{};
     int graphNext_ = 0, graphCount_ = 0;
+    std::array<float, kGraphFrames> shownMs_{}; // the graph as shown, oldest first
+    int shownCount_ = 0;
+    float shownTop_ = 0;
+    char shownText_[64] = "";
+    double shownAt_ = -1; // ImGui's clock when it was sampled
     std::deque<std::string> log_;
     bool logGrew_ = false;
 };
