@@ -303,9 +303,8 @@ int runWindow(const WindowArgs& args) {
         // A screenshot's frame is copied before the panel is drawn over it: the presenter's
         // copy of the presented image is then the frame with the panel (--screenshot-ui).
         if (overlaid)
-            overlay.record(
-                f->cmd, {f->target.image, f->target.view, presenter.extent(), presenter.format()},
-                drawn, f->after, shot);
+            overlay.record(f->cmd, {f->target.image, presenter.extent(), presenter.format()}, drawn,
+                           f->after, shot);
         presenter.present(*f);
 
         if (shot) {

@@ -19,7 +19,6 @@ namespace halfway::overlay {
 // The image a frame drew into (a swapchain image, or any 4-byte colour format).
 struct Target {
     ::vk::Image image;
-    ::vk::ImageView view;
     ::vk::Extent2D extent{};
     ::vk::Format format = ::vk::Format::eUndefined;
 };
@@ -43,9 +42,10 @@ class Overlay {
     // changes, the panel's image when either does; waits for the device only then.
     void prepare(::vk::Format format, ::vk::Extent2D extent);
 
-    // Records ImGui's current draw data (after ImGui::Render()) over `target`, which the frame
-    // left in `before`, and leaves it in `after`. With `copyFirst`, the target as the frame left
-    // it is copied first (what copied() returns): a screenshot of the frame without the panel.
+    // Puts ImGui's current draw data (after ImGui::Render()) over `target`, which the frame left
+    // in `before`, and leaves it in `after`: draws it into the panel's image when it changed,
+    // then copies the panel's windows into the target. With `copyFirst`, the target as the
+    // frame left it is copied out first (what copied() returns): the frame without the panel.
     void record(const ::vk::raii::CommandBuffer& cmd, const Target& target, vk::ImageState before,
                 vk::ImageState after, bool copyFirst);
 
