@@ -2,6 +2,7 @@
 #   base  ←  scene, image  ←  reference           (no Vulkan)
 #   base  ←  shader (SPIR-V, no Vulkan)  ←  vk  ←  render (+ scene, image)  ←  present  ←  app
 #   render  ←  validate (the checks of `halfway validate`)  ←  app
+#   vk  ←  overlay (Dear ImGui's draw data over a frame's target)  ←  app
 # (present: swapchain, frames in flight, submit/present; GLFW stays in app).
 add_subdirectory(base)
 add_subdirectory(shading)
@@ -13,4 +14,5 @@ add_subdirectory(vk)
 add_subdirectory(render)
 add_subdirectory(validate)
 add_subdirectory(present)
+add_subdirectory(overlay)
 add_subdirectory(app)
