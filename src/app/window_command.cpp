@@ -231,16 +231,23 @@ int runWindow(const WindowArgs& args) {
             // Said before: what the new settings build (--verbose) follows it.
             if (args.options.verbose)
                 std::fprintf(stderr, "halfway: window: settings applied at frame %d\n", frame);
-            const bool targetsNew =
-                renderer.configure(controls.scene(), {.extent = presenter.extent(),
-                                                      .targetFormat = presenter.format(),
-                                                      .output = controls.output(),
-                                                      .readLinear = wantLinear});
+            // Without waiting: until what the new settings need is compiled in the background,
+            // the frames keep drawing the settings before (a screenshot waits for it).
+            const bool targetsNew = renderer.configure(controls.scene(),
+                                                       {.extent = presenter.extent(),
+                                                        .targetFormat = presenter.format(),
+                                                        .output = controls.output(),
+                                                        .readLinear = wantLinear},
+                                                       /*wait=*/shot);
             if (args.options.verbose && targetsNew)
                 std::fprintf(stderr, "halfway: window: targets built at frame %d\n", frame);
             configured = true;
             rendererLinear = wantLinear;
+            for (const auto& next : controls.neighbours())
+                renderer.prefetch(next.scene, next.output);
         }
+        // A script ends on the settings it asked for, and a screenshot shows them.
+        if (!split && (shot || lastFrame)) renderer.finish();
 
         const std::optional<present::Frame> f = presenter.begin(frame, shot);
         if (!f) continue; // out of date: the next pass recreates the swapchain

@@ -92,7 +92,7 @@ std::vector<shader::SpecValue> specValues(const ForwardVariant& variant) {
                                            const ::vk::raii::PipelineLayout& layout,
                                            const ::vk::raii::ShaderModule& vertex,
                                            const ::vk::raii::ShaderModule& fragment,
-                                           const ForwardTargets& targets) {
+                                           const ForwardTargets& targets, bool withCache) {
     ::vk::PipelineShaderStageCreateInfo stages[] = {
         {.stage = ::vk::ShaderStageFlagBits::eVertex, .module = *vertex, .pName = "main"},
         {.stage = ::vk::ShaderStageFlagBits::eFragment, .module = *fragment, .pName = "main"}};
@@ -138,6 +138,7 @@ std::vector<shader::SpecValue> specValues(const ForwardVariant& variant) {
                                           .pColorBlendState = &blend,
                                           .pDynamicState = &dynamic,
                                           .layout = *layout};
+    if (!withCache) return context.device.createGraphicsPipeline(nullptr, info);
     return context.device.createGraphicsPipeline(context.pipelineCache, info);
 }
 
@@ -217,6 +218,33 @@ ForwardVariant variantOf(const scene::Scene& scene, int object, int textureMode,
             .greyLights = greyLights(scene) ? VK_TRUE : VK_FALSE};
 }
 
+namespace {
+
+PipelineKey keyOf(const scene::Scene& scene, int object, int textureMode,
+                  const ForwardTargets& targets, const ForwardOptions& options) {
+    // The uber baseline has one pipeline: its key says only whether it writes --exr.
+    PipelineKey key{
+        .uber = options.uber,
+        .variant = options.uber ? ForwardVariant{.writeLinear = targets.linear ? VK_TRUE : VK_FALSE}
+                                : variantOf(scene, object, textureMode, options, targets.linear),
+        .targets = targets};
+    if (options.runtimeExponent) key.variant.exponent = 0;
+    return key;
+}
+
+} // namespace
+
+std::vector<PipelineKey> ForwardPass::pipelineKeys(SceneResources& resources,
+                                                   const scene::Scene& scene,
+                                                   const ForwardTargets& targets,
+                                                   const ForwardOptions& options,
+                                                   scene::TextureDecode decode) {
+    std::vector<PipelineKey> keys;
+    for (int k : resources.drawable())
+        keys.push_back(keyOf(scene, k, resources.textureMode(decode, k), targets, options));
+    return keys;
+}
+
 ForwardPass::ForwardPass(SceneResources& resources, const scene::Scene& scene,
                          const ForwardTargets& targets, const ForwardOptions& options,
                          scene::TextureDecode decode)
@@ -224,13 +252,7 @@ ForwardPass::ForwardPass(SceneResources& resources, const scene::Scene& scene,
     objects_.resize(scene.objects.size());
     for (int k : resources.drawable()) {
         const int textureMode = resources.textureMode(decode, k);
-        // The uber baseline has one pipeline: its key says only whether it writes --exr.
-        const PipelineKey key{
-            .uber = options.uber,
-            .variant = options.uber
-                           ? ForwardVariant{.writeLinear = targets.linear ? VK_TRUE : VK_FALSE}
-                           : variantOf(scene, k, textureMode, options, targets.linear),
-            .targets = targets};
+        const PipelineKey key = keyOf(scene, k, textureMode, targets, options);
         const ::vk::raii::Pipeline& pipeline = resources.pipeline(key);
         variants_.emplace(key.variant, &pipeline);
         objects_[std::size_t(k)] = {.pipeline = &pipeline,

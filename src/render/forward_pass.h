@@ -55,6 +55,9 @@ struct ForwardOptions {
     // The uber baseline: uber.vert/uber.frag, one pipeline whose switches are runtime values
     // (gpu_layout.h's GpuUberFrame), instead of a specialized pipeline per variant.
     bool uber = false;
+    // Every object's exponent read at run time (HW_SPEC_EXPONENT 0: pow of the material's
+    // shininess), not baked in: one pipeline serves a shininess that keeps changing.
+    bool runtimeExponent = false;
 };
 
 // The forward pipeline's descriptor set layouts (HW_SET_FRAME, HW_SET_TEXTURE and, but for the
@@ -70,18 +73,21 @@ struct ForwardLayouts {
 };
 ForwardLayouts createForwardLayouts(const vk::Context& context, bool uber = false);
 
-// One forward pipeline from its vertex and (specialized) fragment modules.
+// One forward pipeline from its vertex and (specialized) fragment modules, through the
+// context's pipeline cache unless `withCache` is false (a worker thread: the cache must be
+// externally synchronized).
 ::vk::raii::Pipeline createForwardPipeline(const vk::Context& context,
                                            const ::vk::raii::PipelineLayout& layout,
                                            const ::vk::raii::ShaderModule& vertex,
                                            const ::vk::raii::ShaderModule& fragment,
-                                           const ForwardTargets& targets);
+                                           const ForwardTargets& targets, bool withCache = true);
 
 // The variant's constants as SPIR-V bit patterns, one per constant_id of forward.frag.
 std::vector<shader::SpecValue> specValues(const ForwardVariant& variant);
 
 class SceneResources;
 class FrameInputs;
+struct PipelineKey;
 
 // One draw of a frame: recorded as it stands, so that it never outlives what it points to
 // (the pipelines and texture sets of SceneResources).
@@ -101,6 +107,14 @@ class ForwardPass {
   public:
     ForwardPass(SceneResources& resources, const scene::Scene& scene, const ForwardTargets& targets,
                 const ForwardOptions& options, scene::TextureDecode decode);
+
+    // The pipelines a pass of these settings draws with, one per drawable object, compiling
+    // none and uploading no texture (what a window queues for the background).
+    static std::vector<PipelineKey> pipelineKeys(SceneResources& resources,
+                                                 const scene::Scene& scene,
+                                                 const ForwardTargets& targets,
+                                                 const ForwardOptions& options,
+                                                 scene::TextureDecode decode);
 
     // Rewrites slot `slot` of `inputs` (the frame block, the objects, the draws) for `gpuScene`,
     // `scene` seen from its camera. The caller makes sure the device is done with the slot.

@@ -2,6 +2,7 @@
 // readback copies, timestamps), and the headless and live renderers.
 #include "render/renderer.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cstring>
 
@@ -385,8 +386,10 @@ LiveRenderer::LiveRenderer(const vk::Context& context, const scene::Scene& scene
     // that turning the camera never uploads or compiles anything.
     : LiveRenderer(context,
                    std::make_shared<SceneResources>(context, sceneFile, allObjects(sceneFile),
-                                                    std::move(modules), std::move(log)),
-                   uber, framesInFlight) {}
+                                                    std::move(modules), log),
+                   uber, framesInFlight) {
+    log_ = std::move(log);
+}
 
 LiveRenderer::LiveRenderer(const vk::Context& context, std::shared_ptr<SceneResources> resources,
                            bool uber, int framesInFlight)
@@ -396,40 +399,179 @@ LiveRenderer::LiveRenderer(const vk::Context& context, std::shared_ptr<SceneReso
 
 LiveRenderer::~LiveRenderer() = default;
 
-bool LiveRenderer::configure(const scene::Scene& scene, const LiveSettings& settings) {
+namespace {
+
+ForwardTargets liveFormats(const LiveSettings& settings, bool uber, std::size_t objects) {
+    const bool compute = settings.output.gamma == scene::GammaMode::Compute;
+    return {.display = compute ? displayFormat(settings.output) : settings.targetFormat,
+            .linear = settings.readLinear,
+            .depth = uber || objects > 1};
+}
+
+// The caller's format of the same layout for `gamma`: the sRGB one for srgb, else UNORM (as a
+// swapchain is recreated for a key that switches between them).
+::vk::Format siblingFormat(::vk::Format format, scene::GammaMode gamma) {
+    const bool srgb = gamma == scene::GammaMode::Srgb;
+    switch (format) {
+    case ::vk::Format::eB8G8R8A8Srgb:
+    case ::vk::Format::eB8G8R8A8Unorm:
+        return srgb ? ::vk::Format::eB8G8R8A8Srgb : ::vk::Format::eB8G8R8A8Unorm;
+    case ::vk::Format::eR8G8B8A8Srgb:
+    case ::vk::Format::eR8G8B8A8Unorm:
+        return srgb ? ::vk::Format::eR8G8B8A8Srgb : ::vk::Format::eR8G8B8A8Unorm;
+    default:
+        return format;
+    }
+}
+
+} // namespace
+
+std::vector<PipelineKey> LiveRenderer::keysOf(const Settings& settings) {
+    ForwardOptions options = forwardOptions(settings.scene, settings.live.output, uber_);
+    options.runtimeExponent = settings.runtime;
+    return ForwardPass::pipelineKeys(
+        *resources_, settings.scene,
+        liveFormats(settings.live, uber_, settings.scene.objects.size()), options,
+        settings.live.output.textureDecode);
+}
+
+// Whether every pipeline `settings` draws with is compiled; queues those that are not.
+bool LiveRenderer::readyFor(const Settings& settings) {
+    bool ready = true;
+    for (const PipelineKey& key : keysOf(settings))
+        ready = resources_->request(key) && ready;
+    return ready;
+}
+
+bool LiveRenderer::apply(const Settings& settings) {
+    const LiveSettings& live = settings.live;
+    const ForwardTargets formats = liveFormats(live, uber_, settings.scene.objects.size());
+    const TargetSpec spec = targetSpec(live.output, live.extent, formats, false, live.targetFormat);
+    ForwardOptions options = forwardOptions(settings.scene, live.output, uber_);
+    options.runtimeExponent = settings.runtime;
+    // Pipelines and textures come from the resources: only the first use of a variant or a
+    // texture decode builds anything, and nothing they built is ever destroyed here. The
+    // frames in flight keep pointing at the pipelines of the pass before, which stay.
+    pass_.emplace(*resources_, settings.scene, formats, options, live.output.textureDecode);
+    drawn_ = settings;
+    if (targets_ && targets_->spec == spec) return false;
+    // The frames in flight still use the old targets.
+    context_.device.waitIdle();
+    targets_.reset();
+    targets_.emplace(context_, *resources_, settings.scene, spec);
+    return true;
+}
+
+bool LiveRenderer::configure(const scene::Scene& scene, const LiveSettings& settings, bool wait) {
     if (scene.objects.size() != resources_->objectCount())
         throw std::logic_error("live renderer: the scene's objects changed");
-    const bool compute = settings.output.gamma == scene::GammaMode::Compute;
     // Encoding twice (or never) would be silent: refuse a target of the wrong kind.
     const bool srgbTarget = settings.targetFormat == ::vk::Format::eB8G8R8A8Srgb ||
                             settings.targetFormat == ::vk::Format::eR8G8B8A8Srgb;
     if (srgbTarget != (settings.output.gamma == scene::GammaMode::Srgb))
         throwIo("render target " + ::vk::to_string(settings.targetFormat) +
                 " does not suit --gamma " + std::string(scene::name(settings.output.gamma)));
-    const ForwardTargets formats{.display = compute ? displayFormat(settings.output)
-                                                    : settings.targetFormat,
-                                 .linear = settings.readLinear,
-                                 .depth = uber_ || scene.objects.size() > 1};
-    const TargetSpec spec =
-        targetSpec(settings.output, settings.extent, formats, false, settings.targetFormat);
-    // Pipelines and textures come from the resources: only the first use of a variant or a
-    // texture decode builds anything, and nothing they built is ever destroyed here.
-    pass_.emplace(*resources_, scene, formats, forwardOptions(scene, settings.output, uber_),
-                  settings.output.textureDecode);
-    if (targets_ && targets_->spec == spec) return false;
-    // The frames in flight still use the old targets.
-    context_.device.waitIdle();
-    targets_.reset();
-    targets_.emplace(context_, *resources_, scene, spec);
-    return true;
+    resources_->collect();
+    // Textures are uploaded here: an upload is device work on the one queue, which a frame
+    // would wait behind wherever it was submitted (prefetch() uploads them ahead of the key).
+    resources_->textures(settings.output.textureDecode);
+    Settings wanted{.scene = scene, .live = settings};
+    // The frames before can go on only where their targets fit the caller's images.
+    const bool fits = pass_ && targets_ && targets_->spec.extent == settings.extent &&
+                      targets_->spec.targetFormat == settings.targetFormat &&
+                      drawn_.live.readLinear == settings.readLinear;
+    wanted_.reset();
+    if (wait || !fits) return apply(wanted);
+    // The shininess alone changed: the runtime exponent draws every value with one variant.
+    Settings runtime = wanted, drawnRuntime = drawn_;
+    runtime.runtime = drawnRuntime.runtime = true;
+    const bool exponentOnly = keysOf(runtime) == keysOf(drawnRuntime);
+    const bool specializedReady = std::ranges::all_of(
+        keysOf(wanted), [&](const PipelineKey& key) { return resources_->ready(key); });
+    if (specializedReady) return apply(wanted);
+    wanted_ = Wanted{.settings = wanted,
+                     .since = std::chrono::steady_clock::now(),
+                     .exponentOnly = exponentOnly};
+    if (exponentOnly && readyFor(runtime)) {
+        wanted_->runtimeDrawn = true;
+        return apply(runtime);
+    }
+    if (!exponentOnly) readyFor(wanted); // queued; record() switches once compiled
+    return false;
+}
+
+void LiveRenderer::prefetch(const scene::Scene& scene, const scene::ResolvedOutput& output) {
+    if (!pass_) return;
+    resources_->textures(output.textureDecode);
+    // One press away from the settings last configured, drawn yet or not.
+    const Settings& from = wanted_ ? wanted_->settings : drawn_;
+    Settings next{.scene = scene, .live = from.live};
+    next.live.output = output;
+    next.live.targetFormat = siblingFormat(from.live.targetFormat, output.gamma);
+    Settings runtime = next, fromRuntime = from;
+    runtime.runtime = fromRuntime.runtime = true;
+    if (keysOf(runtime) == keysOf(fromRuntime))
+        readyFor(runtime); // one variant for every shininess, not one per value
+    else
+        readyFor(next);
+}
+
+void LiveRenderer::finish() {
+    resources_->collect();
+    if (wanted_) {
+        apply(wanted_->settings); // compiles here, or waits for the worker's compile
+        wanted_.reset();
+    }
+    if (drawn_.runtime) {
+        Settings exact = drawn_;
+        exact.runtime = false;
+        apply(exact);
+    }
+    resources_->collect();
+}
+
+// Takes the wanted settings once their pipelines are compiled: the specialized ones, or first
+// the runtime exponent's while a shininess settles.
+void LiveRenderer::advance() {
+    resources_->collect();
+    if (!wanted_) return;
+    Wanted& w = *wanted_;
+    ++w.frames;
+    const bool settled =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - w.since).count() >=
+        kSettleSeconds;
+    // A shininess still moving is not compiled for: its value may be gone by the next frame.
+    if (w.exponentOnly && !settled) {
+        Settings runtime = w.settings;
+        runtime.runtime = true;
+        if (!w.runtimeDrawn && readyFor(runtime)) {
+            w.runtimeDrawn = true;
+            apply(runtime);
+            if (log_)
+                log_("settings drawn with the runtime exponent after " + std::to_string(w.frames) +
+                     " frames");
+        }
+        return;
+    }
+    if (!readyFor(w.settings)) return;
+    const int frames = w.frames;
+    apply(w.settings);
+    wanted_.reset();
+    if (log_)
+        log_("new settings drawn after " + std::to_string(frames) + " frames of the ones before");
 }
 
 void LiveRenderer::record(const ::vk::raii::CommandBuffer& cmd, const scene::Scene& scene, int slot,
                           const ColorTarget& target, vk::ImageState after) {
     if (!pass_ || !targets_) throw std::logic_error("live renderer: record() before configure()");
+    advance();
     const ::vk::Extent2D extent = targets_->spec.extent;
-    pass_->update(inputs_, slot, scene,
-                  buildGpuScene(scene, int(extent.width), int(extent.height)));
+    // The materials and lights of the settings drawn (which may be the ones before the last
+    // configure()), seen from the caller's camera.
+    scene::Scene drawn = drawn_.scene;
+    drawn.camera = scene.camera;
+    pass_->update(inputs_, slot, drawn,
+                  buildGpuScene(drawn, int(extent.width), int(extent.height)));
     recordFrame(cmd, *targets_, *pass_, inputs_, slot, &target, after);
 }
 

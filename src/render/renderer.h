@@ -4,6 +4,8 @@
 // into a caller's image (a swapchain's) and takes new settings and cameras in place.
 #pragma once
 
+#include <chrono>
+#include <functional>
 #include <memory>
 #include <optional>
 #include <string>
@@ -137,10 +139,24 @@ struct LiveSettings {
 // A scene drawn into a caller's images, frames in flight overlapping on the queue. The scene
 // resources are built once; new settings reuse them (a new variant compiles once and is kept);
 // the targets are rebuilt only when the extent or formats change.
+//
+// New settings need not stall the frame: configure(..., wait = false) switches at once only when
+// their pipelines are compiled; until then the frames keep drawing the settings before, the
+// scene resources' worker compiles what is missing, and record() switches when it is done.
+// prefetch() queues, after each switch, what the settings one key press away need, so that a
+// key usually finds them ready. A shininess that keeps changing ([ and ] held, a slider) is
+// drawn with the runtime-exponent variant (ForwardOptions::runtimeExponent: the same shading,
+// pow of the material's shininess), and the variant with the exponent baked in is compiled
+// once the shininess has stayed the same for kSettle. The switch is a choice over waiting for
+// the compile on the render thread: the frame never waits for a compile it can do without.
 class LiveRenderer {
   public:
+    // How long a shininess stays the same before its baked-in exponent is compiled.
+    static constexpr double kSettleSeconds = 0.5;
+
     // `sceneFile`: the scene as loaded, whose objects every later scene() keeps (the controls
     // change materials, lights, the camera and the output, never the objects' textures).
+    // `log` hears what the scene resources build (--verbose) and when new settings are drawn.
     LiveRenderer(const vk::Context& context, const scene::Scene& sceneFile, bool uber,
                  int framesInFlight, ModuleSource modules = {},
                  std::function<void(const std::string&)> log = {});
@@ -150,11 +166,25 @@ class LiveRenderer {
                  int framesInFlight);
     ~LiveRenderer();
 
-    // The materials, lights and output of the frames recorded from now on. Waits for the
-    // device only when the targets must be rebuilt; returns whether they were.
-    bool configure(const scene::Scene& scene, const LiveSettings& settings);
+    // The materials, lights and output of the frames recorded from now on. With `wait` false
+    // and targets that still fit the caller's images (same extent and format), settings whose
+    // pipelines are not compiled yet are drawn once they are (see the class comment); else the
+    // missing pipelines are compiled here. Textures of a new decode mode are uploaded here.
+    // Waits for the device only when the targets must be rebuilt; returns whether they were.
+    bool configure(const scene::Scene& scene, const LiveSettings& settings, bool wait = true);
+    // Queues for the worker the pipelines `scene` under `output` would need in this
+    // renderer's images (a format of the same kind, sRGB or UNORM, as the output asks), and
+    // uploads the textures of its decode mode; a shininess alone changed queues the current
+    // settings' runtime-exponent variant instead of a variant per value.
+    void prefetch(const scene::Scene& scene, const scene::ResolvedOutput& output);
+    // Whether the frames draw exactly the last configure()'s settings.
+    bool current() const { return !wanted_ && !drawn_.runtime; }
+    // Draws the last configure()'s settings from the next record() on, compiling or waiting
+    // for what they need (a screenshot, the last frame of a script).
+    void finish();
     // Rewrites slot `slot`'s inputs for `scene`'s camera (the caller makes sure the device is
-    // done with the slot) and records the frame into `target` (see recordFrame).
+    // done with the slot) and records the frame into `target` (see recordFrame). First takes
+    // new settings whose pipelines became ready.
     void record(const ::vk::raii::CommandBuffer& cmd, const scene::Scene& scene, int slot,
                 const ColorTarget& target, vk::ImageState after);
     // The radiance of the last finished frame (readLinear only); the caller waits for it.
@@ -164,8 +194,30 @@ class LiveRenderer {
     const std::shared_ptr<SceneResources>& sharedResources() const { return resources_; }
 
   private:
+    // Settings as configure() takes them; `runtime`: drawn with the runtime exponent.
+    struct Settings {
+        scene::Scene scene;
+        LiveSettings live;
+        bool runtime = false;
+    };
+    // Settings configured but not drawn yet (or drawn with the runtime exponent).
+    struct Wanted {
+        Settings settings;
+        std::chrono::steady_clock::time_point since; // when configure() asked for them
+        int frames = 0;                              // frames recorded since
+        bool exponentOnly = false; // only the shininess differs from the settings drawn before
+        bool runtimeDrawn = false; // drawn with the runtime exponent, waiting to settle
+    };
+    std::vector<PipelineKey> keysOf(const Settings& settings);
+    bool readyFor(const Settings& settings);
+    bool apply(const Settings& settings);
+    void advance();
+
     const vk::Context& context_;
     bool uber_;
+    std::function<void(const std::string&)> log_;
+    Settings drawn_;
+    std::optional<Wanted> wanted_;
     // Members in creation order; destruction runs bottom-up.
     std::shared_ptr<SceneResources> resources_;
     FrameInputs inputs_;

@@ -3,6 +3,7 @@
 #include "render/scene_resources.h"
 
 #include <algorithm>
+#include <chrono>
 #include <sstream>
 
 #include "render/pipeline_interface.h"
@@ -106,7 +107,9 @@ const TextureSet& SceneResources::textures(scene::TextureDecode decode) {
     if (decode == scene::TextureDecode::None) decode = scene::TextureDecode::Shader;
     auto found = textures_.find(decode);
     if (found == textures_.end()) {
-        found = textures_.emplace(decode, TextureSet(context_, scene_, drawable_, decode)).first;
+        found =
+            textures_.emplace(decode, TextureSet(context_, scene_, drawable_, decode, &decoded_))
+                .first;
         for (const auto& texture : found->second.textures()) {
             ++uploads_;
             if (log_)
@@ -117,14 +120,21 @@ const TextureSet& SceneResources::textures(scene::TextureDecode decode) {
     return found->second;
 }
 
+bool SceneResources::hasTextures(scene::TextureDecode decode) const {
+    if (decode == scene::TextureDecode::None)
+        decode = scene::TextureDecode::Shader; // as textures()
+    return textures_.contains(decode);
+}
+
 int SceneResources::textureMode(scene::TextureDecode decode, int object) {
-    const TextureSet& set = textures(decode);
-    const int index = set.textureOf(object);
+    // From the texels alone, so that asking uploads nothing (a decode a key press away).
     const auto& texture = scene_.objects[std::size_t(object)].material.texture;
-    if (index < 0 || !texture) return shading::kTextureNone;
-    const bool isFloat =
-        set.textures()[std::size_t(index)].image.desc.format == ::vk::Format::eR32G32B32A32Sfloat;
-    return textureBinding(*texture, isFloat, decode).shaderMode;
+    if (!texture || std::find(drawable_.begin(), drawable_.end(), object) == drawable_.end())
+        return shading::kTextureNone;
+    const std::string source = textureSource(*texture);
+    auto data = decoded_.find(source);
+    if (data == decoded_.end()) data = decoded_.emplace(source, loadTextureData(*texture)).first;
+    return textureBinding(*texture, data->second.isFloat(), decode).shaderMode;
 }
 
 const ForwardLayouts& SceneResources::layouts(bool uber) {
@@ -193,10 +203,8 @@ const ::vk::raii::DescriptorSet* SceneResources::textureSet(scene::TextureDecode
     return index < 0 ? nullptr : &entry->sets[std::size_t(index)];
 }
 
-const ::vk::raii::Pipeline& SceneResources::pipeline(const PipelineKey& key) {
-    auto found = pipelines_.find(key);
-    if (found != pipelines_.end()) return found->second;
-    const ForwardLayouts& layouts = this->layouts(key.uber);
+::vk::raii::Pipeline SceneResources::compile(const PipelineKey& key, const ForwardLayouts& layouts,
+                                             bool background) const {
     const ForwardVariant& variant = key.variant;
     // Specialized in SPIR-V rather than through VkSpecializationInfo, so that dead code (the
     // sampler of an untextured variant) is gone before the driver or the validation layer sees
@@ -217,12 +225,115 @@ const ::vk::raii::Pipeline& SceneResources::pipeline(const PipelineKey& key) {
             context_,
             shader::specialize(modules_("forward.frag"), specValues(variant), "forward.frag"));
     }
-    found = pipelines_
-                .emplace(key, createForwardPipeline(context_, layouts.pipeline, vertex, fragment,
-                                                    key.targets))
-                .first;
+    // The pipeline cache must be externally synchronized: the worker compiles without one
+    // (lavapipe's cache stores nothing that makes a compile cheaper).
+    return createForwardPipeline(context_, layouts.pipeline, vertex, fragment, key.targets,
+                                 !background);
+}
+
+const ::vk::raii::Pipeline& SceneResources::pipeline(const PipelineKey& key) {
+    const ForwardLayouts& layouts = this->layouts(key.uber);
+    std::unique_lock lock(mutex_);
+    // The worker's compile of it would finish before one started here.
+    wake_.wait(lock, [&] { return !running_.contains(key); });
+    if (auto found = pipelines_.find(key); found != pipelines_.end()) return found->second;
+    std::erase_if(queue_, [&](const Job& job) { return job.key == key; });
+    lock.unlock();
+    ::vk::raii::Pipeline pipeline = compile(key, layouts, false);
+    lock.lock();
+    auto& kept = pipelines_.emplace(key, std::move(pipeline)).first->second;
+    lock.unlock();
     if (log_) log_("pipeline compiled: " + describeKey(key));
-    return found->second;
+    return kept;
+}
+
+bool SceneResources::ready(const PipelineKey& key) const {
+    std::lock_guard lock(mutex_);
+    return pipelines_.contains(key);
+}
+
+bool SceneResources::request(const PipelineKey& key) {
+    const auto layouts = layouts_.find(key.uber);
+    if (layouts == layouts_.end())
+        throw std::logic_error("scene resources: a request before the layouts were built");
+    std::lock_guard lock(mutex_);
+    if (pipelines_.contains(key)) return true;
+    if (running_.contains(key) ||
+        std::any_of(queue_.begin(), queue_.end(), [&](const Job& job) { return job.key == key; }))
+        return false;
+    queue_.push_back({key, &layouts->second});
+    if (!worker_.joinable()) worker_ = std::jthread([this](std::stop_token stop) { work(stop); });
+    wake_.notify_all();
+    return false;
+}
+
+// The worker: one job at a time, oldest first (a window queues what the current settings need
+// before what a key press away might).
+void SceneResources::work(std::stop_token stop) {
+    std::unique_lock lock(mutex_);
+    while (true) {
+        wake_.wait(lock, stop, [&] { return !queue_.empty(); });
+        if (stop.stop_requested()) return;
+        const Job job = queue_.front();
+        queue_.pop_front();
+        running_.insert(job.key);
+        lock.unlock();
+        const auto start = std::chrono::steady_clock::now();
+        std::optional<::vk::raii::Pipeline> pipeline;
+        std::string failure;
+        try {
+            pipeline.emplace(compile(job.key, *job.layouts, true));
+        } catch (const std::exception& e) {
+            // Left uncompiled: pipeline() compiles it again on the render thread and throws
+            // there, where errors are reported.
+            failure = e.what();
+        }
+        const double ms =
+            std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
+                .count();
+        lock.lock();
+        running_.erase(job.key);
+        if (pipeline) {
+            pipelines_.emplace(job.key, std::move(*pipeline));
+            ++background_;
+            std::ostringstream line;
+            line.precision(1);
+            line << std::fixed << "pipeline compiled in " << ms
+                 << " ms (background): " << describeKey(job.key);
+            finished_.push_back(line.str());
+        } else {
+            finished_.push_back("pipeline failed in the background (compiled again when "
+                                "needed): " +
+                                failure);
+        }
+        wake_.notify_all();
+    }
+}
+
+void SceneResources::collect() {
+    std::vector<std::string> lines;
+    {
+        std::lock_guard lock(mutex_);
+        lines.swap(finished_);
+    }
+    if (log_)
+        for (const auto& line : lines)
+            log_(line);
+}
+
+void SceneResources::waitIdle() {
+    std::unique_lock lock(mutex_);
+    wake_.wait(lock, [&] { return queue_.empty() && running_.empty(); });
+}
+
+int SceneResources::pipelinesCompiled() const {
+    std::lock_guard lock(mutex_);
+    return int(pipelines_.size());
+}
+
+int SceneResources::pipelinesCompiledInBackground() const {
+    std::lock_guard lock(mutex_);
+    return background_;
 }
 
 SceneResourcesCache::SceneResourcesCache(const vk::Context& context,

@@ -1,15 +1,22 @@
 // What a scene file needs on the device whatever its settings: textures, samplers, layouts,
 // texture descriptor sets and a cache of specialized pipelines. Built once per scene file;
 // a setting that needs something new (a variant, a texture decode) builds it once and keeps it.
+// A window asks for pipelines ahead of use: a worker thread compiles them in the background.
 #pragma once
 
+#include <condition_variable>
+#include <deque>
 #include <functional>
 #include <map>
 #include <memory>
+#include <mutex>
 #include <optional>
+#include <set>
 #include <string>
+#include <thread>
 #include <vector>
 
+#include "image/image.h"
 #include "render/forward_pass.h"
 #include "render/textures.h"
 #include "scene/scene.h"
@@ -60,12 +67,26 @@ class SceneResources {
     const ForwardLayouts& layouts(bool uber);
     // Object k's texture set (HW_SET_TEXTURE) for `decode`; null when it samples nothing.
     const ::vk::raii::DescriptorSet* textureSet(scene::TextureDecode decode, bool uber, int object);
-    // The pipeline of `key`, compiled at the first request and kept.
+    // Whether the textures of `decode` are uploaded (textures() would upload nothing).
+    bool hasTextures(scene::TextureDecode decode) const;
+    // The pipeline of `key`, compiled at the first request and kept. One the worker is
+    // compiling is waited for; one only queued is taken off the queue and compiled here.
     const ::vk::raii::Pipeline& pipeline(const PipelineKey& key);
+    // Whether `key` is compiled (queues nothing).
+    bool ready(const PipelineKey& key) const;
+    // Whether `key` is compiled; if not, queues it for the worker (once) and returns false.
+    // The layouts of key.uber must exist (layouts()), as after any ForwardPass over them.
+    bool request(const PipelineKey& key);
+    // Logs what the worker finished since the last call ("... compiled in N ms (background)")
+    // on the calling thread, so that the log hook never runs on the worker.
+    void collect();
+    // Blocks until the worker's queue is empty and nothing is being compiled.
+    void waitIdle();
     // Module `name` from the source the resources were given.
     shader::Words module(const std::string& name) const { return modules_(name); }
 
-    int pipelinesCompiled() const { return int(pipelines_.size()); }
+    int pipelinesCompiled() const;
+    int pipelinesCompiledInBackground() const;
     int texturesUploaded() const { return uploads_; }
 
   private:
@@ -86,7 +107,27 @@ class SceneResources {
     std::optional<vk::Image> blank_;
     ::vk::raii::Sampler blankSampler_{nullptr};
     std::map<std::pair<scene::TextureDecode, bool>, std::unique_ptr<TextureSets>> textureSets_;
+    // Each texture source decoded once, whatever decodes it is uploaded for.
+    std::map<std::string, image::TextureData> decoded_;
+
+    // The pipelines, and the worker's queue: guarded by mutex_. A std::map keeps references
+    // valid across insertions, so a pipeline handed out stays where it is.
+    ::vk::raii::Pipeline compile(const PipelineKey& key, const ForwardLayouts& layouts,
+                                 bool background) const;
+    void work(std::stop_token stop);
+    struct Job {
+        PipelineKey key;
+        const ForwardLayouts* layouts;
+    };
+    mutable std::mutex mutex_;
+    std::condition_variable_any wake_; // a job queued, or one finished
     std::map<PipelineKey, ::vk::raii::Pipeline> pipelines_;
+    std::deque<Job> queue_;
+    std::set<PipelineKey> running_;
+    std::vector<std::string> finished_; // log lines of the worker's compiles, for collect()
+    int background_ = 0;
+    // Started at the first request(); declared last so that it stops and joins first.
+    std::jthread worker_;
 };
 
 // Scene resources kept for the commands that render the same scenes under many settings

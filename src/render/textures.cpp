@@ -1,6 +1,7 @@
 // Texture upload, device-side mipmap generation (blits, each level from the one above), samplers.
 #include "render/textures.h"
 
+#include <algorithm>
 #include <bit>
 #include <cstring>
 
@@ -32,11 +33,6 @@ TextureBinding textureBinding(const scene::Texture& texture, bool isFloat,
 }
 
 namespace {
-
-image::TextureData loadData(const scene::Texture& texture) {
-    return texture.builtin.empty() ? image::loadTexture(texture.file)
-                                   : image::builtinTexture(texture.builtin);
-}
 
 std::uint32_t mipCount(int width, int height) {
     return std::bit_width(static_cast<std::uint32_t>(std::max(width, height)));
@@ -122,31 +118,38 @@ vk::Image upload(const vk::Context& context, const image::TextureData& data,
     return image;
 }
 
-std::string sourceOf(const scene::Texture& texture) {
+} // namespace
+
+std::string textureSource(const scene::Texture& texture) {
     return texture.builtin.empty() ? texture.file.string() : "builtin " + texture.builtin;
 }
 
-} // namespace
+image::TextureData loadTextureData(const scene::Texture& texture) {
+    return texture.builtin.empty() ? image::loadTexture(texture.file)
+                                   : image::builtinTexture(texture.builtin);
+}
 
 TextureSet::TextureSet(const vk::Context& context, const scene::Scene& scene,
-                       const std::vector<int>& visible, scene::TextureDecode decode) {
+                       const std::vector<int>& visible, scene::TextureDecode decode,
+                       std::map<std::string, image::TextureData>* kept) {
     std::size_t count = scene.objects.size();
     objectMode_.assign(count, shading::kTextureNone);
     objectTexture_.assign(count, -1);
     objectSampler_.resize(count);
     // Each source decoded once, however many objects share it; one upload per source, format
     // and mip chain.
-    std::map<std::string, image::TextureData> decoded;
+    std::map<std::string, image::TextureData> own;
+    std::map<std::string, image::TextureData>& decoded = kept ? *kept : own;
     std::map<std::tuple<std::string, ::vk::Format, ::vk::Format, bool>, int> uploaded;
     for (int k : visible) {
         const auto& texture = scene.objects[k].material.texture;
         if (!texture) continue;
-        const std::string source = sourceOf(*texture);
+        const std::string source = textureSource(*texture);
         auto data = decoded.find(source);
-        if (data == decoded.end()) {
-            data = decoded.emplace(source, loadData(*texture)).first;
+        if (data == decoded.end()) data = decoded.emplace(source, loadTextureData(*texture)).first;
+        if (std::find(decodedSources_.begin(), decodedSources_.end(), source) ==
+            decodedSources_.end())
             decodedSources_.push_back(source);
-        }
         TextureBinding binding = textureBinding(*texture, data->second.isFloat(), decode);
         auto key = std::make_tuple(source, binding.format, binding.viewFormat, texture->mipmaps);
         auto found = uploaded.find(key);

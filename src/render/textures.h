@@ -7,6 +7,7 @@
 #include <tuple>
 #include <vector>
 
+#include "image/image.h"
 #include "scene/scene.h"
 #include "vk/resources.h"
 
@@ -26,9 +27,12 @@ struct DeviceTexture {
 
 class TextureSet {
   public:
-    // Loads, uploads and mipmaps every texture the visible objects use.
+    // Loads, uploads and mipmaps every texture the visible objects use. `decoded`, when given,
+    // keeps each source's decoded texels across sets (one decode per source, whatever decode
+    // modes it is uploaded for); a source already there is not decoded again.
     TextureSet(const vk::Context& context, const scene::Scene& scene,
-               const std::vector<int>& visible, scene::TextureDecode decode);
+               const std::vector<int>& visible, scene::TextureDecode decode,
+               std::map<std::string, image::TextureData>* decoded = nullptr);
 
     // The shader mode of object k (kTextureNone without a texture).
     int shaderMode(int object) const { return objectMode_[object]; }
@@ -50,6 +54,10 @@ class TextureSet {
     std::vector<int> objectTexture_;
     std::vector<std::tuple<scene::TextureFilter, bool>> objectSampler_;
 };
+
+// A texture's source as --verbose names it (its file, or "builtin NAME"), and its texels.
+std::string textureSource(const scene::Texture& texture);
+image::TextureData loadTextureData(const scene::Texture& texture);
 
 TextureBinding textureBinding(const scene::Texture& texture, bool isFloat,
                               scene::TextureDecode decode);

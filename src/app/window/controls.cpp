@@ -116,6 +116,24 @@ Reaction Controls::key(int key) {
     return r;
 }
 
+std::vector<Controls::Neighbour> Controls::neighbours() const {
+    std::vector<int> keys = {GLFW_KEY_B,
+                             GLFW_KEY_G,
+                             GLFW_KEY_T,
+                             GLFW_KEY_A,
+                             GLFW_KEY_LEFT_BRACKET,
+                             GLFW_KEY_RIGHT_BRACKET};
+    for (std::size_t i = 0; i < lightOn_.size() && i < 9; ++i)
+        keys.push_back(GLFW_KEY_1 + int(i));
+    std::vector<Neighbour> out;
+    for (int key : keys) {
+        Controls next = *this;
+        next.key(key);
+        out.push_back({next.scene(), next.output()});
+    }
+    return out;
+}
+
 bool Controls::look(double yawDegrees, double pitchDegrees) {
     if (yawDegrees == 0 && pitchDegrees == 0) return false;
     yaw_ += yawDegrees;

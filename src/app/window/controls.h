@@ -36,6 +36,13 @@ class Controls {
     std::string title(double frameMs) const;
     // The settings as the title names them, e.g. "Phong 8 | gamma off | decode none | ...".
     std::string describe() const;
+    // The scene and output one press away, for each key that changes them (B, G, T, A, [, ],
+    // the light toggles): what a renderer can prepare before the key is pressed.
+    struct Neighbour {
+        scene::Scene scene;
+        scene::ResolvedOutput output;
+    };
+    std::vector<Neighbour> neighbours() const;
     // The speed of WASD, in scene units per second: the camera's distance to its target.
     double moveSpeed() const { return speed_; }
 
