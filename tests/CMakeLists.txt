@@ -64,6 +64,7 @@ target_link_libraries(halfway_device_fixture PUBLIC halfway_comparison nlohmann_
 target_compile_definitions(halfway_device_fixture PUBLIC HALFWAY_TEST_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
   HALFWAY_TEST_BINARY_DIR="${CMAKE_BINARY_DIR}")
 halfway_add_gtest(render_test SOURCES render_test.cpp LIBS halfway_device_fixture)
+halfway_add_gtest(live_test SOURCES live_test.cpp LIBS halfway_device_fixture)
 # The contract's hard cases (scenes/hard/): finite, within the tolerances, validation silent.
 halfway_add_gtest(hard_cases_test SOURCES hard_cases_test.cpp LIBS halfway_device_fixture)
 

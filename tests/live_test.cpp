@@ -1,0 +1,154 @@
+// The live renderer's background preparation: new settings whose pipelines are not compiled yet
+// leave the frames drawing the settings before until the worker is done, then exactly the new
+// ones; a shininess that moves is drawn with the runtime exponent, within a code of the variant
+// with the exponent baked in.
+#include <algorithm>
+#include <condition_variable>
+#include <cstring>
+#include <mutex>
+
+#include "device_fixture.h"
+#include "render/renderer.h"
+#include "vk/commands.h"
+#include "vk/resources.h"
+#include "vk/shader_module.h"
+
+namespace halfway::test {
+namespace {
+
+constexpr int kWidth = 160, kHeight = 90;
+constexpr ::vk::Format kTargetFormat = ::vk::Format::eR8G8B8A8Srgb;
+
+// Holds the worker inside its compile while closed: a pipeline queued then is not ready until
+// the test opens it, whatever the machine's speed.
+struct Gate {
+    std::mutex mutex;
+    std::condition_variable opened;
+    bool closed = false;
+    void set(bool close) {
+        {
+            std::lock_guard lock(mutex);
+            closed = close;
+        }
+        opened.notify_all();
+    }
+};
+
+class LiveTest : public DeviceTest {
+  protected:
+    void SetUp() override {
+        DeviceTest::SetUp();
+        scene_ = scene::loadScene(sourceDir() / "scenes" / "gamma_correction.json");
+        target_ = vk::createImage(context(), {.format = kTargetFormat,
+                                              .extent = {kWidth, kHeight},
+                                              .usage = ::vk::ImageUsageFlagBits::eColorAttachment |
+                                                       ::vk::ImageUsageFlagBits::eTransferSrc});
+        readback_ =
+            vk::createBuffer(context(), std::size_t(kWidth) * kHeight * 4,
+                             ::vk::BufferUsageFlagBits::eTransferDst, vk::MemoryUse::Readback);
+    }
+    void TearDown() override {
+        target_.reset();
+        readback_.reset();
+        DeviceTest::TearDown();
+    }
+    render::LiveSettings live(const scene::Scene& s) const {
+        return {.extent = {kWidth, kHeight},
+                .targetFormat = kTargetFormat,
+                .output = scene::resolveOutput(s.output, {.gamma = scene::GammaMode::Srgb})};
+    }
+    // One frame of `renderer` into the target, read back.
+    image::Image8 draw(render::LiveRenderer& renderer, const scene::Scene& s) {
+        vk::submitAndWait(context(), [&](const ::vk::raii::CommandBuffer& cmd) {
+            renderer.record(cmd, s, 0, {*target_->image, *target_->view},
+                            vk::ImageState::TransferSrc);
+            cmd.copyImageToBuffer(
+                *target_->image, ::vk::ImageLayout::eTransferSrcOptimal, *readback_->buffer,
+                ::vk::BufferImageCopy{
+                    .imageSubresource = {.aspectMask = ::vk::ImageAspectFlagBits::eColor,
+                                         .layerCount = 1},
+                    .imageExtent = {kWidth, kHeight, 1}});
+            vk::memoryBarrier(cmd, vk::MemoryState::TransferWrite, vk::MemoryState::HostRead);
+        });
+        image::Image8 out{kWidth, kHeight,
+                          std::vector<std::uint8_t>(std::size_t(kWidth) * kHeight * 4)};
+        std::memcpy(out.rgba.data(), readback_->mapped, out.rgba.size());
+        return out;
+    }
+    // The frame of `s` from a renderer of its own that compiles everything before drawing.
+    image::Image8 drawnAlone(const scene::Scene& s) {
+        render::LiveRenderer renderer(context(), scene_, false, 1);
+        renderer.configure(s, live(s));
+        return draw(renderer, s);
+    }
+
+    scene::Scene scene_;
+    std::optional<vk::Image> target_;
+    std::optional<vk::Buffer> readback_;
+};
+
+int largestDifference(const image::Image8& a, const image::Image8& b) {
+    int worst = 0;
+    for (std::size_t i = 0; i < a.rgba.size(); ++i)
+        worst = std::max(worst, std::abs(int(a.rgba[i]) - int(b.rgba[i])));
+    return worst;
+}
+
+TEST_F(LiveTest, SettingsBeforeAreDrawnUntilTheNewPipelinesAreCompiled) {
+    auto gate = std::make_shared<Gate>();
+    render::ModuleSource modules = [gate](const std::string& name) {
+        std::unique_lock lock(gate->mutex);
+        gate->opened.wait(lock, [&] { return !gate->closed; });
+        return vk::loadModule(name);
+    };
+    render::LiveRenderer renderer(context(), scene_, false, 1, modules);
+    renderer.configure(scene_, live(scene_));
+    const image::Image8 before = draw(renderer, scene_);
+
+    scene::Scene next = scene_;
+    next.attenuation = next.attenuation == scene::Attenuation::None ? scene::Attenuation::Inverse
+                                                                    : scene::Attenuation::None;
+    gate->set(true);
+    renderer.configure(next, live(next), /*wait=*/false);
+    EXPECT_FALSE(renderer.current());
+    for (int frame = 0; frame < 2; ++frame)
+        EXPECT_EQ(draw(renderer, next).rgba, before.rgba) << "frame " << frame;
+    EXPECT_FALSE(renderer.current());
+
+    gate->set(false);
+    renderer.sharedResources()->waitIdle();
+    const image::Image8 after = draw(renderer, next);
+    EXPECT_TRUE(renderer.current());
+    EXPECT_GE(renderer.sharedResources()->pipelinesCompiledInBackground(), 1);
+    EXPECT_EQ(after.rgba, drawnAlone(next).rgba);
+    EXPECT_GT(largestDifference(after, before), 8) << "the attenuation changed nothing";
+}
+
+TEST_F(LiveTest, MovingShininessIsDrawnWithTheRuntimeExponent) {
+    render::LiveRenderer renderer(context(), scene_, false, 1);
+    renderer.configure(scene_, live(scene_));
+    const image::Image8 before = draw(renderer, scene_);
+
+    scene::Scene next = scene_;
+    for (auto& object : next.objects)
+        object.material.specular.shininess *= 2;
+    // One press of ] away: what prefetch() queues is the runtime-exponent variant of the
+    // settings drawn, whatever the shininess.
+    renderer.prefetch(next, live(next).output);
+    renderer.sharedResources()->waitIdle();
+    const int compiled = renderer.resources().pipelinesCompiled();
+    renderer.configure(next, live(next), /*wait=*/false);
+    EXPECT_FALSE(renderer.current()) << "the baked-in exponent was compiled before settling";
+    EXPECT_EQ(renderer.resources().pipelinesCompiled(), compiled);
+    const image::Image8 runtime = draw(renderer, next);
+
+    renderer.finish();
+    EXPECT_TRUE(renderer.current());
+    const image::Image8 baked = draw(renderer, next);
+    EXPECT_EQ(baked.rgba, drawnAlone(next).rgba);
+    EXPECT_LE(largestDifference(runtime, baked), 1);
+    EXPECT_GT(largestDifference(runtime, before), 8) << "the shininess changed nothing";
+}
+
+} // namespace
+} // namespace halfway::test
