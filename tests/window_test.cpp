@@ -248,23 +248,30 @@ std::map<int, int> countPerChange(const std::string& err, const std::string& wha
     return counts;
 }
 
-// Settings changes keep the scene resources: B compiles the Phong variant once and the presses
-// after it compile nothing; a light toggled off and on, the exponent doubled and halved, T's
-// decodes and G's encodings compile only the variants not seen before; only T's first press
-// (hardware → shader: the texture stored as UNORM) uploads a texture after start-up.
+// Settings changes keep the scene resources: no variant is compiled twice in the run, whether
+// on the render thread or by the background worker that prepares the settings one key press
+// away, and the textures of T's next decode are uploaded at start-up with the first ones, so
+// that no press uploads one (hardware, then shader; none shares shader's upload).
 TEST_F(WindowTest, SettingsChangesReuseTexturesAndPipelines) {
     Outcome w = window(scene("advanced_lighting.json") + kSize +
                        " --gamma shader --texture-decode hardware --keys "
                        "b:2,b:4,b:6,1:8,1:10,]:12,[:14,t:16,t:18,t:20,g:22,g:24,g:26,g:28 "
                        "--frames 30 --no-vsync --verbose");
     ASSERT_EQ(w.code, 0) << w.err;
-    // One quad: one variant and one texture (the wood floor) at start-up.
-    const std::map<int, int> compiles = {{0, 1},  {2, 1},  {4, 0},  {6, 0},  {8, 1},
-                                         {10, 0}, {12, 1}, {14, 0}, {16, 1}, {18, 0},
-                                         {20, 0}, {22, 1}, {24, 1}, {26, 1}, {28, 0}};
-    EXPECT_EQ(countPerChange(w.err, "pipeline compiled"), compiles) << w.err;
-    const std::map<int, int> uploads = {{0, 1},  {2, 0},  {4, 0},  {6, 0},  {8, 0},
-                                        {10, 0}, {12, 0}, {14, 0}, {16, 1}, {18, 0},
+    std::map<std::string, int> compiled; // variant description → times compiled
+    std::istringstream lines(w.err);
+    for (std::string line; std::getline(lines, line);) {
+        if (line.find("pipeline compiled") == std::string::npos) continue;
+        const std::size_t colon = line.find(": ", line.find("pipeline compiled"));
+        ASSERT_NE(colon, std::string::npos) << line;
+        ++compiled[line.substr(colon + 2)];
+    }
+    EXPECT_GE(compiled.size(), 8u) << w.err; // B, the light, ], T's decodes, G's encodings
+    for (const auto& [variant, times] : compiled)
+        EXPECT_EQ(times, 1) << variant;
+    EXPECT_NE(w.err.find("(background)"), std::string::npos) << w.err;
+    const std::map<int, int> uploads = {{0, 2},  {2, 0},  {4, 0},  {6, 0},  {8, 0},
+                                        {10, 0}, {12, 0}, {14, 0}, {16, 0}, {18, 0},
                                         {20, 0}, {22, 0}, {24, 0}, {26, 0}, {28, 0}};
     EXPECT_EQ(countPerChange(w.err, "texture uploaded"), uploads) << w.err;
     std::size_t builds = 0;
@@ -272,6 +279,27 @@ TEST_F(WindowTest, SettingsChangesReuseTexturesAndPipelines) {
          at = w.err.find("renderer built", at + 1))
         ++builds;
     EXPECT_EQ(builds, 1u) << w.err;
+}
+
+// A key every frame leaves no time to compile in the background: the window keeps drawing
+// what is ready, and its last frame still waits for the settings the script asked for, so the
+// screenshot is the headless image of those settings (A: inverse-square to none, ]: 64 to 128,
+// T: hardware to shader decode, B: Blinn-Phong 128 to Phong 32).
+TEST_F(WindowTest, ScreenshotAfterKeysEqualsTheirHeadlessRender) {
+    Outcome w =
+        window(scene("gamma_correction.json") + kSize +
+               " --keys a:2,]:3,t:4,b:5 --frames 7 --no-vsync --screenshot " + file("window.png"));
+    ASSERT_EQ(w.code, 0) << w.err;
+    Outcome r = halfway("render " + scene("gamma_correction.json") + kSize +
+                        " --attenuation none --specular phong --shininess 32 --texture-decode "
+                        "shader --png " +
+                        file("render.png"));
+    ASSERT_EQ(r.code, 0) << r.err;
+    auto shot = halfway::image::readPng(file("window.png"));
+    auto render = halfway::image::readPng(file("render.png"));
+    ASSERT_EQ(shot.width, render.width);
+    ASSERT_EQ(shot.height, render.height);
+    EXPECT_LE(difference(shot, render, 1).max, 1);
 }
 
 // A resize through GLFW at frame 5: the swapchain is recreated (the screenshot has the new
