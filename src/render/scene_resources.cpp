@@ -2,6 +2,10 @@
 // each built at its first request.
 #include "render/scene_resources.h"
 
+#include <sys/resource.h>
+#include <sys/syscall.h>
+#include <unistd.h>
+
 #include <algorithm>
 #include <chrono>
 #include <sstream>
@@ -270,6 +274,9 @@ bool SceneResources::request(const PipelineKey& key) {
 // The worker: one job at a time, oldest first (a window queues what the current settings need
 // before what a key press away might).
 void SceneResources::work(std::stop_token stop) {
+    // Below the frame's threads (render and rasterizer): a compile the frame does not wait for
+    // should not take the cores from the one it does. Linux sets a nice value per thread.
+    setpriority(PRIO_PROCESS, pid_t(syscall(SYS_gettid)), 10);
     std::unique_lock lock(mutex_);
     while (true) {
         wake_.wait(lock, stop, [&] { return !queue_.empty(); });
