@@ -147,8 +147,8 @@ struct LiveSettings {
 // key usually finds them ready. A shininess that keeps changing ([ and ] held, a slider) is
 // drawn with the runtime-exponent variant (ForwardOptions::runtimeExponent: the same shading,
 // pow of the material's shininess), and the variant with the exponent baked in is compiled
-// once the shininess has stayed the same for kSettle. The switch is a choice over waiting for
-// the compile on the render thread: the frame never waits for a compile it can do without.
+// once the shininess has stayed the same for kSettleSeconds. The switch is a choice over waiting
+// for the compile on the render thread: the frame never waits for a compile it can do without.
 class LiveRenderer {
   public:
     // How long a shininess stays the same before its baked-in exponent is compiled.
