@@ -144,7 +144,7 @@ target_compile_definitions(window_test PRIVATE HALFWAY_BINARY="$<TARGET_FILE:hal
   HALFWAY_TEST_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 add_dependencies(window_test halfway)
 # The window's panel (Dear ImGui) under its own Xvfb: drawn, kept out of --screenshot, F1.
-halfway_add_gtest(panel_test SOURCES panel_test.cpp LIBS halfway_image)
+halfway_add_gtest(panel_test SOURCES panel_test.cpp LIBS halfway_image nlohmann_json::nlohmann_json)
 target_compile_definitions(panel_test PRIVATE HALFWAY_BINARY="$<TARGET_FILE:halfway>"
   HALFWAY_TEST_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 add_dependencies(panel_test halfway)

@@ -7,6 +7,7 @@
 #include <fstream>
 #include <regex>
 #include <string>
+#include <sys/stat.h>
 
 #include <vulkan/vulkan_core.h>
 
@@ -83,6 +84,19 @@ TEST_F(CliTest, RendersAValidSceneAndPrintsTiming) {
     EXPECT_EQ(std::count(run.out.begin(), run.out.end(), '\n'), 1)
         << "stdout must be one JSON line";
     EXPECT_EQ(run.err, "");
+}
+
+// Outputs are renamed into place, so an output that is no regular file (here a pipe) is refused
+// before anything is written rather than replaced by a plain file.
+TEST_F(CliTest, AnOutputThatIsNoRegularFileIsRefused) {
+    auto scene = write("ok.json", kValidScene);
+    const fs::path pipe = dir_ / "pipe.png";
+    ASSERT_EQ(mkfifo(pipe.c_str(), 0600), 0);
+    Outcome run =
+        halfway("render " + scene.string() + " --width 64 --height 36 --png " + pipe.string());
+    EXPECT_EQ(run.code, 2) << run.err;
+    EXPECT_NE(run.err.find("not a regular file"), std::string::npos) << run.err;
+    EXPECT_TRUE(fs::is_fifo(pipe));
 }
 
 TEST_F(CliTest, MalformedJsonNamesLineAndColumn) {

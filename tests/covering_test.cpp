@@ -171,29 +171,22 @@ std::size_t forwardRows(const halfway::render::ModuleSlot& slot,
     return plan.combinations.size();
 }
 
-TEST(CoveringTest, ForwardFragmentVariantsNowAndWithThePlannedValues) {
+TEST(CoveringTest, ForwardFragmentVariantsCoverEveryTripleAndTheCoupledSet) {
     const halfway::render::ModuleSlot* slot = halfway::render::findSlot("forward.frag");
     ASSERT_NE(slot, nullptr);
     const auto coupled = halfway::validate::coupledConstants(*slot);
     ASSERT_EQ(coupled.size(), 1u);
     const std::size_t now = forwardRows(*slot, coupled, "now");
 
-    // The values planned: gamma `twice` (a third encode value), texture decode `twice` (a
-    // fifth texture value) and a `view` constant of 4 values (final, cutoff, n-dot-h, v-dot-r)
-    // that shares the specular term's arithmetic, so it joins the coupled set.
-    halfway::render::ModuleSlot planned = *slot;
-    constexpr std::uint32_t kView = 100; // an id no constant has
-    for (auto& choice : planned.choices) {
-        if (choice.id == HW_SPEC_ENCODE) choice.values.push_back(2);
-        if (choice.id == HW_SPEC_TEXTURE) choice.values.push_back(4);
-    }
-    planned.choices.push_back({kView, "view", {0, 1, 2, 3}});
-    auto plannedCoupled = coupled;
-    plannedCoupled[0].push_back(kView);
-    const std::size_t later = forwardRows(planned, plannedCoupled, "with the planned values");
-    EXPECT_GT(later, now);
-    // Without the view in the coupled set, strength 3 alone decides.
-    forwardRows(planned, coupled, "with the planned values, the view not coupled");
+    // A value added to a setting (here a third encode value) only grows the rows.
+    halfway::render::ModuleSlot grown = *slot;
+    for (auto& choice : grown.choices)
+        if (choice.id == halfway::render::forwardConstantId("encode")) choice.values.push_back(2);
+    EXPECT_GE(forwardRows(grown, coupled, "with a third encode value"), now);
+    // Without the view in the coupled set, strength 3 alone decides for it.
+    auto uncoupled = coupled;
+    std::erase(uncoupled[0], halfway::render::forwardConstantId("view"));
+    EXPECT_LE(forwardRows(*slot, uncoupled, "the view not coupled"), now);
 }
 
 } // namespace

@@ -43,14 +43,17 @@ struct Expected {
     const char* file;
     int width, height; // the tiles' grid: 640×360 tiles, the ramp's 1280×160
 };
-const Expected kSheets[] = {
-    {"phong_vs_blinn_cutoff.png", 1280, 720}, {"exponent_match.png", 2560, 2160},
-    {"attenuation_gamma.png", 1280, 720},     {"texture_decode.png", 1920, 360},
-    {"display_curves.png", 1280, 720},        {"banding.png", 1280, 800}};
+const Expected kSheets[] = {{"phong_vs_blinn_cutoff.png", 1280, 1080},
+                            {"exponent_match.png", 2560, 2160},
+                            {"attenuation_gamma.png", 1280, 720},
+                            {"texture_decode.png", 1280, 720},
+                            {"encode_twice.png", 1280, 360},
+                            {"display_curves.png", 1280, 720},
+                            {"banding.png", 1280, 800}};
 
 void expectProgress(const Run& run) {
-    for (int i = 1; i <= 6; ++i)
-        EXPECT_NE(run.err.find("halfway: gallery: " + std::to_string(i) + "/6 "), std::string::npos)
+    for (int i = 1; i <= 7; ++i)
+        EXPECT_NE(run.err.find("halfway: gallery: " + std::to_string(i) + "/7 "), std::string::npos)
             << run.err;
     EXPECT_EQ(run.err.find("validation"), std::string::npos) << run.err;
 }

@@ -9,6 +9,7 @@
 #include <string>
 
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include "image/image.h"
 #include "xvfb.h"
@@ -167,7 +168,7 @@ TEST_F(PanelTest, F1TogglesThePanel) {
 // the keys reach the scene while the panel is shown (the last frame is srgb's again).
 TEST_F(PanelTest, EncodingChangesRebuildTheOverlay) {
     runClean(scene("gamma_correction.json") + kSize +
-             " --gamma srgb --keys g:1,g:2,g:3,g:4 --frames 6 --no-vsync --screenshot " +
+             " --gamma srgb --keys g:1,g:2,g:3,g:4,g:5 --frames 7 --no-vsync --screenshot " +
              file("plain.png") + " --screenshot-ui " + file("ui.png"));
     const Outcome r = halfway("render " + scene("gamma_correction.json") + kSize +
                               " --gamma srgb --png " + file("render.png"));
@@ -210,3 +211,43 @@ TEST_F(PanelTest, ScreenshotUiIsAPng) {
 }
 
 } // namespace
+
+namespace {
+
+// The last line of `out` that holds a JSON object.
+nlohmann::json lastJson(const std::string& out) {
+    const std::size_t start = out.rfind("\n{", out.size() - 2);
+    return nlohmann::json::parse(out.substr(start == std::string::npos ? 0 : start + 1));
+}
+
+} // namespace
+
+// The window's probe is `halfway probe`'s: the pinned pixel's numbers in the exit line equal
+// the command's for the same scene, size and settings, and the device code (read from the
+// screenshot, before the panel) equals the command's device code. At Phong 1 on the lecture's
+// floor the pixel lies in the cut-off region.
+TEST_F(PanelTest, TheWindowsProbeIsTheCommandsProbe) {
+    const std::string settings =
+        scene("advanced_lighting.json") + kSize + " --specular phong --shininess 1 --gamma srgb";
+    const Outcome w = window(settings + " --probe 480,300 --frames 3 --no-vsync --screenshot " +
+                             file("probe.png"));
+    ASSERT_EQ(w.code, 0) << w.err;
+    const nlohmann::json line = lastJson(w.out);
+    ASSERT_TRUE(line.contains("probe")) << w.out;
+    const nlohmann::json& fromWindow = line["probe"];
+    const Outcome cli = halfway("probe " + settings + " --pixel 480,300 --json");
+    ASSERT_EQ(cli.code, 0) << cli.err;
+    const nlohmann::json fromCli = nlohmann::json::parse(cli.out);
+    for (const char* key :
+         {"pixel", "object", "position", "normal", "view", "lights", "radiance", "code"})
+        EXPECT_EQ(fromWindow[key], fromCli[key]) << key;
+    EXPECT_EQ(fromWindow["device"]["code"], fromCli["device"]["code"]);
+    bool cutOff = false;
+    for (const auto& light : fromCli["lights"])
+        cutOff = cutOff || light["cut_off"].get<bool>();
+    EXPECT_TRUE(cutOff) << fromCli.dump();
+    // Outside the window's image: a usage error naming --probe.
+    const Outcome outside = window(settings + " --probe 960,0 --frames 1");
+    EXPECT_EQ(outside.code, 2);
+    EXPECT_NE(outside.err.find("--probe"), std::string::npos) << outside.err;
+}

@@ -156,16 +156,41 @@ TEST_F(ValidateTest, WrongDescriptorTypeIsCaught) {
                   {"set 0 binding 0 is storage buffer, expected uniform buffer"});
 }
 
+// forward.frag's constants spelled out, as HW_FORWARD_CONSTANTS declares them, for edits of one.
+const std::string kForwardConstants = R"(layout(constant_id = 0) const int specularModel = 1;
+layout(constant_id = 1) const int lightCount = 1;
+layout(constant_id = 2) const int attenuation = 2;
+layout(constant_id = 3) const int encode = 0;
+layout(constant_id = 4) const int transfer = 0;
+layout(constant_id = 5) const int textureMode = 0;
+layout(constant_id = 6) const bool writeLinear = false;
+layout(constant_id = 7) const int exponent = 0;
+layout(constant_id = 8) const bool specularAlbedo = false;
+layout(constant_id = 9) const float minDistance2 = 1e-4;
+layout(constant_id = 10) const float invMinDistance = 100.0;
+layout(constant_id = 11) const float gammaValue = 2.2;
+layout(constant_id = 12) const bool greyLights = false;
+layout(constant_id = 13) const int view = 0;
+)";
+const std::string kForwardDeclaration = "HW_FORWARD_CONSTANTS(HW_DECLARE_SPEC_CONSTANT)";
+
+std::string replaced(std::string text, const std::string& from, const std::string& to) {
+    text.replace(text.find(from), from.size(), to);
+    return text;
+}
+
 TEST_F(ValidateTest, MissingSpecConstantIsCaught) {
-    auto file =
-        compileEdited("forward.frag", "layout(constant_id = HW_SPEC_WRITE_LINEAR) const", "const");
+    auto file = compileEdited(
+        "forward.frag", kForwardDeclaration,
+        replaced(kForwardConstants, "layout(constant_id = 6) const bool", "const bool"));
     expectMessage(runHalfway(kCompared + file.string()), file,
                   {"specialization constant 6 is missing (expected bool default 0)"});
 }
 
 TEST_F(ValidateTest, WrongSpecDefaultIsCaught) {
-    auto file =
-        compileEdited("forward.frag", "const int kAttenuation = 2;", "const int kAttenuation = 1;");
+    auto file = compileEdited(
+        "forward.frag", kForwardDeclaration,
+        replaced(kForwardConstants, "const int attenuation = 2;", "const int attenuation = 1;"));
     expectMessage(runHalfway(kCompared + file.string()), file,
                   {"specialization constant 2 is int default 1, expected int default 2"});
 }
@@ -548,11 +573,11 @@ TEST_F(ValidateTest, VariantsPairwiseCoverEveryPair) {
 // 971f495 drew a zero-area strip, so no fragment shader ran and this module passed) and read
 // it back (no check before this one looked at what a variant wrote).
 TEST_F(ValidateTest, VariantsRunTheFragmentShader) {
-    auto file = compileEdited("forward.frag", "    if (kWriteLinear)\n",
-                              "    if (kAttenuation == kAttenuationInverse) discard;\n"
-                              "    if (kAttenuation == kAttenuationNone)\n"
+    auto file = compileEdited("forward.frag", "    if (writeLinear)\n",
+                              "    if (attenuation == kAttenuationInverse) discard;\n"
+                              "    if (attenuation == kAttenuationNone)\n"
                               "        radiance = vec3(uintBitsToFloat(0x7fc00000u));\n"
-                              "    if (kWriteLinear)\n");
+                              "    if (writeLinear)\n");
     Outcome run =
         runHalfway("validate --variants --pairwise --json --interface halfway " + file.string());
     EXPECT_EQ(run.code, 2) << run.err;
@@ -702,7 +727,7 @@ TEST_F(ValidateTest, VariantsCoverEveryTripleAndCoupledCombination) {
     EXPECT_EQ(frag["write linear"], nlohmann::json({0, 1}));
     EXPECT_EQ(frag["light count"], nlohmann::json({0, 1, 2, 4, 16, 64}));
     const std::vector<std::string> perLight = {"specular model", "integer exponent", "attenuation",
-                                               "light count"};
+                                               "light count", "view"};
     ASSERT_EQ(report["coupled"]["forward.frag"].size(), 1u) << report["coupled"];
     std::vector<std::string> coupled = report["coupled"]["forward.frag"][0];
     std::sort(coupled.begin(), coupled.end());

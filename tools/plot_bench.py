@@ -33,6 +33,7 @@ FAMILIES = [
     ("compute/rgba16f", "compute from rgba16f", "#2ca02c"),
     ("compute/rgba32f", "compute from rgba32f", "#d62728"),
     ("compute/rgba8", "compute from rgba8", "#9467bd"),
+    ("twice", "twice: shader, then srgb framebuffer", "#e377c2"),
     ("other", "srgb with another axis changed", "#8c8c8c"),
 ]
 # Marker: the transfer curve of shader and compute; the changed axis of the other sweeps.
@@ -42,7 +43,7 @@ MARKERS = [
     ("srgb-sqrt", "^", "curve srgb-sqrt"),
     ("srgb-poly", "D", "curve srgb-poly"),
     ("srgb-near", "v", "curve srgb-near"),
-    ("decode", "X", "texture decode shader / none"),
+    ("decode", "X", "texture decode shader / none / twice"),
     ("after-filter", "*", "texture decode after-filter"),
     ("specular", "P", "specular phong"),
 ]

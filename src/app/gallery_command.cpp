@@ -137,6 +137,11 @@ Sheet cutoffSheet(const Gallery& g) {
         for (auto model : {scene::SpecularModel::Phong, scene::SpecularModel::BlinnPhong})
             specs.push_back({std::string(scene::label(model)) + ", exponent " + fixed(e, 1),
                              specular(model, e)});
+    for (double e : {0.5, 1.0}) {
+        RenderOptions o = specular(scene::SpecularModel::Phong, e);
+        o.view = scene::View::Cutoff;
+        specs.push_back({"Phong, exponent " + fixed(e, 1) + ", --view cutoff", o});
+    }
     return {composeSheet(renderTiles(g, kAdvancedLighting, specs), 2),
             "Phong against Blinn-Phong at low exponents: the cut-off",
             "The advanced_lighting floor (LearnOpenGL 5.1: one white light above a wood floor, "
@@ -146,7 +151,9 @@ Sheet cutoffSheet(const Gallery& g) {
             "negative; a low exponent makes the highlight wide enough to reach it. The lecture "
             "shows exactly this break and fixes it with the halfway vector H = normalize(L + V): "
             "for a light and a viewer above the surface N.H stays positive, so Blinn-Phong fades "
-            "smoothly to the far edge of the floor."};
+            "smoothly to the far edge of the floor. The bottom row is Phong with --view cutoff: "
+            "magenta marks every pixel where V.R <= 0 while N.L > 0 and N.H > 0, the region "
+            "where Phong's term is cut and Blinn-Phong's is not."};
 }
 
 // The rendered radiance's squared distance: the least-squares figure of the exponent search.
@@ -316,16 +323,37 @@ Sheet textureSheet(const Gallery& g) {
     std::vector<TileSpec> specs = {
         {"texture decode: hardware (sRGB image)", decode(TextureDecode::Hardware)},
         {"texture decode: shader (pow 2.2)", decode(TextureDecode::Shader)},
-        {"texture decode: none", decode(TextureDecode::None)}};
-    return {composeSheet(renderTiles(g, kGammaCorrection, specs), 3), "Decoding the sRGB texture",
+        {"texture decode: none", decode(TextureDecode::None)},
+        {"texture decode: twice (sampler, then pow 2.2)", decode(TextureDecode::Twice)}};
+    return {composeSheet(renderTiles(g, kGammaCorrection, specs), 2), "Decoding the sRGB texture",
             "The gamma_correction scene with an sRGB framebuffer and the sRGB wood texture "
-            "decoded three ways: by the hardware (an R8G8B8A8_SRGB image, decoded per texel "
-            "before filtering), in the shader (the filtered value raised to 2.2) and not at all. "
+            "decoded four ways: by the hardware (an R8G8B8A8_SRGB image, decoded per texel "
+            "before filtering), in the shader (the filtered value raised to 2.2), not at all, "
+            "and twice (the lecture's mistake: an sRGB image whose decoded value the shader "
+            "raises to 2.2 again, far too dark). "
             "The lecture: textures are authored in sRGB space, so a gamma-corrected pipeline "
             "must bring them to linear first (GL_SRGB internal formats, or pow 2.2 in the "
             "shader); otherwise the encode is applied twice and the floor comes out washed "
-            "out and too bright, as in the right tile. The two decodes agree closely: 2.2 is "
+            "out and too bright, as in the third tile. The two decodes agree closely: 2.2 is "
             "near the sRGB curve except in the darkest codes."};
+}
+
+Sheet encodeTwiceSheet(const Gallery& g) {
+    auto mode = [](scene::GammaMode gamma) {
+        RenderOptions o;
+        o.gamma = gamma;
+        return o;
+    };
+    std::vector<TileSpec> specs = {
+        {"encoded once: sRGB framebuffer", mode(scene::GammaMode::Srgb)},
+        {"encoded twice: shader sRGB, then an sRGB framebuffer", mode(scene::GammaMode::Twice)}};
+    return {composeSheet(renderTiles(g, kGammaCorrection, specs), 2),
+            "The output encoded once or twice",
+            "The gamma_correction scene encoded once, by an sRGB framebuffer, and twice: the "
+            "fragment shader applies the sRGB curve and the sRGB framebuffer applies it again "
+            "(--gamma twice). The lecture warns of exactly this: with an sRGB framebuffer the "
+            "shader must not encode too, or every dark and middle tone is lifted and the image "
+            "is washed out, as on the right."};
 }
 
 Sheet displaySheet(const Gallery& g) {
@@ -435,10 +463,11 @@ int runGallery(const GalleryArgs& args) {
         const char* name;
         Sheet (*make)(const Gallery&);
     };
-    const std::array<Entry, 6> entries = {{{"phong_vs_blinn_cutoff", cutoffSheet},
+    const std::array<Entry, 7> entries = {{{"phong_vs_blinn_cutoff", cutoffSheet},
                                            {"exponent_match", exponentSheet},
                                            {"attenuation_gamma", attenuationSheet},
                                            {"texture_decode", textureSheet},
+                                           {"encode_twice", encodeTwiceSheet},
                                            {"display_curves", displaySheet},
                                            {"banding", bandingSheet}}};
     checkOutputFolder("--out", out);

@@ -49,6 +49,13 @@ std::vector<NamedFile> sceneInputs(const scene::Scene& scene) {
 void checkOutputs(const std::vector<NamedFile>& inputs, const std::vector<NamedFile>& outputs) {
     for (std::size_t i = 0; i < outputs.size(); ++i) {
         const NamedFile& out = outputs[i];
+        // An output is written to a temporary file and renamed over the old one, which would
+        // replace a device, a pipe or a folder with a plain file.
+        std::error_code ec;
+        const fs::file_status status = fs::status(out.path, ec);
+        if (fs::exists(status) && !fs::is_regular_file(status))
+            throwInput(out.role + " " + out.path.string() +
+                       ": not a regular file (a folder, device or pipe); give a file name");
         for (const NamedFile& in : inputs)
             if (sameFile(out.path, in.path))
                 throwInput(out.role + " " + out.path.string() + " is " + in.role + " (" +

@@ -14,6 +14,7 @@
 
 #include "app/cli_options.h"
 #include "app/commands.h"
+#include "app/probe_report.h"
 #include "base/error.h"
 #include "reference/probe.h"
 #include "render/renderer.h"
@@ -28,12 +29,10 @@ struct ProbeArgs {
     bool json = false;
 };
 
-struct Pixel {
-    long long x = 0, y = 0;
-};
+} // namespace
 
 // "X,Y": two integers (a sign allowed, so that -1,0 is refused as outside, not as malformed).
-Pixel parsePixel(const std::string& text) {
+Pixel parsePixel(const std::string& text, const std::string& option) {
     auto number = [&](const char* first, const char* last, long long& value) {
         auto [end, ec] = std::from_chars(first, last, value);
         if (ec == std::errc::result_out_of_range) {
@@ -48,15 +47,19 @@ Pixel parsePixel(const std::string& text) {
     const char* end = begin + text.size();
     if (comma == std::string::npos || !number(begin, begin + comma, p.x) ||
         !number(begin + comma + 1, end, p.y))
-        throwInput("--pixel: expected X,Y (two integers, e.g. 640,360), got \"" + text + "\"");
+        throwInput(option + ": expected X,Y (two integers, e.g. 640,360), got \"" + text + "\"");
     return p;
 }
 
-// What the device drew at the pixel.
-struct DevicePixel {
-    std::array<int, 3> code{};
-    std::array<double, 3> radiance{};
-};
+void checkPixel(const Pixel& pixel, const std::string& option, const std::string& text, int width,
+                int height) {
+    if (pixel.x < 0 || pixel.y < 0 || pixel.x >= width || pixel.y >= height)
+        throwInput(option + ": " + text + " is outside the " + std::to_string(width) + "x" +
+                   std::to_string(height) + " image (0 <= X < " + std::to_string(width) +
+                   ", 0 <= Y < " + std::to_string(height) + ")");
+}
+
+namespace {
 
 DevicePixel renderOnDevice(const vk::Context& context, const Prepared& prepared, int x, int y,
                            bool verbose) {
@@ -103,7 +106,10 @@ std::array<int, 3> difference(const DevicePixel& device, const reference::PixelP
             device.code[2] - probe.code[2]};
 }
 
-nlohmann::json toJson(const reference::PixelProbe& probe, const DevicePixel& device) {
+} // namespace
+
+nlohmann::json probeJson(const reference::PixelProbe& probe,
+                         const std::optional<DevicePixel>& device) {
     nlohmann::json lights = nlohmann::json::array();
     for (const reference::LightProbe& l : probe.lights)
         lights.push_back({{"index", l.index},
@@ -121,19 +127,23 @@ nlohmann::json toJson(const reference::PixelProbe& probe, const DevicePixel& dev
     auto optionalVec = [](const std::optional<glm::dvec3>& v) {
         return v ? vec(*v) : nlohmann::json(nullptr);
     };
-    return {{"pixel", {probe.x, probe.y}},
-            {"object", probe.object ? nlohmann::json(*probe.object) : nlohmann::json(nullptr)},
-            {"position", optionalVec(probe.position)},
-            {"normal", optionalVec(probe.normal)},
-            {"view", vec(probe.view)},
-            {"lights", lights},
-            {"radiance", vec(probe.radiance)},
-            {"code", probe.code},
-            {"device",
-             {{"code", device.code},
-              {"radiance", finiteOrNull(device.radiance)},
-              {"code_difference", difference(device, probe)}}}};
+    nlohmann::json json = {
+        {"pixel", {probe.x, probe.y}},
+        {"object", probe.object ? nlohmann::json(*probe.object) : nlohmann::json(nullptr)},
+        {"position", optionalVec(probe.position)},
+        {"normal", optionalVec(probe.normal)},
+        {"view", vec(probe.view)},
+        {"lights", lights},
+        {"radiance", vec(probe.radiance)},
+        {"code", probe.code}};
+    if (device)
+        json["device"] = {{"code", device->code},
+                          {"radiance", finiteOrNull(device->radiance)},
+                          {"code_difference", difference(*device, probe)}};
+    return json;
 }
+
+namespace {
 
 std::string format(double x) {
     char text[32];
@@ -184,13 +194,9 @@ void printTable(const reference::PixelProbe& probe, const DevicePixel& device) {
 }
 
 int runProbe(const ProbeArgs& args) {
-    const Pixel pixel = parsePixel(args.pixel);
+    const Pixel pixel = parsePixel(args.pixel, "--pixel");
     Prepared prepared = prepare(args.scene, args.options);
-    if (pixel.x < 0 || pixel.y < 0 || pixel.x >= prepared.width || pixel.y >= prepared.height)
-        throwInput("--pixel: " + args.pixel + " is outside the " + std::to_string(prepared.width) +
-                   "x" + std::to_string(prepared.height) + " image (0 <= X < " +
-                   std::to_string(prepared.width) + ", 0 <= Y < " +
-                   std::to_string(prepared.height) + ")");
+    checkPixel(pixel, "--pixel", args.pixel, prepared.width, prepared.height);
     const int x = static_cast<int>(pixel.x), y = static_cast<int>(pixel.y);
     const reference::PixelProbe probe = reference::probePixel(
         prepared.scene,
@@ -199,7 +205,7 @@ int runProbe(const ProbeArgs& args) {
     vk::Context context = openDevice(args.options, prepared);
     const DevicePixel device = renderOnDevice(context, prepared, x, y, args.options.verbose);
     if (args.json)
-        std::cout << toJson(probe, device).dump() << std::endl;
+        std::cout << probeJson(probe, device).dump() << std::endl;
     else
         printTable(probe, device);
     return validationExit(context);

@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <deque>
 #include <filesystem>
+#include <limits>
 #include <optional>
 
 #include "app/cli_options.h"
@@ -13,6 +14,7 @@
 #include "app/data_dir.h"
 #include "app/frame_stats.h"
 #include "app/output_paths.h"
+#include "app/probe_report.h"
 #include "app/window/controls.h"
 #include "app/window/panel.h"
 #include "app/window/split_view.h"
@@ -37,7 +39,8 @@ struct WindowArgs {
     std::string ui = "on";          // the panel at start-up (F1 toggles it)
     std::vector<std::string> split; // --split LEFT RIGHT
     bool screenshotExr = false, noVsync = false;
-    double orbit = 0; // degrees per frame about the target (--orbit)
+    double orbit = 0;  // degrees per frame about the target (--orbit)
+    std::string probe; // --probe X,Y: the pixel the probe pins from the start
 };
 
 // "FRAME:WxH[,FRAME:WxH...]" for --resize-at.
@@ -78,6 +81,48 @@ ShotFiles shotFiles(const std::filesystem::path& file, bool exr) {
     if (exrNamed || hasExtension(file, ".png")) base.replace_extension();
     if (exrNamed) return {std::filesystem::path(base).concat(".png"), file};
     return {file, exr ? std::filesystem::path(base).concat(".exr") : std::filesystem::path()};
+}
+
+int windowWidth(GLFWwindow* window) {
+    int width = 0, height = 0;
+    glfwGetWindowSize(window, &width, &height);
+    return width;
+}
+
+// The panel's rows for a probed pixel: what makes Phong's highlight end where it does.
+ProbeReport probeReport(const reference::PixelProbe& p, bool pinned) {
+    ProbeReport report;
+    report.pixel = std::to_string(p.x) + ", " + std::to_string(p.y) + (pinned ? " (pinned)" : "");
+    char text[160];
+    auto vec = [&](const glm::dvec3& v) {
+        std::snprintf(text, sizeof text, "%.4f %.4f %.4f", v.x, v.y, v.z);
+        return std::string(text);
+    };
+    auto num = [&](double v) {
+        std::snprintf(text, sizeof text, "%.6g", v);
+        return std::string(text);
+    };
+    report.rows.push_back({"object", p.object ? std::to_string(*p.object) : "background"});
+    if (p.position) report.rows.push_back({"position", vec(*p.position)});
+    if (p.normal) report.rows.push_back({"normal N", vec(*p.normal)});
+    report.rows.push_back({"view V", vec(p.view)});
+    for (const reference::LightProbe& l : p.lights) {
+        const std::string n = "light " + std::to_string(l.index + 1) + (l.enabled ? "" : " (off)");
+        report.rows.push_back({n + " L", vec(l.toLight)});
+        report.rows.push_back({"  distance, att", num(l.distance) + ", " + num(l.attenuation)});
+        report.rows.push_back({"  N.L", num(l.nDotL)});
+        report.rows.push_back({"  R", vec(l.reflect)});
+        report.rows.push_back({"  V.R", num(l.vDotR)});
+        report.rows.push_back({"  H", vec(l.halfway)});
+        report.rows.push_back({"  N.H", num(l.nDotH)});
+        report.rows.push_back({"  Phong, Blinn-Phong", num(l.phong) + ", " + num(l.blinnPhong)});
+        report.rows.push_back({"  Phong cut off", l.cutOff ? "yes (V.R <= 0 < N.H)" : "no"});
+    }
+    report.rows.push_back({"radiance", vec(p.radiance)});
+    report.rows.push_back({"reference code", std::to_string(p.code[0]) + " " +
+                                                 std::to_string(p.code[1]) + " " +
+                                                 std::to_string(p.code[2])});
+    return report;
 }
 
 int runWindow(const WindowArgs& args) {
@@ -131,7 +176,19 @@ int runWindow(const WindowArgs& args) {
     });
     // After the window's callbacks: ImGui's chain to them. A scripted run ignores the pointer.
     Panel panel(window.get(), args.ui == "on", args.frames > 0);
-    const ProbeReport probe; // the pixel probe's section, empty until a probe fills it
+    // The pixel probe: pinned by --probe or a click, else the pixel under the pointer (not in a
+    // scripted run). It is the reference's, in double, recomputed only when the pixel, the
+    // settings or the camera change, and at most every 0.25 s while it follows the pointer.
+    ProbeReport probe;
+    std::optional<Pixel> pinned;
+    if (!args.probe.empty()) {
+        pinned = parsePixel(args.probe, "--probe");
+        checkPixel(*pinned, "--probe", args.probe, controls.width(), controls.height());
+    }
+    std::optional<reference::PixelProbe> probed;
+    std::string probedKey;
+    auto lastProbeTime = Clock::now();
+    std::optional<DevicePixel> probedDevice;
 
     const auto verboseLine = [&](const std::string& line) {
         if (args.options.verbose) std::fprintf(stderr, "halfway: window: %s\n", line.c_str());
@@ -257,6 +314,33 @@ int runWindow(const WindowArgs& args) {
             continue;
         }
         const ::vk::Extent2D extent{std::uint32_t(fbWidth), std::uint32_t(fbHeight)};
+        if (!split && !panel.wantsMouse() && args.frames == 0 &&
+            glfwGetMouseButton(window.get(), GLFW_MOUSE_BUTTON_LEFT) == GLFW_PRESS)
+            pinned = Pixel{(long long)(x * fbWidth / std::max(windowWidth(window.get()), 1)),
+                           (long long)(y * fbWidth / std::max(windowWidth(window.get()), 1))};
+        std::optional<Pixel> at = pinned;
+        if (!at && args.frames == 0 && !panel.wantsMouse() && x >= 0 && y >= 0)
+            at = Pixel{(long long)(x * fbWidth / std::max(windowWidth(window.get()), 1)),
+                       (long long)(y * fbWidth / std::max(windowWidth(window.get()), 1))};
+        if (at && at->x < fbWidth && at->y < fbHeight && !split) {
+            const scene::Camera& c = controls.scene().camera;
+            char camera[160];
+            std::snprintf(camera, sizeof camera, "%d,%d %dx%d %.9g,%.9g,%.9g %.9g,%.9g,%.9g %.9g",
+                          int(at->x), int(at->y), fbWidth, fbHeight, c.position.x, c.position.y,
+                          c.position.z, c.target.x, c.target.y, c.target.z, c.fovY);
+            const std::string key = std::string(camera) + controls.describe();
+            const bool due =
+                pinned || Clock::now() - lastProbeTime > std::chrono::milliseconds(250);
+            if (key != probedKey && due) {
+                probed = reference::probePixel(
+                    controls.sceneWithEveryLight(),
+                    {.width = fbWidth, .height = fbHeight, .output = controls.output()}, int(at->x),
+                    int(at->y), controls.lightsOn());
+                probedKey = key;
+                lastProbeTime = Clock::now();
+                probe = probeReport(*probed, pinned.has_value());
+            }
+        }
         // The panel's widgets change the settings as keys do, before this frame is configured.
         const Reaction edited =
             panel.build(controls, split ? &*split : nullptr, fbWidth, fbHeight, probe);
@@ -277,9 +361,9 @@ int runWindow(const WindowArgs& args) {
 
         // Only what changed is rebuilt: the swapchain for a new size or encoding, the targets
         // with it; new settings look their pipelines up in the renderer's scene resources.
-        const bool swapchainNew =
-            presenter.prepare(extent, !split && scene::implies(controls.output().gamma).srgbAttachment,
-                              r.swapchain || splitToggled);
+        const bool swapchainNew = presenter.prepare(
+            extent, !split && scene::implies(controls.output().gamma).srgbAttachment,
+            r.swapchain || splitToggled);
         splitToggled = false;
         overlay.prepare(presenter.format(), presenter.extent());
         if (!split && controls.uber() != rendererUber) {
@@ -345,6 +429,22 @@ int runWindow(const WindowArgs& args) {
                              wantLinear ? " and " : "",
                              wantLinear ? files.exr.string().c_str() : "");
             }
+            if (pinned && probed && !split) {
+                // What the device drew at the probed pixel, before the panel.
+                const image::Image8& codes = overlaid ? overlay.copied() : presented;
+                const std::size_t p = 4 * (std::size_t(probed->y) * codes.width + probed->x);
+                DevicePixel d;
+                for (int c = 0; c < 3; ++c) {
+                    d.code[c] = codes.rgba.at(p + c);
+                    d.radiance[c] = std::numeric_limits<double>::quiet_NaN(); // not read back
+                }
+                if (wantLinear) {
+                    const image::ImageF linear = renderer->linear();
+                    for (int c = 0; c < 3; ++c)
+                        d.radiance[c] = linear.rgba.at(p + c);
+                }
+                probedDevice = d;
+            }
             if (uiShot) {
                 image::writePng(args.screenshotUi, presented);
                 std::fprintf(stderr, "halfway: saved %s\n", args.screenshotUi.c_str());
@@ -371,8 +471,10 @@ int runWindow(const WindowArgs& args) {
             timedFrames.push_back(
                 std::chrono::duration<double, std::milli>(Clock::now() - last).count());
         const FrameStats stats = timedFrames.empty() ? FrameStats{} : frameStats(timedFrames);
-        std::printf("{\"frames\":%d,\"frame_ms\":{\"median\":%.4f,\"max\":%.4f}}\n", args.frames,
-                    stats.median, stats.max);
+        std::string probeField;
+        if (pinned && probed) probeField = ",\"probe\":" + probeJson(*probed, probedDevice).dump();
+        std::printf("{\"frames\":%d,\"frame_ms\":{\"median\":%.4f,\"max\":%.4f}%s}\n", args.frames,
+                    stats.median, stats.max, probeField.c_str());
         std::fflush(stdout);
     }
     return validationExit(context);
@@ -413,6 +515,9 @@ void addWindowCommand(CLI::App& app, Action& action) {
     command->add_option("--present", args->present,
                         "How frames reach the window: auto|swapchain|shm [auto: shm for a CPU "
                         "device on X11, else swapchain]");
+    command->add_option("--probe", args->probe,
+                        "X,Y: pin the pixel probe there (row 0 at the top); with --frames the "
+                        "exit line gains \"probe\": {...}, as `halfway probe --json` prints it");
     command->add_option("--orbit", args->orbit,
                         "Turn the camera about its target by DEG degrees every frame (tests, "
                         "benchmarks); with --frames, prints {\"frames\":N,\"frame_ms\":{...}} "

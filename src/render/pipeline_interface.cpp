@@ -193,6 +193,14 @@ void compareLists(std::vector<std::string>& problems, const std::vector<T>& expe
 
 } // namespace
 
+std::uint32_t forwardConstantId(std::string_view name) {
+#define HW_CONSTANT_ID(id, kind, constant, value)                                                  \
+    if (name == #constant) return id;
+    HW_FORWARD_CONSTANTS(HW_CONSTANT_ID)
+#undef HW_CONSTANT_ID
+    throw std::logic_error("forward.frag has no constant " + std::string(name));
+}
+
 const std::vector<ModuleSlot>& moduleSlots() {
     static const std::vector<ModuleSlot> slots = makeSlots();
     return slots;

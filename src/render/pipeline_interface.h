@@ -28,6 +28,9 @@ struct ModuleSlot {
     std::vector<SpecChoice> choices; // every constant of expected.specConstants, in id order
 };
 
+// The constant_id of forward.frag's constant `name` (shading.h's HW_FORWARD_CONSTANTS).
+std::uint32_t forwardConstantId(std::string_view name);
+
 // Every module slot; adding a module to halfway is adding one entry here.
 const std::vector<ModuleSlot>& moduleSlots();
 

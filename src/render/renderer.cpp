@@ -405,7 +405,7 @@ LiveRenderer::~LiveRenderer() = default;
 namespace {
 
 ForwardTargets liveFormats(const LiveSettings& settings, bool uber, std::size_t objects) {
-    const bool compute = settings.output.gamma == scene::GammaMode::Compute;
+    const bool compute = scene::implies(settings.output.gamma).computePass;
     return {.display = compute ? displayFormat(settings.output) : settings.targetFormat,
             .linear = settings.readLinear,
             .depth = uber || objects > 1};
@@ -414,7 +414,7 @@ ForwardTargets liveFormats(const LiveSettings& settings, bool uber, std::size_t 
 // The caller's format of the same layout for `gamma`: the sRGB one for srgb, else UNORM (as a
 // swapchain is recreated for a key that switches between them).
 ::vk::Format siblingFormat(::vk::Format format, scene::GammaMode gamma) {
-    const bool srgb = gamma == scene::GammaMode::Srgb;
+    const bool srgb = scene::implies(gamma).srgbAttachment;
     switch (format) {
     case ::vk::Format::eB8G8R8A8Srgb:
     case ::vk::Format::eB8G8R8A8Unorm:
@@ -468,7 +468,6 @@ bool LiveRenderer::apply(const Settings& settings) {
 bool LiveRenderer::configure(const scene::Scene& scene, const LiveSettings& settings, bool wait) {
     if (scene.objects.size() != resources_->objectCount())
         throw std::logic_error("live renderer: the scene's objects changed");
-    const bool compute = scene::implies(settings.output.gamma).computePass;
     // An sRGB target where the mode does not ask for one would encode once more, silently:
     // refuse a target of the wrong kind.
     const bool srgbTarget = settings.targetFormat == ::vk::Format::eB8G8R8A8Srgb ||

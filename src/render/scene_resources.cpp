@@ -108,9 +108,7 @@ const TextureSet& SceneResources::textures(scene::TextureDecode decode) {
 }
 
 bool SceneResources::hasTextures(scene::TextureDecode decode) const {
-    if (decode == scene::TextureDecode::None)
-        decode = scene::TextureDecode::Shader; // as textures()
-    return textures_.contains(decode);
+    return textures_.contains(uploadDecode(decode)); // as textures()
 }
 
 int SceneResources::textureMode(scene::TextureDecode decode, int object) {

@@ -30,7 +30,15 @@ ModuleReport check(ModuleReport m, const shader::Words* words, InterfaceCheck in
                 return m;
             }
         }
-        m.interface = shader::reflect(known.words, m.fileName);
+        try {
+            m.interface = shader::reflect(known.words, m.fileName);
+        } catch (const Error&) {
+            // What is left of a module without the parts SPIRV-Tools does not know need not be
+            // a valid module, which reflection requires: the module stays "not checked", with
+            // its interface unread.
+            if (!known.stripped) throw;
+            return m;
+        }
         if (m.slot) {
             auto problems = render::compareInterface(*m.slot, *m.interface);
             if (!problems.empty())

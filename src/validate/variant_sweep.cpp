@@ -92,11 +92,14 @@ void runVariant(const vk::Context& context, render::PipelineProbe& probe, const 
 std::vector<std::vector<std::uint32_t>> coupledConstants(const render::ModuleSlot& slot) {
     // forward.frag's per-light arithmetic: lightFactors combines the specular model, its
     // exponent's form and the attenuation, once per light, through the varyings for the first
-    // HW_VARYING_LIGHTS lights and the object's buffer past them. The encoding (encodeTransfer
-    // of encode, transfer and gamma value) has no more constants than a strength of 3 covers.
+    // HW_VARYING_LIGHTS lights and the object's buffer past them; the view reads the same
+    // light's cosines. The encoding (encodeTransfer of encode, transfer and gamma value) has no
+    // more constants than a strength of 3 covers.
+    using render::forwardConstantId;
     if (slot.name == "forward.frag")
-        return {
-            {HW_SPEC_SPECULAR_MODEL, HW_SPEC_EXPONENT, HW_SPEC_ATTENUATION, HW_SPEC_LIGHT_COUNT}};
+        return {{forwardConstantId("specularModel"), forwardConstantId("exponent"),
+                 forwardConstantId("attenuation"), forwardConstantId("lightCount"),
+                 forwardConstantId("view")}};
     return {};
 }
 

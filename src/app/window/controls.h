@@ -58,6 +58,11 @@ class Controls {
     scene::Attenuation attenuation() const { return current_.scene.attenuation; }
     const std::vector<scene::Light>& lights() const { return current_.scene.lights; } // all
     std::size_t lightCount() const { return lightOn_.size(); }
+    // The scene with every light, those switched off included, and which are on (the probe).
+    const scene::Scene& sceneWithEveryLight() const { return current_.scene; }
+    const std::vector<bool>& lightsOn() const { return lightOn_; }
+    int width() const { return current_.width; }
+    int height() const { return current_.height; }
     bool lightOn(std::size_t index) const { return lightOn_[index]; }
     std::string title(double frameMs) const;
     // The settings as the title names them, e.g. "Phong 8 | gamma off | decode none | ...".

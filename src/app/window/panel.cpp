@@ -23,29 +23,6 @@ constexpr const char* kFont = "/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf";
 constexpr float kFontPixels = 15;
 constexpr std::size_t kLogLines = 200;
 
-// The choices of an enumerated setting, read from the scene's name tables: the values E(0),
-// E(1), ... for as long as scene::name() and the parser agree on them. A value added to a table
-// appears in the panel's combo box without an edit here; these overloads are the one place that
-// knows which parser belongs to which setting.
-std::optional<scene::SpecularModel> parsed(scene::SpecularModel, std::string_view name) {
-    return scene::parseSpecularModel(name);
-}
-std::optional<scene::Attenuation> parsed(scene::Attenuation, std::string_view name) {
-    return scene::parseAttenuation(name);
-}
-std::optional<scene::GammaMode> parsed(scene::GammaMode, std::string_view name) {
-    return scene::parseGammaMode(name);
-}
-std::optional<scene::Transfer> parsed(scene::Transfer, std::string_view name) {
-    return scene::parseTransfer(name);
-}
-std::optional<scene::TextureDecode> parsed(scene::TextureDecode, std::string_view name) {
-    return scene::parseTextureDecode(name);
-}
-std::optional<scene::Intermediate> parsed(scene::Intermediate, std::string_view name) {
-    return scene::parseIntermediate(name);
-}
-
 template <typename E> struct Choices {
     std::vector<E> values;
     std::vector<std::string> labels; // NUL-terminated for ImGui
@@ -54,12 +31,10 @@ template <typename E> struct Choices {
 template <typename E> const Choices<E>& choicesOf() {
     static const Choices<E> choices = [] {
         Choices<E> c;
-        for (int i = 0;; ++i) {
-            const E value = E(i);
-            const std::string_view name = scene::name(value);
-            if (parsed(value, name) != value) break;
-            c.values.push_back(value);
-            c.labels.emplace_back(name);
+        // From the setting's table (scene/settings.h): a value added there appears here.
+        for (const auto& row : scene::setting<E>().choices) {
+            c.values.push_back(row.value);
+            c.labels.emplace_back(row.name);
         }
         return c;
     }();
@@ -257,6 +232,8 @@ void Panel::settings(const Controls& side, int sideIndex, bool splitView, Reacti
     scene::Intermediate intermediate = out.intermediate;
     if (combo("intermediate", intermediate, intermediate))
         change([intermediate](Controls& c) { return c.setIntermediate(intermediate); });
+    scene::View view = out.view;
+    if (combo("view", view, view)) change([view](Controls& c) { return c.setView(view); });
     // A split view's halves keep the shader they were made with.
     ImGui::BeginDisabled(splitView);
     int shader = side.uber() ? 1 : 0;
