@@ -8,6 +8,7 @@
 #include <unistd.h>
 
 #include <string>
+#include <vector>
 
 extern char** environ;
 
@@ -17,18 +18,23 @@ namespace halfway::test {
 // processes never race for the same one. display() is empty when it did not start.
 class Xvfb {
   public:
-    Xvfb() {
+    // `extra`: more arguments, e.g. "-extension MIT-SHM" for a server that shares no memory.
+    explicit Xvfb(std::vector<std::string> extra = {}) {
         int fds[2];
         if (pipe(fds) != 0) return;
         std::string fd = std::to_string(fds[1]);
-        const char* argv[] = {"Xvfb",         "-displayfd", fd.c_str(), "-screen", "0",
-                              "1280x1024x24", "-nolisten",  "tcp",      nullptr};
+        std::vector<const char*> argv = {"Xvfb", "-displayfd",   fd.c_str(),  "-screen",
+                                         "0",    "1280x1024x24", "-nolisten", "tcp"};
+        for (const auto& arg : extra)
+            argv.push_back(arg.c_str());
+        argv.push_back(nullptr);
         posix_spawn_file_actions_t actions;
         posix_spawn_file_actions_init(&actions);
         posix_spawn_file_actions_addclose(&actions, fds[0]);
         // Xvfb's chatter would drown the test's own messages.
         posix_spawn_file_actions_addopen(&actions, 2, "/dev/null", O_WRONLY, 0);
-        int rc = posix_spawnp(&pid_, "Xvfb", &actions, nullptr, const_cast<char**>(argv), environ);
+        int rc = posix_spawnp(&pid_, "Xvfb", &actions, nullptr, const_cast<char**>(argv.data()),
+                              environ);
         posix_spawn_file_actions_destroy(&actions);
         close(fds[1]);
         if (rc != 0) {
