@@ -90,7 +90,7 @@ int windowWidth(GLFWwindow* window) {
 }
 
 // The panel's rows for a probed pixel: what makes Phong's highlight end where it does.
-ProbeReport probeReport(const reference::PixelProbe& p, bool pinned) {
+ProbeReport probeReport(const reference::PixelProbe& p, bool pinned, double shininess) {
     ProbeReport report;
     report.pixel = std::to_string(p.x) + ", " + std::to_string(p.y) + (pinned ? " (pinned)" : "");
     char text[160];
@@ -118,6 +118,8 @@ ProbeReport probeReport(const reference::PixelProbe& p, bool pinned) {
         report.rows.push_back({"  Phong, Blinn-Phong", num(l.phong) + ", " + num(l.blinnPhong)});
         report.rows.push_back({"  Phong cut off", l.cutOff ? "yes (V.R <= 0 < N.H)" : "no"});
     }
+    if (p.object && !p.lights.empty())
+        report.lobe = SpecularLobe{.vDotR = p.lights.front().vDotR, .shininess = shininess};
     report.rows.push_back({"radiance", vec(p.radiance)});
     report.rows.push_back({"reference code", std::to_string(p.code[0]) + " " +
                                                  std::to_string(p.code[1]) + " " +
@@ -338,7 +340,11 @@ int runWindow(const WindowArgs& args) {
                     int(at->y), controls.lightsOn());
                 probedKey = key;
                 lastProbeTime = Clock::now();
-                probe = probeReport(*probed, pinned.has_value());
+                probe = probeReport(*probed, pinned.has_value(),
+                                    probed->object ? controls.sceneWithEveryLight()
+                                                         .objects[std::size_t(*probed->object)]
+                                                         .material.specular.shininess
+                                                   : 1.0);
             }
         }
         // The panel's widgets change the settings as keys do, before this frame is configured.

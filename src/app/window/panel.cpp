@@ -3,8 +3,10 @@
 
 #include <algorithm>
 #include <cfloat>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <numbers>
 #include <optional>
 #include <stdexcept>
 #include <string_view>
@@ -125,6 +127,47 @@ void Panel::log(int frame, std::string line) {
     logGrew_ = true;
 }
 
+// The specular lobe of the probed pixel's first light, in polar form over the angle a between
+// R and V: Phong's max(cos a, 0)^e, which ends at 90 degrees, and Blinn-Phong's N.H^e with
+// N.H = cos(a/2) (the near-normal case the 4x rule comes from), which goes on; the 90 degree
+// cut and the pixel's own angle are marked.
+static void lobePlot(const SpecularLobe& lobe) {
+    const float width = ImGui::GetContentRegionAvail().x, height = width * 0.55f;
+    const ImVec2 origin = ImGui::GetCursorScreenPos();
+    ImDrawList* draw = ImGui::GetWindowDrawList();
+    const ImVec2 centre(origin.x + width * 0.5f, origin.y + height - 4);
+    const float radius = std::min(width * 0.5f, height) - 6;
+    auto at = [&](double angle, double r) {
+        return ImVec2(centre.x + float(std::sin(angle) * r * radius),
+                      centre.y - float(std::cos(angle) * r * radius));
+    };
+    draw->AddLine(at(-std::numbers::pi / 2, 1), at(std::numbers::pi / 2, 1),
+                  IM_COL32(120, 120, 120, 255));
+    constexpr int kSteps = 90;
+    for (int model = 0; model < 2; ++model) {
+        std::vector<ImVec2> points;
+        for (int i = -kSteps; i <= kSteps; ++i) {
+            const double a = std::numbers::pi * i / kSteps; // -180..180 degrees
+            const double phong =
+                std::abs(a) < std::numbers::pi / 2 ? std::pow(std::cos(a), lobe.shininess) : 0.0;
+            const double blinn = std::pow(std::cos(a / 2), lobe.shininess);
+            points.push_back(at(a / 2, model == 0 ? phong : blinn));
+        }
+        draw->AddPolyline(points.data(), int(points.size()),
+                          model == 0 ? IM_COL32(255, 140, 40, 255) : IM_COL32(90, 170, 255, 255), 0,
+                          1.5f);
+    }
+    // The cut: V.R = 0, a = 90 degrees (drawn at half the angle, as the curves are).
+    for (double side : {-1.0, 1.0})
+        draw->AddLine(centre, at(side * std::numbers::pi / 4, 1.05), IM_COL32(255, 0, 255, 255));
+    const double a = std::acos(std::clamp(lobe.vDotR, -1.0, 1.0));
+    draw->AddCircleFilled(at(a / 2, 1.0), 3.5f, IM_COL32(255, 255, 255, 255));
+    ImGui::Dummy(ImVec2(width, height));
+    ImGui::TextDisabled("Phong (orange), Blinn-Phong (blue)");
+    ImGui::TextDisabled("over the angle of R and V;");
+    ImGui::TextDisabled("magenta V.R = 0, dot: this pixel");
+}
+
 Reaction Panel::build(Controls& controls, SplitView* split, int width, int height,
                       const ProbeReport& probe) {
     if (!visible_) return {};
@@ -188,6 +231,7 @@ Reaction Panel::build(Controls& controls, SplitView* split, int width, int heigh
                 }
                 ImGui::EndTable();
             }
+            if (probe.lobe) lobePlot(*probe.lobe);
         }
     }
     ImGui::PopItemWidth();

@@ -4,6 +4,7 @@
 
 #include <array>
 #include <deque>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -18,9 +19,16 @@ class SplitView;
 
 // What the pixel probe reports, shown in the panel's Probe section: filled by the probe, empty
 // while there is none.
+// The first light's specular lobe at the probed pixel: its V·R and the material's exponent.
+struct SpecularLobe {
+    double vDotR = 0;
+    double shininess = 1;
+};
+
 struct ProbeReport {
     std::string pixel;                                     // e.g. "640, 360 (pinned)"
     std::vector<std::pair<std::string, std::string>> rows; // quantity, value
+    std::optional<SpecularLobe> lobe;                      // with an object and a light
 };
 
 class Panel {
