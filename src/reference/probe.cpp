@@ -67,7 +67,8 @@ LightProbe probeLight(const scene::Scene& scene, const Surface& s, dvec3 toLight
     };
     p.phong = factor(shading::kSpecularPhong);
     p.blinnPhong = factor(shading::kSpecularBlinnPhong);
-    p.cutOff = p.nDotL > 0 && p.vDotR <= 0 && p.nDotH > 0;
+    // The same test as the cut-off view's (shading.h), on the probe's own cosines.
+    p.cutOff = shading::phongCutOff({.nl = p.nDotL, .vr = p.vDotR, .nh = p.nDotH});
     return p;
 }
 
