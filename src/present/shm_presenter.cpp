@@ -1,6 +1,8 @@
-// The shared-memory presenter: per frame in flight an image the renderer draws into, host
-// memory imported into Vulkan as a buffer the image is copied into, and an XImage over the same
-// memory that the X server maps (XShmPutImage) or reads from the socket (XPutImage).
+// The shared-memory presenter: per frame in flight host memory that an XImage describes and the
+// X server maps (XShmPutImage) or reads from the socket (XPutImage), imported into Vulkan. Where
+// the device can render into a linear image over imported memory (lavapipe can), the renderer
+// draws straight into it; elsewhere it draws into an image of its own that is copied into a
+// buffer over that memory.
 #include "present/shm_presenter.h"
 
 #include <sys/ipc.h>
@@ -13,6 +15,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <fstream>
+#include <optional>
 #include <sstream>
 
 #include "base/error.h"
@@ -48,6 +51,36 @@ bool attachAndSync(Display* display, XShmSegmentInfo* info) {
 
 std::size_t roundUp(std::size_t bytes, std::size_t alignment) {
     return (bytes + alignment - 1) / alignment * alignment;
+}
+
+// Whether the device renders into, copies into and reads a linear image of `format` bound to
+// imported host memory: then a frame needs no copy into that memory.
+bool rendersIntoHostMemory(const vk::Context& context, ::vk::Format format) {
+    using Feature = ::vk::FormatFeatureFlagBits;
+    const ::vk::FormatFeatureFlags needed =
+        Feature::eColorAttachment | Feature::eTransferSrc | Feature::eTransferDst;
+    if ((context.physicalDevice.getFormatProperties(format).linearTilingFeatures & needed) !=
+        needed)
+        return false;
+    const ::vk::PhysicalDeviceExternalImageFormatInfo external{
+        .handleType = ::vk::ExternalMemoryHandleTypeFlagBits::eHostAllocationEXT};
+    using Usage = ::vk::ImageUsageFlagBits;
+    try {
+        const auto properties =
+            context.physicalDevice.getImageFormatProperties2<::vk::ImageFormatProperties2,
+                                                             ::vk::ExternalImageFormatProperties>(
+                {.pNext = &external,
+                 .format = format,
+                 .type = ::vk::ImageType::e2D,
+                 .tiling = ::vk::ImageTiling::eLinear,
+                 .usage = Usage::eColorAttachment | Usage::eTransferSrc | Usage::eTransferDst});
+        const auto features = properties.get<::vk::ExternalImageFormatProperties>()
+                                  .externalMemoryProperties.externalMemoryFeatures;
+        using External = ::vk::ExternalMemoryFeatureFlagBits;
+        return (features & External::eImportable) && !(features & External::eDedicatedOnly);
+    } catch (const ::vk::FormatNotSupportedError&) {
+        return false;
+    }
 }
 
 } // namespace
@@ -124,12 +157,13 @@ struct ShmPresenter::HostMemory {
 };
 
 struct ShmPresenter::Slot {
-    // Members in creation order: the buffer goes before the memory it is bound to, the imported
-    // memory before the host memory under it.
-    vk::Image image; // the renderer's target
+    // Members in creation order: the image and buffer go before the memory they are bound to,
+    // the imported memory before the host memory under it.
+    vk::Image image; // the renderer's target when it is copied out
     std::unique_ptr<HostMemory> host;
     ::vk::raii::DeviceMemory imported{nullptr};
     ::vk::raii::Buffer buffer{nullptr}; // over `imported`, the image's copy lands here
+    vk::Image shared;                   // over `imported`, the renderer's target when direct
     XImage* ximage = nullptr;           // over host->data, not owning it
     bool awaiting = false;              // put with MIT-SHM, its ShmCompletion not yet seen
 
@@ -199,6 +233,12 @@ ShmPresenter::ShmPresenter(const vk::Context& context, const X11Target& target, 
         XSync(x.display, False);
         x.completionType = XShmGetEventBase(x.display) + ShmCompletion;
     }
+    direct_ = rendersIntoHostMemory(context, ::vk::Format::eB8G8R8A8Unorm) &&
+              rendersIntoHostMemory(context, ::vk::Format::eB8G8R8A8Srgb);
+    if (log_)
+        log_(std::string("shm presenter: ") +
+             (direct_ ? "frames drawn straight into the imported memory (linear images)"
+                      : "frames copied into the imported memory"));
     if (log_)
         log_("shm presenter on " + target.display + ": " +
              (x.shm ? "XShmPutImage (the server maps the images)" : "XPutImage (" + x.why + ")"));
@@ -266,38 +306,75 @@ bool ShmPresenter::prepare(::vk::Extent2D framebuffer, bool srgb, bool force) {
     format_ = srgb ? ::vk::Format::eB8G8R8A8Srgb : ::vk::Format::eB8G8R8A8Unorm;
     extent_ = framebuffer;
     X11& x = *x11_;
+    constexpr auto kHost = ::vk::ExternalMemoryHandleTypeFlagBits::eHostAllocationEXT;
+    using Usage = ::vk::ImageUsageFlagBits;
+    // Transfer dst: compute's codes are copied in; transfer src: the panel reads the frame, and a
+    // copied-out target is copied to the memory.
+    const ::vk::ImageUsageFlags usage =
+        Usage::eColorAttachment | Usage::eTransferDst | Usage::eTransferSrc;
+    const ::vk::ExternalMemoryImageCreateInfo externalImage{.handleTypes = kHost};
+    const ::vk::ImageCreateInfo linearInfo{.pNext = &externalImage,
+                                           .imageType = ::vk::ImageType::e2D,
+                                           .format = format_,
+                                           .extent = {extent_.width, extent_.height, 1},
+                                           .mipLevels = 1,
+                                           .arrayLayers = 1,
+                                           .samples = ::vk::SampleCountFlagBits::e1,
+                                           .tiling = ::vk::ImageTiling::eLinear,
+                                           .usage = usage,
+                                           .sharingMode = ::vk::SharingMode::eExclusive,
+                                           .initialLayout = ::vk::ImageLayout::eUndefined};
     for (std::size_t i = 0; i < cmds_.size(); ++i) {
         auto slot = std::make_unique<Slot>();
-        using Usage = ::vk::ImageUsageFlagBits;
-        // Transfer dst: compute's codes are copied in; transfer src: copied out to the memory.
-        slot->image =
-            vk::createImage(context_, {.format = format_,
-                                       .extent = extent_,
-                                       .usage = Usage::eColorAttachment | Usage::eTransferDst |
-                                                Usage::eTransferSrc});
+        // Direct: the linear image's rows are the XImage's, so the XImage is as wide as a row
+        // holds pixels and only the frame's columns are put.
+        std::optional<::vk::raii::Image> linear;
+        std::size_t rowPixels = extent_.width, bytes = 0;
+        if (direct_) {
+            linear.emplace(context_.device, linearInfo);
+            const ::vk::SubresourceLayout layout = linear->getSubresourceLayout(
+                {.aspectMask = ::vk::ImageAspectFlagBits::eColor, .mipLevel = 0, .arrayLayer = 0});
+            if (layout.offset != 0 || layout.rowPitch % 4 != 0)
+                throwDevice("window: a linear image's rows start at byte " +
+                            std::to_string(layout.offset) + " every " +
+                            std::to_string(layout.rowPitch) + " bytes, which no XImage describes");
+            rowPixels = std::size_t(layout.rowPitch / 4);
+            bytes = std::size_t(linear->getMemoryRequirements().size);
+        } else {
+            slot->image =
+                vk::createImage(context_, {.format = format_, .extent = extent_, .usage = usage});
+        }
         if (x.shm)
             slot->ximage = XShmCreateImage(x.display, x.visual, unsigned(x.depth), ZPixmap, nullptr,
-                                           nullptr, extent_.width, extent_.height);
+                                           nullptr, unsigned(rowPixels), extent_.height);
         else
             slot->ximage = XCreateImage(x.display, x.visual, unsigned(x.depth), ZPixmap, 0, nullptr,
-                                        extent_.width, extent_.height, 32, 0);
+                                        unsigned(rowPixels), extent_.height, 32, 0);
         if (!slot->ximage) throwIo("window: Xlib cannot describe a frame's image");
         const std::size_t pitch = std::size_t(slot->ximage->bytes_per_line);
-        if (pitch % 4 != 0 || pitch < std::size_t(extent_.width) * 4)
-            throwIo("window: an XImage row of " + std::to_string(pitch) + " bytes");
-        const std::size_t bytes = roundUp(pitch * extent_.height, std::size_t(hostAlignment_));
+        if (pitch != rowPixels * 4)
+            throwIo("window: an XImage row of " + std::to_string(pitch) + " bytes for " +
+                    std::to_string(rowPixels) + " pixels");
+        bytes = roundUp(std::max(bytes, pitch * extent_.height), std::size_t(hostAlignment_));
         slot->host = std::make_unique<HostMemory>(x, bytes, std::size_t(hostAlignment_));
         slot->ximage->data = static_cast<char*>(slot->host->data);
         if (x.shm) slot->ximage->obdata = reinterpret_cast<char*>(&slot->host->info);
 
-        constexpr auto kHost = ::vk::ExternalMemoryHandleTypeFlagBits::eHostAllocationEXT;
-        const ::vk::ExternalMemoryBufferCreateInfo external{.handleTypes = kHost};
-        ::vk::raii::Buffer buffer = context_.device.createBuffer(
-            {.pNext = &external, .size = bytes, .usage = ::vk::BufferUsageFlagBits::eTransferDst});
-        const auto needs = buffer.getMemoryRequirements();
+        ::vk::raii::Buffer buffer{nullptr};
+        std::uint32_t accepted = 0;
+        if (linear) {
+            accepted = linear->getMemoryRequirements().memoryTypeBits;
+        } else {
+            const ::vk::ExternalMemoryBufferCreateInfo external{.handleTypes = kHost};
+            buffer =
+                context_.device.createBuffer({.pNext = &external,
+                                              .size = bytes,
+                                              .usage = ::vk::BufferUsageFlagBits::eTransferDst});
+            accepted = buffer.getMemoryRequirements().memoryTypeBits;
+        }
         const auto pointer =
             context_.device.getMemoryHostPointerPropertiesEXT(kHost, slot->host->data);
-        const std::uint32_t types = needs.memoryTypeBits & pointer.memoryTypeBits;
+        const std::uint32_t types = accepted & pointer.memoryTypeBits;
         using Flag = ::vk::MemoryPropertyFlagBits;
         // Coherent: the X server reads the bytes once the fence has signalled, with no flush.
         std::uint32_t type = 0;
@@ -311,8 +388,21 @@ bool ShmPresenter::prepare(::vk::Extent2D framebuffer, bool srgb, bool force) {
                                                           .pHostPointer = slot->host->data};
         slot->imported = context_.device.allocateMemory(
             {.pNext = &import, .allocationSize = bytes, .memoryTypeIndex = type});
-        buffer.bindMemory(*slot->imported, 0);
-        slot->buffer = std::move(buffer);
+        if (linear) {
+            linear->bindMemory(*slot->imported, 0);
+            slot->shared.desc = {.format = format_, .extent = extent_, .usage = usage};
+            slot->shared.view = context_.device.createImageView(
+                {.image = **linear,
+                 .viewType = ::vk::ImageViewType::e2D,
+                 .format = format_,
+                 .subresourceRange = {.aspectMask = ::vk::ImageAspectFlagBits::eColor,
+                                      .levelCount = 1,
+                                      .layerCount = 1}});
+            slot->shared.image = std::move(*linear);
+        } else {
+            buffer.bindMemory(*slot->imported, 0);
+            slot->buffer = std::move(buffer);
+        }
         slots_.push_back(std::move(slot));
     }
     srgb_ = srgb;
@@ -350,11 +440,12 @@ std::optional<Frame> ShmPresenter::begin(int number, bool screenshot) {
     const auto& cmd = cmds_[std::size_t(slot)];
     cmd.reset();
     cmd.begin({.flags = ::vk::CommandBufferUsageFlagBits::eOneTimeSubmit});
+    const vk::Image& target = direct_ ? s.shared : s.image;
     return Frame{.cmd = cmd,
                  .slot = slot,
                  .image = std::uint32_t(slot),
-                 .target = {*s.image.image, *s.image.view},
-                 .after = vk::ImageState::TransferSrc,
+                 .target = {*target.image, *target.view},
+                 .after = direct_ ? vk::ImageState::HostRead : vk::ImageState::TransferSrc,
                  .screenshot = screenshot};
 }
 
@@ -362,14 +453,17 @@ void ShmPresenter::present(const Frame& frame) {
     clock_.lap(Record);
     Slot& s = *slots_[std::size_t(frame.slot)];
     const auto& cmd = frame.cmd;
-    // A copy, not a blit: the codes exactly as rendered, in the rows the XImage describes.
-    cmd.copyImageToBuffer(
-        *s.image.image, ::vk::ImageLayout::eTransferSrcOptimal, *s.buffer,
-        ::vk::BufferImageCopy{
-            .bufferRowLength = std::uint32_t(s.ximage->bytes_per_line / 4),
-            .imageSubresource = {.aspectMask = ::vk::ImageAspectFlagBits::eColor, .layerCount = 1},
-            .imageExtent = {extent_.width, extent_.height, 1}});
-    vk::memoryBarrier(cmd, vk::MemoryState::TransferWrite, vk::MemoryState::HostRead);
+    if (!direct_) {
+        // A copy, not a blit: the codes exactly as rendered, in the rows the XImage describes.
+        cmd.copyImageToBuffer(
+            *s.image.image, ::vk::ImageLayout::eTransferSrcOptimal, *s.buffer,
+            ::vk::BufferImageCopy{
+                .bufferRowLength = std::uint32_t(s.ximage->bytes_per_line / 4),
+                .imageSubresource = {.aspectMask = ::vk::ImageAspectFlagBits::eColor,
+                                     .layerCount = 1},
+                .imageExtent = {extent_.width, extent_.height, 1}});
+        vk::memoryBarrier(cmd, vk::MemoryState::TransferWrite, vk::MemoryState::HostRead);
+    }
     cmd.end();
     const ::vk::raii::Fence& fence = fences_[std::size_t(frame.slot)];
     const ::vk::CommandBufferSubmitInfo cmdInfo{.commandBuffer = *cmd};

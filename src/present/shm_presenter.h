@@ -1,6 +1,7 @@
-// The presenter of a CPU device on X11: each frame is rendered into an ordinary image, copied
-// into host memory the X server shares (MIT-SHM) and put into the window with XShmPutImage,
-// as llvmpipe's GLX does; XPutImage down the socket where the server cannot share memory.
+// The presenter of a CPU device on X11: each frame is rendered into host memory the X server
+// shares (MIT-SHM), straight into a linear image over it or into an image copied there, and put
+// into the window with XShmPutImage, as llvmpipe's GLX does; XPutImage down the socket where the
+// server cannot share memory.
 #pragma once
 
 #include <memory>
@@ -60,6 +61,7 @@ class ShmPresenter final : public Presenter {
 
     const vk::Context& context_;
     bool vsync_;
+    bool direct_ = false; // the renderer draws into the imported memory, no copy
     TestFaults faults_;
     Log log_;
     StageClock clock_{{"fence", "completion", "record", "render", "put", "sync"}};

@@ -36,6 +36,8 @@ Usage usageOf(ImageState state) {
         return {Stage::eComputeShader, Access::eShaderSampledRead, Layout::eShaderReadOnlyOptimal};
     case ImageState::Present:
         return {Stage::eNone, Access::eNone, Layout::ePresentSrcKHR};
+    case ImageState::HostRead:
+        return {Stage::eHost, Access::eHostRead, Layout::eGeneral};
     case ImageState::Acquired:
         return {kAcquireWaitStages, Access::eNone, Layout::eUndefined};
     }

@@ -21,6 +21,8 @@ enum class ImageState {
     FragmentSampled,
     ComputeSampled,
     Present,
+    // Read by the host once the frame's fence signals: a linear image over host memory.
+    HostRead,
     // A swapchain image just acquired, contents discarded: its stages are the ones the acquire
     // semaphore is waited at (kAcquireWaitStages), so a transition from it waits for the image.
     Acquired,
