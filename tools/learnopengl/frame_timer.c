@@ -9,6 +9,9 @@
  *                         sample's own toggle (Blinn, gamma) flips exactly once;
  *   glfwSwapBuffers       glFinish, then records the time since the end of the previous swap
  *                         (input + clear + draws + finish; presentation excluded), then swaps.
+ *                         With LGL_WINDOW=1 it records from the end of one swap to the end of
+ *                         the next instead: the sample's whole loop, its swap (the copy into the
+ *                         X window) included, as halfway's window times its frames.
  * After LGL_WARMUP (5) frames it records LGL_FRAMES (60), prints one JSON line on stdout and
  * exits. LGL_DUMP=FILE.ppm saves the last recorded frame (read back before its swap).
  *
@@ -50,6 +53,7 @@ static struct {
     int press_key;            /* GLFW key code to press on PRESS_FRAME; GLFW_KEY_UNKNOWN = none */
     const char *press_name;
     int warmup, frames;
+    int window;               /* LGL_WINDOW=1: time swap to swap, the swap included */
     const char *dump_path;
     const char *sample;
 
@@ -113,6 +117,7 @@ __attribute__((constructor)) static void read_settings(void)
     timer.press_key = key_from_name(timer.press_name);
     timer.warmup = env_int("LGL_WARMUP", 5);
     timer.frames = env_int("LGL_FRAMES", 60);
+    timer.window = env_int("LGL_WINDOW", 0);
     if (timer.frames < 1) die("LGL_FRAMES must be at least 1");
     if (timer.press_key != GLFW_KEY_UNKNOWN && timer.warmup <= PRESS_FRAME)
         die("LGL_WARMUP must be at least 1 with LGL_PRESS (the toggled frame is not timed)");
@@ -229,8 +234,9 @@ static void print_result_and_exit(GLFWwindow *window)
     double sum = 0;
     for (int i = 0; i < n; ++i) sum += sorted[i];
     printf("{\"sample\":\"%s\",\"width\":%d,\"height\":%d,\"press\":\"%s\",\"renderer\":\"%s\",\"frames\":%d,"
-           "\"frame_ms\":{\"min\":%.3f,\"median\":%.3f,\"mean\":%.3f,\"max\":%.3f}}\n",
+           "\"swap\":%s,\"frame_ms\":{\"min\":%.3f,\"median\":%.3f,\"mean\":%.3f,\"max\":%.3f}}\n",
            timer.sample, width, height, timer.press_name ? timer.press_name : "", timer.renderer, n,
+           timer.window ? "true" : "false",
            sorted[0], median, sum / n, sorted[n - 1]);
     fflush(stdout);
     fflush(stderr);
@@ -248,15 +254,20 @@ void glfwSwapBuffers(GLFWwindow *window)
     timer.finish();
     struct timespec now;
     clock_gettime(CLOCK_MONOTONIC, &now);
+    const int timed = timer.frame_index >= timer.warmup;
     int last = 0;
-    if (timer.frame_index >= timer.warmup) {
-        timer.frame_ms[timer.recorded++] = ms_between(timer.last_swap_end, now);
-        last = timer.recorded == timer.frames;
-        if (last && timer.dump_path && *timer.dump_path) dump_frame(window);
-    }
+    if (timed && !timer.window) timer.frame_ms[timer.recorded++] = ms_between(timer.last_swap_end, now);
+    if (timed && timer.window && timer.recorded + 1 == timer.frames && timer.dump_path && *timer.dump_path)
+        dump_frame(window);
+    else if (timed && !timer.window && timer.recorded == timer.frames && timer.dump_path && *timer.dump_path)
+        dump_frame(window);
 
     real(window);
     ++timer.frame_index;
+    struct timespec swapped;
+    clock_gettime(CLOCK_MONOTONIC, &swapped);
+    if (timed && timer.window) timer.frame_ms[timer.recorded++] = ms_between(timer.last_swap_end, swapped);
+    last = timed && timer.recorded == timer.frames;
     if (last) print_result_and_exit(window);
-    clock_gettime(CLOCK_MONOTONIC, &timer.last_swap_end);
+    timer.last_swap_end = swapped;
 }

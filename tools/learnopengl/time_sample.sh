@@ -5,6 +5,7 @@
 # usage: tools/learnopengl/time_sample.sh SAMPLE_BINARY WIDTH HEIGHT [PRESS]
 #   PRESS: key pressed once on frame 0, e.g. "b" (5.1: Blinn on) or "space" (5.2: gamma on)
 # env:   LGL_FRAMES (60) LGL_WARMUP (5)  frames timed / skipped first
+#        LGL_WINDOW=1                   time swap to swap (the window's frame, swap included)
 #        LGL_DUMP=FILE.ppm              also save the last timed frame
 #        LGL_GLXINFO=1                  print `glxinfo -B` of the Xvfb to stderr first
 #        LGL_SHIM=PATH.so               a prebuilt frame_timer.so (else built into a cache dir)
