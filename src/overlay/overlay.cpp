@@ -18,17 +18,15 @@ void checkResult(VkResult result) {
     if (result < 0) throwIo("ImGui's Vulkan backend: " + ::vk::to_string(::vk::Result(result)));
 }
 
-bool isSrgb(::vk::Format format) {
-    return format == ::vk::Format::eB8G8R8A8Srgb || format == ::vk::Format::eR8G8B8A8Srgb;
-}
-
 bool isBgra(::vk::Format format) {
     return format == ::vk::Format::eB8G8R8A8Unorm || format == ::vk::Format::eB8G8R8A8Srgb;
 }
 
-// The sRGB decoding of one colour channel (IEC 61966-2-1).
-float linearFromSrgb(float code) {
-    return code <= 0.04045f ? code / 12.92f : std::pow((code + 0.055f) / 1.055f, 2.4f);
+// The panel's image stores ImGui's colours as the codes they are, in the target's channel
+// order: its windows are copied into an sRGB or a UNORM target bit for bit, so a target that
+// changes encoding (the G key) keeps the backend, its pipeline and the image.
+::vk::Format panelFormat(::vk::Format target) {
+    return isBgra(target) ? ::vk::Format::eB8G8R8A8Unorm : ::vk::Format::eR8G8B8A8Unorm;
 }
 
 } // namespace
@@ -36,9 +34,6 @@ float linearFromSrgb(float code) {
 Overlay::Overlay(const vk::Context& context, int framesInFlight)
     : context_(context), framesInFlight_(framesInFlight) {
     if (!ImGui::GetCurrentContext()) throw std::logic_error("overlay: no ImGui context");
-    const ImGuiStyle& style = ImGui::GetStyle();
-    for (int i = 0; i < ImGuiCol_COUNT; ++i)
-        authoredColors_[std::size_t(i)] = style.Colors[i];
 }
 
 Overlay::~Overlay() {
@@ -92,14 +87,6 @@ void Overlay::startBackend(::vk::Format format) {
             throwIo("ImGui's Vulkan backend: the font atlas did not upload");
     });
     ImGui_ImplVulkan_DestroyFontUploadObjects();
-
-    ImGuiStyle& style = ImGui::GetStyle();
-    for (int i = 0; i < ImGuiCol_COUNT; ++i) {
-        ImVec4 c = authoredColors_[std::size_t(i)];
-        if (isSrgb(format))
-            c = {linearFromSrgb(c.x), linearFromSrgb(c.y), linearFromSrgb(c.z), c.w};
-        style.Colors[i] = c;
-    }
 }
 
 void Overlay::stopBackend() {
@@ -113,13 +100,15 @@ void Overlay::stopBackend() {
 }
 
 void Overlay::prepare(::vk::Format format, ::vk::Extent2D extent) {
-    if (format == format_ && extent == extent_) return;
-    context_.device.waitIdle(); // frames in flight may still copy from the panel's image
-    if (format != format_) {
-        stopBackend();
-        startBackend(format);
-    }
     format_ = format;
+    const ::vk::Format panel = panelFormat(format);
+    if (panel == panelFormat_ && extent == extent_) return;
+    context_.device.waitIdle(); // frames in flight may still copy from the panel's image
+    if (panel != panelFormat_) {
+        stopBackend();
+        startBackend(panel);
+    }
+    panelFormat_ = panel;
     extent_ = extent;
     buildImage();
 }
@@ -128,7 +117,7 @@ void Overlay::buildImage() {
     framebuffer_ = nullptr;
     image_.reset();
     using Usage = ::vk::ImageUsageFlagBits;
-    image_ = vk::createImage(context_, {.format = format_,
+    image_ = vk::createImage(context_, {.format = panelFormat_,
                                         .extent = extent_,
                                         .usage = Usage::eColorAttachment | Usage::eTransferSrc});
     const ::vk::ImageView view = *image_->view;

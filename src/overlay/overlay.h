@@ -25,10 +25,11 @@ struct Target {
 
 // Owns ImGui_ImplVulkan's state: its descriptor pool, the render pass it draws in (ImGui 1.86's
 // Vulkan backend builds its pipeline for one render pass, so the pass and the backend follow
-// the targets' format) and an image of the targets' format and extent that the panel is drawn
-// into. The panel is drawn only when its draw data changes; every frame copies the panel's
-// windows from that image into the target (a software rasterizer spends far more on drawing
-// ImGui's triangles each frame than on one copy). ImGui's window backgrounds must be opaque.
+// the panel image's format) and an image of the targets' extent that the panel is drawn into,
+// UNORM in the targets' channel order whatever their encoding. The panel is drawn only when its
+// draw data changes; every frame copies the panel's windows from that image into the target (a
+// software rasterizer spends far more on drawing ImGui's triangles each frame than on one copy).
+// ImGui's window backgrounds must be opaque.
 class Overlay {
   public:
     // Over the current ImGui context, which must outlive the overlay. `framesInFlight`: how
@@ -38,8 +39,8 @@ class Overlay {
     Overlay(const Overlay&) = delete;
     Overlay& operator=(const Overlay&) = delete;
 
-    // Targets of `format` and `extent` from now on. Rebuilds the backend when the format
-    // changes, the panel's image when either does; waits for the device only then.
+    // Targets of `format` and `extent` from now on. Rebuilds the backend when the channel order
+    // changes, the panel's image when it or the extent does; waits for the device only then.
     void prepare(::vk::Format format, ::vk::Extent2D extent);
 
     // Puts ImGui's current draw data (after ImGui::Render()) over `target`, which the frame left
@@ -60,12 +61,10 @@ class Overlay {
 
     const vk::Context& context_;
     int framesInFlight_;
-    ::vk::Format format_ = ::vk::Format::eUndefined;
+    ::vk::Format format_ = ::vk::Format::eUndefined;      // the targets'
+    ::vk::Format panelFormat_ = ::vk::Format::eUndefined; // the panel image's
     ::vk::Extent2D extent_{};
     bool backend_ = false; // ImGui_ImplVulkan_Init done, Shutdown not yet
-    // ImGui's colours are sRGB codes; an sRGB target would encode them again, so it is handed
-    // their linear values instead (the style's colours as the overlay found them are kept here).
-    std::array<ImVec4, ImGuiCol_COUNT> authoredColors_{};
     // Members in creation order; destruction runs bottom-up.
     ::vk::raii::DescriptorPool pool_{nullptr};
     ::vk::raii::RenderPass renderPass_{nullptr};
