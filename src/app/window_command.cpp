@@ -391,6 +391,8 @@ int runWindow(const WindowArgs& args) {
             const bool targetsNew = renderer->configure(controls.scene(),
                                                         {.extent = presenter.extent(),
                                                          .targetFormat = presenter.format(),
+                                                         .eitherEncoding =
+                                                             presenter.viewsEitherEncoding(),
                                                          .output = controls.output(),
                                                          .readLinear = wantLinear},
                                                         /*wait=*/shot);

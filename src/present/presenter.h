@@ -56,10 +56,14 @@ class Presenter {
     virtual ~Presenter() = default;
 
     // (Re)creates the images presented when they are stale (out of date), when `force`, or when
-    // the framebuffer's extent differs; waits for the device first. True when it did.
+    // the framebuffer's extent or the encoding differs; waits for the device first. True when
+    // the images changed (a presenter whose images take either encoding may switch views only).
     virtual bool prepare(::vk::Extent2D framebuffer, bool srgb, bool force) = 0;
     virtual ::vk::Format format() const = 0;
     virtual ::vk::Extent2D extent() const = 0;
+    // Whether each frame's target also has a view in the other encoding
+    // (render::ColorTarget::siblingView).
+    virtual bool viewsEitherEncoding() const { return false; }
 
     // Waits for frame `number`'s slot to be free and takes an image to draw into; null when the
     // images are out of date (the next prepare() recreates them). `screenshot`: the frame is

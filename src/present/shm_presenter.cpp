@@ -10,6 +10,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <array>
 #include <cerrno>
 #include <cstdint>
 #include <cstdlib>
@@ -73,7 +74,8 @@ bool rendersIntoHostMemory(const vk::Context& context, ::vk::Format format) {
                  .format = format,
                  .type = ::vk::ImageType::e2D,
                  .tiling = ::vk::ImageTiling::eLinear,
-                 .usage = Usage::eColorAttachment | Usage::eTransferSrc | Usage::eTransferDst});
+                 .usage = Usage::eColorAttachment | Usage::eTransferSrc | Usage::eTransferDst,
+                 .flags = ::vk::ImageCreateFlagBits::eMutableFormat});
         const auto features = properties.get<::vk::ExternalImageFormatProperties>()
                                   .externalMemoryProperties.externalMemoryFeatures;
         using External = ::vk::ExternalMemoryFeatureFlagBits;
@@ -162,10 +164,11 @@ struct ShmPresenter::Slot {
     vk::Image image; // the renderer's target when it is copied out
     std::unique_ptr<HostMemory> host;
     ::vk::raii::DeviceMemory imported{nullptr};
-    ::vk::raii::Buffer buffer{nullptr}; // over `imported`, the image's copy lands here
-    vk::Image shared;                   // over `imported`, the renderer's target when direct
-    XImage* ximage = nullptr;           // over host->data, not owning it
-    bool awaiting = false;              // put with MIT-SHM, its ShmCompletion not yet seen
+    ::vk::raii::Buffer buffer{nullptr};        // over `imported`, the image's copy lands here
+    vk::Image shared;                          // over `imported`, the renderer's target when direct
+    ::vk::raii::ImageView sharedSrgb{nullptr}; // `shared` seen as sRGB: the encoding is a view
+    XImage* ximage = nullptr;                  // over host->data, not owning it
+    bool awaiting = false;                     // put with MIT-SHM, its ShmCompletion not yet seen
 
     Slot() = default;
     Slot(const Slot&) = delete;
@@ -300,6 +303,14 @@ void ShmPresenter::destroySlots() {
 
 bool ShmPresenter::prepare(::vk::Extent2D framebuffer, bool srgb, bool force) {
     if (!stale_ && !force && srgb == srgb_ && framebuffer == extent_) return false;
+    if (direct_ && !stale_ && framebuffer == extent_ && !slots_.empty()) {
+        // The same memory serves either encoding through the other view: no wait, no new
+        // segments, and the frames in flight keep the view they were recorded with.
+        srgb_ = srgb;
+        format_ = srgb ? ::vk::Format::eB8G8R8A8Srgb : ::vk::Format::eB8G8R8A8Unorm;
+        if (log_) log_("shm presenter: frames now " + ::vk::to_string(format_));
+        return true;
+    }
     context_.device.waitIdle(); // the frames in flight still use the old images
     destroySlots();
     // The formats the swapchain takes on lavapipe: the renderer's passes write either.
@@ -312,10 +323,16 @@ bool ShmPresenter::prepare(::vk::Extent2D framebuffer, bool srgb, bool force) {
     // copied-out target is copied to the memory.
     const ::vk::ImageUsageFlags usage =
         Usage::eColorAttachment | Usage::eTransferDst | Usage::eTransferSrc;
-    const ::vk::ExternalMemoryImageCreateInfo externalImage{.handleTypes = kHost};
+    const std::array<::vk::Format, 2> encodings{::vk::Format::eB8G8R8A8Unorm,
+                                                ::vk::Format::eB8G8R8A8Srgb};
+    const ::vk::ImageFormatListCreateInfo formatList{.viewFormatCount = 2,
+                                                     .pViewFormats = encodings.data()};
+    const ::vk::ExternalMemoryImageCreateInfo externalImage{.pNext = &formatList,
+                                                            .handleTypes = kHost};
     const ::vk::ImageCreateInfo linearInfo{.pNext = &externalImage,
+                                           .flags = ::vk::ImageCreateFlagBits::eMutableFormat,
                                            .imageType = ::vk::ImageType::e2D,
-                                           .format = format_,
+                                           .format = encodings[0],
                                            .extent = {extent_.width, extent_.height, 1},
                                            .mipLevels = 1,
                                            .arrayLayers = 1,
@@ -390,14 +407,21 @@ bool ShmPresenter::prepare(::vk::Extent2D framebuffer, bool srgb, bool force) {
             {.pNext = &import, .allocationSize = bytes, .memoryTypeIndex = type});
         if (linear) {
             linear->bindMemory(*slot->imported, 0);
-            slot->shared.desc = {.format = format_, .extent = extent_, .usage = usage};
-            slot->shared.view = context_.device.createImageView(
-                {.image = **linear,
-                 .viewType = ::vk::ImageViewType::e2D,
-                 .format = format_,
-                 .subresourceRange = {.aspectMask = ::vk::ImageAspectFlagBits::eColor,
-                                      .levelCount = 1,
-                                      .layerCount = 1}});
+            slot->shared.desc = {.format = encodings[0],
+                                 .extent = extent_,
+                                 .usage = usage,
+                                 .flags = ::vk::ImageCreateFlagBits::eMutableFormat};
+            auto view = [&](::vk::Format format) {
+                return context_.device.createImageView(
+                    {.image = **linear,
+                     .viewType = ::vk::ImageViewType::e2D,
+                     .format = format,
+                     .subresourceRange = {.aspectMask = ::vk::ImageAspectFlagBits::eColor,
+                                          .levelCount = 1,
+                                          .layerCount = 1}});
+            };
+            slot->shared.view = view(encodings[0]);
+            slot->sharedSrgb = view(encodings[1]);
             slot->shared.image = std::move(*linear);
         } else {
             buffer.bindMemory(*slot->imported, 0);
@@ -441,10 +465,17 @@ std::optional<Frame> ShmPresenter::begin(int number, bool screenshot) {
     cmd.reset();
     cmd.begin({.flags = ::vk::CommandBufferUsageFlagBits::eOneTimeSubmit});
     const vk::Image& target = direct_ ? s.shared : s.image;
+    // Direct, the image has a view in each encoding: the frame's, and its sibling.
+    const ::vk::ImageView unorm = *target.view;
+    const ::vk::ImageView srgb = direct_ ? *s.sharedSrgb : ::vk::ImageView{};
     return Frame{.cmd = cmd,
                  .slot = slot,
                  .image = std::uint32_t(slot),
-                 .target = {*target.image, *target.view},
+                 .target = {.image = *target.image,
+                            .view = direct_ && srgb_ ? srgb : unorm,
+                            .siblingView = !direct_ ? ::vk::ImageView{}
+                                           : srgb_  ? unorm
+                                                    : srgb},
                  .after = direct_ ? vk::ImageState::HostRead : vk::ImageState::TransferSrc,
                  .screenshot = screenshot};
 }

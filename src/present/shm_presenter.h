@@ -36,6 +36,7 @@ class ShmPresenter final : public Presenter {
     bool prepare(::vk::Extent2D framebuffer, bool srgb, bool force) override;
     ::vk::Format format() const override { return format_; }
     ::vk::Extent2D extent() const override { return extent_; }
+    bool viewsEitherEncoding() const override { return direct_; }
     std::optional<Frame> begin(int number, bool screenshot) override;
     // Copies the image into the slot's host memory, submits, waits for the frame and puts it;
     // with vsync, also waits until the server has copied it.

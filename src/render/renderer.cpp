@@ -480,10 +480,9 @@ bool LiveRenderer::configure(const scene::Scene& scene, const LiveSettings& sett
     // would wait behind wherever it was submitted (prefetch() uploads them ahead of the key).
     resources_->textures(settings.output.textureDecode);
     Settings wanted{.scene = scene, .live = settings};
+    wantedFormat_ = settings.targetFormat;
     // The frames before can go on only where their targets fit the caller's images.
-    const bool fits = pass_ && targets_ && targets_->spec.extent == settings.extent &&
-                      targets_->spec.targetFormat == settings.targetFormat &&
-                      drawn_.live.readLinear == settings.readLinear;
+    const bool fits = fitsTargets(settings);
     wanted_.reset();
     if (wait || !fits) return apply(wanted);
     // The shininess alone changed: the runtime exponent draws every value with one variant.
@@ -502,6 +501,16 @@ bool LiveRenderer::configure(const scene::Scene& scene, const LiveSettings& sett
     }
     if (!exponentOnly) readyFor(wanted); // queued; record() switches once compiled
     return false;
+}
+
+bool LiveRenderer::fitsTargets(const LiveSettings& settings) const {
+    if (!pass_ || !targets_ || targets_->spec.extent != settings.extent ||
+        drawn_.live.readLinear != settings.readLinear)
+        return false;
+    const ::vk::Format drawn = targets_->spec.targetFormat;
+    return drawn == settings.targetFormat ||
+           (settings.eitherEncoding &&
+            drawn == siblingFormat(settings.targetFormat, drawn_.live.output.gamma));
 }
 
 void LiveRenderer::prefetch(const scene::Scene& scene, const scene::ResolvedOutput& output) {
@@ -576,7 +585,12 @@ void LiveRenderer::record(const ::vk::raii::CommandBuffer& cmd, const scene::Sce
     drawn.camera = scene.camera;
     pass_->update(inputs_, slot, drawn,
                   buildGpuScene(drawn, int(extent.width), int(extent.height)));
-    recordFrame(cmd, *targets_, *pass_, inputs_, slot, &target, after);
+    // Settings of the other encoding than the caller's images now have draw into their
+    // sibling view until the new settings are drawn.
+    ColorTarget into = target;
+    if (target.siblingView && drawn_.live.targetFormat != wantedFormat_)
+        into.view = target.siblingView;
+    recordFrame(cmd, *targets_, *pass_, inputs_, slot, &into, after);
 }
 
 image::ImageF LiveRenderer::linear() const {

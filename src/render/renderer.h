@@ -41,6 +41,9 @@ struct ColorTarget {
     // The columns [x0, x1) the frame draws (render area, scissor, copy); the others are left as
     // they are. x1 = 0: the whole width.
     int x0 = 0, x1 = 0;
+    // The same image seen in the other encoding (sRGB for a UNORM view, UNORM for an sRGB one),
+    // where the caller's images have both views (LiveSettings::eitherEncoding); else null.
+    ::vk::ImageView siblingView{};
 };
 
 // Milliseconds per frame; a pass the frame does not have stays empty.
@@ -132,6 +135,10 @@ class Renderer {
 struct LiveSettings {
     ::vk::Extent2D extent{};
     ::vk::Format targetFormat = ::vk::Format::eUndefined; // the caller's images' (swapchain)
+    // The caller's images come with a view in the other encoding too (ColorTarget::siblingView):
+    // settings that switch between sRGB and UNORM then keep drawing the ones before until
+    // their pipelines are compiled, into the sibling view.
+    bool eitherEncoding = false;
     scene::ResolvedOutput output;
     bool readLinear = false; // keep the linear radiance for linear() (a screenshot's EXR)
 };
@@ -210,6 +217,7 @@ class LiveRenderer {
     };
     std::vector<PipelineKey> keysOf(const Settings& settings);
     bool readyFor(const Settings& settings);
+    bool fitsTargets(const LiveSettings& settings) const;
     bool apply(const Settings& settings);
     void advance();
 
@@ -218,6 +226,7 @@ class LiveRenderer {
     std::function<void(const std::string&)> log_;
     Settings drawn_;
     std::optional<Wanted> wanted_;
+    ::vk::Format wantedFormat_ = ::vk::Format::eUndefined; // the caller's images' view format
     // Members in creation order; destruction runs bottom-up.
     std::shared_ptr<SceneResources> resources_;
     FrameInputs inputs_;
