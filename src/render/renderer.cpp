@@ -585,8 +585,8 @@ void LiveRenderer::record(const ::vk::raii::CommandBuffer& cmd, const scene::Sce
     drawn.camera = scene.camera;
     pass_->update(inputs_, slot, drawn,
                   buildGpuScene(drawn, int(extent.width), int(extent.height)));
-    // Settings of the other encoding than the caller's images now have draw into their
-    // sibling view until the new settings are drawn.
+    // The settings still drawn after a change of encoding draw into the sibling view until
+    // the new ones take over.
     ColorTarget into = target;
     if (target.siblingView && drawn_.live.targetFormat != wantedFormat_)
         into.view = target.siblingView;
