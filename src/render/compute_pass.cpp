@@ -8,6 +8,7 @@
 #include "base/error.h"
 #include "render/pipeline_interface.h"
 #include "shader/reflect.h"
+#include "vk/descriptors.h"
 #include "vk/shader_module.h"
 
 namespace halfway::render {
@@ -72,8 +73,8 @@ ComputePass::ComputePass(const vk::Context& context, std::string_view slotName,
              .descriptorSetCount = std::uint32_t(handles.size()),
              .pSetLayouts = handles.data()});
     }
-    std::vector<::vk::WriteDescriptorSet> writes;
-    for (std::uint32_t set = 0; set < bindings.size(); ++set)
+    for (std::uint32_t set = 0; set < bindings.size(); ++set) {
+        vk::DescriptorWriter writer;
         for (const auto& b : bindings[set]) {
             auto resource = std::find_if(resources.begin(), resources.end(), [&](const auto& r) {
                 return r.set == set && r.binding == b.binding;
@@ -81,23 +82,26 @@ ComputePass::ComputePass(const vk::Context& context, std::string_view slotName,
             if (resource == resources.end())
                 throw std::logic_error(slot_ + ": no resource for set " + std::to_string(set) +
                                        " binding " + std::to_string(b.binding));
-            ::vk::WriteDescriptorSet write{.dstSet = *sets_[set],
-                                           .dstBinding = b.binding,
-                                           .descriptorCount = 1,
-                                           .descriptorType = b.descriptorType};
-            if (b.descriptorType == ::vk::DescriptorType::eCombinedImageSampler)
-                write.pImageInfo = &resource->image;
-            else if (b.descriptorType == ::vk::DescriptorType::eUniformBuffer ||
-                     b.descriptorType == ::vk::DescriptorType::eStorageBuffer)
-                write.pBufferInfo = &resource->buffer;
-            else if (b.descriptorType == ::vk::DescriptorType::eUniformTexelBuffer)
-                write.pTexelBufferView = &resource->texelBuffer;
-            else
+            switch (b.descriptorType) {
+            case ::vk::DescriptorType::eCombinedImageSampler:
+                writer.writeImage(b.binding, b.descriptorType, resource->image.sampler,
+                                  resource->image.imageView, resource->image.imageLayout);
+                break;
+            case ::vk::DescriptorType::eUniformBuffer:
+            case ::vk::DescriptorType::eStorageBuffer:
+                writer.writeBuffer(b.binding, b.descriptorType, resource->buffer.buffer,
+                                   resource->buffer.range, resource->buffer.offset);
+                break;
+            case ::vk::DescriptorType::eUniformTexelBuffer:
+                writer.writeTexelBuffer(b.binding, b.descriptorType, resource->texelBuffer);
+                break;
+            default:
                 throw std::logic_error(slot_ + ": no compute resource for descriptor type " +
                                        ::vk::to_string(b.descriptorType));
-            writes.push_back(write);
+            }
         }
-    context.device.updateDescriptorSets(writes, {});
+        writer.update(context.device, *sets_[set]);
+    }
 
     const auto shader = vk::createShaderModule(context, module);
     pipeline_ = context.device.createComputePipeline(

@@ -127,6 +127,14 @@ std::vector<shader::SpecValue> specValues(const ForwardVariant& variant) {
     return context.device.createGraphicsPipeline(context.pipelineCache, info);
 }
 
+std::vector<::vk::DescriptorSetLayoutBinding> forwardObjectBindings() {
+    // The same buffer at each draw's offset: a dynamic uniform block.
+    auto out = layoutBindings({"forward.vert", "forward.frag"}, HW_SET_OBJECT);
+    for (auto& b : out)
+        b.descriptorType = ::vk::DescriptorType::eUniformBufferDynamic;
+    return out;
+}
+
 ForwardLayouts createForwardLayouts(const vk::Context& context, bool uber) {
     ForwardLayouts out;
     auto bindings = [uber](std::uint32_t set) {
@@ -142,10 +150,7 @@ ForwardLayouts createForwardLayouts(const vk::Context& context, bool uber) {
          .pBindings = textureBindings.data()});
     std::vector<::vk::DescriptorSetLayout> setLayouts = {*out.frame, *out.texture};
     if (!uber) {
-        // The same buffer at each draw's offset: a dynamic uniform block.
-        auto objectBindings = bindings(HW_SET_OBJECT);
-        for (auto& b : objectBindings)
-            b.descriptorType = ::vk::DescriptorType::eUniformBufferDynamic;
+        const auto objectBindings = forwardObjectBindings();
         out.object = context.device.createDescriptorSetLayout(
             {.bindingCount = std::uint32_t(objectBindings.size()),
              .pBindings = objectBindings.data()});

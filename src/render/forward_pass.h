@@ -74,6 +74,8 @@ struct ForwardLayouts {
     ::vk::raii::PipelineLayout pipeline{nullptr};
 };
 ForwardLayouts createForwardLayouts(const vk::Context& context, bool uber = false);
+// The bindings of the specialized pipelines' HW_SET_OBJECT: the slots' uniform block, dynamic.
+std::vector<::vk::DescriptorSetLayoutBinding> forwardObjectBindings();
 
 // One forward pipeline from its vertex and (specialized) fragment modules, through the
 // context's pipeline cache unless `withCache` is false (a worker thread: the cache must be

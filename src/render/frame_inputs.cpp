@@ -4,6 +4,7 @@
 #include <algorithm>
 
 #include "shading.h"
+#include "vk/descriptors.h"
 
 namespace halfway::render {
 
@@ -20,8 +21,6 @@ FrameInputs::FrameInputs(const vk::Context& context, const ForwardLayouts& layou
          .maxSets = 2 * count,
          .poolSizeCount = 3,
          .pPoolSizes = poolSizes});
-    std::vector<::vk::WriteDescriptorSet> writes;
-    std::vector<::vk::DescriptorBufferInfo> bufferInfos(3 * count);
     for (std::uint32_t i = 0; i < count; ++i) {
         Slot& in = slots_.emplace_back(Slot{
             .frame =
@@ -37,36 +36,23 @@ FrameInputs::FrameInputs(const vk::Context& context, const ForwardLayouts& layou
                                                         .descriptorSetCount = 1,
                                                         .pSetLayouts = &*layouts.frame})
                                .front());
-        bufferInfos[3 * i] = ::vk::DescriptorBufferInfo{
-            .buffer = *in.frame.buffer, .offset = 0, .range = VK_WHOLE_SIZE};
-        bufferInfos[3 * i + 1] = ::vk::DescriptorBufferInfo{
-            .buffer = *in.objects.buffer, .offset = 0, .range = VK_WHOLE_SIZE};
-        bufferInfos[3 * i + 2] = ::vk::DescriptorBufferInfo{
-            .buffer = *in.objects.buffer, .offset = 0, .range = sizeof(gpu::GpuObject)};
-        writes.push_back({.dstSet = *in.set,
-                          .dstBinding = HW_BINDING_FRAME,
-                          .descriptorCount = 1,
-                          .descriptorType = ::vk::DescriptorType::eUniformBuffer,
-                          .pBufferInfo = &bufferInfos[3 * i]});
-        writes.push_back({.dstSet = *in.set,
-                          .dstBinding = HW_BINDING_OBJECTS,
-                          .descriptorCount = 1,
-                          .descriptorType = ::vk::DescriptorType::eStorageBuffer,
-                          .pBufferInfo = &bufferInfos[3 * i + 1]});
+        vk::DescriptorWriter()
+            .writeBuffer(HW_BINDING_FRAME, ::vk::DescriptorType::eUniformBuffer, *in.frame.buffer)
+            .writeBuffer(HW_BINDING_OBJECTS, ::vk::DescriptorType::eStorageBuffer,
+                         *in.objects.buffer)
+            .update(context.device, *in.set);
         if (!uber) { // the specialized pipelines' lights past HW_VARYING_LIGHTS
             in.objectSet = std::move(context.device
                                          .allocateDescriptorSets({.descriptorPool = *pool_,
                                                                   .descriptorSetCount = 1,
                                                                   .pSetLayouts = &*layouts.object})
                                          .front());
-            writes.push_back({.dstSet = *in.objectSet,
-                              .dstBinding = HW_BINDING_OBJECT,
-                              .descriptorCount = 1,
-                              .descriptorType = ::vk::DescriptorType::eUniformBufferDynamic,
-                              .pBufferInfo = &bufferInfos[3 * i + 2]});
+            vk::DescriptorWriter()
+                .writeBuffer(HW_BINDING_OBJECT, ::vk::DescriptorType::eUniformBufferDynamic,
+                             *in.objects.buffer, sizeof(gpu::GpuObject))
+                .update(context.device, *in.objectSet);
         }
     }
-    context.device.updateDescriptorSets(writes, {});
 }
 
 } // namespace halfway::render

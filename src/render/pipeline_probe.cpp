@@ -10,6 +10,7 @@
 #include "render/forward_pass.h"
 #include "render/gpu_scene.h"
 #include "vk/commands.h"
+#include "vk/descriptors.h"
 #include "vk/resources.h"
 #include "vk/shader_module.h"
 
@@ -49,38 +50,27 @@ void fillSet(const vk::Context& context, const ::vk::raii::DescriptorSet& set,
              const std::vector<::vk::DescriptorSetLayoutBinding>& bindings,
              const vk::Buffer& uniform, const vk::Buffer& storage, const vk::Image& image,
              const ::vk::raii::Sampler& sampler) {
-    ::vk::DescriptorBufferInfo uniformInfo{.buffer = *uniform.buffer, .range = VK_WHOLE_SIZE};
-    ::vk::DescriptorBufferInfo storageInfo{.buffer = *storage.buffer, .range = VK_WHOLE_SIZE};
-    ::vk::DescriptorBufferInfo objectInfo{.buffer = *storage.buffer,
-                                          .range = sizeof(gpu::GpuObject)};
-    ::vk::DescriptorImageInfo imageInfo{.sampler = *sampler,
-                                        .imageView = *image.view,
-                                        .imageLayout = ::vk::ImageLayout::eShaderReadOnlyOptimal};
-    std::vector<::vk::WriteDescriptorSet> writes;
+    vk::DescriptorWriter writer;
     for (const auto& b : bindings) {
-        ::vk::WriteDescriptorSet write{.dstSet = *set,
-                                       .dstBinding = b.binding,
-                                       .descriptorCount = 1,
-                                       .descriptorType = b.descriptorType};
         switch (b.descriptorType) {
         case ::vk::DescriptorType::eUniformBuffer:
-            write.pBufferInfo = &uniformInfo;
+            writer.writeBuffer(b.binding, b.descriptorType, *uniform.buffer);
             break;
         case ::vk::DescriptorType::eStorageBuffer:
-            write.pBufferInfo = &storageInfo;
+            writer.writeBuffer(b.binding, b.descriptorType, *storage.buffer);
             break;
         case ::vk::DescriptorType::eUniformBufferDynamic: // the forward pass's object block
-            write.pBufferInfo = &objectInfo;
+            writer.writeBuffer(b.binding, b.descriptorType, *storage.buffer,
+                               sizeof(gpu::GpuObject));
             break;
         case ::vk::DescriptorType::eCombinedImageSampler:
-            write.pImageInfo = &imageInfo;
+            writer.writeImage(b.binding, b.descriptorType, *sampler, *image.view);
             break;
         default:
             throw std::logic_error("pipeline probe has no dummy for a descriptor type");
         }
-        writes.push_back(write);
     }
-    context.device.updateDescriptorSets(writes, {});
+    writer.update(context.device, *set);
 }
 
 ::vk::raii::DescriptorPool createPool(const vk::Context& context, std::uint32_t sets) {
@@ -204,10 +194,8 @@ PipelineProbe::PipelineProbe(const vk::Context& context, const shader::Words& ve
     fillSet(context, r.forwardSets[1],
             layoutBindings({"forward.vert", "forward.frag"}, HW_SET_TEXTURE), r.frame, r.objects,
             r.texture, r.sampler);
-    auto objectBindings = layoutBindings({"forward.vert", "forward.frag"}, HW_SET_OBJECT);
-    for (auto& b : objectBindings)
-        b.descriptorType = ::vk::DescriptorType::eUniformBufferDynamic;
-    fillSet(context, r.forwardSets[2], objectBindings, r.frame, r.objects, r.texture, r.sampler);
+    fillSet(context, r.forwardSets[2], forwardObjectBindings(), r.frame, r.objects, r.texture,
+            r.sampler);
     r.vertex = vk::createShaderModule(context, vertex);
     r.uber = createForwardLayouts(context, true);
     const ::vk::DescriptorSetLayout uberLayouts[] = {*r.uber.frame, *r.uber.texture};

@@ -13,6 +13,7 @@
 #include "render/pipeline_interface.h"
 #include "shading.h"
 #include "vk/commands.h"
+#include "vk/descriptors.h"
 #include "vk/shader_module.h"
 
 namespace halfway::render {
@@ -154,33 +155,21 @@ const ::vk::raii::DescriptorSet* SceneResources::textureSet(scene::TextureDecode
                 {.descriptorPool = *entry->pool,
                  .descriptorSetCount = std::uint32_t(setLayouts.size()),
                  .pSetLayouts = setLayouts.data()});
-            std::vector<::vk::DescriptorImageInfo> imageInfos(textured.size());
-            std::vector<::vk::WriteDescriptorSet> writes;
             for (std::size_t i = 0; i < textured.size(); ++i) {
                 const int k = textured[i];
                 entry->setOf[std::size_t(k)] = int(i);
-                if (textures.textureOf(k) >= 0) {
-                    imageInfos[i] = ::vk::DescriptorImageInfo{
-                        .sampler = *textures.samplerOf(k),
-                        .imageView = *textures.textures()[textures.textureOf(k)].image.view,
-                        .imageLayout = ::vk::ImageLayout::eShaderReadOnlyOptimal};
-                } else {
-                    if (!blank_) {
-                        blank_ = blankTexture(context_);
-                        blankSampler_ = context_.device.createSampler({});
-                    }
-                    imageInfos[i] = ::vk::DescriptorImageInfo{
-                        .sampler = *blankSampler_,
-                        .imageView = *blank_->view,
-                        .imageLayout = ::vk::ImageLayout::eShaderReadOnlyOptimal};
+                const int texture = textures.textureOf(k);
+                if (texture < 0 && !blank_) {
+                    blank_ = blankTexture(context_);
+                    blankSampler_ = context_.device.createSampler({});
                 }
-                writes.push_back({.dstSet = *entry->sets[i],
-                                  .dstBinding = HW_BINDING_TEXTURE,
-                                  .descriptorCount = 1,
-                                  .descriptorType = ::vk::DescriptorType::eCombinedImageSampler,
-                                  .pImageInfo = &imageInfos[i]});
+                vk::DescriptorWriter()
+                    .writeImage(HW_BINDING_TEXTURE, ::vk::DescriptorType::eCombinedImageSampler,
+                                texture >= 0 ? *textures.samplerOf(k) : *blankSampler_,
+                                texture >= 0 ? *textures.textures()[texture].image.view
+                                             : *blank_->view)
+                    .update(context_.device, *entry->sets[i]);
             }
-            context_.device.updateDescriptorSets(writes, {});
         }
     }
     const int index = entry->setOf[std::size_t(object)];
