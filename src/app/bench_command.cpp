@@ -60,17 +60,10 @@ Size errorSize(const Size& size, double maxPixels) {
 
 // What the report says of the machine: the device's own properties and driver.
 std::string deviceDescription(const vk::Context& context) {
-    const auto chain =
-        context.physicalDevice.getProperties2<::vk::PhysicalDeviceProperties2,
-                                              ::vk::PhysicalDeviceDriverProperties>();
-    const auto& p = chain.get<::vk::PhysicalDeviceProperties2>().properties;
-    const auto& d = chain.get<::vk::PhysicalDeviceDriverProperties>();
-    const std::uint32_t v = p.apiVersion;
-    return std::string(p.deviceName.data()) + " (" + ::vk::to_string(p.deviceType) + "), driver " +
-           std::string(d.driverName.data()) + " " + std::string(d.driverInfo.data()) + ", Vulkan " +
-           std::to_string(VK_API_VERSION_MAJOR(v)) + "." + std::to_string(VK_API_VERSION_MINOR(v)) +
-           "." + std::to_string(VK_API_VERSION_PATCH(v)) + ", timestamp period " +
-           bench::number(p.limits.timestampPeriod) + " ns";
+    const vk::DeviceInfo d = vk::describeDevice(context.physicalDevice);
+    return d.name + " (" + d.type + "), driver " + d.driver + ", Vulkan " +
+           vk::versionString(d.apiVersion) + ", timestamp period " +
+           bench::number(context.properties.limits.timestampPeriod) + " ns";
 }
 
 std::string loadAverage() {

@@ -17,9 +17,8 @@ void addDevicesCommand(CLI::App& app, Action& action) {
                     "no Vulkan device found (Debian: mesa-vulkan-drivers provides lavapipe)");
             bool anyUsable = false;
             for (const auto& d : devices) {
-                std::printf("%s\n  type: %s, Vulkan %u.%u.%u, driver: %s\n  %s\n", d.name.c_str(),
-                            d.type.c_str(), VK_API_VERSION_MAJOR(d.apiVersion),
-                            VK_API_VERSION_MINOR(d.apiVersion), VK_API_VERSION_PATCH(d.apiVersion),
+                std::printf("%s\n  type: %s, Vulkan %s, driver: %s\n  %s\n", d.name.c_str(),
+                            d.type.c_str(), vk::versionString(d.apiVersion).c_str(),
                             d.driver.c_str(),
                             d.usable ? "usable" : ("not usable: lacks " + d.missing).c_str());
                 anyUsable = anyUsable || d.usable;

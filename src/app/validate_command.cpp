@@ -16,6 +16,7 @@
 #include "app/commands.h"
 #include "app/data_dir.h"
 #include "base/error.h"
+#include "base/text.h"
 #include "render/pipeline_interface.h"
 #include "render/renderer.h"
 #include "shader/reflect.h"
@@ -195,8 +196,7 @@ void runVariants(const ValidateArgs& args, Report& report) {
                               line + ": OK (" + milliseconds(v.ms) +
                                   (v.sameAsEarlier ? ", same module as an earlier variant)" : ")"));
                 else
-                    printLine(stderr,
-                              "halfway: " + line + ": " + validate::joinProblems(v.problems));
+                    printLine(stderr, "halfway: " + line + ": " + joined(v.problems));
             }};
     validate::sweepVariants(context, report.modules, coverage, listener);
 }
@@ -336,8 +336,7 @@ int runValidate(const ValidateArgs& args) {
             printLine(stdout, m.path.string() + ": OK (valid for Vulkan 1.3; interface " +
                                   interfaceVerdict(m) + ")");
         else
-            printLine(stderr,
-                      "halfway: " + m.path.string() + ": " + validate::joinProblems(problems));
+            printLine(stderr, "halfway: " + m.path.string() + ": " + joined(problems));
         if (m.interface) printLine(stdout, describeInterface(*m.interface));
     }
     int variantFailures = 0;

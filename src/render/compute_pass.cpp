@@ -6,22 +6,13 @@
 #include <stdexcept>
 
 #include "base/error.h"
+#include "base/text.h"
 #include "render/pipeline_interface.h"
 #include "shader/reflect.h"
 #include "vk/descriptors.h"
 #include "vk/shader_module.h"
 
 namespace halfway::render {
-namespace {
-
-std::string joined(const std::vector<std::string>& parts) {
-    std::string out;
-    for (const auto& part : parts)
-        out += (out.empty() ? "" : "; ") + part;
-    return out;
-}
-
-} // namespace
 
 ComputePass::ComputePass(const vk::Context& context, std::string_view slotName,
                          const shader::Words& module, std::span<const ComputeResource> resources,

@@ -80,13 +80,6 @@ TargetSpec targetSpec(const scene::ResolvedOutput& output, ::vk::Extent2D extent
             .targetFormat = targetFormat};
 }
 
-std::vector<int> allObjects(const scene::Scene& scene) {
-    std::vector<int> all(scene.objects.size());
-    for (std::size_t k = 0; k < all.size(); ++k)
-        all[k] = int(k);
-    return all;
-}
-
 image::ImageF readLinear(const FrameTargets& t) {
     const int w = int(t.spec.extent.width), h = int(t.spec.extent.height);
     const std::size_t floats = std::size_t(w) * h * 4;
@@ -388,8 +381,8 @@ LiveRenderer::LiveRenderer(const vk::Context& context, const scene::Scene& scene
     // A camera that moves may show any object: all of them are drawable from the start, so
     // that turning the camera never uploads or compiles anything.
     : LiveRenderer(context,
-                   std::make_shared<SceneResources>(context, sceneFile, allObjects(sceneFile),
-                                                    std::move(modules), log),
+                   std::make_shared<SceneResources>(
+                       context, sceneFile, scene::allObjects(sceneFile), std::move(modules), log),
                    uber, framesInFlight) {
     log_ = std::move(log);
 }

@@ -318,13 +318,9 @@ SceneResourcesCache::SceneResourcesCache(const vk::Context& context,
 
 std::shared_ptr<SceneResources> SceneResourcesCache::resources(const scene::Scene& scene) {
     auto& entry = byKey_[resourcesKey(scene)];
-    if (!entry) {
-        std::vector<int> all(scene.objects.size());
-        for (std::size_t k = 0; k < all.size(); ++k)
-            all[k] = int(k);
-        entry =
-            std::make_shared<SceneResources>(context_, scene, std::move(all), ModuleSource{}, log_);
-    }
+    if (!entry)
+        entry = std::make_shared<SceneResources>(context_, scene, scene::allObjects(scene),
+                                                 ModuleSource{}, log_);
     return entry;
 }
 

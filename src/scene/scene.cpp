@@ -13,6 +13,7 @@
 #include <initializer_list>
 #include <iterator>
 #include <limits>
+#include <numeric>
 #include <set>
 #include <system_error>
 
@@ -605,6 +606,12 @@ std::vector<std::filesystem::path> inputFiles(const Scene& scene) {
     for (const Quad& object : scene.objects)
         if (object.material.texture) add(object.material.texture->file);
     return files;
+}
+
+std::vector<int> allObjects(const Scene& scene) {
+    std::vector<int> all(scene.objects.size());
+    std::iota(all.begin(), all.end(), 0);
+    return all;
 }
 
 ResolvedOutput resolveOutput(const OutputOptions& scene, const OutputOptions& commandLine) {

@@ -96,6 +96,9 @@ Scene loadScene(const std::filesystem::path& file);
 // its objects reference, once each, in order.
 std::vector<std::filesystem::path> inputFiles(const Scene& scene);
 
+// The indices of all the scene's objects, 0 to objects.size() - 1.
+std::vector<int> allObjects(const Scene& scene);
+
 // The output settings in force: command line over scene over defaults (docs/cli.md, Render options;
 // docs/shading.md).
 struct ResolvedOutput {

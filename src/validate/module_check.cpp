@@ -5,6 +5,7 @@
 #include <algorithm>
 
 #include "base/error.h"
+#include "base/text.h"
 
 namespace halfway::validate {
 namespace {
@@ -43,7 +44,7 @@ ModuleReport check(ModuleReport m, const shader::Words* words, InterfaceCheck in
             auto problems = render::compareInterface(*m.slot, *m.interface);
             if (!problems.empty())
                 m.problems.push_back("interface differs from halfway's " + m.slotName + ": " +
-                                     joinProblems(problems));
+                                     joined(problems));
         }
     } catch (const Error& e) {
         // readSpirv's and reflect's messages already start with the file.
@@ -55,13 +56,6 @@ ModuleReport check(ModuleReport m, const shader::Words* words, InterfaceCheck in
 }
 
 } // namespace
-
-std::string joinProblems(const std::vector<std::string>& problems) {
-    std::string out;
-    for (const auto& p : problems)
-        out += (out.empty() ? "" : "; ") + p;
-    return out;
-}
 
 ModuleReport checkModule(const fs::path& file, InterfaceCheck interface) {
     return check({.path = file, .fileName = file.filename().string()}, nullptr, interface);

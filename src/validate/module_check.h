@@ -42,9 +42,6 @@ struct ModuleReport {
     bool ok() const { return status() == Status::Ok; }
 };
 
-// Problems as one line, "a; b; c".
-std::string joinProblems(const std::vector<std::string>& problems);
-
 // Read, spirv-val, reflect, compare: the first failing step's message is the problem.
 ModuleReport checkModule(const std::filesystem::path& file, InterfaceCheck check);
 // halfway's built-in module `name` ("forward.frag"), reported as "built-in forward.frag.spv".

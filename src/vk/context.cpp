@@ -8,6 +8,12 @@
 #include "base/error.h"
 
 namespace halfway::vk {
+
+std::string versionString(std::uint32_t v) {
+    return std::to_string(VK_API_VERSION_MAJOR(v)) + "." + std::to_string(VK_API_VERSION_MINOR(v)) +
+           "." + std::to_string(VK_API_VERSION_PATCH(v));
+}
+
 namespace {
 
 constexpr const char* kValidationLayer = "VK_LAYER_KHRONOS_validation";
@@ -19,11 +25,6 @@ VKAPI_ATTR VkBool32 VKAPI_CALL onValidationMessage(VkDebugUtilsMessageSeverityFl
     static_cast<ValidationLog*>(user)->messages++;
     std::fprintf(stderr, "halfway: validation: %s\n", data->pMessage);
     return VK_FALSE;
-}
-
-std::string versionString(std::uint32_t v) {
-    return std::to_string(VK_API_VERSION_MAJOR(v)) + "." + std::to_string(VK_API_VERSION_MINOR(v)) +
-           "." + std::to_string(VK_API_VERSION_PATCH(v));
 }
 
 // The formats and their features that some halfway pipeline relies on.
@@ -181,25 +182,28 @@ Context createContext(const ContextOptions& options) {
     return context;
 }
 
+DeviceInfo describeDevice(const ::vk::raii::PhysicalDevice& device) {
+    auto properties = device.getProperties();
+    DeviceInfo info{.name = properties.deviceName.data(),
+                    .type = ::vk::to_string(properties.deviceType),
+                    .apiVersion = properties.apiVersion};
+    if (properties.apiVersion >= VK_API_VERSION_1_2) {
+        auto chain = device.getProperties2<::vk::PhysicalDeviceProperties2,
+                                           ::vk::PhysicalDeviceVulkan12Properties>();
+        const auto& p12 = chain.get<::vk::PhysicalDeviceVulkan12Properties>();
+        info.driver = std::string(p12.driverName.data()) + " " + p12.driverInfo.data();
+    }
+    info.missing = missingCapability(device);
+    info.usable = info.missing.empty();
+    return info;
+}
+
 std::vector<DeviceInfo> listDevices() {
     ::vk::raii::Context loader;
     auto instance = makeInstance(loader, {});
     std::vector<DeviceInfo> result;
-    for (auto& device : ::vk::raii::PhysicalDevices(instance)) {
-        auto properties = device.getProperties();
-        DeviceInfo info{.name = properties.deviceName.data(),
-                        .type = ::vk::to_string(properties.deviceType),
-                        .apiVersion = properties.apiVersion};
-        if (properties.apiVersion >= VK_API_VERSION_1_2) {
-            auto chain = device.getProperties2<::vk::PhysicalDeviceProperties2,
-                                               ::vk::PhysicalDeviceVulkan12Properties>();
-            const auto& p12 = chain.get<::vk::PhysicalDeviceVulkan12Properties>();
-            info.driver = std::string(p12.driverName.data()) + " " + p12.driverInfo.data();
-        }
-        info.missing = missingCapability(device);
-        info.usable = info.missing.empty();
-        result.push_back(std::move(info));
-    }
+    for (auto& device : ::vk::raii::PhysicalDevices(instance))
+        result.push_back(describeDevice(device));
     return result;
 }
 

@@ -61,6 +61,10 @@ Context createContext(const ContextOptions& options);
 
 // Every physical device with whether halfway can use it (for `halfway devices`).
 std::vector<DeviceInfo> listDevices();
+// One device's name, type, driver and Vulkan version, and whether halfway can use it.
+DeviceInfo describeDevice(const ::vk::raii::PhysicalDevice& device);
+// "1.3.255": a Vulkan version as people write it.
+std::string versionString(std::uint32_t version);
 
 // Memory type index with the flags; throws if none.
 std::uint32_t findMemoryType(const Context& context, std::uint32_t typeBits,
