@@ -1,30 +1,21 @@
-// The scene file: parsing and validating its JSON (docs/scene-format.md), the enumerations' names,
-// the output settings in force and the camera frame.
+// The scene schema (docs/scene-format.md): which keys each block has, their types, ranges and
+// defaults, read through scene/json_reader.h; the output settings in force and the camera frame.
 #include "scene/scene.h"
 
-#include "base/error.h"
-
 #include <algorithm>
-#include <array>
 #include <cerrno>
-#include <charconv>
 #include <cmath>
 #include <fstream>
-#include <initializer_list>
 #include <iterator>
-#include <limits>
 #include <numeric>
-#include <set>
 #include <system_error>
 
-#include <nlohmann/json.hpp>
+#include "base/error.h"
+#include "scene/json_reader.h"
 
 namespace halfway::scene {
 namespace {
 
-using Json = nlohmann::json;
-
-// Names of the enumerations' values, indexed by the value (the enums count up from 0).
 // Names of the scene file's own enumerations, indexed by the value (the enums count up from 0);
 // the settings' names are in settings.h's tables.
 constexpr std::string_view kTextureEncodingNames[] = {"srgb", "linear"};
@@ -32,25 +23,7 @@ constexpr std::string_view kTextureFilterNames[] = {"linear", "nearest"};
 constexpr std::string_view kBuiltinTextureNames[] = {"wood", "checker"};
 constexpr std::string_view kObjectTypeNames[] = {"quad"};
 
-template <typename E, std::size_t N>
-std::optional<E> parseName(const std::string_view (&names)[N], std::string_view name) {
-    for (std::size_t i = 0; i < N; ++i) {
-        if (names[i] == name) return static_cast<E>(i);
-    }
-    return std::nullopt;
-}
-
-template <typename Names> std::string joinNames(const Names& names) {
-    std::string joined;
-    for (std::string_view name : names) {
-        if (!joined.empty()) joined += ", ";
-        joined += name;
-    }
-    return joined;
-}
-
 // The limits of the contract (so that every valid scene renders finite in float32).
-constexpr double kInfinity = std::numeric_limits<double>::infinity();
 constexpr double kMaxMagnitude = 1e6; // coordinates, colours, sizes, shininess, ambient
 constexpr double kMaxDistance = 1e10; // near, far, min_light_distance: ours, for float32
 constexpr double kMinDistance = 1e-6; // near, min_light_distance
@@ -58,19 +31,6 @@ constexpr double kMaxFarNearRatio = 1e10;
 constexpr double kZeroLength = 1e-12;  // a normal, tangent or up shorter than this is zero
 constexpr double kParallelSine = 1e-6; // up is parallel to the view direction below this
 constexpr double kOrthogonalCosine = 1e-3;
-constexpr std::size_t kMaxDepth = 64; // nesting of arrays and objects
-
-// A closed or open interval of allowed numbers; an infinite bound is no bound.
-struct Range {
-    double min = -kInfinity;
-    double max = kInfinity;
-    bool minOpen = false;
-    bool maxOpen = false;
-
-    bool contains(double x) const {
-        return std::isfinite(x) && (minOpen ? x > min : x >= min) && (maxOpen ? x < max : x <= max);
-    }
-};
 
 constexpr Range kCoordinate{-kMaxMagnitude, kMaxMagnitude};
 constexpr Range kMagnitude{0, kMaxMagnitude};               // colours, ambient, shininess
@@ -81,324 +41,10 @@ constexpr Range kFar{0, kMaxDistance, true};
 constexpr Range kMinLightDistance{kMinDistance, kMaxDistance};
 constexpr Range kGammaValue{0, kInfinity, true};
 
-// Shortest round-trip form (or `digits` significant ones), with the exponent as people write it
-// ("1e6", not "1e+06").
-std::string formatNumber(double x, int digits = 0) {
-    std::array<char, 64> buffer{};
-    char* const first = buffer.data();
-    char* const last = first + buffer.size();
-    const auto end = digits > 0
-                         ? std::to_chars(first, last, x, std::chars_format::general, digits).ptr
-                         : std::to_chars(first, last, x).ptr;
-    std::string text(buffer.data(), end);
-    const auto e = text.find('e');
-    if (e == std::string::npos) return text;
-    std::string exponent = text.substr(e + 1);
-    const bool negative = exponent.front() == '-';
-    exponent.erase(0, exponent.find_first_not_of("+-0"));
-    return text.substr(0, e + 1) + (negative ? "-" : "") + exponent;
+// One value of a setting (settings.h), by its name.
+template <typename E> E readSetting(const Value& value) {
+    return value.named<E>([](const std::string& name) { return parse<E>(name); }, names<E>(", "));
 }
-
-std::string describe(const Range& range) {
-    std::string text;
-    if (range.min != -kInfinity) text += (range.minOpen ? "> " : ">= ") + formatNumber(range.min);
-    if (range.max != kInfinity) {
-        if (!text.empty()) text += " and ";
-        text += (range.maxOpen ? "< " : "<= ") + formatNumber(range.max);
-    }
-    return "must be " + text;
-}
-
-// A JSON string literal: keeps messages on one line whatever the text holds.
-std::string quoted(const std::string& text) {
-    return Json(text).dump(-1, ' ', false, Json::error_handler_t::replace); // any path's bytes
-}
-
-// At most about 40 bytes, cut between UTF-8 characters.
-std::string shortened(std::string text) {
-    constexpr std::size_t kMaxLength = 40;
-    if (text.size() <= kMaxLength) return text;
-    std::size_t end = kMaxLength;
-    while (end > 0 && (static_cast<unsigned char>(text[end]) & 0xC0) == 0x80)
-        --end;
-    return text.substr(0, end) + "...";
-}
-
-// What a value is, for "expected X, got Y".
-std::string typeName(const Json& json) {
-    switch (json.type()) {
-    case Json::value_t::null:
-        return "null";
-    case Json::value_t::boolean:
-        return "a boolean";
-    case Json::value_t::string:
-        return "a string " + quoted(shortened(json.get<std::string>()));
-    case Json::value_t::array:
-        return "an array of " + std::to_string(json.size());
-    case Json::value_t::object:
-        return "an object";
-    default:
-        return json.is_number() ? "the number " + formatNumber(json.get<double>())
-                                : "something else";
-    }
-}
-
-std::string memberPath(const std::string& parent, std::string_view key) {
-    const bool plain = !key.empty() && key.find_first_not_of("abcdefghijklmnopqrstuvwxyz"
-                                                             "ABCDEFGHIJKLMNOPQRSTUVWXYZ"
-                                                             "0123456789_-") == key.npos;
-    if (!plain) return parent + "[" + quoted(std::string(key)) + "]";
-    return parent.empty() ? std::string(key) : parent + "." + std::string(key);
-}
-
-std::string elementPath(const std::string& parent, std::size_t index) {
-    return parent + "[" + std::to_string(index) + "]";
-}
-
-// Builds the document as nlohmann's own parser does, but rejects duplicate keys (which would let
-// the last one win silently) and nesting deeper than kMaxDepth, and keeps the byte offset of a
-// syntax error so that it can be given as line and column.
-class DocumentBuilder : public nlohmann::json_sax<Json> {
-  public:
-    Json root;
-    std::size_t errorOffset = 0;
-    std::string errorText;   // set for a syntax error
-    std::string problemPath; // set with problem for a duplicate key or deep nesting
-    std::string problem;
-
-    bool null() override { return add(nullptr); }
-    bool boolean(bool value) override { return add(value); }
-    bool number_integer(number_integer_t value) override { return add(value); }
-    bool number_unsigned(number_unsigned_t value) override { return add(value); }
-    bool number_float(number_float_t value, const string_t&) override { return add(value); }
-    bool string(string_t& value) override { return add(std::move(value)); }
-    bool binary(binary_t& value) override { return add(Json::binary(std::move(value))); }
-    bool start_object(std::size_t) override { return open(Json::object()); }
-    bool start_array(std::size_t) override { return open(Json::array()); }
-    bool end_object() override { return close(); }
-    bool end_array() override { return close(); }
-
-    bool key(string_t& key) override {
-        Frame& frame = stack_.back();
-        if (!frame.keys.insert(key).second) {
-            return stop(memberPath(frame.path, key), "duplicate key");
-        }
-        frame.key = key;
-        return true;
-    }
-
-    bool parse_error(std::size_t offset, const std::string&, const Json::exception& e) override {
-        errorOffset = offset;
-        errorText = e.what();
-        return false;
-    }
-
-  private:
-    struct Frame {
-        Json* node;
-        std::string path;
-        std::set<std::string> keys;
-        std::string key; // the member being read
-    };
-
-    // Adds a value where the parser stands.
-    Json* insert(Json value) {
-        if (stack_.empty()) {
-            root = std::move(value);
-            return &root;
-        }
-        Json& parent = *stack_.back().node;
-        if (parent.is_array()) {
-            parent.push_back(std::move(value));
-            return &parent.back();
-        }
-        Json& member = parent[stack_.back().key];
-        member = std::move(value);
-        return &member;
-    }
-
-    bool add(Json value) {
-        insert(std::move(value));
-        return true;
-    }
-
-    bool open(Json container) {
-        std::string path;
-        if (!stack_.empty()) {
-            const Frame& parent = stack_.back();
-            path = parent.node->is_array() ? elementPath(parent.path, parent.node->size())
-                                           : memberPath(parent.path, parent.key);
-        }
-        if (stack_.size() >= kMaxDepth) {
-            return stop(path, "nested deeper than " + std::to_string(kMaxDepth) + " levels");
-        }
-        stack_.push_back({insert(std::move(container)), std::move(path), {}, {}});
-        return true;
-    }
-
-    bool close() {
-        stack_.pop_back();
-        return true;
-    }
-
-    bool stop(std::string path, std::string what) {
-        problemPath = std::move(path);
-        problem = std::move(what);
-        return false;
-    }
-
-    std::vector<Frame> stack_;
-};
-
-// nlohmann's text without its "[json.exception...] parse error at line 1, column 2: " prefix,
-// and with bytes beyond ASCII escaped (the token it quotes may be invalid UTF-8).
-std::string syntaxProblem(const std::string& what) {
-    std::string text = what.substr(what.find("] ") == what.npos ? 0 : what.find("] ") + 2);
-    if (text.rfind("parse error", 0) == 0 && text.find(": ") != text.npos) {
-        text.erase(0, text.find(": ") + 2);
-    }
-    std::string clean;
-    for (unsigned char c : text) {
-        if (c < 0x80) {
-            clean += static_cast<char>(c);
-        } else {
-            constexpr char kHex[] = "0123456789ABCDEF";
-            clean += {'\\', 'x', kHex[c >> 4], kHex[c & 15]};
-        }
-    }
-    return clean;
-}
-
-// "LINE:COLUMN" (1-based, the column in characters) of the byte before `offset`: nlohmann's
-// offset counts the bytes read, the offending one last.
-std::string lineAndColumn(std::string_view text, std::size_t offset) {
-    const std::size_t at = std::min(offset == 0 ? 0 : offset - 1, text.size());
-    const std::size_t lineStart = at == 0 ? 0 : text.rfind('\n', at - 1) + 1; // npos + 1 == 0
-    std::size_t line = 1;
-    for (std::size_t i = 0; i < lineStart; ++i) {
-        line += text[i] == '\n';
-    }
-    std::size_t column = 1;
-    for (std::size_t i = lineStart; i < at; ++i) {
-        column += (static_cast<unsigned char>(text[i]) & 0xC0) != 0x80; // skip continuation bytes
-    }
-    return std::to_string(line) + ":" + std::to_string(column);
-}
-
-Json parseDocument(std::string_view text, const std::string& origin) {
-    DocumentBuilder builder;
-    if (Json::sax_parse(text, &builder)) return std::move(builder.root);
-    if (!builder.problem.empty()) {
-        throwInput(origin + ": " + builder.problemPath + ": " + builder.problem);
-    }
-    throwInput(origin + ":" + lineAndColumn(text, builder.errorOffset) + ": " +
-               syntaxProblem(builder.errorText));
-}
-
-// A value of the document with its key path: reads it as the expected type and range, or throws
-// the one-line message that names the file and the path.
-class Value {
-  public:
-    Value(const Json& json, std::string path, const std::string& origin)
-        : json_(&json), path_(std::move(path)), origin_(&origin) {}
-
-    [[noreturn]] void fail(const std::string& problem) const {
-        throwInput(*origin_ + ": " + (path_.empty() ? "" : path_ + ": ") + problem);
-    }
-    // For a member that may be absent (a default, a required key, a pair of keys at odds).
-    [[noreturn]] void failAt(std::string_view key, const std::string& problem) const {
-        Value(*json_, memberPath(path_, key), *origin_).fail(problem);
-    }
-
-    // Checks that this is an object with no keys but `allowed`.
-    void object(std::initializer_list<std::string_view> allowed) const {
-        if (!json_->is_object()) fail("expected an object, got " + typeName(*json_));
-        for (const auto& item : json_->items()) {
-            if (std::find(allowed.begin(), allowed.end(), item.key()) == allowed.end()) {
-                failAt(item.key(), "unknown key (allowed: " + joinNames(allowed) + ")");
-            }
-        }
-    }
-
-    std::optional<Value> get(std::string_view key) const {
-        if (!json_->is_object()) fail("expected an object, got " + typeName(*json_));
-        const auto it = json_->find(key);
-        if (it == json_->end()) return std::nullopt;
-        return Value(*it, memberPath(path_, key), *origin_);
-    }
-
-    Value require(std::string_view key) const {
-        if (auto member = get(key)) return *member;
-        failAt(key, "missing (required)");
-    }
-
-    // Checks that this is an array of min to max entries; returns its size.
-    std::size_t array(std::size_t min, std::size_t max) const {
-        if (!json_->is_array()) fail("expected an array, got " + typeName(*json_));
-        if (json_->size() < min || json_->size() > max) {
-            fail("expected " + std::to_string(min) + " to " + std::to_string(max) +
-                 " entries, got " + std::to_string(json_->size()));
-        }
-        return json_->size();
-    }
-
-    Value element(std::size_t index) const {
-        return Value((*json_)[index], elementPath(path_, index), *origin_);
-    }
-
-    double number(const Range& range) const {
-        if (!json_->is_number()) fail("expected a number, got " + typeName(*json_));
-        const double x = json_->get<double>();
-        if (!range.contains(x)) fail(describe(range) + ", got " + formatNumber(x));
-        return x;
-    }
-
-    template <int N> glm::vec<N, double> vector(const Range& range) const {
-        if (!json_->is_array() || json_->size() != N) {
-            fail("expected an array of " + std::to_string(N) + " numbers, got " + typeName(*json_));
-        }
-        glm::vec<N, double> v;
-        for (int i = 0; i < N; ++i) {
-            v[i] = element(static_cast<std::size_t>(i)).number(range);
-        }
-        return v;
-    }
-    glm::dvec3 vec3(const Range& range) const { return vector<3>(range); }
-    glm::dvec2 vec2(const Range& range) const { return vector<2>(range); }
-
-    bool boolean() const {
-        if (!json_->is_boolean()) fail("expected true or false, got " + typeName(*json_));
-        return json_->get<bool>();
-    }
-
-    bool isString() const { return json_->is_string(); }
-
-    std::string string() const {
-        if (!json_->is_string()) fail("expected a string, got " + typeName(*json_));
-        return json_->get<std::string>();
-    }
-
-    // One of `names`, as the value whose index it is.
-    template <typename E, std::size_t N> E choice(const std::string_view (&names)[N]) const {
-        if (json_->is_string()) {
-            if (auto value = parseName<E>(names, json_->get<std::string>())) return *value;
-        }
-        fail("expected one of " + joinNames(names) + ", got " + typeName(*json_));
-    }
-
-    // One value of a setting (settings.h), by its name.
-    template <typename E> E setting() const {
-        if (json_->is_string()) {
-            if (auto value = parse<E>(json_->get<std::string>())) return *value;
-        }
-        fail("expected one of " + names<E>(", ") + ", got " + typeName(*json_));
-    }
-
-  private:
-    const Json* json_;
-    std::string path_;
-    const std::string* origin_;
-};
 
 Camera readCamera(const Value& value) {
     value.object({"position", "target", "up", "fov_y", "near", "far"});
@@ -439,12 +85,12 @@ Light readLight(const Value& value) {
 OutputOptions readOutput(const Value& value) {
     value.object({"gamma", "transfer", "gamma_value", "texture_decode", "intermediate", "view"});
     OutputOptions output;
-    if (auto v = value.get("gamma")) output.gamma = v->setting<GammaMode>();
-    if (auto v = value.get("transfer")) output.transfer = v->setting<Transfer>();
+    if (auto v = value.get("gamma")) output.gamma = readSetting<GammaMode>(*v);
+    if (auto v = value.get("transfer")) output.transfer = readSetting<Transfer>(*v);
     if (auto v = value.get("gamma_value")) output.gammaValue = v->number(kGammaValue);
-    if (auto v = value.get("texture_decode")) output.textureDecode = v->setting<TextureDecode>();
-    if (auto v = value.get("intermediate")) output.intermediate = v->setting<Intermediate>();
-    if (auto v = value.get("view")) output.view = v->setting<View>();
+    if (auto v = value.get("texture_decode")) output.textureDecode = readSetting<TextureDecode>(*v);
+    if (auto v = value.get("intermediate")) output.intermediate = readSetting<Intermediate>(*v);
+    if (auto v = value.get("view")) output.view = readSetting<View>(*v);
     return output;
 }
 
@@ -486,7 +132,7 @@ Texture readTexture(const Value& value, const std::filesystem::path& folder) {
 Specular readSpecular(const Value& value) {
     value.object({"model", "shininess", "color"});
     Specular specular;
-    if (auto v = value.get("model")) specular.model = v->setting<SpecularModel>();
+    if (auto v = value.get("model")) specular.model = readSetting<SpecularModel>(*v);
     if (auto v = value.get("shininess")) specular.shininess = v->number(kMagnitude);
     if (auto v = value.get("color")) {
         if (!v->isString()) {
@@ -558,7 +204,7 @@ Scene parseScene(std::string_view json, const std::filesystem::path& origin) {
     scene.camera = readCamera(root.require("camera"));
     if (auto v = root.get("background")) scene.background = v->vec3(kMagnitude);
     if (auto v = root.get("attenuation")) {
-        scene.attenuation = v->setting<Attenuation>();
+        scene.attenuation = readSetting<Attenuation>(*v);
     }
     if (auto v = root.get("min_light_distance")) {
         scene.minLightDistance = v->number(kMinLightDistance);

@@ -23,7 +23,7 @@ find_package(OpenEXR CONFIG REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(STB REQUIRED IMPORTED_TARGET stb)
 
-add_library(fuzz_scene STATIC ${HALFWAY_SRC}/scene/scene.cpp)
+add_library(fuzz_scene STATIC ${HALFWAY_SRC}/scene/scene.cpp ${HALFWAY_SRC}/scene/json_reader.cpp)
 target_include_directories(fuzz_scene PUBLIC ${HALFWAY_SRC} ${HALFWAY_SRC}/../shaders)
 target_link_libraries(fuzz_scene PUBLIC glm::glm PRIVATE nlohmann_json::nlohmann_json)
 add_library(fuzz_image STATIC ${HALFWAY_SRC}/image/io.cpp ${HALFWAY_SRC}/image/procedural.cpp)
