@@ -538,7 +538,7 @@ TEST_F(WindowTest, ErrorInTheFrameLoopExitsWithOneLine) {
 }
 
 // A throw while the previous frame may still execute: the acquire of frame 4 fails (injected by
-// HALFWAY_TEST_ACQUIRE_ERROR_AT; lavapipe under Xvfb never fails one) right after frame 3 was
+// --test-faults acquire-error; lavapipe under Xvfb never fails one) right after frame 3 was
 // submitted, which nothing has waited for. The validation layer counts a submission in flight
 // until the application has seen it finish, so without the idle wait it reports the renderer's
 // descriptor sets and pipelines destroyed in use, however fast the device was; 64 lights at
@@ -547,17 +547,18 @@ TEST_F(WindowTest, ErrorInTheFrameLoopExitsWithOneLine) {
 // already waited for frame 3; the same exit and silence hold.
 TEST_P(WindowPresenterTest, FailedAcquireWaitsForTheFrameInFlight) {
     Outcome w = halfway("window " + scene("hard/many_lights.json") + presentArg(GetParam()) +
-                            " --width 1280 --height 720 --no-vsync --frames 8",
-                        "DISPLAY=" + xvfb_->display() + " HALFWAY_TEST_ACQUIRE_ERROR_AT=4");
+                            " --width 1280 --height 720 --no-vsync --frames 8"
+                            " --test-faults acquire-error=4",
+                        "DISPLAY=" + xvfb_->display());
     EXPECT_EQ(w.code, 1) << w.err;
     EXPECT_EQ(w.err.find("validation"), std::string::npos) << w.err;
     EXPECT_EQ(w.err.rfind("halfway: ", 0), 0u) << w.err;
-    EXPECT_NE(w.err.find("HALFWAY_TEST_ACQUIRE_ERROR_AT"), std::string::npos) << w.err;
+    EXPECT_NE(w.err.find("--test-faults acquire-error"), std::string::npos) << w.err;
     EXPECT_EQ(std::count(w.err.begin(), w.err.end(), '\n'), 1) << w.err;
 }
 
 // Iterations that present nothing (an out-of-date acquire, injected at frames 2, 4 and 5 by
-// HALFWAY_TEST_OUT_OF_DATE_AT) come back to the same frame: its scripted keys are pressed
+// --test-faults out-of-date) come back to the same frame: its scripted keys are pressed
 // once, not again. B at frame 2 toggles once (Phong 8 -> Blinn-Phong 32; twice would be Phong
 // 8 again), the P screenshot asked for at frame 4 and --screenshot's at the last frame, 5,
 // are both written, each once. Out of date, the shared-memory presenter recreates its images.
@@ -567,10 +568,9 @@ TEST_P(WindowPresenterTest, SkippedFramesPressTheirKeysOnce) {
     // P saves halfway-window-N.png and .exr in the working folder.
     Outcome w = halfway("window " + scenePath + common +
                             " --specular phong --shininess 8 --keys b:2,p:4 --frames 6 "
-                            "--no-vsync" +
+                            "--no-vsync --test-faults out-of-date=2,4,5" +
                             presentArg(GetParam()) + " --screenshot " + file("window.png"),
-                        "cd " + dir_.string() + " && DISPLAY=" + xvfb_->display() +
-                            " HALFWAY_TEST_OUT_OF_DATE_AT=2,4,5");
+                        "cd " + dir_.string() + " && DISPLAY=" + xvfb_->display());
     ASSERT_EQ(w.code, 0) << w.err;
     EXPECT_EQ(w.err.find("validation"), std::string::npos) << w.err;
     renderPhongAndBlinn(scenePath + common);
@@ -590,10 +590,21 @@ TEST_P(WindowPresenterTest, SkippedFramesPressTheirKeysOnce) {
 }
 
 TEST_F(WindowTest, BadTestFaultIsUsageError) {
-    Outcome w = halfway("window --frames 1",
-                        "DISPLAY=" + xvfb_->display() + " HALFWAY_TEST_OUT_OF_DATE_AT=2,x");
-    EXPECT_EQ(w.code, 2) << w.err;
-    EXPECT_NE(w.err.find("HALFWAY_TEST_OUT_OF_DATE_AT"), std::string::npos) << w.err;
+    for (const char* faults : {"out-of-date=2,x", "acquire-error=3,4", "lost-device=2"}) {
+        SCOPED_TRACE(faults);
+        Outcome w = halfway(std::string("window --frames 1 --test-faults ") + faults,
+                            "DISPLAY=" + xvfb_->display());
+        EXPECT_EQ(w.code, 2) << w.err;
+        EXPECT_NE(w.err.find("--test-faults"), std::string::npos) << w.err;
+    }
+}
+
+// The faults are for the tests: --help does not offer them.
+TEST_F(WindowTest, TestFaultsAreHiddenFromHelp) {
+    Outcome w = halfway("window --help", "DISPLAY=" + xvfb_->display());
+    EXPECT_EQ(w.code, 0) << w.err;
+    EXPECT_NE(w.out.find("--no-vsync"), std::string::npos) << w.out;
+    EXPECT_EQ(w.out.find("test-faults"), std::string::npos) << w.out;
 }
 
 TEST_F(WindowTest, NoDisplayExitsThree) {

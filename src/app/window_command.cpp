@@ -19,6 +19,7 @@
 #include "app/window/panel.h"
 #include "app/window/split_view.h"
 #include "app/window/surface.h"
+#include "app/window/test_faults.h"
 #include "base/error.h"
 #include "image/image.h"
 #include "overlay/overlay.h"
@@ -41,6 +42,8 @@ struct WindowArgs {
     bool screenshotExr = false, noVsync = false;
     double orbit = 0;  // degrees per frame about the target (--orbit)
     std::string probe; // --probe X,Y: the pixel the probe pins from the start
+    // --test-faults, hidden: the faults the window's tests inject (docs/testing.md).
+    std::string testFaults;
 };
 
 // "FRAME:WxH[,FRAME:WxH...]" for --resize-at.
@@ -131,7 +134,7 @@ int runWindow(const WindowArgs& args) {
     if (args.frames < 0) throwInput("--frames: must be at least 0");
     const auto script = parseKeyScript(args.keys);
     const auto resize = parseResize(args.resizeAt);
-    present::TestFaults faults = present::TestFaults::fromEnvironment(); // tests only (window.md)
+    present::TestFaults faults = parseTestFaults(args.testFaults);
     const auto presentPath = parsePresentPath(args.present);
     if (!presentPath)
         throwInput("--present: unknown value \"" + args.present +
@@ -528,6 +531,8 @@ void addWindowCommand(CLI::App& app, Action& action) {
                         "Turn the camera about its target by DEG degrees every frame (tests, "
                         "benchmarks); with --frames, prints {\"frames\":N,\"frame_ms\":{...}} "
                         "at exit");
+    // In no group: hidden from --help.
+    command->add_option("--test-faults", args->testFaults, "")->group("");
     command->callback([args, &action] { action = [args] { return runWindow(*args); }; });
 }
 

@@ -1,12 +1,8 @@
-// What every presenter shares: the test faults read from the environment, the idle guard and
-// the stage clock of the --verbose summary.
+// What every presenter shares: the idle guard and the stage clock of the --verbose summary.
 #include "present/presenter.h"
 
 #include <algorithm>
-#include <cstdlib>
 #include <sstream>
-
-#include "base/error.h"
 
 namespace halfway::present {
 
@@ -15,39 +11,6 @@ void waitIdleQuietly(const ::vk::raii::Device& device) {
         device.waitIdle();
     } catch (const ::vk::SystemError&) { // a lost device has nothing left to wait for
     }
-}
-
-namespace {
-
-// A frame number, or a comma-separated list of them, from environment variable `name`.
-std::set<int> framesFromEnvironment(const char* name) {
-    std::set<int> frames;
-    const char* value = std::getenv(name);
-    if (!value) return frames;
-    std::istringstream list(value);
-    for (std::string item; std::getline(list, item, ',');) {
-        std::size_t used = 0;
-        int frame = -1;
-        try {
-            frame = std::stoi(item, &used);
-        } catch (const std::exception&) {
-        }
-        if (frame < 0 || used != item.size())
-            throwInput(std::string(name) + ": \"" + value +
-                       "\" is not a frame number or a comma-separated list of them");
-        frames.insert(frame);
-    }
-    return frames;
-}
-
-} // namespace
-
-TestFaults TestFaults::fromEnvironment() {
-    TestFaults faults{.outOfDateAt = framesFromEnvironment("HALFWAY_TEST_OUT_OF_DATE_AT")};
-    const std::set<int> errorAt = framesFromEnvironment("HALFWAY_TEST_ACQUIRE_ERROR_AT");
-    if (errorAt.size() > 1) throwInput("HALFWAY_TEST_ACQUIRE_ERROR_AT: one frame, not a list");
-    if (!errorAt.empty()) faults.acquireErrorAt = *errorAt.begin();
-    return faults;
 }
 
 IdleGuard::~IdleGuard() {

@@ -1,5 +1,6 @@
 // Presentation: what the window loop asks of a presenter (a surface's swapchain, or shared
-// memory put into an X11 window), the frame it records into, test faults and the idle guard.
+// memory put into an X11 window), the frame it records into, injected test faults and the idle
+// guard.
 #pragma once
 
 #include <chrono>
@@ -27,14 +28,12 @@ struct IdleGuard {
 // destructors.
 void waitIdleQuietly(const ::vk::raii::Device& device);
 
-// Test-only faults, from HALFWAY_TEST_OUT_OF_DATE_AT=FRAME[,FRAME] and
-// HALFWAY_TEST_ACQUIRE_ERROR_AT=FRAME: what lavapipe under Xvfb never does (an out-of-date
-// acquire, a failed one), so that the window's tests reach the paths that handle them.
+// Faults a test injects (through the window command's hidden --test-faults): what lavapipe under
+// Xvfb never does (an out-of-date acquire, a failed one), so that the window's tests reach the
+// paths that handle them. Empty by default.
 struct TestFaults {
     std::set<int> outOfDateAt; // begin() of each of these frames reports out of date, once
     int acquireErrorAt = -1;   // begin() of this frame throws as a failed acquire would
-    // Read from the environment; a malformed value is a usage error naming the variable.
-    static TestFaults fromEnvironment();
 };
 
 // One frame being recorded: its commands (begun), its frame-in-flight slot, and the image to

@@ -343,7 +343,7 @@ std::optional<Frame> ShmPresenter::begin(int number, bool screenshot) {
     }
     if (number == faults_.acquireErrorAt)
         throwIo("window: frame " + std::to_string(number) +
-                " found no image to draw into (HALFWAY_TEST_ACQUIRE_ERROR_AT)");
+                " found no image to draw into (--test-faults acquire-error)");
     waitForCompletion(s); // the server has read what the slot put last
     clock_.lap(Completion);
     context_.device.resetFences(*fence);

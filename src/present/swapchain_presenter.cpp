@@ -66,7 +66,7 @@ std::optional<Frame> SwapchainPresenter::begin(int number, bool screenshot) {
     }
     if (number == faults_.acquireErrorAt)
         throw ::vk::SurfaceLostKHRError(
-            "vk::SwapchainKHR::acquireNextImage (HALFWAY_TEST_ACQUIRE_ERROR_AT)");
+            "vk::SwapchainKHR::acquireNextImage (--test-faults acquire-error)");
     std::uint32_t index = 0;
     try {
         auto [result, acquired] = swapchain_.swapchain.acquireNextImage(UINT64_MAX, *f.acquired);
