@@ -169,9 +169,8 @@ TEST_F(CliTest, CorruptTexture) {
     expectNoOutput();
 }
 
-// Quads that share a texture file decode it once (the file was decoded per quad before the
-// de-duplication lookup): --verbose names each decoded source once, and a second encoding of
-// the same file is a second upload of the one decode.
+// Quads that share a texture file decode it once: --verbose names each decoded source once, and
+// a second encoding of the same file is a second upload of the one decode.
 TEST_F(CliTest, SharedTextureIsDecodedOnce) {
     auto plain = write("plain.json", kValidScene);
     ASSERT_EQ(halfway("render " + plain.string() + " --width 8 --height 8 --png " +

@@ -1,6 +1,6 @@
 // validate/'s covering arrays: every t-tuple of values and every coupled set's combinations
-// occur, on random small inputs and on forward.frag's choice lists (now and with the values
-// planned for it), in few rows.
+// occur, on random small inputs and on forward.frag's choice lists (as declared, and with a value
+// added), in few rows.
 #include <algorithm>
 #include <cstdint>
 #include <iostream>

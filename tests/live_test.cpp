@@ -1,5 +1,5 @@
 // The live renderer's background preparation: new settings whose pipelines are not compiled yet
-// leave the frames drawing the settings before until the worker is done, then exactly the new
+// leave the frames drawing the previous settings until the worker is done, then exactly the new
 // ones; a shininess that moves is drawn with the runtime exponent, within a code of the variant
 // with the exponent baked in.
 #include <algorithm>

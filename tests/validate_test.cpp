@@ -569,9 +569,8 @@ TEST_F(ValidateTest, VariantsPairwiseCoverEveryPair) {
 
 // A fragment variant that fails only when it runs: attenuation 1 (inverse) discards every
 // fragment, attenuation 0 (none) writes NaN radiance. Both validate, specialize and match the
-// interface, so only drawing them shows it: the probe must draw a pixel (the probe before
-// 971f495 drew a zero-area strip, so no fragment shader ran and this module passed) and read
-// it back (no check before this one looked at what a variant wrote).
+// interface, so only drawing them shows it: the probe must cover a pixel (over a zero-area strip
+// no fragment shader runs, and this module would pass) and read it back.
 TEST_F(ValidateTest, VariantsRunTheFragmentShader) {
     auto file = compileEdited("forward.frag", "    if (writeLinear)\n",
                               "    if (attenuation == kAttenuationInverse) discard;\n"

@@ -178,8 +178,9 @@ std::int32_t integerExponent(double shininess) {
     return 0;
 }
 
-// Whether every light's colour, as the float32 the GPU reads, has r = g = b: the lecture's
-// scenes' lights are all white or grey, and then one number a light reaches the fragment shader.
+// Whether every light's colour, as the float32 the GPU reads, has r = g = b. The lecture's
+// scenes' lights are all white or grey; for them the fragment shader receives one number per
+// light.
 bool greyLights(const scene::Scene& scene) {
     for (const scene::Light& light : scene.lights) {
         const glm::vec3 c(light.color);

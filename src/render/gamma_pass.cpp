@@ -1,5 +1,6 @@
-// Gamma pass set-up: the intermediate's bits through an integer view, the code table, one
-// storage buffer out, specialized pipeline.
+// The gamma pass's set-up: it reads the intermediate's bits through an integer view and the code
+// table, writes the display codes into one storage buffer, and runs a pipeline specialized for
+// the intermediate's format and width.
 #include "render/gamma_pass.h"
 
 #include <algorithm>
@@ -89,7 +90,7 @@ vk::Buffer uploadTable(const vk::Context& context, const std::vector<std::uint8_
 
 // The caller's variant with what the image decides: the read of its format, and one row per
 // workgroup, as narrow as the row allows (a multiple of 8, lavapipe's vector width): a group
-// that overhangs the row wastes its lanes, and 64×4 groups did at 1920 wide.
+// that overhangs the row wastes its lanes.
 GammaVariant specialized(GammaVariant variant, const vk::Context& context, const vk::Image& image) {
     const auto& limits = context.properties.limits;
     const std::uint32_t widest =

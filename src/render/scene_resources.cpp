@@ -68,8 +68,8 @@ ModuleSource builtinModules() {
     return [](const std::string& name) { return vk::loadModule(name); };
 }
 
-// One (decode, uber)'s texture sets: one per textured drawable object (the uber baseline gives
-// every object one).
+// The texture sets of one decode and pipeline kind: a set per textured drawable object, or per
+// drawable object for the uber baseline, which samples in every draw.
 struct SceneResources::TextureSets {
     ::vk::raii::DescriptorPool pool{nullptr};
     std::vector<::vk::raii::DescriptorSet> sets;
