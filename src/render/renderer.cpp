@@ -170,27 +170,25 @@ FrameTargets::FrameTargets(const vk::Context& context, const SceneResources& res
     });
 }
 
-void recordFrame(const ::vk::raii::CommandBuffer& cmd, const FrameTargets& t,
-                 const ForwardPass& pass, const FrameInputs& inputs, int slot,
-                 const ColorTarget* target, vk::ImageState after,
-                 const ::vk::raii::QueryPool* stamps) {
-    const ::vk::Extent2D extent = t.spec.extent;
-    auto stamp = [&](::vk::PipelineStageFlagBits2 stage, Stamp point) {
-        if (stamps) cmd.writeTimestamp2(stage, **stamps, point);
-    };
-    if (stamps) cmd.resetQueryPool(**stamps, 0, kStampCount);
-    stamp(::vk::PipelineStageFlagBits2::eTopOfPipe, kStampStart);
+namespace {
+
+// The columns a frame draws: a target's [x0, x1) (a split view's half: the other half is
+// another renderer's), or the whole extent.
+::vk::Rect2D drawnArea(const ColorTarget* target, ::vk::Extent2D extent) {
+    if (target && target->x1 > 0)
+        return {.offset = {target->x0, 0},
+                .extent = {std::uint32_t(target->x1 - target->x0), extent.height}};
+    return {.offset = {0, 0}, .extent = extent};
+}
+
+// The forward pass: the attachments made ready, cleared and drawn. Location 0 is the caller's
+// image when no gamma pass comes between, else the targets' own display image.
+void recordForward(const ::vk::raii::CommandBuffer& cmd, const FrameTargets& t,
+                   const ForwardPass& pass, const FrameInputs& inputs, int slot,
+                   const ColorTarget* target, const ::vk::Rect2D& area) {
     const bool intoTarget = target && !t.gamma;
-    const ::vk::Image sceneImage = intoTarget ? target->image : *t.display->image;
-    // Only a target's given columns are drawn and copied: the other half of a split view is
-    // another renderer's.
-    const ::vk::Rect2D area =
-        target && target->x1 > 0
-            ? ::vk::Rect2D{.offset = {target->x0, 0},
-                           .extent = {std::uint32_t(target->x1 - target->x0), extent.height}}
-            : ::vk::Rect2D{.offset = {0, 0}, .extent = extent};
-    vk::imageBarrier(cmd, sceneImage, intoTarget ? target->before : t.displayRest,
-                     vk::ImageState::ColorAttachment);
+    vk::imageBarrier(cmd, intoTarget ? target->image : *t.display->image,
+                     intoTarget ? target->before : t.displayRest, vk::ImageState::ColorAttachment);
     if (t.linear)
         vk::imageBarrier(cmd, *t.linear->image, vk::ImageState::TransferSrc,
                          vk::ImageState::ColorAttachment);
@@ -209,7 +207,7 @@ void recordFrame(const ::vk::raii::CommandBuffer& cmd, const FrameTargets& t,
                           .loadOp = ::vk::AttachmentLoadOp::eClear,
                           .storeOp = ::vk::AttachmentStoreOp::eStore,
                           .clearValue = {.color = t.linearClear}});
-    ::vk::RenderingAttachmentInfo depthAttachment{
+    const ::vk::RenderingAttachmentInfo depth{
         .imageView = t.depth ? *t.depth->view : ::vk::ImageView{},
         .imageLayout = ::vk::ImageLayout::eDepthAttachmentOptimal,
         .loadOp = ::vk::AttachmentLoadOp::eClear,
@@ -220,52 +218,82 @@ void recordFrame(const ::vk::raii::CommandBuffer& cmd, const FrameTargets& t,
                         .layerCount = 1,
                         .colorAttachmentCount = std::uint32_t(colors.size()),
                         .pColorAttachments = colors.data(),
-                        .pDepthAttachment = t.depth ? &depthAttachment : nullptr});
-    pass.record(cmd, inputs, slot, extent, &area);
+                        .pDepthAttachment = t.depth ? &depth : nullptr});
+    pass.record(cmd, inputs, slot, t.spec.extent, &area);
     cmd.endRendering();
-    stamp(::vk::PipelineStageFlagBits2::eColorAttachmentOutput, kStampScene);
+}
 
-    const ::vk::ImageSubresourceLayers color{.aspectMask = ::vk::ImageAspectFlagBits::eColor,
-                                             .mipLevel = 0,
-                                             .baseArrayLayer = 0,
-                                             .layerCount = 1};
-    const ::vk::BufferImageCopy region{.imageSubresource = color,
-                                       .imageExtent = {extent.width, extent.height, 1}};
-    // Copies, not blits: a blit would convert (and re-encode) the codes.
-    auto copyOut = [&](const vk::Image& image, const vk::Buffer& buffer) {
-        vk::imageBarrier(cmd, *image.image, vk::ImageState::ColorAttachment,
-                         vk::ImageState::TransferSrc);
-        cmd.copyImageToBuffer(*image.image, ::vk::ImageLayout::eTransferSrcOptimal, *buffer.buffer,
-                              region);
-    };
-    if (t.gamma) {
-        vk::imageBarrier(cmd, *t.display->image, vk::ImageState::ColorAttachment,
-                         vk::ImageState::ComputeSampled);
-        // The previous frame's copy out of the codes must be done before they are rewritten.
-        vk::memoryBarrier(cmd, vk::MemoryState::TransferRead, vk::MemoryState::ComputeWrite);
-        t.gamma->record(cmd);
-        stamp(::vk::PipelineStageFlagBits2::eComputeShader, kStampGamma);
-        if (target) {
-            vk::memoryBarrier(cmd, vk::MemoryState::ComputeWrite, vk::MemoryState::TransferRead);
-            vk::imageBarrier(cmd, target->image, target->before, vk::ImageState::TransferDst);
-            const ::vk::BufferImageCopy columns{
-                .bufferOffset = ::vk::DeviceSize(area.offset.x) * 4,
-                .bufferRowLength = extent.width,
-                .imageSubresource = color,
-                .imageOffset = {area.offset.x, 0, 0},
-                .imageExtent = {area.extent.width, extent.height, 1}};
-            cmd.copyBufferToImage(*t.codes->buffer, target->image,
-                                  ::vk::ImageLayout::eTransferDstOptimal, columns);
-            vk::imageBarrier(cmd, target->image, vk::ImageState::TransferDst, after);
-        } else {
-            vk::memoryBarrier(cmd, vk::MemoryState::ComputeWrite, vk::MemoryState::HostRead);
-        }
+// Compute's gamma pass: the intermediate encoded into the codes buffer.
+void recordEncode(const ::vk::raii::CommandBuffer& cmd, const FrameTargets& t) {
+    vk::imageBarrier(cmd, *t.display->image, vk::ImageState::ColorAttachment,
+                     vk::ImageState::ComputeSampled);
+    // The previous frame's copy out of the codes must be done before they are rewritten.
+    vk::memoryBarrier(cmd, vk::MemoryState::TransferRead, vk::MemoryState::ComputeWrite);
+    t.gamma->record(cmd);
+}
+
+constexpr ::vk::ImageSubresourceLayers kColorLayer{.aspectMask = ::vk::ImageAspectFlagBits::eColor,
+                                                   .mipLevel = 0,
+                                                   .baseArrayLayer = 0,
+                                                   .layerCount = 1};
+
+// An image drawn as a colour attachment copied whole into a host-visible buffer. Copies, not
+// blits: a blit would convert (and re-encode) the codes.
+void copyOut(const ::vk::raii::CommandBuffer& cmd, const vk::Image& image, const vk::Buffer& buffer,
+             ::vk::Extent2D extent) {
+    vk::imageBarrier(cmd, *image.image, vk::ImageState::ColorAttachment,
+                     vk::ImageState::TransferSrc);
+    cmd.copyImageToBuffer(*image.image, ::vk::ImageLayout::eTransferSrcOptimal, *buffer.buffer,
+                          ::vk::BufferImageCopy{.imageSubresource = kColorLayer,
+                                                .imageExtent = {extent.width, extent.height, 1}});
+}
+
+// The frame's results where they go: into the caller's image (compute's codes copied into its
+// columns, or the image drawn left in `after`), or headless to the host (compute's codes are
+// there already, the display image is copied); the radiance to the host when kept.
+void recordDeliver(const ::vk::raii::CommandBuffer& cmd, const FrameTargets& t,
+                   const ColorTarget* target, vk::ImageState after, const ::vk::Rect2D& area) {
+    const ::vk::Extent2D extent = t.spec.extent;
+    if (t.gamma && target) {
+        vk::memoryBarrier(cmd, vk::MemoryState::ComputeWrite, vk::MemoryState::TransferRead);
+        vk::imageBarrier(cmd, target->image, target->before, vk::ImageState::TransferDst);
+        const ::vk::BufferImageCopy columns{.bufferOffset = ::vk::DeviceSize(area.offset.x) * 4,
+                                            .bufferRowLength = extent.width,
+                                            .imageSubresource = kColorLayer,
+                                            .imageOffset = {area.offset.x, 0, 0},
+                                            .imageExtent = {area.extent.width, extent.height, 1}};
+        cmd.copyBufferToImage(*t.codes->buffer, target->image,
+                              ::vk::ImageLayout::eTransferDstOptimal, columns);
+        vk::imageBarrier(cmd, target->image, vk::ImageState::TransferDst, after);
+    } else if (t.gamma) {
+        vk::memoryBarrier(cmd, vk::MemoryState::ComputeWrite, vk::MemoryState::HostRead);
     } else if (target) {
         vk::imageBarrier(cmd, target->image, vk::ImageState::ColorAttachment, after);
     } else if (t.displayReadback) {
-        copyOut(*t.display, *t.displayReadback);
+        copyOut(cmd, *t.display, *t.displayReadback, extent);
     }
-    if (t.linearReadback) copyOut(*t.linear, *t.linearReadback);
+    if (t.linearReadback) copyOut(cmd, *t.linear, *t.linearReadback, extent);
+}
+
+} // namespace
+
+void recordFrame(const ::vk::raii::CommandBuffer& cmd, const FrameTargets& t,
+                 const ForwardPass& pass, const FrameInputs& inputs, int slot,
+                 const ColorTarget* target, vk::ImageState after,
+                 const ::vk::raii::QueryPool* stamps) {
+    auto stamp = [&](::vk::PipelineStageFlagBits2 stage, Stamp point) {
+        if (stamps) cmd.writeTimestamp2(stage, **stamps, point);
+    };
+    if (stamps) cmd.resetQueryPool(**stamps, 0, kStampCount);
+    stamp(::vk::PipelineStageFlagBits2::eTopOfPipe, kStampStart);
+    const ::vk::Rect2D area = drawnArea(target, t.spec.extent);
+    recordForward(cmd, t, pass, inputs, slot, target, area);
+    stamp(::vk::PipelineStageFlagBits2::eColorAttachmentOutput, kStampScene);
+    if (t.gamma) {
+        recordEncode(cmd, t);
+        stamp(::vk::PipelineStageFlagBits2::eComputeShader, kStampGamma);
+    }
+    recordDeliver(cmd, t, target, after, area);
     stamp(::vk::PipelineStageFlagBits2::eAllTransfer, kStampReadback);
     vk::memoryBarrier(cmd, vk::MemoryState::TransferWrite, vk::MemoryState::HostRead);
 }
