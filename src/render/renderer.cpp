@@ -3,6 +3,7 @@
 #include "render/renderer.h"
 
 #include <algorithm>
+#include <cassert>
 #include <chrono>
 #include <cstring>
 
@@ -70,14 +71,13 @@ ForwardOptions forwardOptions(const scene::Scene& scene, const scene::ResolvedOu
 }
 
 TargetSpec targetSpec(const scene::ResolvedOutput& output, ::vk::Extent2D extent,
-                      const ForwardTargets& formats, bool readDisplay, ::vk::Format targetFormat) {
+                      const ForwardTargets& formats, const Destination& destination) {
     return {.extent = extent,
             .formats = formats,
             .gamma = output.gamma,
             .transfer = transferConstant(output.transfer),
             .gammaValue = output.gammaValue,
-            .readDisplay = readDisplay,
-            .targetFormat = targetFormat};
+            .destination = destination};
 }
 
 std::vector<int> allObjects(const scene::Scene& scene) {
@@ -108,9 +108,11 @@ FrameTargets::FrameTargets(const vk::Context& context, const SceneResources& res
                                float(scene.background.b), 1.0f}}} {
     using Usage = ::vk::ImageUsageFlagBits;
     const bool compute = scene::implies(spec.gamma).computePass;
-    const bool external = spec.targetFormat != ::vk::Format::eUndefined;
+    const OwnImage* own = std::get_if<OwnImage>(&spec.destination);
+    const CallerImage* caller = std::get_if<CallerImage>(&spec.destination);
+    const bool readDisplay = own && own->readDisplay;
     const ForwardTargets& formats = spec.formats;
-    if (!external || compute) {
+    if (own || compute) {
         // Compute's intermediate is read through an integer view of its bits (GammaPass).
         display =
             vk::createImage(context, {.format = formats.display,
@@ -119,9 +121,9 @@ FrameTargets::FrameTargets(const vk::Context& context, const SceneResources& res
                                                (compute ? Usage::eSampled : Usage::eTransferSrc),
                                       .flags = compute ? ::vk::ImageCreateFlagBits::eMutableFormat
                                                        : ::vk::ImageCreateFlags{}});
-        displayRest = compute            ? vk::ImageState::ComputeSampled
-                      : spec.readDisplay ? vk::ImageState::TransferSrc
-                                         : vk::ImageState::ColorAttachment;
+        displayRest = compute       ? vk::ImageState::ComputeSampled
+                      : readDisplay ? vk::ImageState::TransferSrc
+                                    : vk::ImageState::ColorAttachment;
     }
     if (formats.linear)
         linear = vk::createImage(context, {.format = kLinearFormat,
@@ -139,15 +141,15 @@ FrameTargets::FrameTargets(const vk::Context& context, const SceneResources& res
         codes = vk::createBuffer(context, pixels * 4,
                                  ::vk::BufferUsageFlagBits::eStorageBuffer |
                                      ::vk::BufferUsageFlagBits::eTransferSrc,
-                                 external ? vk::MemoryUse::Device : vk::MemoryUse::Readback);
+                                 caller ? vk::MemoryUse::Device : vk::MemoryUse::Readback);
         // A B8G8R8A8 target receives the codes by a plain copy: the shader writes them in its
         // byte order.
-        const bool bgra = spec.targetFormat == ::vk::Format::eB8G8R8A8Unorm;
+        const bool bgra = caller && caller->format == ::vk::Format::eB8G8R8A8Unorm;
         const shader::Words module = resources.module("gamma.comp");
         gamma.emplace(context, *display, *codes,
                       GammaVariant{.transfer = spec.transfer, .bgra = bgra ? VK_TRUE : VK_FALSE},
                       spec.gammaValue, &module);
-    } else if (spec.readDisplay && !external) {
+    } else if (readDisplay) {
         displayReadback =
             vk::createBuffer(context, pixels * vk::bytesPerTexel(formats.display),
                              ::vk::BufferUsageFlagBits::eTransferDst, vk::MemoryUse::Readback);
@@ -172,23 +174,38 @@ FrameTargets::FrameTargets(const vk::Context& context, const SceneResources& res
 
 namespace {
 
-// The columns a frame draws: a target's [x0, x1) (a split view's half: the other half is
+// A caller's image as one frame ends in it (CallerImage): drawn, or compute's codes copied in,
+// from its `before` state, and left in `after`.
+struct CallerFrame {
+    const ColorTarget& target;
+    vk::ImageState after;
+};
+// Where one recorded frame ends, as its targets' destination says.
+using FrameEnd = std::variant<OwnImage, CallerFrame>;
+
+// The columns a frame draws: a caller's [x0, x1) (a split view's half: the other half is
 // another renderer's), or the whole extent.
-::vk::Rect2D drawnArea(const ColorTarget* target, ::vk::Extent2D extent) {
-    if (target && target->x1 > 0)
-        return {.offset = {target->x0, 0},
-                .extent = {std::uint32_t(target->x1 - target->x0), extent.height}};
+::vk::Rect2D drawnArea(const FrameEnd& end, ::vk::Extent2D extent) {
+    const CallerFrame* caller = std::get_if<CallerFrame>(&end);
+    if (caller && caller->target.x1 > 0)
+        return {.offset = {caller->target.x0, 0},
+                .extent = {std::uint32_t(caller->target.x1 - caller->target.x0), extent.height}};
     return {.offset = {0, 0}, .extent = extent};
 }
 
-// The forward pass: the attachments made ready, cleared and drawn. Location 0 is the caller's
-// image when no gamma pass comes between, else the targets' own display image.
+// The forward pass's location 0: the caller's image when no gamma pass comes between, else the
+// targets' own display image.
+ColorTarget displayAttachment(const FrameTargets& t, const FrameEnd& end) {
+    const CallerFrame* caller = std::get_if<CallerFrame>(&end);
+    if (caller && !t.gamma) return caller->target;
+    return {.image = *t.display->image, .view = *t.display->view, .before = t.displayRest};
+}
+
+// The forward pass: the attachments made ready, cleared and drawn.
 void recordForward(const ::vk::raii::CommandBuffer& cmd, const FrameTargets& t,
                    const ForwardPass& pass, const FrameInputs& inputs, int slot,
-                   const ColorTarget* target, const ::vk::Rect2D& area) {
-    const bool intoTarget = target && !t.gamma;
-    vk::imageBarrier(cmd, intoTarget ? target->image : *t.display->image,
-                     intoTarget ? target->before : t.displayRest, vk::ImageState::ColorAttachment);
+                   const ColorTarget& display, const ::vk::Rect2D& area) {
+    vk::imageBarrier(cmd, display.image, display.before, vk::ImageState::ColorAttachment);
     if (t.linear)
         vk::imageBarrier(cmd, *t.linear->image, vk::ImageState::TransferSrc,
                          vk::ImageState::ColorAttachment);
@@ -196,7 +213,7 @@ void recordForward(const ::vk::raii::CommandBuffer& cmd, const FrameTargets& t,
         vk::imageBarrier(cmd, *t.depth->image, vk::ImageState::DepthAttachment,
                          vk::ImageState::DepthAttachment, ::vk::ImageAspectFlagBits::eDepth);
     std::vector<::vk::RenderingAttachmentInfo> colors = {
-        {.imageView = intoTarget ? target->view : *t.display->view,
+        {.imageView = display.view,
          .imageLayout = ::vk::ImageLayout::eColorAttachmentOptimal,
          .loadOp = ::vk::AttachmentLoadOp::eClear,
          .storeOp = ::vk::AttachmentStoreOp::eStore,
@@ -251,52 +268,58 @@ void copyOut(const ::vk::raii::CommandBuffer& cmd, const vk::Image& image, const
 // The frame's results where they go: into the caller's image (compute's codes copied into its
 // columns, or the image drawn left in `after`), or headless to the host (compute's codes are
 // there already, the display image is copied); the radiance to the host when kept.
-void recordDeliver(const ::vk::raii::CommandBuffer& cmd, const FrameTargets& t,
-                   const ColorTarget* target, vk::ImageState after, const ::vk::Rect2D& area) {
+void recordDeliver(const ::vk::raii::CommandBuffer& cmd, const FrameTargets& t, const FrameEnd& end,
+                   const ::vk::Rect2D& area) {
     const ::vk::Extent2D extent = t.spec.extent;
-    if (t.gamma && target) {
-        vk::memoryBarrier(cmd, vk::MemoryState::ComputeWrite, vk::MemoryState::TransferRead);
-        vk::imageBarrier(cmd, target->image, target->before, vk::ImageState::TransferDst);
-        const ::vk::BufferImageCopy columns{.bufferOffset = ::vk::DeviceSize(area.offset.x) * 4,
-                                            .bufferRowLength = extent.width,
-                                            .imageSubresource = kColorLayer,
-                                            .imageOffset = {area.offset.x, 0, 0},
-                                            .imageExtent = {area.extent.width, extent.height, 1}};
-        cmd.copyBufferToImage(*t.codes->buffer, target->image,
-                              ::vk::ImageLayout::eTransferDstOptimal, columns);
-        vk::imageBarrier(cmd, target->image, vk::ImageState::TransferDst, after);
+    if (const CallerFrame* caller = std::get_if<CallerFrame>(&end)) {
+        const ColorTarget& target = caller->target;
+        if (t.gamma) {
+            vk::memoryBarrier(cmd, vk::MemoryState::ComputeWrite, vk::MemoryState::TransferRead);
+            vk::imageBarrier(cmd, target.image, target.before, vk::ImageState::TransferDst);
+            const ::vk::BufferImageCopy columns{
+                .bufferOffset = ::vk::DeviceSize(area.offset.x) * 4,
+                .bufferRowLength = extent.width,
+                .imageSubresource = kColorLayer,
+                .imageOffset = {area.offset.x, 0, 0},
+                .imageExtent = {area.extent.width, extent.height, 1}};
+            cmd.copyBufferToImage(*t.codes->buffer, target.image,
+                                  ::vk::ImageLayout::eTransferDstOptimal, columns);
+            vk::imageBarrier(cmd, target.image, vk::ImageState::TransferDst, caller->after);
+        } else {
+            vk::imageBarrier(cmd, target.image, vk::ImageState::ColorAttachment, caller->after);
+        }
     } else if (t.gamma) {
         vk::memoryBarrier(cmd, vk::MemoryState::ComputeWrite, vk::MemoryState::HostRead);
-    } else if (target) {
-        vk::imageBarrier(cmd, target->image, vk::ImageState::ColorAttachment, after);
     } else if (t.displayReadback) {
         copyOut(cmd, *t.display, *t.displayReadback, extent);
     }
     if (t.linearReadback) copyOut(cmd, *t.linear, *t.linearReadback, extent);
 }
 
-} // namespace
-
+// One frame: the forward pass, compute's gamma pass, and the results where `end` says (the
+// targets' destination). With `stamps`, writes the timestamps of Stamp.
 void recordFrame(const ::vk::raii::CommandBuffer& cmd, const FrameTargets& t,
-                 const ForwardPass& pass, const FrameInputs& inputs, int slot,
-                 const ColorTarget* target, vk::ImageState after,
+                 const ForwardPass& pass, const FrameInputs& inputs, int slot, const FrameEnd& end,
                  const ::vk::raii::QueryPool* stamps) {
+    assert(end.index() == t.spec.destination.index());
     auto stamp = [&](::vk::PipelineStageFlagBits2 stage, Stamp point) {
         if (stamps) cmd.writeTimestamp2(stage, **stamps, point);
     };
     if (stamps) cmd.resetQueryPool(**stamps, 0, kStampCount);
     stamp(::vk::PipelineStageFlagBits2::eTopOfPipe, kStampStart);
-    const ::vk::Rect2D area = drawnArea(target, t.spec.extent);
-    recordForward(cmd, t, pass, inputs, slot, target, area);
+    const ::vk::Rect2D area = drawnArea(end, t.spec.extent);
+    recordForward(cmd, t, pass, inputs, slot, displayAttachment(t, end), area);
     stamp(::vk::PipelineStageFlagBits2::eColorAttachmentOutput, kStampScene);
     if (t.gamma) {
         recordEncode(cmd, t);
         stamp(::vk::PipelineStageFlagBits2::eComputeShader, kStampGamma);
     }
-    recordDeliver(cmd, t, target, after, area);
+    recordDeliver(cmd, t, end, area);
     stamp(::vk::PipelineStageFlagBits2::eAllTransfer, kStampReadback);
     vk::memoryBarrier(cmd, vk::MemoryState::TransferWrite, vk::MemoryState::HostRead);
 }
+
+} // namespace
 
 Renderer::Renderer(const vk::Context& context, const scene::Scene& scene,
                    const RenderSettings& settings, ModuleSource modules)
@@ -327,8 +350,8 @@ Renderer::Renderer(const vk::Context& context, std::shared_ptr<SceneResources> r
                     settings.uber, 1);
     pass_->update(*inputs_, 0, scene_, gpuScene_);
     targets_.emplace(context, *resources_, scene,
-                     targetSpec(settings.output, extent, formats, settings.readDisplay,
-                                ::vk::Format::eUndefined));
+                     targetSpec(settings.output, extent, formats,
+                                OwnImage{.readDisplay = settings.readDisplay}));
     timestamps_ = context.device.createQueryPool(
         {.queryType = ::vk::QueryType::eTimestamp, .queryCount = kStampCount});
     fence_ = context.device.createFence({});
@@ -339,7 +362,8 @@ Renderer::Renderer(const vk::Context& context, std::shared_ptr<SceneResources> r
                                                        .commandBufferCount = 1});
     const auto& cmd = commands_.front();
     cmd.begin({});
-    recordFrame(cmd, *targets_, *pass_, *inputs_, 0, nullptr, targets_->displayRest, &timestamps_);
+    recordFrame(cmd, *targets_, *pass_, *inputs_, 0, std::get<OwnImage>(targets_->spec.destination),
+                &timestamps_);
     cmd.end();
 }
 
@@ -477,7 +501,8 @@ bool LiveRenderer::readyFor(const Settings& settings) {
 bool LiveRenderer::apply(const Settings& settings) {
     const LiveSettings& live = settings.live;
     const ForwardTargets formats = liveFormats(live, uber_, settings.scene.objects.size());
-    const TargetSpec spec = targetSpec(live.output, live.extent, formats, false, live.targetFormat);
+    const TargetSpec spec =
+        targetSpec(live.output, live.extent, formats, CallerImage{.format = live.targetFormat});
     ForwardOptions options = forwardOptions(settings.scene, live.output, uber_);
     options.runtimeExponent = settings.runtime;
     // Pipelines and textures come from the resources: only the first use of a variant or a
@@ -509,9 +534,10 @@ bool LiveRenderer::configure(const scene::Scene& scene, const LiveSettings& sett
     resources_->textures(settings.output.textureDecode);
     Settings wanted{.scene = scene, .live = settings};
     // The frames before can go on only where their targets fit the caller's images.
-    const bool fits = pass_ && targets_ && targets_->spec.extent == settings.extent &&
-                      targets_->spec.targetFormat == settings.targetFormat &&
-                      drawn_.live.readLinear == settings.readLinear;
+    const bool fits =
+        pass_ && targets_ && targets_->spec.extent == settings.extent &&
+        targets_->spec.destination == Destination{CallerImage{.format = settings.targetFormat}} &&
+        drawn_.live.readLinear == settings.readLinear;
     wanted_.reset();
     if (wait || !fits) return apply(wanted);
     // The shininess alone changed: the runtime exponent draws every value with one variant.
@@ -604,7 +630,7 @@ void LiveRenderer::record(const ::vk::raii::CommandBuffer& cmd, const scene::Sce
     drawn.camera = scene.camera;
     pass_->update(inputs_, slot, drawn,
                   buildGpuScene(drawn, int(extent.width), int(extent.height)));
-    recordFrame(cmd, *targets_, *pass_, inputs_, slot, &target, after);
+    recordFrame(cmd, *targets_, *pass_, inputs_, slot, CallerFrame{target, after}, nullptr);
 }
 
 image::ImageF LiveRenderer::linear() const {

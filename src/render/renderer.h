@@ -9,6 +9,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <variant>
 #include <vector>
 
 #include "image/image.h"
@@ -54,6 +55,20 @@ struct RenderOutput {
     FrameTimes times;
 };
 
+// Where a frame ends, headless: the targets' own display image, read back to the host when
+// `readDisplay` (compute's codes are written into host-visible memory).
+struct OwnImage {
+    bool readDisplay = false;
+    bool operator==(const OwnImage&) const = default;
+};
+// Where a frame ends in a window: a caller's image of `format` (a swapchain's); compute's codes
+// go through a device-local buffer and are copied in.
+struct CallerImage {
+    ::vk::Format format = ::vk::Format::eUndefined;
+    bool operator==(const CallerImage&) const = default;
+};
+using Destination = std::variant<OwnImage, CallerImage>;
+
 // What the targets are built for; a change of any of it rebuilds them, nothing else does.
 struct TargetSpec {
     ::vk::Extent2D extent{};
@@ -61,10 +76,7 @@ struct TargetSpec {
     scene::GammaMode gamma = scene::GammaMode::Srgb; // compute adds the intermediate and pass
     std::int32_t transfer = 0;                       // the display encoding's curve
     double gammaValue = 2.2;
-    bool readDisplay = false;
-    // Set (a swapchain's format): the frame ends in a caller's image; compute's codes then go
-    // through a device-local buffer, not a host-visible one.
-    ::vk::Format targetFormat = ::vk::Format::eUndefined;
+    Destination destination;
     bool operator==(const TargetSpec&) const = default;
 };
 
@@ -87,15 +99,6 @@ struct FrameTargets {
     std::optional<vk::Buffer> linearReadback;
     std::optional<GammaPass> gamma;
 };
-
-// Records one frame: clear, forward pass, compute's gamma pass, readback copies. `target` null
-// draws into the targets' own display image; else `target` starts in its `before` state, only
-// its columns [x0, x1) are drawn, and it is left in `after`. With `stamps`, writes the timestamps
-// Renderer reads.
-void recordFrame(const ::vk::raii::CommandBuffer& cmd, const FrameTargets& targets,
-                 const ForwardPass& pass, const FrameInputs& inputs, int slot,
-                 const ColorTarget* target, vk::ImageState after,
-                 const ::vk::raii::QueryPool* stamps = nullptr);
 
 // The headless frame of one scene and settings.
 class Renderer {
@@ -183,8 +186,9 @@ class LiveRenderer {
     // for what they need (a screenshot, the last frame of a script).
     void finish();
     // Rewrites slot `slot`'s inputs for `scene`'s camera (the caller makes sure the device is
-    // done with the slot) and records the frame into `target` (see recordFrame). First takes
-    // new settings whose pipelines became ready.
+    // done with the slot) and records the frame into `target`: it starts in its `before` state,
+    // only its columns [x0, x1) are drawn, and it is left in `after`. First takes new settings
+    // whose pipelines became ready.
     void record(const ::vk::raii::CommandBuffer& cmd, const scene::Scene& scene, int slot,
                 const ColorTarget& target, vk::ImageState after);
     // The radiance of the last finished frame (readLinear only); the caller waits for it.
