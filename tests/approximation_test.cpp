@@ -76,14 +76,14 @@ class ApproximationTest : public DeviceTest {
         return scene::loadScene(sourceDir() / "scenes" / "gamma_correction.json");
     }
     render::RenderOutput render(const scene::Scene& s, const scene::ResolvedOutput& output,
-                                bool uber = false) {
+                                scene::ShaderKind shader = scene::ShaderKind::Specialized) {
         return render::Renderer(context(), s,
                                 {.width = kWidth,
                                  .height = kHeight,
                                  .output = output,
                                  .readDisplay = true,
                                  .readLinear = true,
-                                 .uber = uber})
+                                 .shader = shader})
             .render(1);
     }
 };
@@ -171,7 +171,9 @@ TEST_F(ApproximationTest, UberEqualsSpecializedForTheApproximations) {
          .textureDecode = scene::TextureDecode::AfterFilter}};
     for (const auto& setting : settings) {
         const auto output = scene::resolveOutput(s.output, setting);
-        EXPECT_LE(worstDifference(render(s, output).display, render(s, output, true).display), 1)
+        EXPECT_LE(worstDifference(render(s, output).display,
+                                  render(s, output, scene::ShaderKind::Uber).display),
+                  1)
             << scene::name(output.gamma) << " " << scene::name(output.transfer) << " "
             << scene::name(output.textureDecode);
     }

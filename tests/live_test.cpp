@@ -77,7 +77,7 @@ class LiveTest : public DeviceTest {
     }
     // The frame of `s` from a renderer of its own that compiles everything before drawing.
     image::Image8 drawnAlone(const scene::Scene& s) {
-        render::LiveRenderer renderer(context(), scene_, false, 1);
+        render::LiveRenderer renderer(context(), scene_, scene::ShaderKind::Specialized, 1);
         renderer.configure(s, live(s));
         return draw(renderer, s);
     }
@@ -101,7 +101,7 @@ TEST_F(LiveTest, SettingsBeforeAreDrawnUntilTheNewPipelinesAreCompiled) {
         gate->opened.wait(lock, [&] { return !gate->closed; });
         return vk::loadModule(name);
     };
-    render::LiveRenderer renderer(context(), scene_, false, 1, modules);
+    render::LiveRenderer renderer(context(), scene_, scene::ShaderKind::Specialized, 1, modules);
     renderer.configure(scene_, live(scene_));
     const image::Image8 before = draw(renderer, scene_);
 
@@ -125,7 +125,7 @@ TEST_F(LiveTest, SettingsBeforeAreDrawnUntilTheNewPipelinesAreCompiled) {
 }
 
 TEST_F(LiveTest, MovingShininessIsDrawnWithTheRuntimeExponent) {
-    render::LiveRenderer renderer(context(), scene_, false, 1);
+    render::LiveRenderer renderer(context(), scene_, scene::ShaderKind::Specialized, 1);
     renderer.configure(scene_, live(scene_));
     const image::Image8 before = draw(renderer, scene_);
 

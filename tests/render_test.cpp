@@ -54,24 +54,26 @@ TEST_F(RenderTest, UberBaselineEqualsTheSpecializedPipelines) {
         for (auto gamma : {scene::GammaMode::Off, scene::GammaMode::Srgb, scene::GammaMode::Shader,
                            scene::GammaMode::Compute}) {
             const auto output = scene::resolveOutput(s.output, {.gamma = gamma});
-            auto render = [&](bool uber) {
+            auto render = [&](scene::ShaderKind shader) {
                 return render::Renderer(context(), s,
                                         {.width = kWidth,
                                          .height = kHeight,
                                          .output = output,
                                          .readDisplay = true,
-                                         .uber = uber})
+                                         .shader = shader})
                     .render(1)
                     .display;
             };
-            const image::Image8 specialized = render(false), uber = render(true);
+            const image::Image8 specialized = render(scene::ShaderKind::Specialized),
+                                uber = render(scene::ShaderKind::Uber);
             int worst = 0;
             for (std::size_t i = 0; i < specialized.rgba.size(); ++i)
                 worst = std::max(worst, std::abs(int(specialized.rgba[i]) - int(uber.rgba[i])));
             EXPECT_LE(worst, 1) << file << (k.lightless ? " without lights" : "") << " gamma "
                                 << scene::name(gamma);
-            const Comparison c = app::compareWithReference(context(), prepare(seed(file)), output,
-                                                           kWidth, kHeight, {}, /*uber=*/true);
+            const Comparison c =
+                app::compareWithReference(context(), prepare(seed(file)), output, kWidth, kHeight,
+                                          {}, scene::ShaderKind::Uber);
             EXPECT_TRUE(c.figures.within({})) << file << ": " << c.figures.json();
         }
     }
@@ -215,7 +217,8 @@ TEST_F(RenderTest, SceneResourcesCompileEachVariantOnce) {
     EXPECT_EQ(resources.pipelinesCompiled(), 2);
     EXPECT_EQ(resources.texturesUploaded(), 0);
 
-    render::FrameInputs inputs(context(), resources.layouts(false), s.objects.size(), false, 2);
+    const render::ForwardShading& shading = render::forwardShading(scene::ShaderKind::Specialized);
+    render::FrameInputs inputs(context(), resources.layouts(shading), s.objects.size(), shading, 2);
     back.update(inputs, 1, s, render::buildGpuScene(s, 64, 36));
     ASSERT_EQ(inputs.slot(1).draws.size(), 1u);
     EXPECT_TRUE(inputs.slot(0).draws.empty());

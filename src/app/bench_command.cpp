@@ -98,9 +98,11 @@ Row measure(const vk::Context& context, render::SceneResourcesCache& resources,
             .frames = frames,
             .errorSize = errorSize(c.size, errorPixels)};
     {
-        render::Renderer renderer(
-            context, resources.resources(s), s,
-            {.width = c.size.width, .height = c.size.height, .output = c.output, .uber = c.uber});
+        render::Renderer renderer(context, resources.resources(s), s,
+                                  {.width = c.size.width,
+                                   .height = c.size.height,
+                                   .output = c.output,
+                                   .shader = c.shader});
         const render::FrameTimes times = renderer.render(frames).times;
         row.gpu = frameStats(times.gpu);
         row.wall = frameStats(times.wall);
@@ -113,7 +115,7 @@ Row measure(const vk::Context& context, render::SceneResourcesCache& resources,
         cached =
             errors
                 .emplace(key, compareWithReference(context, s, c.output, row.errorSize.width,
-                                                   row.errorSize.height, {}, c.uber, &resources)
+                                                   row.errorSize.height, {}, c.shader, &resources)
                                   .figures)
                 .first;
     row.figures = cached->second;

@@ -56,8 +56,8 @@ Prepared prepare(const std::string& sceneFile, const RenderOptions& o) {
     p.output = scene::resolveOutput(p.scene.output, cli);
     p.width = o.width.value_or(1280);
     p.height = o.height.value_or(720);
-    p.uber = o.shader == scene::ShaderKind::Uber;
-    if (p.uber && p.output.view != scene::View::Final)
+    p.shader = o.shader.value_or(scene::ShaderKind::Specialized);
+    if (p.shader == scene::ShaderKind::Uber && p.output.view != scene::View::Final)
         throwInput("--view " + std::string(scene::name(p.output.view)) +
                    ": --shader uber draws the final view only (use --shader specialized)");
     return p;

@@ -53,7 +53,7 @@ struct Prepared {
     scene::Scene scene;
     scene::ResolvedOutput output;
     int width = 1280, height = 720;
-    bool uber = false; // --shader uber
+    scene::ShaderKind shader = scene::ShaderKind::Specialized;
 };
 Prepared prepare(const std::string& sceneFile, const RenderOptions& options);
 

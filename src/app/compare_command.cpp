@@ -92,7 +92,7 @@ int runCompare(const CompareArgs& args) {
     checkRenderMemory(prepared.width, prepared.height,
                       {.display = true, .linear = true, .referenceBytes = 38});
     Comparison c = compareWithReference(context, prepared.scene, prepared.output, prepared.width,
-                                        prepared.height, args.tolerances, prepared.uber);
+                                        prepared.height, args.tolerances, prepared.shader);
     const bool within = c.figures.within(args.tolerances);
     print(c, args, prepared, within);
     if (!args.report.empty())

@@ -21,7 +21,7 @@ bool decodesSrgbTextures(const scene::Scene& scene, const scene::ResolvedOutput&
 
 Comparison compareWithReference(const vk::Context& context, scene::Scene scene,
                                 const scene::ResolvedOutput& output, int width, int height,
-                                const reference::Tolerances& tolerances, bool uber,
+                                const reference::Tolerances& tolerances, scene::ShaderKind shader,
                                 render::SceneResourcesCache* resources) {
     for (auto& object : scene.objects)
         if (object.material.texture) object.material.texture->mipmaps = false;
@@ -32,7 +32,7 @@ Comparison compareWithReference(const vk::Context& context, scene::Scene scene,
                                           .output = output,
                                           .readDisplay = true,
                                           .readLinear = true,
-                                          .uber = uber};
+                                          .shader = shader};
     result.device =
         (resources ? render::Renderer(context, resources->resources(scene), scene, settings)
                    : render::Renderer(context, scene, settings))

@@ -30,7 +30,8 @@ struct Comparison {
 // renders over the cache's resources for the scene (bench: one per scene, not per comparison).
 Comparison compareWithReference(const vk::Context& context, scene::Scene scene,
                                 const scene::ResolvedOutput& output, int width, int height,
-                                const reference::Tolerances& tolerances, bool uber = false,
+                                const reference::Tolerances& tolerances,
+                                scene::ShaderKind shader = scene::ShaderKind::Specialized,
                                 render::SceneResourcesCache* resources = nullptr);
 
 } // namespace halfway::app

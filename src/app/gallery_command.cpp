@@ -101,7 +101,7 @@ render::RenderOutput renderTile(const Gallery& g, const Prepared& p, bool readLi
                                     .output = p.output,
                                     .readDisplay = true,
                                     .readLinear = readLinear,
-                                    .uber = p.uber};
+                                    .shader = p.shader};
     return render::Renderer(g.context, g.resources.resources(p.scene), p.scene, settings).render(0);
 }
 

@@ -69,7 +69,7 @@ DevicePixel renderOnDevice(const vk::Context& context, const Prepared& prepared,
                                .output = prepared.output,
                                .readDisplay = true,
                                .readLinear = true,
-                               .uber = prepared.uber});
+                               .shader = prepared.shader});
     if (verbose)
         for (const auto& line : renderer.describe())
             std::fprintf(stderr, "halfway: %s\n", line.c_str());

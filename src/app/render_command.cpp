@@ -77,7 +77,7 @@ int runSplit(const RenderArgs& args) {
                                    .height = p.height,
                                    .output = p.output,
                                    .readDisplay = true,
-                                   .uber = p.uber});
+                                   .shader = p.shader});
         if (args.options.verbose)
             for (const auto& line : renderer.describe())
                 std::fprintf(stderr, "halfway: %s: %s\n", i == 0 ? "left" : "right", line.c_str());
@@ -124,7 +124,7 @@ int runRender(const RenderArgs& args) {
                                     .output = prepared.output,
                                     .readDisplay = !args.png.empty(),
                                     .readLinear = !args.exr.empty(),
-                                    .uber = prepared.uber};
+                                    .shader = prepared.shader};
     render::Renderer renderer(context, prepared.scene, settings);
     if (args.options.verbose)
         for (const auto& line : renderer.describe())

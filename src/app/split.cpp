@@ -90,7 +90,7 @@ std::string describeSide(const Prepared& side) {
         t << " " << scene::name(out.transfer);
     t << ", " << scene::label(out.textureDecode) << ", " << scene::label(side.scene.attenuation);
     if (out.view != scene::View::Final) t << ", " << scene::label(out.view);
-    if (side.uber) t << ", uber";
+    if (side.shader != scene::ShaderKind::Specialized) t << ", " << scene::name(side.shader);
     return t.str();
 }
 

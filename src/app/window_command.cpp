@@ -207,12 +207,12 @@ int runWindow(const WindowArgs& args) {
     // shader change too: the other shader's renderer draws over the same resources).
     int frame = 0;
     std::optional<render::LiveRenderer> renderer;
-    renderer.emplace(context, controls.scene(), controls.uber(), kFramesInFlight,
+    renderer.emplace(context, controls.scene(), controls.shader(), kFramesInFlight,
                      render::ModuleSource{}, [&](const std::string& line) {
                          panel.log(frame, line);
                          verboseLine(line);
                      });
-    bool rendererUber = controls.uber();
+    scene::ShaderKind rendererShader = controls.shader();
     overlay::Overlay overlay(context, kFramesInFlight);
     if (args.options.verbose) std::fprintf(stderr, "halfway: window: renderer built at frame 0\n");
     bool configured = false, rendererLinear = false;
@@ -372,11 +372,11 @@ int runWindow(const WindowArgs& args) {
             r.swapchain || splitToggled);
         splitToggled = false;
         overlay.prepare(presenter.format(), presenter.extent());
-        if (!split && controls.uber() != rendererUber) {
+        if (!split && controls.shader() != rendererShader) {
             context.device.waitIdle(); // the frames in flight use the old renderer
             const auto resources = renderer->sharedResources();
-            renderer.emplace(context, resources, controls.uber(), kFramesInFlight);
-            rendererUber = controls.uber();
+            renderer.emplace(context, resources, controls.shader(), kFramesInFlight);
+            rendererShader = controls.shader();
             configured = false;
         }
         if (split) {

@@ -6,6 +6,7 @@
 #include <cstring>
 #include <sstream>
 
+#include "render/forward_shading.h"
 #include "render/frame_inputs.h"
 #include "render/pipeline_interface.h"
 #include "render/scene_resources.h"
@@ -22,34 +23,6 @@ constexpr ::vk::SpecializationMapEntry kVariantEntries[] = {
     HW_FORWARD_CONSTANTS(HW_VARIANT_ENTRY)
 #undef HW_VARIANT_ENTRY
 };
-
-// The uber baseline's frame block: the lights camera-relative, the switches as values.
-gpu::GpuUberFrame uberFrame(const scene::Scene& scene, const GpuScene& gpuScene,
-                            const ForwardOptions& options) {
-    gpu::GpuUberFrame frame{};
-    frame.viewProjection = gpuScene.frame.viewProjection;
-    for (std::size_t i = 0; i < scene.lights.size(); ++i) {
-        frame.lightPositions[i] =
-            glm::vec4(glm::dvec4(scene.lights[i].position - scene.camera.position, 1.0));
-        frame.lightColors[i] = gpuScene.frame.lightColors[i];
-    }
-    frame.switches = {options.attenuation, options.encode, options.transfer,
-                      std::int32_t(scene.lights.size())};
-    frame.params = glm::vec4(float(options.minLightDistance * options.minLightDistance),
-                             float(1.0 / options.minLightDistance), float(options.gammaValue), 0);
-    return frame;
-}
-
-gpu::GpuUberObject uberObject(const scene::Scene& scene, int k, int textureMode) {
-    const scene::Quad& quad = scene.objects[std::size_t(k)];
-    const scene::Material& m = quad.material;
-    const glm::dvec3 center = quad.center - scene.camera.position;
-    return {.normal = glm::vec4(glm::dvec4(quad.normal, glm::dot(quad.normal, center))),
-            .albedo = glm::vec4(glm::dvec4(m.albedo, m.ambient)),
-            .specular = glm::vec4(glm::dvec4(m.specular.color, m.specular.shininess)),
-            .modes = {shading::specularConstant(m.specular.model), textureMode,
-                      m.specular.fromAlbedo ? 1 : 0, 0}};
-}
 
 } // namespace
 
@@ -127,11 +100,11 @@ std::vector<shader::SpecValue> specValues(const ForwardVariant& variant) {
     return context.device.createGraphicsPipeline(context.pipelineCache, info);
 }
 
-ForwardLayouts createForwardLayouts(const vk::Context& context, bool uber) {
+ForwardLayouts createForwardLayouts(const vk::Context& context, const ForwardShading& shading) {
     ForwardLayouts out;
-    auto bindings = [uber](std::uint32_t set) {
-        return uber ? layoutBindings({"uber.vert", "uber.frag"}, set)
-                    : layoutBindings({"forward.vert", "forward.frag"}, set);
+    const ForwardStages stages = shading.stages();
+    auto bindings = [&](std::uint32_t set) {
+        return layoutBindings({stages.vertex, stages.fragment}, set);
     };
     const auto frameBindings = bindings(HW_SET_FRAME);
     out.frame = context.device.createDescriptorSetLayout(
@@ -141,7 +114,7 @@ ForwardLayouts createForwardLayouts(const vk::Context& context, bool uber) {
         {.bindingCount = std::uint32_t(textureBindings.size()),
          .pBindings = textureBindings.data()});
     std::vector<::vk::DescriptorSetLayout> setLayouts = {*out.frame, *out.texture};
-    if (!uber) {
+    if (shading.objectSet()) {
         // The same buffer at each draw's offset: a dynamic uniform block.
         auto objectBindings = bindings(HW_SET_OBJECT);
         for (auto& b : objectBindings)
@@ -153,11 +126,11 @@ ForwardLayouts createForwardLayouts(const vk::Context& context, bool uber) {
     }
     const ::vk::PushConstantRange push{.stageFlags = ::vk::ShaderStageFlagBits::eFragment,
                                        .offset = 0,
-                                       .size = sizeof(gpu::GpuUberObject)};
+                                       .size = shading.pushConstantSize()};
     out.pipeline =
         context.device.createPipelineLayout({.setLayoutCount = std::uint32_t(setLayouts.size()),
                                              .pSetLayouts = setLayouts.data(),
-                                             .pushConstantRangeCount = uber ? 1u : 0u,
+                                             .pushConstantRangeCount = push.size > 0 ? 1u : 0u,
                                              .pPushConstantRanges = &push});
     return out;
 }
@@ -206,14 +179,11 @@ ForwardVariant variantOf(const scene::Scene& scene, int object, int textureMode,
 
 namespace {
 
-PipelineKey keyOf(const scene::Scene& scene, int object, int textureMode,
-                  const ForwardTargets& targets, const ForwardOptions& options) {
-    // The uber baseline has one pipeline: its key says only whether it writes --exr.
-    PipelineKey key{
-        .uber = options.uber,
-        .variant = options.uber ? ForwardVariant{.writeLinear = targets.linear ? VK_TRUE : VK_FALSE}
-                                : variantOf(scene, object, textureMode, options, targets.linear),
-        .targets = targets};
+PipelineKey keyOf(const ForwardShading& shading, const scene::Scene& scene, int object,
+                  int textureMode, const ForwardTargets& targets, const ForwardOptions& options) {
+    PipelineKey key{.shader = shading.kind(),
+                    .variant = shading.variant(scene, object, textureMode, options, targets.linear),
+                    .targets = targets};
     if (options.runtimeExponent) key.variant.exponent = 0;
     return key;
 }
@@ -225,24 +195,27 @@ std::vector<PipelineKey> ForwardPass::pipelineKeys(SceneResources& resources,
                                                    const ForwardTargets& targets,
                                                    const ForwardOptions& options,
                                                    scene::TextureDecode decode) {
+    const ForwardShading& shading = forwardShading(options.shader);
     std::vector<PipelineKey> keys;
     for (int k : resources.drawable())
-        keys.push_back(keyOf(scene, k, resources.textureMode(decode, k), targets, options));
+        keys.push_back(
+            keyOf(shading, scene, k, resources.textureMode(decode, k), targets, options));
     return keys;
 }
 
 ForwardPass::ForwardPass(SceneResources& resources, const scene::Scene& scene,
                          const ForwardTargets& targets, const ForwardOptions& options,
                          scene::TextureDecode decode)
-    : layouts_(&resources.layouts(options.uber)), options_(options) {
+    : shading_(&forwardShading(options.shader)), layouts_(&resources.layouts(*shading_)),
+      options_(options) {
     objects_.resize(scene.objects.size());
     for (int k : resources.drawable()) {
         const int textureMode = resources.textureMode(decode, k);
-        const PipelineKey key = keyOf(scene, k, textureMode, targets, options);
+        const PipelineKey key = keyOf(*shading_, scene, k, textureMode, targets, options);
         const ::vk::raii::Pipeline& pipeline = resources.pipeline(key);
         variants_.emplace(key.variant, &pipeline);
         objects_[std::size_t(k)] = {.pipeline = &pipeline,
-                                    .textureSet = resources.textureSet(decode, options.uber, k),
+                                    .textureSet = resources.textureSet(decode, *shading_, k),
                                     .textureMode = textureMode};
     }
 }
@@ -250,22 +223,19 @@ ForwardPass::ForwardPass(SceneResources& resources, const scene::Scene& scene,
 void ForwardPass::update(FrameInputs& inputs, int slot, const scene::Scene& scene,
                          const GpuScene& gpuScene) const {
     FrameInputs::Slot& in = inputs.slot(slot);
-    if (options_.uber) {
-        const gpu::GpuUberFrame frame = uberFrame(scene, gpuScene, options_);
-        std::memcpy(in.frame.mapped, &frame, sizeof(frame));
-    } else {
-        std::memcpy(in.frame.mapped, &gpuScene.frame, sizeof(gpuScene.frame));
-    }
+    shading_->writeFrame(in.frame.mapped, scene, gpuScene, options_);
     std::memcpy(in.objects.mapped, gpuScene.objects.data(),
                 sizeof(gpu::GpuObject) * gpuScene.objects.size());
     in.draws.clear();
     for (int k : gpuScene.visible) {
         const ObjectDraw& o = objects_[std::size_t(k)];
         if (!o.pipeline) throw std::logic_error("forward pass: an object without a pipeline");
-        const bool objectBlock = !options_.uber && scene.lights.size() > HW_VARYING_LIGHTS;
-        in.draws.push_back(
-            {k, o.pipeline, o.textureSet, objectBlock, gpuScene.vertexCount[std::size_t(k)],
-             options_.uber ? uberObject(scene, k, o.textureMode) : gpu::GpuUberObject{}});
+        ForwardDraw& draw =
+            in.draws.emplace_back(ForwardDraw{.object = k,
+                                              .pipeline = o.pipeline,
+                                              .textureSet = o.textureSet,
+                                              .vertexCount = gpuScene.vertexCount[std::size_t(k)]});
+        shading_->fillDraw(draw, scene, o.textureMode);
     }
 }
 
@@ -294,48 +264,18 @@ void ForwardPass::record(const ::vk::raii::CommandBuffer& cmd, const FrameInputs
             cmd.bindDescriptorSets(::vk::PipelineBindPoint::eGraphics, *layouts_->pipeline,
                                    HW_SET_OBJECT, *in.objectSet,
                                    std::uint32_t(draw.object * sizeof(gpu::GpuObject)));
-        if (options_.uber)
+        if (draw.push)
             cmd.pushConstants<gpu::GpuUberObject>(
-                *layouts_->pipeline, ::vk::ShaderStageFlagBits::eFragment, 0, draw.uber);
+                *layouts_->pipeline, ::vk::ShaderStageFlagBits::eFragment, 0, *draw.push);
         cmd.draw(std::uint32_t(draw.vertexCount), 1, 0,
                  std::uint32_t(draw.object)); // firstInstance indexes the objects
     }
 }
 
-static const char* textureName(int mode) {
-    switch (mode) {
-    case shading::kTextureSample:
-        return "sampled";
-    case shading::kTextureShaderDecode:
-        return "sampled+pow2.2";
-    case shading::kTextureDecodeAfterFilter:
-        return "sampled-unorm+srgb-fit";
-    default:
-        return "constant";
-    }
-}
-
 std::vector<std::string> ForwardPass::describe() const {
     std::vector<std::string> lines;
-    for (const auto& [v, pipeline] : variants_) {
-        if (options_.uber) {
-            lines.push_back(std::string("pipeline forward: uber (runtime switches)") +
-                            (v.writeLinear ? " +linear" : ""));
-            continue;
-        }
-        using scene::fromConstant;
-        lines.push_back(
-            "pipeline forward: specular=" +
-            std::string(scene::name(fromConstant<scene::SpecularModel>(v.specularModel))) +
-            " lights=" + std::to_string(v.lightCount) +
-            " attenuation=" + std::to_string(v.attenuation) +
-            " encode=" + (v.encode == shading::kEncodeShader ? "shader" : "none") +
-            " transfer=" + std::to_string(v.transfer) + " albedo=" + textureName(v.textureMode) +
-            (v.view != shading::kViewFinal
-                 ? " view=" + std::string(scene::name(fromConstant<scene::View>(v.view)))
-                 : "") +
-            (v.writeLinear ? " +linear" : ""));
-    }
+    for (const auto& [variant, pipeline] : variants_)
+        lines.push_back(shading_->describe(variant));
     return lines;
 }
 

@@ -10,6 +10,7 @@
 
 #include "render/gpu_scene.h"
 #include "render/textures.h"
+#include "scene/settings.h"
 #include "shader/spirv.h"
 #include "shading.h"
 #include "vk/resources.h"
@@ -54,16 +55,15 @@ struct ForwardOptions {
     std::int32_t view = 0; // kView*
     double minLightDistance = 0.01;
     double gammaValue = 2.2;
-    // The uber baseline: uber.vert/uber.frag, one pipeline whose switches are runtime values
-    // (gpu_layout.h's GpuUberFrame), instead of a specialized pipeline per variant.
-    bool uber = false;
+    // --shader: the forward shading the pass draws with (render/forward_shading.h).
+    scene::ShaderKind shader = scene::ShaderKind::Specialized;
     // Every object's exponent read at run time (HW_SPEC_EXPONENT 0: pow of the material's
     // shininess), not baked in: one pipeline serves a shininess that keeps changing.
     bool runtimeExponent = false;
 };
 
-// The forward pipeline's descriptor set layouts (HW_SET_FRAME, HW_SET_TEXTURE and, but for the
-// uber baseline, HW_SET_OBJECT) and pipeline layout, built from the module slots of
+// The forward pipeline's descriptor set layouts (HW_SET_FRAME, HW_SET_TEXTURE and, where the
+// shading has it, HW_SET_OBJECT) and pipeline layout, built from the module slots of
 // render/pipeline_interface.h.
 struct ForwardLayouts {
     ::vk::raii::DescriptorSetLayout frame{nullptr};
@@ -73,7 +73,8 @@ struct ForwardLayouts {
     ::vk::raii::DescriptorSetLayout object{nullptr};
     ::vk::raii::PipelineLayout pipeline{nullptr};
 };
-ForwardLayouts createForwardLayouts(const vk::Context& context, bool uber = false);
+class ForwardShading;
+ForwardLayouts createForwardLayouts(const vk::Context& context, const ForwardShading& shading);
 
 // One forward pipeline from its vertex and (specialized) fragment modules, through the
 // context's pipeline cache unless `withCache` is false (a worker thread: the cache must be
@@ -94,12 +95,12 @@ struct PipelineKey;
 // One draw of a frame: recorded as it stands, so that it never outlives what it points to
 // (the pipelines and texture sets of SceneResources).
 struct ForwardDraw {
-    int object;
-    const ::vk::raii::Pipeline* pipeline;
-    const ::vk::raii::DescriptorSet* textureSet; // null without
-    bool objectBlock;                            // binds HW_SET_OBJECT at the object's offset
-    int vertexCount;                             // the clipped polygon's corners, drawn as a strip
-    gpu::GpuUberObject uber;                     // the uber baseline's push constants
+    int object = 0;
+    const ::vk::raii::Pipeline* pipeline = nullptr;
+    const ::vk::raii::DescriptorSet* textureSet = nullptr; // null without
+    int vertexCount = 0;                    // the clipped polygon's corners, drawn as a strip
+    bool objectBlock = false;               // binds HW_SET_OBJECT at the object's offset
+    std::optional<gpu::GpuUberObject> push; // the draw's push constants, where the shading has
 };
 
 // The forward pass for one set of settings (materials, lights, encoding, attachment formats):
@@ -139,6 +140,7 @@ class ForwardPass {
         const ::vk::raii::DescriptorSet* textureSet = nullptr;
         int textureMode = 0;
     };
+    const ForwardShading* shading_;
     const ForwardLayouts* layouts_;
     ForwardOptions options_;
     std::vector<ObjectDraw> objects_;

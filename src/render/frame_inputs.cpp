@@ -3,13 +3,13 @@
 
 #include <algorithm>
 
+#include "render/forward_shading.h"
 #include "shading.h"
 
 namespace halfway::render {
 
 FrameInputs::FrameInputs(const vk::Context& context, const ForwardLayouts& layouts,
-                         std::size_t objectCount, bool uber, int slots)
-    : uber_(uber) {
+                         std::size_t objectCount, const ForwardShading& shading, int slots) {
     const auto count = std::uint32_t(std::max(slots, 1));
     const ::vk::DescriptorPoolSize poolSizes[] = {
         {::vk::DescriptorType::eUniformBuffer, count},
@@ -23,15 +23,15 @@ FrameInputs::FrameInputs(const vk::Context& context, const ForwardLayouts& layou
     std::vector<::vk::WriteDescriptorSet> writes;
     std::vector<::vk::DescriptorBufferInfo> bufferInfos(3 * count);
     for (std::uint32_t i = 0; i < count; ++i) {
-        Slot& in = slots_.emplace_back(Slot{
-            .frame =
-                vk::createBuffer(context, uber ? sizeof(gpu::GpuUberFrame) : sizeof(gpu::GpuFrame),
-                                 ::vk::BufferUsageFlagBits::eUniformBuffer, vk::MemoryUse::Upload),
-            .objects = vk::createBuffer(
-                context, sizeof(gpu::GpuObject) * std::max<std::size_t>(objectCount, 1),
-                ::vk::BufferUsageFlagBits::eStorageBuffer |
-                    ::vk::BufferUsageFlagBits::eUniformBuffer,
-                vk::MemoryUse::Upload)});
+        Slot& in = slots_.emplace_back(
+            Slot{.frame = vk::createBuffer(context, shading.frameBlockSize(),
+                                           ::vk::BufferUsageFlagBits::eUniformBuffer,
+                                           vk::MemoryUse::Upload),
+                 .objects = vk::createBuffer(
+                     context, sizeof(gpu::GpuObject) * std::max<std::size_t>(objectCount, 1),
+                     ::vk::BufferUsageFlagBits::eStorageBuffer |
+                         ::vk::BufferUsageFlagBits::eUniformBuffer,
+                     vk::MemoryUse::Upload)});
         in.set = std::move(context.device
                                .allocateDescriptorSets({.descriptorPool = *pool_,
                                                         .descriptorSetCount = 1,
@@ -53,7 +53,7 @@ FrameInputs::FrameInputs(const vk::Context& context, const ForwardLayouts& layou
                           .descriptorCount = 1,
                           .descriptorType = ::vk::DescriptorType::eStorageBuffer,
                           .pBufferInfo = &bufferInfos[3 * i + 1]});
-        if (!uber) { // the specialized pipelines' lights past HW_VARYING_LIGHTS
+        if (shading.objectSet()) { // the specialized pipelines' lights past HW_VARYING_LIGHTS
             in.objectSet = std::move(context.device
                                          .allocateDescriptorSets({.descriptorPool = *pool_,
                                                                   .descriptorSetCount = 1,

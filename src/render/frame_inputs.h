@@ -11,14 +11,15 @@ namespace halfway::render {
 
 class FrameInputs {
   public:
-    // One slot per frame in flight, sized for `objectCount` objects; `layouts` gives the frame
-    // set's layout (the uber baseline's or the specialized pipelines').
+    // One slot per frame in flight, sized for `objectCount` objects; `layouts` (the shading's)
+    // gives the frame set's layout, `shading` the frame block's size and whether there is an
+    // object set.
     FrameInputs(const vk::Context& context, const ForwardLayouts& layouts, std::size_t objectCount,
-                bool uber, int slots);
+                const ForwardShading& shading, int slots);
 
     // Host-written, device-read: the caller rewrites a slot only once the device is done with it.
     struct Slot {
-        vk::Buffer frame;   // GpuFrame (GpuUberFrame for the uber baseline)
+        vk::Buffer frame;   // the shading's frame block
         vk::Buffer objects; // GpuObject per scene object
         ::vk::raii::DescriptorSet set{nullptr};
         ::vk::raii::DescriptorSet objectSet{nullptr}; // `objects` as a dynamic uniform block
@@ -27,11 +28,9 @@ class FrameInputs {
     Slot& slot(int index) { return slots_[std::size_t(index)]; }
     const Slot& slot(int index) const { return slots_[std::size_t(index)]; }
     int slots() const { return int(slots_.size()); }
-    bool uber() const { return uber_; }
 
   private:
     // Members in creation order; destruction runs bottom-up.
-    bool uber_ = false;
     ::vk::raii::DescriptorPool pool_{nullptr};
     std::vector<Slot> slots_;
 };

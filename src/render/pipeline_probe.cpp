@@ -8,6 +8,7 @@
 #include "base/error.h"
 #include "render/compute_pass.h"
 #include "render/forward_pass.h"
+#include "render/forward_shading.h"
 #include "render/gpu_scene.h"
 #include "vk/commands.h"
 #include "vk/resources.h"
@@ -192,7 +193,7 @@ PipelineProbe::PipelineProbe(const vk::Context& context, const shader::Words& ve
                          vk::ImageState::ComputeSampled);
     });
 
-    r.forward = createForwardLayouts(context);
+    r.forward = createForwardLayouts(context, forwardShading(scene::ShaderKind::Specialized));
     r.pool = createPool(context, 5);
     const ::vk::DescriptorSetLayout layouts[] = {*r.forward.frame, *r.forward.texture,
                                                  *r.forward.object};
@@ -209,7 +210,7 @@ PipelineProbe::PipelineProbe(const vk::Context& context, const shader::Words& ve
         b.descriptorType = ::vk::DescriptorType::eUniformBufferDynamic;
     fillSet(context, r.forwardSets[2], objectBindings, r.frame, r.objects, r.texture, r.sampler);
     r.vertex = vk::createShaderModule(context, vertex);
-    r.uber = createForwardLayouts(context, true);
+    r.uber = createForwardLayouts(context, forwardShading(scene::ShaderKind::Uber));
     const ::vk::DescriptorSetLayout uberLayouts[] = {*r.uber.frame, *r.uber.texture};
     r.uberSets = context.device.allocateDescriptorSets(
         {.descriptorPool = *r.pool, .descriptorSetCount = 2, .pSetLayouts = uberLayouts});
@@ -222,8 +223,11 @@ PipelineProbe::PipelineProbe(const vk::Context& context, const shader::Words& ve
 
 PipelineProbe::~PipelineProbe() = default;
 
-void PipelineProbe::drawForward(const shader::Words& fragment, bool writeLinear, bool uber) {
+void PipelineProbe::drawForward(const shader::Words& fragment, bool writeLinear,
+                                scene::ShaderKind shader) {
     Resources& r = *resources_;
+    const ForwardShading& shading = forwardShading(shader);
+    const bool uber = shader == scene::ShaderKind::Uber; // which of the probe's dummies
     const ForwardLayouts& layouts = uber ? r.uber : r.forward;
     const auto& sets = uber ? r.uberSets : r.forwardSets;
     const auto module = vk::createShaderModule(context_, fragment);
@@ -249,13 +253,14 @@ void PipelineProbe::drawForward(const shader::Words& fragment, bool writeLinear,
         cmd.setViewport(0, ::vk::Viewport{.width = 1, .height = 1, .minDepth = 0, .maxDepth = 1});
         cmd.setScissor(0, ::vk::Rect2D{.offset = {0, 0}, .extent = extent});
         cmd.bindPipeline(::vk::PipelineBindPoint::eGraphics, *pipeline);
-        if (uber)
-            cmd.bindDescriptorSets(::vk::PipelineBindPoint::eGraphics, *layouts.pipeline, 0,
-                                   {*sets[0], *sets[1]}, {});
-        else // both strips read object 0's block: the same lights
+        if (shading.objectSet()) // both strips read object 0's block: the same lights
             cmd.bindDescriptorSets(::vk::PipelineBindPoint::eGraphics, *layouts.pipeline, 0,
                                    {*sets[0], *sets[1], *sets[2]}, {0u});
-        if (uber) { // an object lit from above: modes 0 (Phong, no texture)
+        else
+            cmd.bindDescriptorSets(::vk::PipelineBindPoint::eGraphics, *layouts.pipeline, 0,
+                                   {*sets[0], *sets[1]}, {});
+        if (shading.pushConstantSize() >
+            0) { // an object lit from above: modes 0 (Phong, no texture)
             gpu::GpuUberObject object{.normal = {0, 0, -1, -0.5f},
                                       .albedo = {0.5f, 0.5f, 0.5f, 0.1f},
                                       .specular = {0.5f, 0.5f, 0.5f, 8.0f}};

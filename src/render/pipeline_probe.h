@@ -5,6 +5,7 @@
 #include <memory>
 
 #include "render/pipeline_interface.h"
+#include "scene/settings.h"
 #include "shader/spirv.h"
 #include "vk/context.h"
 
@@ -18,8 +19,10 @@ class PipelineProbe {
 
     // A forward pipeline of the vertex module and this (specialized) fragment module, drawn
     // over one pixel, with the float32 attachment when `writeLinear`. Throws on failure.
-    // `uber`: an uber.frag module, drawn with uber.vert and the uber baseline's layout.
-    void drawForward(const shader::Words& fragment, bool writeLinear, bool uber = false);
+    // `shader`: whose fragment module it is (an uber.frag is drawn with uber.vert and the uber
+    // baseline's layout and push constants).
+    void drawForward(const shader::Words& fragment, bool writeLinear,
+                     scene::ShaderKind shader = scene::ShaderKind::Specialized);
 
     // A compute pipeline of the slot's layout and this module, dispatched once with zero push
     // constants. Throws on failure.

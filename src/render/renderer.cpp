@@ -60,14 +60,14 @@ namespace {
 
 // The forward pass's options for a scene and output.
 ForwardOptions forwardOptions(const scene::Scene& scene, const scene::ResolvedOutput& output,
-                              bool uber) {
+                              scene::ShaderKind shader) {
     return {.attenuation = attenuationConstant(scene.attenuation),
             .encode = shading::encodeConstant(output.gamma),
             .transfer = transferConstant(output.transfer),
             .view = shading::viewConstant(output.view),
             .minLightDistance = scene.minLightDistance,
             .gammaValue = output.gammaValue,
-            .uber = uber};
+            .shader = shader};
 }
 
 TargetSpec targetSpec(const scene::ResolvedOutput& output, ::vk::Extent2D extent,
@@ -338,16 +338,14 @@ Renderer::Renderer(const vk::Context& context, std::shared_ptr<SceneResources> r
     if (!resources_->serves(scene, gpuScene_.visible))
         throw std::logic_error("renderer: the scene resources were built for another scene");
     const ::vk::Extent2D extent{std::uint32_t(settings.width), std::uint32_t(settings.height)};
-    // Overlap needs a depth test only where two quads can be seen; the uber baseline, like
-    // LearnOpenGL, always has one.
+    const ForwardShading& shading = forwardShading(settings.shader);
     const ForwardTargets formats{.display = displayFormat(settings.output),
                                  .linear = settings.readLinear,
-                                 .depth = settings.uber || gpuScene_.visible.size() > 1};
+                                 .depth = shading.needsDepth(gpuScene_.visible.size())};
     pass_.emplace(*resources_, scene, formats,
-                  forwardOptions(scene, settings.output, settings.uber),
+                  forwardOptions(scene, settings.output, settings.shader),
                   settings.output.textureDecode);
-    inputs_.emplace(context, resources_->layouts(settings.uber), scene.objects.size(),
-                    settings.uber, 1);
+    inputs_.emplace(context, resources_->layouts(shading), scene.objects.size(), shading, 1);
     pass_->update(*inputs_, 0, scene_, gpuScene_);
     targets_.emplace(context, *resources_, scene,
                      targetSpec(settings.output, extent, formats,
@@ -434,33 +432,35 @@ std::vector<std::string> Renderer::describe() const {
     return lines;
 }
 
-LiveRenderer::LiveRenderer(const vk::Context& context, const scene::Scene& sceneFile, bool uber,
-                           int framesInFlight, ModuleSource modules,
+LiveRenderer::LiveRenderer(const vk::Context& context, const scene::Scene& sceneFile,
+                           scene::ShaderKind shader, int framesInFlight, ModuleSource modules,
                            std::function<void(const std::string&)> log)
     // A camera that moves may show any object: all of them are drawable from the start, so
     // that turning the camera never uploads or compiles anything.
     : LiveRenderer(context,
                    std::make_shared<SceneResources>(context, sceneFile, allObjects(sceneFile),
                                                     std::move(modules), log),
-                   uber, framesInFlight) {
+                   shader, framesInFlight) {
     log_ = std::move(log);
 }
 
 LiveRenderer::LiveRenderer(const vk::Context& context, std::shared_ptr<SceneResources> resources,
-                           bool uber, int framesInFlight)
-    : context_(context), uber_(uber), resources_(std::move(resources)),
-      inputs_(context, resources_->layouts(uber), resources_->objectCount(), uber, framesInFlight) {
-}
+                           scene::ShaderKind shader, int framesInFlight)
+    : context_(context), shading_(forwardShading(shader)), resources_(std::move(resources)),
+      inputs_(context, resources_->layouts(shading_), resources_->objectCount(), shading_,
+              framesInFlight) {}
 
 LiveRenderer::~LiveRenderer() = default;
 
 namespace {
 
-ForwardTargets liveFormats(const LiveSettings& settings, bool uber, std::size_t objects) {
+// A camera that moves may bring any two objects into view: depth as for all of them visible.
+ForwardTargets liveFormats(const LiveSettings& settings, const ForwardShading& shading,
+                           std::size_t objects) {
     const bool compute = scene::implies(settings.output.gamma).computePass;
     return {.display = compute ? displayFormat(settings.output) : settings.targetFormat,
             .linear = settings.readLinear,
-            .depth = uber || objects > 1};
+            .depth = shading.needsDepth(objects)};
 }
 
 // The caller's format of the same layout for `gamma`: the sRGB one for srgb, else UNORM (as a
@@ -482,11 +482,11 @@ ForwardTargets liveFormats(const LiveSettings& settings, bool uber, std::size_t 
 } // namespace
 
 std::vector<PipelineKey> LiveRenderer::keysOf(const Settings& settings) {
-    ForwardOptions options = forwardOptions(settings.scene, settings.live.output, uber_);
+    ForwardOptions options = forwardOptions(settings.scene, settings.live.output, shading_.kind());
     options.runtimeExponent = settings.runtime;
     return ForwardPass::pipelineKeys(
         *resources_, settings.scene,
-        liveFormats(settings.live, uber_, settings.scene.objects.size()), options,
+        liveFormats(settings.live, shading_, settings.scene.objects.size()), options,
         settings.live.output.textureDecode);
 }
 
@@ -500,10 +500,10 @@ bool LiveRenderer::readyFor(const Settings& settings) {
 
 bool LiveRenderer::apply(const Settings& settings) {
     const LiveSettings& live = settings.live;
-    const ForwardTargets formats = liveFormats(live, uber_, settings.scene.objects.size());
+    const ForwardTargets formats = liveFormats(live, shading_, settings.scene.objects.size());
     const TargetSpec spec =
         targetSpec(live.output, live.extent, formats, CallerImage{.format = live.targetFormat});
-    ForwardOptions options = forwardOptions(settings.scene, live.output, uber_);
+    ForwardOptions options = forwardOptions(settings.scene, live.output, shading_.kind());
     options.runtimeExponent = settings.runtime;
     // Pipelines and textures come from the resources: only the first use of a variant or a
     // texture decode builds anything, and nothing they built is ever destroyed here. The

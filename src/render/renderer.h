@@ -14,6 +14,7 @@
 
 #include "image/image.h"
 #include "render/forward_pass.h"
+#include "render/forward_shading.h"
 #include "render/frame_inputs.h"
 #include "render/gamma_pass.h"
 #include "render/gpu_scene.h"
@@ -29,7 +30,7 @@ struct RenderSettings {
     scene::ResolvedOutput output;
     bool readDisplay = false; // read the 8-bit display image back (--png)
     bool readLinear = false;  // render and read back float32 radiance (--exr)
-    bool uber = false;        // the uber baseline (--shader uber): one runtime-switched pipeline
+    scene::ShaderKind shader = scene::ShaderKind::Specialized; // --shader (forward_shading.h)
 };
 
 // The caller's image the frame draws its display codes into (a swapchain image).
@@ -160,13 +161,13 @@ class LiveRenderer {
     // `sceneFile`: the scene as loaded, whose objects every later scene() keeps (the controls
     // change materials, lights, the camera and the output, never the objects' textures).
     // `log` hears what the scene resources build (--verbose) and when new settings are drawn.
-    LiveRenderer(const vk::Context& context, const scene::Scene& sceneFile, bool uber,
-                 int framesInFlight, ModuleSource modules = {},
+    LiveRenderer(const vk::Context& context, const scene::Scene& sceneFile,
+                 scene::ShaderKind shader, int framesInFlight, ModuleSource modules = {},
                  std::function<void(const std::string&)> log = {});
     // Over another live renderer's scene resources (a split view's halves): its textures and
     // pipelines are shared, and what either builds is kept for both.
-    LiveRenderer(const vk::Context& context, std::shared_ptr<SceneResources> resources, bool uber,
-                 int framesInFlight);
+    LiveRenderer(const vk::Context& context, std::shared_ptr<SceneResources> resources,
+                 scene::ShaderKind shader, int framesInFlight);
     ~LiveRenderer();
 
     // The materials, lights and output of the frames recorded from now on. With `wait` false
@@ -218,7 +219,7 @@ class LiveRenderer {
     void advance();
 
     const vk::Context& context_;
-    bool uber_;
+    const ForwardShading& shading_;
     std::function<void(const std::string&)> log_;
     Settings drawn_;
     std::optional<Wanted> wanted_;

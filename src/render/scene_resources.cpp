@@ -39,9 +39,7 @@ vk::Image blankTexture(const vk::Context& context) {
 
 // The variant and the attachments it was built for.
 std::string describeKey(const PipelineKey& key) {
-    if (key.uber) return std::string("uber") + (key.variant.writeLinear ? " +linear" : "");
-    return describeVariant(key.variant) + " display=" + ::vk::to_string(key.targets.display) +
-           (key.targets.depth ? " +depth" : "");
+    return forwardShading(key.shader).describeKey(key.variant, key.targets);
 }
 
 } // namespace
@@ -67,8 +65,8 @@ ModuleSource builtinModules() {
     return [](const std::string& name) { return vk::loadModule(name); };
 }
 
-// One (decode, uber)'s texture sets: one per textured drawable object (the uber baseline gives
-// every object one).
+// One (decode, shading)'s texture sets: one per textured drawable object, or per drawable
+// object where the shading textures every object.
 struct SceneResources::TextureSets {
     ::vk::raii::DescriptorPool pool{nullptr};
     std::vector<::vk::raii::DescriptorSet> sets;
@@ -122,25 +120,25 @@ int SceneResources::textureMode(scene::TextureDecode decode, int object) {
     return textureBinding(*texture, data->second.isFloat(), decode).shaderMode;
 }
 
-const ForwardLayouts& SceneResources::layouts(bool uber) {
-    auto found = layouts_.find(uber);
+const ForwardLayouts& SceneResources::layouts(const ForwardShading& shading) {
+    auto found = layouts_.find(shading.kind());
     if (found == layouts_.end())
-        found = layouts_.emplace(uber, createForwardLayouts(context_, uber)).first;
+        found = layouts_.emplace(shading.kind(), createForwardLayouts(context_, shading)).first;
     return found->second;
 }
 
-const ::vk::raii::DescriptorSet* SceneResources::textureSet(scene::TextureDecode decode, bool uber,
-                                                            int object) {
+const ::vk::raii::DescriptorSet*
+SceneResources::textureSet(scene::TextureDecode decode, const ForwardShading& shading, int object) {
     decode = uploadDecode(decode); // as textures()
-    auto& entry = textureSets_[{decode, uber}];
+    auto& entry = textureSets_[{decode, shading.kind()}];
     if (!entry) {
         const TextureSet& textures = this->textures(decode);
-        const ForwardLayouts& layouts = this->layouts(uber);
+        const ForwardLayouts& layouts = this->layouts(shading);
         entry = std::make_unique<TextureSets>();
         entry->setOf.assign(objectCount_, -1);
         std::vector<int> textured;
         for (int k : drawable_)
-            if (uber || textures.textureOf(k) >= 0) textured.push_back(k);
+            if (shading.texturesEveryObject() || textures.textureOf(k) >= 0) textured.push_back(k);
         if (!textured.empty()) {
             const ::vk::DescriptorPoolSize size{::vk::DescriptorType::eCombinedImageSampler,
                                                 std::uint32_t(textured.size())};
@@ -189,26 +187,13 @@ const ::vk::raii::DescriptorSet* SceneResources::textureSet(scene::TextureDecode
 
 ::vk::raii::Pipeline SceneResources::compile(const PipelineKey& key, const ForwardLayouts& layouts,
                                              bool background) const {
-    const ForwardVariant& variant = key.variant;
     // Specialized in SPIR-V rather than through VkSpecializationInfo, so that dead code (the
     // sampler of an untextured variant) is gone before the driver or the validation layer sees
     // the module.
-    ::vk::raii::ShaderModule vertex{nullptr}, fragment{nullptr};
-    if (key.uber) {
-        const shader::SpecValue values[] = {
-            {HW_SPEC_WRITE_LINEAR, std::uint32_t(variant.writeLinear)}};
-        vertex = vk::createShaderModule(context_, modules_("uber.vert"));
-        fragment = vk::createShaderModule(
-            context_, shader::specialize(modules_("uber.frag"), values, "uber.frag"));
-    } else {
-        const shader::SpecValue values[] = {
-            {HW_SPEC_LIGHT_COUNT, std::uint32_t(variant.lightCount)}};
-        vertex = vk::createShaderModule(
-            context_, shader::specialize(modules_("forward.vert"), values, "forward.vert"));
-        fragment = vk::createShaderModule(
-            context_,
-            shader::specialize(modules_("forward.frag"), specValues(variant), "forward.frag"));
-    }
+    const auto [vertexWords, fragmentWords] =
+        forwardShading(key.shader).modules(modules_, key.variant);
+    const ::vk::raii::ShaderModule vertex = vk::createShaderModule(context_, vertexWords);
+    const ::vk::raii::ShaderModule fragment = vk::createShaderModule(context_, fragmentWords);
     // The pipeline cache must be externally synchronized: the worker compiles without one
     // (lavapipe's cache stores nothing that makes a compile cheaper).
     return createForwardPipeline(context_, layouts.pipeline, vertex, fragment, key.targets,
@@ -216,7 +201,7 @@ const ::vk::raii::DescriptorSet* SceneResources::textureSet(scene::TextureDecode
 }
 
 const ::vk::raii::Pipeline& SceneResources::pipeline(const PipelineKey& key) {
-    const ForwardLayouts& layouts = this->layouts(key.uber);
+    const ForwardLayouts& layouts = this->layouts(forwardShading(key.shader));
     std::unique_lock lock(mutex_);
     // The worker's compile of it would finish before one started here.
     wake_.wait(lock, [&] { return !running_.contains(key); });
@@ -237,7 +222,7 @@ bool SceneResources::ready(const PipelineKey& key) const {
 }
 
 bool SceneResources::request(const PipelineKey& key) {
-    const auto layouts = layouts_.find(key.uber);
+    const auto layouts = layouts_.find(key.shader);
     if (layouts == layouts_.end())
         throw std::logic_error("scene resources: a request before the layouts were built");
     std::lock_guard lock(mutex_);

@@ -18,6 +18,7 @@
 
 #include "image/image.h"
 #include "render/forward_pass.h"
+#include "render/forward_shading.h"
 #include "render/textures.h"
 #include "scene/scene.h"
 #include "shader/spirv.h"
@@ -25,15 +26,13 @@
 
 namespace halfway::render {
 
-// Where the renderer's SPIR-V modules come from, by name (e.g. "forward.frag").
-using ModuleSource = std::function<shader::Words(const std::string& name)>;
 // halfway's own modules (vk::loadModule: built in, or $HALFWAY_SPIRV_DIR).
 ModuleSource builtinModules();
 
-// What a forward pipeline is specialized for; the uber baseline's key says only whether it
-// writes the linear attachment (variant.writeLinear).
+// What a forward pipeline is built for: its shading, the variant the shading makes of an object
+// (ForwardShading::variant) and its attachments.
 struct PipelineKey {
-    bool uber = false;
+    scene::ShaderKind shader = scene::ShaderKind::Specialized;
     ForwardVariant variant;
     ForwardTargets targets;
     auto operator<=>(const PipelineKey&) const = default;
@@ -64,9 +63,10 @@ class SceneResources {
     const TextureSet& textures(scene::TextureDecode decode);
     // How object k's texture is read under `decode` (shading::kTexture*).
     int textureMode(scene::TextureDecode decode, int object);
-    const ForwardLayouts& layouts(bool uber);
+    const ForwardLayouts& layouts(const ForwardShading& shading);
     // Object k's texture set (HW_SET_TEXTURE) for `decode`; null when it samples nothing.
-    const ::vk::raii::DescriptorSet* textureSet(scene::TextureDecode decode, bool uber, int object);
+    const ::vk::raii::DescriptorSet* textureSet(scene::TextureDecode decode,
+                                                const ForwardShading& shading, int object);
     // Whether the textures of `decode` are uploaded (textures() would upload nothing).
     bool hasTextures(scene::TextureDecode decode) const;
     // The pipeline of `key`, compiled at the first request and kept. One the worker is
@@ -75,7 +75,7 @@ class SceneResources {
     // Whether `key` is compiled (queues nothing).
     bool ready(const PipelineKey& key) const;
     // Whether `key` is compiled; if not, queues it for the worker (once) and returns false.
-    // The layouts of key.uber must exist (layouts()), as after any ForwardPass over them.
+    // The layouts of key.shader must exist (layouts()), as after any ForwardPass over them.
     bool request(const PipelineKey& key);
     // Logs what the worker finished since the last call ("... compiled in N ms (background)")
     // on the calling thread, so that the log hook never runs on the worker.
@@ -90,7 +90,7 @@ class SceneResources {
     int texturesUploaded() const { return uploads_; }
 
   private:
-    struct TextureSets; // the descriptor sets of one (decode, uber)
+    struct TextureSets; // the descriptor sets of one (decode, shading)
     const vk::Context& context_;
     scene::Scene scene_; // its objects' textures, read at the first request of a decode
     std::string key_;    // resourcesKey(scene_)
@@ -101,12 +101,12 @@ class SceneResources {
     int uploads_ = 0;
     // Members in creation order; destruction runs bottom-up.
     std::map<scene::TextureDecode, TextureSet> textures_;
-    std::map<bool, ForwardLayouts> layouts_;
-    // The uber baseline samples in every draw (a runtime switch skips nothing on a CPU
-    // rasterizer), so untextured objects get a 1×1 white texture.
+    std::map<scene::ShaderKind, ForwardLayouts> layouts_;
+    // What an untextured object samples under a shading that textures every object.
     std::optional<vk::Image> blank_;
     ::vk::raii::Sampler blankSampler_{nullptr};
-    std::map<std::pair<scene::TextureDecode, bool>, std::unique_ptr<TextureSets>> textureSets_;
+    std::map<std::pair<scene::TextureDecode, scene::ShaderKind>, std::unique_ptr<TextureSets>>
+        textureSets_;
     // Each texture source decoded once, whatever decodes it is uploaded for.
     std::map<std::string, image::TextureData> decoded_;
 

@@ -40,7 +40,9 @@ std::vector<std::string> runOnDevice(const vk::Context& context, render::Pipelin
         if (stage == shader::Stage::Compute)
             probe.dispatch(*m.slot, words);
         else if (stage == shader::Stage::Fragment)
-            probe.drawForward(words, linear, m.slotName == "uber.frag");
+            probe.drawForward(words, linear,
+                              m.slotName == "uber.frag" ? scene::ShaderKind::Uber
+                                                        : scene::ShaderKind::Specialized);
     } catch (const Error& e) {
         problems.push_back(e.what());
     } catch (const ::vk::SystemError& e) {

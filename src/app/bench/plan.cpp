@@ -86,9 +86,11 @@ std::string encodingLabel(const scene::ResolvedOutput& o) {
 }
 
 std::string configKey(const Config& c, bool withSize) {
-    std::string key = encodingLabel(c.output) + "|" + std::string(scene::name(c.decode)) + "|" +
-                      std::string(scene::name(c.specular)) + "|" + lightsLabel(c.lights) +
-                      (c.uber ? "|uber" : "");
+    std::string key =
+        encodingLabel(c.output) + "|" + std::string(scene::name(c.decode)) + "|" +
+        std::string(scene::name(c.specular)) + "|" + lightsLabel(c.lights) +
+        (c.shader == scene::ShaderKind::Specialized ? ""
+                                                    : "|" + std::string(scene::name(c.shader)));
     return withSize ? key + "|" + c.size.text() : key;
 }
 
@@ -133,13 +135,13 @@ Plan makePlan(const std::vector<Size>& sizes, const std::vector<Size>& scalingSi
     }
     // The light counts through both pipelines: what a light costs each.
     if (sceneLights > 0)
-        for (bool uber : {false, true})
+        for (scene::ShaderKind shader : {scene::ShaderKind::Specialized, scene::ShaderKind::Uber})
             for (int count : {1, 4, 16, 64}) {
                 Config c = base;
                 // The scene's own count is the default configuration, not a derived scene.
                 c.lights = std::size_t(count) == sceneLights ? -1 : count;
-                c.uber = uber;
-                plan.add(c, uber ? "shader-lights" : "lights");
+                c.shader = shader;
+                plan.add(c, shader == scene::ShaderKind::Uber ? "shader-lights" : "lights");
             }
     for (const Size& size : scalingSizes) {
         Config c = base;
@@ -149,10 +151,10 @@ Plan makePlan(const std::vector<Size>& sizes, const std::vector<Size>& scalingSi
     // What specialization buys: the default configuration through the uber baseline, at every
     // size, beside the specialized rows of the same settings.
     for (const Size& size : sizes)
-        for (bool uber : {false, true}) {
+        for (scene::ShaderKind shader : {scene::ShaderKind::Specialized, scene::ShaderKind::Uber}) {
             Config c = base;
             c.size = size;
-            c.uber = uber;
+            c.shader = shader;
             plan.add(c, "shader");
         }
     return plan;

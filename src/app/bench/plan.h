@@ -27,7 +27,7 @@ struct Config {
     scene::SpecularModel specular = scene::SpecularModel::BlinnPhong;
     int lights = -1;
     Size size;
-    bool uber = false; // --shader uber: the runtime-switched baseline
+    scene::ShaderKind shader = scene::ShaderKind::Specialized; // --shader
 };
 
 // "compute/rgba16f/power2.2": the encoding as the CSV and the report name it.

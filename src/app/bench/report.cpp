@@ -28,10 +28,10 @@ std::string resultsTable(const std::vector<Row>& rows) {
         const auto& f = r.figures;
         md << "| " << joinedSweeps(r.sweeps) << " | " << r.scene << " | "
            << encodingLabel(r.config.output) << " | " << scene::name(r.config.decode) << " | "
-           << scene::name(r.config.specular) << " | " << (r.config.uber ? "uber" : "specialized")
-           << " | " << r.lightCount << " | " << r.config.size.text() << " | " << msCell(r.gpu)
-           << " | " << msCell(r.scenePass) << " | " << (r.gammaPass ? msCell(*r.gammaPass) : "–")
-           << " | " << msCell(r.wall) << " | " << r.errorSize.text() << " | " << f.codeMax << " | "
+           << scene::name(r.config.specular) << " | " << scene::name(r.config.shader) << " | "
+           << r.lightCount << " | " << r.config.size.text() << " | " << msCell(r.gpu) << " | "
+           << msCell(r.scenePass) << " | " << (r.gammaPass ? msCell(*r.gammaPass) : "–") << " | "
+           << msCell(r.wall) << " | " << r.errorSize.text() << " | " << f.codeMax << " | "
            << number(f.codeMean, "%.4f") << " | " << number(f.psnr, "%.2f") << " | "
            << number(100 * f.shareOverOneCode, "%.3f") << "% | " << (r.pareto ? "★" : "") << " |\n";
     }

@@ -110,7 +110,7 @@ std::string csv(const std::vector<Row>& rows) {
                                            std::string(scene::name(o.intermediate)),
                                            std::string(scene::name(r.config.decode)),
                                            std::string(scene::name(r.config.specular)),
-                                           std::string(r.config.uber ? "uber" : "specialized"),
+                                           std::string(scene::name(r.config.shader)),
                                            std::to_string(r.lightCount),
                                            std::to_string(r.config.size.width),
                                            std::to_string(r.config.size.height),

@@ -148,9 +148,9 @@ Reaction Controls::setIntermediate(scene::Intermediate intermediate) {
     return r;
 }
 
-Reaction Controls::setUber(bool uber) {
-    Reaction r{.rebuild = current_.uber != uber};
-    current_.uber = uber;
+Reaction Controls::setShader(scene::ShaderKind shader) {
+    Reaction r{.rebuild = current_.shader != shader};
+    current_.shader = shader;
     return r;
 }
 

@@ -38,7 +38,7 @@ class Controls {
     Reaction setIntermediate(scene::Intermediate intermediate);
     Reaction setView(scene::View view);
     // The uber baseline or the specialized variants: the window draws with another renderer.
-    Reaction setUber(bool uber);
+    Reaction setShader(scene::ShaderKind shader);
     Reaction setLight(std::size_t index, bool on);
     Reaction reset(); // R: everything as loaded, the camera included
     // Mouse look (degrees of yaw and pitch), movement (units along forward, right), zoom.
@@ -51,7 +51,7 @@ class Controls {
     // The scene to render now (disabled lights removed) and its output settings.
     scene::Scene scene() const;
     const scene::ResolvedOutput& output() const { return current_.output; }
-    bool uber() const { return current_.uber; }
+    scene::ShaderKind shader() const { return current_.shader; }
     // The first object's specular model and exponent (the panel's; the setters set every one).
     scene::SpecularModel specularModel() const;
     double shininess() const;

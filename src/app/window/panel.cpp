@@ -280,9 +280,9 @@ void Panel::settings(const Controls& side, int sideIndex, bool splitView, Reacti
     if (combo("view", view, view)) change([view](Controls& c) { return c.setView(view); });
     // A split view's halves keep the shader they were made with.
     ImGui::BeginDisabled(splitView);
-    int shader = side.uber() ? 1 : 0;
-    if (ImGui::Combo("shader", &shader, "specialized\0uber\0"))
-        change([shader](Controls& c) { return c.setUber(shader == 1); });
+    scene::ShaderKind shader = side.shader();
+    if (combo("shader", shader, shader))
+        change([shader](Controls& c) { return c.setShader(shader); });
     ImGui::EndDisabled();
 
     const auto& lights = side.lights();

@@ -29,8 +29,8 @@ SplitView::SplitView(const vk::Context& context, std::shared_ptr<render::SceneRe
                      const Controls& left, Controls right, int framesInFlight)
     : context_(context), right_(std::move(right)), framesInFlight_(framesInFlight) {
     // Only the frame inputs are each half's own: the textures and pipelines are the resources'.
-    halves_[0].renderer.emplace(context, resources, left.uber(), framesInFlight);
-    halves_[1].renderer.emplace(context, std::move(resources), right_.uber(), framesInFlight);
+    halves_[0].renderer.emplace(context, resources, left.shader(), framesInFlight);
+    halves_[1].renderer.emplace(context, std::move(resources), right_.shader(), framesInFlight);
 }
 
 Reaction SplitView::key(int key, Controls& left) {
