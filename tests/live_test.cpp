@@ -1,7 +1,7 @@
 // The live renderer's background preparation: new settings whose pipelines are not compiled yet
 // leave the frames drawing the settings before until the worker is done, then exactly the new
 // ones; a shininess that moves is drawn with the runtime exponent, within a code of the variant
-// with the exponent baked in.
+// with the exponent baked in; the pass times of a slot's last frame.
 #include <algorithm>
 #include <condition_variable>
 #include <cstring>
@@ -148,6 +148,48 @@ TEST_F(LiveTest, MovingShininessIsDrawnWithTheRuntimeExponent) {
     EXPECT_EQ(baked.rgba, drawnAlone(next).rgba);
     EXPECT_LE(largestDifference(runtime, baked), 1);
     EXPECT_GT(largestDifference(runtime, before), 8) << "the shininess changed nothing";
+}
+
+// The pass times of a slot's last frame: none before the slot's first frame; then the scene pass
+// within the frame, and a gamma pass only where compute's pass runs, within the frame too.
+TEST_F(LiveTest, GpuPassTimesOfASlotsLastFrame) {
+    if (context()
+            .physicalDevice.getQueueFamilyProperties()[context().queueFamily]
+            .timestampValidBits == 0)
+        GTEST_SKIP() << "the queue writes no timestamps";
+    render::LiveRenderer renderer(context(), scene_, scene::ShaderKind::Specialized, 2);
+    EXPECT_FALSE(renderer.gpuTimes(0));
+    renderer.configure(scene_, live(scene_));
+    for (int frame = 0; frame < 3; ++frame)
+        draw(renderer, scene_); // into slot 0, waited for
+    const std::optional<render::PassTimes> srgb = renderer.gpuTimes(0);
+    ASSERT_TRUE(srgb);
+    EXPECT_GT(srgb->scene, 0);
+    EXPECT_LE(srgb->scene, srgb->total);
+    EXPECT_FALSE(srgb->gamma) << "a gamma pass without --gamma compute";
+    EXPECT_FALSE(renderer.gpuTimes(1)) << "slot 1 drew no frame";
+
+    // Compute's codes go into a UNORM image.
+    const vk::Image unorm =
+        vk::createImage(context(), {.format = ::vk::Format::eR8G8B8A8Unorm,
+                                    .extent = {kWidth, kHeight},
+                                    .usage = ::vk::ImageUsageFlagBits::eColorAttachment |
+                                             ::vk::ImageUsageFlagBits::eTransferDst});
+    render::LiveSettings compute = live(scene_);
+    compute.targetFormat = ::vk::Format::eR8G8B8A8Unorm;
+    compute.output = scene::resolveOutput(scene_.output, {.gamma = scene::GammaMode::Compute});
+    renderer.configure(scene_, compute);
+    for (int frame = 0; frame < 3; ++frame)
+        vk::submitAndWait(context(), [&](const ::vk::raii::CommandBuffer& cmd) {
+            renderer.record(cmd, scene_, 1, {*unorm.image, *unorm.view},
+                            vk::ImageState::ColorAttachment);
+        });
+    const std::optional<render::PassTimes> times = renderer.gpuTimes(1);
+    ASSERT_TRUE(times);
+    ASSERT_TRUE(times->gamma) << "--gamma compute without a gamma pass";
+    EXPECT_GT(times->scene, 0);
+    EXPECT_GT(*times->gamma, 0);
+    EXPECT_LE(times->scene + *times->gamma, times->total * (1 + 1e-9));
 }
 
 } // namespace

@@ -411,6 +411,9 @@ int runWindow(const WindowArgs& args) {
 
         const std::optional<present::Frame> f = presenter.begin(frame, shot);
         if (!f) continue; // out of date: the next pass recreates the swapchain
+        // begin() waited for the slot's last frame: its pass times can be read.
+        const std::optional<render::PassTimes> gpu =
+            split ? std::nullopt : renderer->gpuTimes(f->slot);
         // With the panel, the frame stays a colour attachment for the overlay, which leaves
         // the image where the presenter wants it.
         const bool overlaid = panel.visible();
@@ -461,7 +464,7 @@ int runWindow(const WindowArgs& args) {
 
         // dt is the time since the previous frame began: the previous frame's length.
         if (frame >= 2) timedFrames.push_back(dt * 1e3);
-        panel.frameTime(dt * 1e3);
+        panel.frameTime(dt * 1e3, gpu);
         frameMs.push_back(dt * 1e3);
         if (frameMs.size() > 60) frameMs.pop_front();
         const double median = frameStats({frameMs.begin(), frameMs.end()}).median;

@@ -296,16 +296,22 @@ void recordDeliver(const ::vk::raii::CommandBuffer& cmd, const FrameTargets& t, 
     if (t.linearReadback) copyOut(cmd, *t.linear, *t.linearReadback, extent);
 }
 
+// Where a frame writes its timestamps: kStampCount queries of `pool` from `first`; no pool: none.
+struct FrameStamps {
+    const ::vk::raii::QueryPool* pool = nullptr;
+    std::uint32_t first = 0;
+};
+
 // One frame: the forward pass, compute's gamma pass, and the results where `end` says (the
-// targets' destination). With `stamps`, writes the timestamps of Stamp.
+// targets' destination); the timestamps of Stamp where `stamps` says.
 void recordFrame(const ::vk::raii::CommandBuffer& cmd, const FrameTargets& t,
                  const ForwardPass& pass, const FrameInputs& inputs, int slot, const FrameEnd& end,
-                 const ::vk::raii::QueryPool* stamps) {
+                 const FrameStamps& stamps) {
     assert(end.index() == t.spec.destination.index());
     auto stamp = [&](::vk::PipelineStageFlagBits2 stage, Stamp point) {
-        if (stamps) cmd.writeTimestamp2(stage, **stamps, point);
+        if (stamps.pool) cmd.writeTimestamp2(stage, **stamps.pool, stamps.first + point);
     };
-    if (stamps) cmd.resetQueryPool(**stamps, 0, kStampCount);
+    if (stamps.pool) cmd.resetQueryPool(**stamps.pool, stamps.first, kStampCount);
     stamp(::vk::PipelineStageFlagBits2::eTopOfPipe, kStampStart);
     const ::vk::Rect2D area = drawnArea(end, t.spec.extent);
     recordForward(cmd, t, pass, inputs, slot, displayAttachment(t, end), area);
@@ -361,7 +367,7 @@ Renderer::Renderer(const vk::Context& context, std::shared_ptr<SceneResources> r
     const auto& cmd = commands_.front();
     cmd.begin({});
     recordFrame(cmd, *targets_, *pass_, *inputs_, 0, std::get<OwnImage>(targets_->spec.destination),
-                &timestamps_);
+                {.pool = &timestamps_});
     cmd.end();
 }
 
@@ -448,7 +454,16 @@ LiveRenderer::LiveRenderer(const vk::Context& context, std::shared_ptr<SceneReso
                            scene::ShaderKind shader, int framesInFlight)
     : context_(context), shading_(forwardShading(shader)), resources_(std::move(resources)),
       inputs_(context, resources_->layouts(shading_), resources_->objectCount(), shading_,
-              framesInFlight) {}
+              framesInFlight),
+      stamped_(std::size_t(inputs_.slots())) {
+    const std::uint32_t validBits =
+        context.physicalDevice.getQueueFamilyProperties()[context.queueFamily].timestampValidBits;
+    if (validBits == 0) return; // the queue writes no timestamps: gpuTimes() has none
+    stampMask_ = validBits >= 64 ? ~std::uint64_t(0) : (std::uint64_t(1) << validBits) - 1;
+    timestamps_ = context.device.createQueryPool(
+        {.queryType = ::vk::QueryType::eTimestamp,
+         .queryCount = kStampCount * std::uint32_t(inputs_.slots())});
+}
 
 LiveRenderer::~LiveRenderer() = default;
 
@@ -630,7 +645,34 @@ void LiveRenderer::record(const ::vk::raii::CommandBuffer& cmd, const scene::Sce
     drawn.camera = scene.camera;
     pass_->update(inputs_, slot, drawn,
                   buildGpuScene(drawn, int(extent.width), int(extent.height)));
-    recordFrame(cmd, *targets_, *pass_, inputs_, slot, CallerFrame{target, after}, nullptr);
+    const bool stamps = bool(*timestamps_);
+    recordFrame(
+        cmd, *targets_, *pass_, inputs_, slot, CallerFrame{target, after},
+        {.pool = stamps ? &timestamps_ : nullptr, .first = std::uint32_t(slot) * kStampCount});
+    stamped_[std::size_t(slot)] = {.recorded = stamps, .gamma = bool(targets_->gamma)};
+}
+
+std::optional<PassTimes> LiveRenderer::gpuTimes(int slot) const {
+    const Stamped& stamped = stamped_.at(std::size_t(slot));
+    if (!stamped.recorded) return std::nullopt;
+    // Without waiting: a query not written yet reads as not ready, and then there are none.
+    auto read = [&](Stamp stamp) -> std::optional<std::uint64_t> {
+        const auto [result, value] = timestamps_.getResult<std::uint64_t>(
+            std::uint32_t(slot) * kStampCount + stamp, 1, sizeof(std::uint64_t),
+            ::vk::QueryResultFlagBits::e64);
+        if (result != ::vk::Result::eSuccess) return std::nullopt;
+        return value;
+    };
+    const auto start = read(kStampStart), scene = read(kStampScene), end = read(kStampReadback);
+    const auto gamma = stamped.gamma ? read(kStampGamma) : std::nullopt;
+    if (!start || !scene || !end || (stamped.gamma && !gamma)) return std::nullopt;
+    const double period = context_.properties.limits.timestampPeriod * 1e-6; // ns → ms
+    auto ms = [&](std::uint64_t a, std::uint64_t b) {
+        return double((b - a) & stampMask_) * period;
+    };
+    PassTimes times{.scene = ms(*start, *scene), .total = ms(*start, *end)};
+    if (gamma) times.gamma = ms(*scene, *gamma);
+    return times;
 }
 
 image::ImageF LiveRenderer::linear() const {

@@ -132,6 +132,13 @@ class Renderer {
     ::vk::raii::Fence fence_{nullptr};
 };
 
+// The GPU milliseconds of one live frame's passes, from its timestamps.
+struct PassTimes {
+    double scene = 0;            // the forward pass
+    std::optional<double> gamma; // compute's gamma pass (--gamma compute only)
+    double total = 0;            // the whole frame, the copy into the caller's image included
+};
+
 // How a LiveRenderer shows the scene: everything but the scene itself.
 struct LiveSettings {
     ::vk::Extent2D extent{};
@@ -194,6 +201,11 @@ class LiveRenderer {
                 const ColorTarget& target, vk::ImageState after);
     // The radiance of the last finished frame (readLinear only); the caller waits for it.
     image::ImageF linear() const;
+    // The pass times of the last frame recorded into slot `slot`, read once the caller knows
+    // the device is done with it (the slot's fence signalled); never waits. None before the
+    // slot's first frame, while its timestamps are not available, or where the queue writes
+    // none (timestampValidBits 0).
+    std::optional<PassTimes> gpuTimes(int slot) const;
 
     const SceneResources& resources() const { return *resources_; }
     const std::shared_ptr<SceneResources>& sharedResources() const { return resources_; }
@@ -228,6 +240,14 @@ class LiveRenderer {
     FrameInputs inputs_;
     std::optional<ForwardPass> pass_;
     std::optional<FrameTargets> targets_;
+    // What each slot's last frame wrote of its range of kStampCount timestamps.
+    struct Stamped {
+        bool recorded = false;
+        bool gamma = false;
+    };
+    std::vector<Stamped> stamped_;
+    std::uint64_t stampMask_ = 0;               // the queue's timestampValidBits
+    ::vk::raii::QueryPool timestamps_{nullptr}; // one range per slot; none without timestamps
 };
 
 // The format of the display attachment of a gamma mode (compute: the intermediate's).

@@ -113,10 +113,18 @@ bool Panel::wantsMouse() const {
     return visible_ && ImGui::GetIO().WantCaptureMouse;
 }
 
-void Panel::frameTime(double ms) {
+void Panel::frameTime(double ms, const std::optional<render::PassTimes>& gpu) {
     frameMs_[std::size_t(graphNext_)] = float(ms);
     graphNext_ = (graphNext_ + 1) % kGraphFrames;
     graphCount_ = std::min(graphCount_ + 1, kGraphFrames);
+    if (!gpu) return;
+    const auto at = std::size_t(gpuNext_);
+    gpuMs_.scene[at] = float(gpu->scene);
+    gpuMs_.gamma[at] = float(gpu->gamma.value_or(0));
+    gpuMs_.total[at] = float(gpu->total);
+    gpuMs_.hasGamma[at] = gpu->gamma.has_value();
+    gpuNext_ = (gpuNext_ + 1) % kGraphFrames;
+    gpuCount_ = std::min(gpuCount_ + 1, kGraphFrames);
 }
 
 void Panel::log(int frame, std::string line) {
@@ -296,29 +304,97 @@ void Panel::settings(const Controls& side, int sideIndex, bool splitView, Reacti
     ImGui::PopID();
 }
 
+namespace {
+
+// The last `count` samples of a ring whose next write is at `next`, oldest first.
+template <typename T, std::size_t N>
+void unroll(const std::array<T, N>& ring, int next, int count, std::array<T, N>& out) {
+    const int offset = count == int(N) ? next : 0;
+    for (int i = 0; i < count; ++i)
+        out[std::size_t(i)] = ring[std::size_t((offset + i) % int(N))];
+}
+
+template <std::size_t N> float median(std::array<float, N> values, int count) {
+    const auto middle = values.begin() + count / 2;
+    std::nth_element(values.begin(), middle, values.begin() + count);
+    return *middle;
+}
+
+template <std::size_t N> float largest(const std::array<float, N>& values, int count) {
+    return *std::max_element(values.begin(), values.begin() + count);
+}
+
+constexpr ImU32 kSceneColor = IM_COL32(110, 200, 110, 255);
+constexpr ImU32 kGammaColor = IM_COL32(255, 160, 60, 255);
+
+} // namespace
+
 void Panel::frameGraph() {
-    // The graph shown changes four times a second, not every frame: an unchanged panel is not
+    // The graphs shown change four times a second, not every frame: an unchanged panel is not
     // drawn again (the overlay copies the last one).
     if (graphCount_ > 0 && ImGui::GetTime() - shownAt_ >= 0.25) {
         shownAt_ = ImGui::GetTime();
-        const int offset = graphCount_ == kGraphFrames ? graphNext_ : 0;
-        for (int i = 0; i < graphCount_; ++i)
-            shownMs_[std::size_t(i)] = frameMs_[std::size_t((offset + i) % kGraphFrames)];
+        unroll(frameMs_, graphNext_, graphCount_, shownMs_);
         shownCount_ = graphCount_;
-        std::array<float, kGraphFrames> sorted = shownMs_;
-        const auto middle = sorted.begin() + shownCount_ / 2;
-        std::nth_element(sorted.begin(), middle, sorted.begin() + shownCount_);
-        shownTop_ = *std::max_element(sorted.begin(), sorted.begin() + shownCount_);
-        std::snprintf(shownText_, sizeof shownText_, "median %.2f ms, max %.2f", *middle,
-                      shownTop_);
+        shownTop_ = largest(shownMs_, shownCount_);
+        std::snprintf(shownText_, sizeof shownText_, "median %.2f ms, max %.2f",
+                      median(shownMs_, shownCount_), shownTop_);
+        unroll(gpuMs_.scene, gpuNext_, gpuCount_, gpuShown_.scene);
+        unroll(gpuMs_.gamma, gpuNext_, gpuCount_, gpuShown_.gamma);
+        unroll(gpuMs_.total, gpuNext_, gpuCount_, gpuShown_.total);
+        unroll(gpuMs_.hasGamma, gpuNext_, gpuCount_, gpuShown_.hasGamma);
+        gpuShownCount_ = gpuCount_;
+        gpuShownGamma_ =
+            std::any_of(gpuShown_.hasGamma.begin(), gpuShown_.hasGamma.begin() + gpuShownCount_,
+                        [](bool has) { return has; });
+        if (gpuShownCount_ > 0) {
+            gpuShownTop_ = largest(gpuShown_.total, gpuShownCount_);
+            std::snprintf(gpuShownText_, sizeof gpuShownText_, "median %.2f ms, scene %.2f",
+                          median(gpuShown_.total, gpuShownCount_),
+                          median(gpuShown_.scene, gpuShownCount_));
+        }
     }
     if (shownCount_ == 0) return;
     ImGui::PlotLines("##frames", shownMs_.data(), shownCount_, 0, shownText_, 0.0f,
                      shownTop_ * 1.2f,
                      {ImGui::GetContentRegionAvail().x, ImGui::GetFontSize() * 4});
     ImGui::TextDisabled("CPU frame time, last %d frames", kGraphFrames);
-    // The live renderer records no timestamp queries (only the headless one does).
-    ImGui::TextDisabled("GPU pass times: not measured in the window");
+    gpuGraph();
+}
+
+// The GPU's frame and its passes as lines over one plot: each drawn over the one before with
+// a transparent background.
+void Panel::gpuGraph() {
+    if (gpuShownCount_ == 0) {
+        ImGui::TextDisabled("GPU pass times: none (a split view, or no timestamps)");
+        return;
+    }
+    struct Series {
+        const float* values;
+        ImU32 color;
+    };
+    std::vector<Series> series = {{gpuShown_.total.data(), ImGui::GetColorU32(ImGuiCol_PlotLines)},
+                                  {gpuShown_.scene.data(), kSceneColor}};
+    if (gpuShownGamma_) series.push_back({gpuShown_.gamma.data(), kGammaColor});
+    const ImVec2 at = ImGui::GetCursorPos();
+    const ImVec2 size{ImGui::GetContentRegionAvail().x, ImGui::GetFontSize() * 4};
+    for (std::size_t i = 0; i < series.size(); ++i) {
+        ImGui::SetCursorPos(at);
+        ImGui::PushID(int(i));
+        ImGui::PushStyleColor(ImGuiCol_PlotLines, series[i].color);
+        if (i > 0) ImGui::PushStyleColor(ImGuiCol_FrameBg, IM_COL32(0, 0, 0, 0));
+        ImGui::PlotLines("##gpu", series[i].values, gpuShownCount_, 0,
+                         i == 0 ? gpuShownText_ : nullptr, 0.0f, gpuShownTop_ * 1.2f, size);
+        ImGui::PopStyleColor(i > 0 ? 2 : 1);
+        ImGui::PopID();
+    }
+    ImGui::TextDisabled("GPU frame,");
+    ImGui::SameLine();
+    ImGui::TextColored(ImColor(kSceneColor), "scene pass");
+    if (gpuShownGamma_) {
+        ImGui::SameLine();
+        ImGui::TextColored(ImColor(kGammaColor), "gamma pass");
+    }
 }
 
 void Panel::logLines() {

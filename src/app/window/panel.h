@@ -1,5 +1,6 @@
 // The window's panel (Dear ImGui): a widget for every setting, over the same Controls the keys
-// change; the CPU frame-time graph; the log of what each change built; the probe's section.
+// change; the frame-time graphs (the CPU frame, the GPU passes); the log of what each change
+// built; the probe's section.
 #pragma once
 
 #include <array>
@@ -10,6 +11,7 @@
 #include <vector>
 
 #include "app/window/controls.h"
+#include "render/renderer.h"
 
 struct GLFWwindow;
 
@@ -48,7 +50,9 @@ class Panel {
     bool wantsKeyboard() const;
     bool wantsMouse() const;
 
-    void frameTime(double ms); // one frame's CPU time, for the graph of the last 240
+    // One frame's CPU time and, where measured, the GPU pass times of a frame the device
+    // finished (LiveRenderer::gpuTimes), for the graphs of the last 240.
+    void frameTime(double ms, const std::optional<render::PassTimes>& gpu = std::nullopt);
     void log(int frame, std::string line);
 
     // Builds this frame's panel for a target of `width` x `height` pixels (ImGui::Render()
@@ -63,6 +67,7 @@ class Panel {
     void settings(const Controls& side, int sideIndex, bool splitView, Reaction& r,
                   Controls& controls, SplitView* split);
     void frameGraph();
+    void gpuGraph();
     void logLines();
 
     bool visible_;
@@ -75,6 +80,18 @@ class Panel {
     float shownTop_ = 0;
     char shownText_[64] = "";
     double shownAt_ = -1; // ImGui's clock when it was sampled
+    // The GPU pass times of the last frames that had them, as frameMs_; gamma 0 without one.
+    struct GpuSeries {
+        std::array<float, kGraphFrames> scene{}, gamma{}, total{};
+        std::array<bool, kGraphFrames> hasGamma{};
+    };
+    GpuSeries gpuMs_;
+    int gpuNext_ = 0, gpuCount_ = 0;
+    GpuSeries gpuShown_; // as shown, oldest first
+    int gpuShownCount_ = 0;
+    bool gpuShownGamma_ = false;
+    float gpuShownTop_ = 0;
+    char gpuShownText_[96] = "";
     std::deque<std::string> log_;
     bool logGrew_ = false;
 };
