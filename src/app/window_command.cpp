@@ -210,12 +210,12 @@ int runWindow(const WindowArgs& args) {
     // shader change too: the other shader's renderer draws over the same resources).
     int frame = 0;
     std::optional<render::LiveRenderer> renderer;
-    renderer.emplace(context, controls.scene(), controls.uber(), kFramesInFlight,
+    renderer.emplace(context, controls.scene(), controls.shader(), kFramesInFlight,
                      render::ModuleSource{}, [&](const std::string& line) {
                          panel.log(frame, line);
                          verboseLine(line);
                      });
-    bool rendererUber = controls.uber();
+    scene::ShaderKind rendererShader = controls.shader();
     overlay::Overlay overlay(context, kFramesInFlight);
     if (args.options.verbose) std::fprintf(stderr, "halfway: window: renderer built at frame 0\n");
     bool configured = false, rendererLinear = false;
@@ -375,11 +375,11 @@ int runWindow(const WindowArgs& args) {
             r.swapchain || splitToggled);
         splitToggled = false;
         overlay.prepare(presenter.format(), presenter.extent());
-        if (!split && controls.uber() != rendererUber) {
+        if (!split && controls.shader() != rendererShader) {
             context.device.waitIdle(); // the frames in flight use the old renderer
             const auto resources = renderer->sharedResources();
-            renderer.emplace(context, resources, controls.uber(), kFramesInFlight);
-            rendererUber = controls.uber();
+            renderer.emplace(context, resources, controls.shader(), kFramesInFlight);
+            rendererShader = controls.shader();
             configured = false;
         }
         if (split) {
@@ -416,6 +416,9 @@ int runWindow(const WindowArgs& args) {
 
         const std::optional<present::Frame> f = presenter.begin(frame, shot);
         if (!f) continue; // out of date: the next pass recreates the swapchain
+        // begin() waited for the slot's last frame: its pass times can be read.
+        const std::optional<render::PassTimes> gpu =
+            split ? std::nullopt : renderer->gpuTimes(f->slot);
         // With the panel, the frame stays a colour attachment for the overlay, which leaves
         // the image where the presenter wants it.
         const bool overlaid = panel.visible();
@@ -466,7 +469,7 @@ int runWindow(const WindowArgs& args) {
 
         // dt is the time since the previous frame began: the previous frame's length.
         if (frame >= 2) timedFrames.push_back(dt * 1e3);
-        panel.frameTime(dt * 1e3);
+        panel.frameTime(dt * 1e3, gpu);
         frameMs.push_back(dt * 1e3);
         if (frameMs.size() > 60) frameMs.pop_front();
         const double median = frameStats({frameMs.begin(), frameMs.end()}).median;

@@ -3,6 +3,7 @@
 #include "render/renderer.h"
 
 #include <algorithm>
+#include <cassert>
 #include <chrono>
 #include <cstring>
 
@@ -59,25 +60,24 @@ namespace {
 
 // The forward pass's options for a scene and output.
 ForwardOptions forwardOptions(const scene::Scene& scene, const scene::ResolvedOutput& output,
-                              bool uber) {
+                              scene::ShaderKind shader) {
     return {.attenuation = attenuationConstant(scene.attenuation),
             .encode = shading::encodeConstant(output.gamma),
             .transfer = transferConstant(output.transfer),
             .view = shading::viewConstant(output.view),
             .minLightDistance = scene.minLightDistance,
             .gammaValue = output.gammaValue,
-            .uber = uber};
+            .shader = shader};
 }
 
 TargetSpec targetSpec(const scene::ResolvedOutput& output, ::vk::Extent2D extent,
-                      const ForwardTargets& formats, bool readDisplay, ::vk::Format targetFormat) {
+                      const ForwardTargets& formats, const Destination& destination) {
     return {.extent = extent,
             .formats = formats,
             .gamma = output.gamma,
             .transfer = transferConstant(output.transfer),
             .gammaValue = output.gammaValue,
-            .readDisplay = readDisplay,
-            .targetFormat = targetFormat};
+            .destination = destination};
 }
 
 image::ImageF readLinear(const FrameTargets& t) {
@@ -101,9 +101,11 @@ FrameTargets::FrameTargets(const vk::Context& context, const SceneResources& res
                                float(scene.background.b), 1.0f}}} {
     using Usage = ::vk::ImageUsageFlagBits;
     const bool compute = scene::implies(spec.gamma).computePass;
-    const bool external = spec.targetFormat != ::vk::Format::eUndefined;
+    const OwnImage* own = std::get_if<OwnImage>(&spec.destination);
+    const CallerImage* caller = std::get_if<CallerImage>(&spec.destination);
+    const bool readDisplay = own && own->readDisplay;
     const ForwardTargets& formats = spec.formats;
-    if (!external || compute) {
+    if (own || compute) {
         // Compute's intermediate is read through an integer view of its bits (GammaPass).
         display =
             vk::createImage(context, {.format = formats.display,
@@ -112,9 +114,9 @@ FrameTargets::FrameTargets(const vk::Context& context, const SceneResources& res
                                                (compute ? Usage::eSampled : Usage::eTransferSrc),
                                       .flags = compute ? ::vk::ImageCreateFlagBits::eMutableFormat
                                                        : ::vk::ImageCreateFlags{}});
-        displayRest = compute            ? vk::ImageState::ComputeSampled
-                      : spec.readDisplay ? vk::ImageState::TransferSrc
-                                         : vk::ImageState::ColorAttachment;
+        displayRest = compute       ? vk::ImageState::ComputeSampled
+                      : readDisplay ? vk::ImageState::TransferSrc
+                                    : vk::ImageState::ColorAttachment;
     }
     if (formats.linear)
         linear = vk::createImage(context, {.format = kLinearFormat,
@@ -132,15 +134,15 @@ FrameTargets::FrameTargets(const vk::Context& context, const SceneResources& res
         codes = vk::createBuffer(context, pixels * 4,
                                  ::vk::BufferUsageFlagBits::eStorageBuffer |
                                      ::vk::BufferUsageFlagBits::eTransferSrc,
-                                 external ? vk::MemoryUse::Device : vk::MemoryUse::Readback);
+                                 caller ? vk::MemoryUse::Device : vk::MemoryUse::Readback);
         // A B8G8R8A8 target receives the codes by a plain copy: the shader writes them in its
         // byte order.
-        const bool bgra = spec.targetFormat == ::vk::Format::eB8G8R8A8Unorm;
+        const bool bgra = caller && caller->format == ::vk::Format::eB8G8R8A8Unorm;
         const shader::Words module = resources.module("gamma.comp");
         gamma.emplace(context, *display, *codes,
                       GammaVariant{.transfer = spec.transfer, .bgra = bgra ? VK_TRUE : VK_FALSE},
                       spec.gammaValue, &module);
-    } else if (spec.readDisplay && !external) {
+    } else if (readDisplay) {
         displayReadback =
             vk::createBuffer(context, pixels * vk::bytesPerTexel(formats.display),
                              ::vk::BufferUsageFlagBits::eTransferDst, vk::MemoryUse::Readback);
@@ -163,27 +165,40 @@ FrameTargets::FrameTargets(const vk::Context& context, const SceneResources& res
     });
 }
 
-void recordFrame(const ::vk::raii::CommandBuffer& cmd, const FrameTargets& t,
-                 const ForwardPass& pass, const FrameInputs& inputs, int slot,
-                 const ColorTarget* target, vk::ImageState after,
-                 const ::vk::raii::QueryPool* stamps) {
-    const ::vk::Extent2D extent = t.spec.extent;
-    auto stamp = [&](::vk::PipelineStageFlagBits2 stage, Stamp point) {
-        if (stamps) cmd.writeTimestamp2(stage, **stamps, point);
-    };
-    if (stamps) cmd.resetQueryPool(**stamps, 0, kStampCount);
-    stamp(::vk::PipelineStageFlagBits2::eTopOfPipe, kStampStart);
-    const bool intoTarget = target && !t.gamma;
-    const ::vk::Image sceneImage = intoTarget ? target->image : *t.display->image;
-    // Only a target's given columns are drawn and copied: the other half of a split view is
-    // another renderer's.
-    const ::vk::Rect2D area =
-        target && target->x1 > 0
-            ? ::vk::Rect2D{.offset = {target->x0, 0},
-                           .extent = {std::uint32_t(target->x1 - target->x0), extent.height}}
-            : ::vk::Rect2D{.offset = {0, 0}, .extent = extent};
-    vk::imageBarrier(cmd, sceneImage, intoTarget ? target->before : t.displayRest,
-                     vk::ImageState::ColorAttachment);
+namespace {
+
+// A caller's image as one frame ends in it (CallerImage): drawn, or compute's codes copied in,
+// from its `before` state, and left in `after`.
+struct CallerFrame {
+    const ColorTarget& target;
+    vk::ImageState after;
+};
+// Where one recorded frame ends, as its targets' destination says.
+using FrameEnd = std::variant<OwnImage, CallerFrame>;
+
+// The columns a frame draws: a caller's [x0, x1) (a split view's half: the other half is
+// another renderer's), or the whole extent.
+::vk::Rect2D drawnArea(const FrameEnd& end, ::vk::Extent2D extent) {
+    const CallerFrame* caller = std::get_if<CallerFrame>(&end);
+    if (caller && caller->target.x1 > 0)
+        return {.offset = {caller->target.x0, 0},
+                .extent = {std::uint32_t(caller->target.x1 - caller->target.x0), extent.height}};
+    return {.offset = {0, 0}, .extent = extent};
+}
+
+// The forward pass's location 0: the caller's image when no gamma pass comes between, else the
+// targets' own display image.
+ColorTarget displayAttachment(const FrameTargets& t, const FrameEnd& end) {
+    const CallerFrame* caller = std::get_if<CallerFrame>(&end);
+    if (caller && !t.gamma) return caller->target;
+    return {.image = *t.display->image, .view = *t.display->view, .before = t.displayRest};
+}
+
+// The forward pass: the attachments made ready, cleared and drawn.
+void recordForward(const ::vk::raii::CommandBuffer& cmd, const FrameTargets& t,
+                   const ForwardPass& pass, const FrameInputs& inputs, int slot,
+                   const ColorTarget& display, const ::vk::Rect2D& area) {
+    vk::imageBarrier(cmd, display.image, display.before, vk::ImageState::ColorAttachment);
     if (t.linear)
         vk::imageBarrier(cmd, *t.linear->image, vk::ImageState::TransferSrc,
                          vk::ImageState::ColorAttachment);
@@ -191,7 +206,7 @@ void recordFrame(const ::vk::raii::CommandBuffer& cmd, const FrameTargets& t,
         vk::imageBarrier(cmd, *t.depth->image, vk::ImageState::DepthAttachment,
                          vk::ImageState::DepthAttachment, ::vk::ImageAspectFlagBits::eDepth);
     std::vector<::vk::RenderingAttachmentInfo> colors = {
-        {.imageView = intoTarget ? target->view : *t.display->view,
+        {.imageView = display.view,
          .imageLayout = ::vk::ImageLayout::eColorAttachmentOptimal,
          .loadOp = ::vk::AttachmentLoadOp::eClear,
          .storeOp = ::vk::AttachmentStoreOp::eStore,
@@ -202,7 +217,7 @@ void recordFrame(const ::vk::raii::CommandBuffer& cmd, const FrameTargets& t,
                           .loadOp = ::vk::AttachmentLoadOp::eClear,
                           .storeOp = ::vk::AttachmentStoreOp::eStore,
                           .clearValue = {.color = t.linearClear}});
-    ::vk::RenderingAttachmentInfo depthAttachment{
+    const ::vk::RenderingAttachmentInfo depth{
         .imageView = t.depth ? *t.depth->view : ::vk::ImageView{},
         .imageLayout = ::vk::ImageLayout::eDepthAttachmentOptimal,
         .loadOp = ::vk::AttachmentLoadOp::eClear,
@@ -213,55 +228,97 @@ void recordFrame(const ::vk::raii::CommandBuffer& cmd, const FrameTargets& t,
                         .layerCount = 1,
                         .colorAttachmentCount = std::uint32_t(colors.size()),
                         .pColorAttachments = colors.data(),
-                        .pDepthAttachment = t.depth ? &depthAttachment : nullptr});
-    pass.record(cmd, inputs, slot, extent, &area);
+                        .pDepthAttachment = t.depth ? &depth : nullptr});
+    pass.record(cmd, inputs, slot, t.spec.extent, &area);
     cmd.endRendering();
-    stamp(::vk::PipelineStageFlagBits2::eColorAttachmentOutput, kStampScene);
+}
 
-    const ::vk::ImageSubresourceLayers color{.aspectMask = ::vk::ImageAspectFlagBits::eColor,
-                                             .mipLevel = 0,
-                                             .baseArrayLayer = 0,
-                                             .layerCount = 1};
-    const ::vk::BufferImageCopy region{.imageSubresource = color,
-                                       .imageExtent = {extent.width, extent.height, 1}};
-    // Copies, not blits: a blit would convert (and re-encode) the codes.
-    auto copyOut = [&](const vk::Image& image, const vk::Buffer& buffer) {
-        vk::imageBarrier(cmd, *image.image, vk::ImageState::ColorAttachment,
-                         vk::ImageState::TransferSrc);
-        cmd.copyImageToBuffer(*image.image, ::vk::ImageLayout::eTransferSrcOptimal, *buffer.buffer,
-                              region);
-    };
-    if (t.gamma) {
-        vk::imageBarrier(cmd, *t.display->image, vk::ImageState::ColorAttachment,
-                         vk::ImageState::ComputeSampled);
-        // The previous frame's copy out of the codes must be done before they are rewritten.
-        vk::memoryBarrier(cmd, vk::MemoryState::TransferRead, vk::MemoryState::ComputeWrite);
-        t.gamma->record(cmd);
-        stamp(::vk::PipelineStageFlagBits2::eComputeShader, kStampGamma);
-        if (target) {
+// Compute's gamma pass: the intermediate encoded into the codes buffer.
+void recordEncode(const ::vk::raii::CommandBuffer& cmd, const FrameTargets& t) {
+    vk::imageBarrier(cmd, *t.display->image, vk::ImageState::ColorAttachment,
+                     vk::ImageState::ComputeSampled);
+    // The previous frame's copy out of the codes must be done before they are rewritten.
+    vk::memoryBarrier(cmd, vk::MemoryState::TransferRead, vk::MemoryState::ComputeWrite);
+    t.gamma->record(cmd);
+}
+
+constexpr ::vk::ImageSubresourceLayers kColorLayer{.aspectMask = ::vk::ImageAspectFlagBits::eColor,
+                                                   .mipLevel = 0,
+                                                   .baseArrayLayer = 0,
+                                                   .layerCount = 1};
+
+// An image drawn as a colour attachment copied whole into a host-visible buffer. Copies, not
+// blits: a blit would convert (and re-encode) the codes.
+void copyOut(const ::vk::raii::CommandBuffer& cmd, const vk::Image& image, const vk::Buffer& buffer,
+             ::vk::Extent2D extent) {
+    vk::imageBarrier(cmd, *image.image, vk::ImageState::ColorAttachment,
+                     vk::ImageState::TransferSrc);
+    cmd.copyImageToBuffer(*image.image, ::vk::ImageLayout::eTransferSrcOptimal, *buffer.buffer,
+                          ::vk::BufferImageCopy{.imageSubresource = kColorLayer,
+                                                .imageExtent = {extent.width, extent.height, 1}});
+}
+
+// The frame's results where they go: into the caller's image (compute's codes copied into its
+// columns, or the image drawn left in `after`), or headless to the host (compute's codes are
+// there already, the display image is copied); the radiance to the host when kept.
+void recordDeliver(const ::vk::raii::CommandBuffer& cmd, const FrameTargets& t, const FrameEnd& end,
+                   const ::vk::Rect2D& area) {
+    const ::vk::Extent2D extent = t.spec.extent;
+    if (const CallerFrame* caller = std::get_if<CallerFrame>(&end)) {
+        const ColorTarget& target = caller->target;
+        if (t.gamma) {
             vk::memoryBarrier(cmd, vk::MemoryState::ComputeWrite, vk::MemoryState::TransferRead);
-            vk::imageBarrier(cmd, target->image, target->before, vk::ImageState::TransferDst);
+            vk::imageBarrier(cmd, target.image, target.before, vk::ImageState::TransferDst);
             const ::vk::BufferImageCopy columns{
                 .bufferOffset = ::vk::DeviceSize(area.offset.x) * 4,
                 .bufferRowLength = extent.width,
-                .imageSubresource = color,
+                .imageSubresource = kColorLayer,
                 .imageOffset = {area.offset.x, 0, 0},
                 .imageExtent = {area.extent.width, extent.height, 1}};
-            cmd.copyBufferToImage(*t.codes->buffer, target->image,
+            cmd.copyBufferToImage(*t.codes->buffer, target.image,
                                   ::vk::ImageLayout::eTransferDstOptimal, columns);
-            vk::imageBarrier(cmd, target->image, vk::ImageState::TransferDst, after);
+            vk::imageBarrier(cmd, target.image, vk::ImageState::TransferDst, caller->after);
         } else {
-            vk::memoryBarrier(cmd, vk::MemoryState::ComputeWrite, vk::MemoryState::HostRead);
+            vk::imageBarrier(cmd, target.image, vk::ImageState::ColorAttachment, caller->after);
         }
-    } else if (target) {
-        vk::imageBarrier(cmd, target->image, vk::ImageState::ColorAttachment, after);
+    } else if (t.gamma) {
+        vk::memoryBarrier(cmd, vk::MemoryState::ComputeWrite, vk::MemoryState::HostRead);
     } else if (t.displayReadback) {
-        copyOut(*t.display, *t.displayReadback);
+        copyOut(cmd, *t.display, *t.displayReadback, extent);
     }
-    if (t.linearReadback) copyOut(*t.linear, *t.linearReadback);
+    if (t.linearReadback) copyOut(cmd, *t.linear, *t.linearReadback, extent);
+}
+
+// Where a frame writes its timestamps: kStampCount queries of `pool` from `first`; no pool: none.
+struct FrameStamps {
+    const ::vk::raii::QueryPool* pool = nullptr;
+    std::uint32_t first = 0;
+};
+
+// One frame: the forward pass, compute's gamma pass, and the results where `end` says (the
+// targets' destination); the timestamps of Stamp where `stamps` says.
+void recordFrame(const ::vk::raii::CommandBuffer& cmd, const FrameTargets& t,
+                 const ForwardPass& pass, const FrameInputs& inputs, int slot, const FrameEnd& end,
+                 const FrameStamps& stamps) {
+    assert(end.index() == t.spec.destination.index());
+    auto stamp = [&](::vk::PipelineStageFlagBits2 stage, Stamp point) {
+        if (stamps.pool) cmd.writeTimestamp2(stage, **stamps.pool, stamps.first + point);
+    };
+    if (stamps.pool) cmd.resetQueryPool(**stamps.pool, stamps.first, kStampCount);
+    stamp(::vk::PipelineStageFlagBits2::eTopOfPipe, kStampStart);
+    const ::vk::Rect2D area = drawnArea(end, t.spec.extent);
+    recordForward(cmd, t, pass, inputs, slot, displayAttachment(t, end), area);
+    stamp(::vk::PipelineStageFlagBits2::eColorAttachmentOutput, kStampScene);
+    if (t.gamma) {
+        recordEncode(cmd, t);
+        stamp(::vk::PipelineStageFlagBits2::eComputeShader, kStampGamma);
+    }
+    recordDeliver(cmd, t, end, area);
     stamp(::vk::PipelineStageFlagBits2::eAllTransfer, kStampReadback);
     vk::memoryBarrier(cmd, vk::MemoryState::TransferWrite, vk::MemoryState::HostRead);
 }
+
+} // namespace
 
 Renderer::Renderer(const vk::Context& context, const scene::Scene& scene,
                    const RenderSettings& settings, ModuleSource modules)
@@ -280,20 +337,18 @@ Renderer::Renderer(const vk::Context& context, std::shared_ptr<SceneResources> r
     if (!resources_->serves(scene, gpuScene_.visible))
         throw std::logic_error("renderer: the scene resources were built for another scene");
     const ::vk::Extent2D extent{std::uint32_t(settings.width), std::uint32_t(settings.height)};
-    // Overlap needs a depth test only where two quads can be seen; the uber baseline, like
-    // LearnOpenGL, always has one.
+    const ForwardShading& shading = forwardShading(settings.shader);
     const ForwardTargets formats{.display = displayFormat(settings.output),
                                  .linear = settings.readLinear,
-                                 .depth = settings.uber || gpuScene_.visible.size() > 1};
+                                 .depth = shading.needsDepth(gpuScene_.visible.size())};
     pass_.emplace(*resources_, scene, formats,
-                  forwardOptions(scene, settings.output, settings.uber),
+                  forwardOptions(scene, settings.output, settings.shader),
                   settings.output.textureDecode);
-    inputs_.emplace(context, resources_->layouts(settings.uber), scene.objects.size(),
-                    settings.uber, 1);
+    inputs_.emplace(context, resources_->layouts(shading), scene.objects.size(), shading, 1);
     pass_->update(*inputs_, 0, scene_, gpuScene_);
     targets_.emplace(context, *resources_, scene,
-                     targetSpec(settings.output, extent, formats, settings.readDisplay,
-                                ::vk::Format::eUndefined));
+                     targetSpec(settings.output, extent, formats,
+                                OwnImage{.readDisplay = settings.readDisplay}));
     timestamps_ = context.device.createQueryPool(
         {.queryType = ::vk::QueryType::eTimestamp, .queryCount = kStampCount});
     fence_ = context.device.createFence({});
@@ -304,7 +359,8 @@ Renderer::Renderer(const vk::Context& context, std::shared_ptr<SceneResources> r
                                                        .commandBufferCount = 1});
     const auto& cmd = commands_.front();
     cmd.begin({});
-    recordFrame(cmd, *targets_, *pass_, *inputs_, 0, nullptr, targets_->displayRest, &timestamps_);
+    recordFrame(cmd, *targets_, *pass_, *inputs_, 0, std::get<OwnImage>(targets_->spec.destination),
+                {.pool = &timestamps_});
     cmd.end();
 }
 
@@ -375,33 +431,44 @@ std::vector<std::string> Renderer::describe() const {
     return lines;
 }
 
-LiveRenderer::LiveRenderer(const vk::Context& context, const scene::Scene& sceneFile, bool uber,
-                           int framesInFlight, ModuleSource modules,
+LiveRenderer::LiveRenderer(const vk::Context& context, const scene::Scene& sceneFile,
+                           scene::ShaderKind shader, int framesInFlight, ModuleSource modules,
                            std::function<void(const std::string&)> log)
     // A camera that moves may show any object: all of them are drawable from the start, so
     // that turning the camera never uploads or compiles anything.
     : LiveRenderer(context,
                    std::make_shared<SceneResources>(
                        context, sceneFile, scene::allObjects(sceneFile), std::move(modules), log),
-                   uber, framesInFlight) {
+                   shader, framesInFlight) {
     log_ = std::move(log);
 }
 
 LiveRenderer::LiveRenderer(const vk::Context& context, std::shared_ptr<SceneResources> resources,
-                           bool uber, int framesInFlight)
-    : context_(context), uber_(uber), resources_(std::move(resources)),
-      inputs_(context, resources_->layouts(uber), resources_->objectCount(), uber, framesInFlight) {
+                           scene::ShaderKind shader, int framesInFlight)
+    : context_(context), shading_(forwardShading(shader)), resources_(std::move(resources)),
+      inputs_(context, resources_->layouts(shading_), resources_->objectCount(), shading_,
+              framesInFlight),
+      stamped_(std::size_t(inputs_.slots())) {
+    const std::uint32_t validBits =
+        context.physicalDevice.getQueueFamilyProperties()[context.queueFamily].timestampValidBits;
+    if (validBits == 0) return; // the queue writes no timestamps: gpuTimes() has none
+    stampMask_ = validBits >= 64 ? ~std::uint64_t(0) : (std::uint64_t(1) << validBits) - 1;
+    timestamps_ = context.device.createQueryPool(
+        {.queryType = ::vk::QueryType::eTimestamp,
+         .queryCount = kStampCount * std::uint32_t(inputs_.slots())});
 }
 
 LiveRenderer::~LiveRenderer() = default;
 
 namespace {
 
-ForwardTargets liveFormats(const LiveSettings& settings, bool uber, std::size_t objects) {
+// A camera that moves may bring any two objects into view: depth as for all of them visible.
+ForwardTargets liveFormats(const LiveSettings& settings, const ForwardShading& shading,
+                           std::size_t objects) {
     const bool compute = scene::implies(settings.output.gamma).computePass;
     return {.display = compute ? displayFormat(settings.output) : settings.targetFormat,
             .linear = settings.readLinear,
-            .depth = uber || objects > 1};
+            .depth = shading.needsDepth(objects)};
 }
 
 // The caller's format of the same layout for `gamma`: the sRGB one for srgb, else UNORM (as a
@@ -423,11 +490,11 @@ ForwardTargets liveFormats(const LiveSettings& settings, bool uber, std::size_t 
 } // namespace
 
 std::vector<PipelineKey> LiveRenderer::keysOf(const Settings& settings) {
-    ForwardOptions options = forwardOptions(settings.scene, settings.live.output, uber_);
+    ForwardOptions options = forwardOptions(settings.scene, settings.live.output, shading_.kind());
     options.runtimeExponent = settings.runtime;
     return ForwardPass::pipelineKeys(
         *resources_, settings.scene,
-        liveFormats(settings.live, uber_, settings.scene.objects.size()), options,
+        liveFormats(settings.live, shading_, settings.scene.objects.size()), options,
         settings.live.output.textureDecode);
 }
 
@@ -441,9 +508,10 @@ bool LiveRenderer::readyFor(const Settings& settings) {
 
 bool LiveRenderer::apply(const Settings& settings) {
     const LiveSettings& live = settings.live;
-    const ForwardTargets formats = liveFormats(live, uber_, settings.scene.objects.size());
-    const TargetSpec spec = targetSpec(live.output, live.extent, formats, false, live.targetFormat);
-    ForwardOptions options = forwardOptions(settings.scene, live.output, uber_);
+    const ForwardTargets formats = liveFormats(live, shading_, settings.scene.objects.size());
+    const TargetSpec spec =
+        targetSpec(live.output, live.extent, formats, CallerImage{.format = live.targetFormat});
+    ForwardOptions options = forwardOptions(settings.scene, live.output, shading_.kind());
     options.runtimeExponent = settings.runtime;
     // Pipelines and textures come from the resources: only the first use of a variant or a
     // texture decode builds anything, and nothing they built is ever destroyed here. The
@@ -500,7 +568,9 @@ bool LiveRenderer::fitsTargets(const LiveSettings& settings) const {
     if (!pass_ || !targets_ || targets_->spec.extent != settings.extent ||
         drawn_.live.readLinear != settings.readLinear)
         return false;
-    const ::vk::Format drawn = targets_->spec.targetFormat;
+    const auto* caller = std::get_if<CallerImage>(&targets_->spec.destination);
+    if (!caller) return false;
+    const ::vk::Format drawn = caller->format;
     return drawn == settings.targetFormat ||
            (settings.eitherEncoding &&
             drawn == siblingFormat(settings.targetFormat, drawn_.live.output.gamma));
@@ -583,7 +653,34 @@ void LiveRenderer::record(const ::vk::raii::CommandBuffer& cmd, const scene::Sce
     ColorTarget into = target;
     if (target.siblingView && drawn_.live.targetFormat != wantedFormat_)
         into.view = target.siblingView;
-    recordFrame(cmd, *targets_, *pass_, inputs_, slot, &into, after);
+    const bool stamps = bool(*timestamps_);
+    recordFrame(
+        cmd, *targets_, *pass_, inputs_, slot, CallerFrame{into, after},
+        {.pool = stamps ? &timestamps_ : nullptr, .first = std::uint32_t(slot) * kStampCount});
+    stamped_[std::size_t(slot)] = {.recorded = stamps, .gamma = bool(targets_->gamma)};
+}
+
+std::optional<PassTimes> LiveRenderer::gpuTimes(int slot) const {
+    const Stamped& stamped = stamped_.at(std::size_t(slot));
+    if (!stamped.recorded) return std::nullopt;
+    // Without waiting: a query not written yet reads as not ready, and then there are none.
+    auto read = [&](Stamp stamp) -> std::optional<std::uint64_t> {
+        const auto [result, value] = timestamps_.getResult<std::uint64_t>(
+            std::uint32_t(slot) * kStampCount + stamp, 1, sizeof(std::uint64_t),
+            ::vk::QueryResultFlagBits::e64);
+        if (result != ::vk::Result::eSuccess) return std::nullopt;
+        return value;
+    };
+    const auto start = read(kStampStart), scene = read(kStampScene), end = read(kStampReadback);
+    const auto gamma = stamped.gamma ? read(kStampGamma) : std::nullopt;
+    if (!start || !scene || !end || (stamped.gamma && !gamma)) return std::nullopt;
+    const double period = context_.properties.limits.timestampPeriod * 1e-6; // ns → ms
+    auto ms = [&](std::uint64_t a, std::uint64_t b) {
+        return double((b - a) & stampMask_) * period;
+    };
+    PassTimes times{.scene = ms(*start, *scene), .total = ms(*start, *end)};
+    if (gamma) times.gamma = ms(*scene, *gamma);
+    return times;
 }
 
 image::ImageF LiveRenderer::linear() const {

@@ -9,10 +9,12 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <variant>
 #include <vector>
 
 #include "image/image.h"
 #include "render/forward_pass.h"
+#include "render/forward_shading.h"
 #include "render/frame_inputs.h"
 #include "render/gamma_pass.h"
 #include "render/gpu_scene.h"
@@ -28,7 +30,7 @@ struct RenderSettings {
     scene::ResolvedOutput output;
     bool readDisplay = false; // read the 8-bit display image back (--png)
     bool readLinear = false;  // render and read back float32 radiance (--exr)
-    bool uber = false;        // the uber baseline (--shader uber): one runtime-switched pipeline
+    scene::ShaderKind shader = scene::ShaderKind::Specialized; // --shader (forward_shading.h)
 };
 
 // The caller's image the frame draws its display codes into (a swapchain image).
@@ -57,6 +59,20 @@ struct RenderOutput {
     FrameTimes times;
 };
 
+// Where a frame ends, headless: the targets' own display image, read back to the host when
+// `readDisplay` (compute's codes are written into host-visible memory).
+struct OwnImage {
+    bool readDisplay = false;
+    bool operator==(const OwnImage&) const = default;
+};
+// Where a frame ends in a window: a caller's image of `format` (a swapchain's); compute's codes
+// go through a device-local buffer and are copied in.
+struct CallerImage {
+    ::vk::Format format = ::vk::Format::eUndefined;
+    bool operator==(const CallerImage&) const = default;
+};
+using Destination = std::variant<OwnImage, CallerImage>;
+
 // What the targets are built for; a change of any of it rebuilds them, nothing else does.
 struct TargetSpec {
     ::vk::Extent2D extent{};
@@ -64,10 +80,7 @@ struct TargetSpec {
     scene::GammaMode gamma = scene::GammaMode::Srgb; // compute adds the intermediate and pass
     std::int32_t transfer = 0;                       // the display encoding's curve
     double gammaValue = 2.2;
-    bool readDisplay = false;
-    // Set (a swapchain's format): the frame ends in a caller's image; compute's codes then go
-    // through a device-local buffer, not a host-visible one.
-    ::vk::Format targetFormat = ::vk::Format::eUndefined;
+    Destination destination;
     bool operator==(const TargetSpec&) const = default;
 };
 
@@ -90,15 +103,6 @@ struct FrameTargets {
     std::optional<vk::Buffer> linearReadback;
     std::optional<GammaPass> gamma;
 };
-
-// Records one frame: clear, forward pass, compute's gamma pass, readback copies. `target` null
-// draws into the targets' own display image; else `target` starts in its `before` state, only
-// its columns [x0, x1) are drawn, and it is left in `after`. With `stamps`, writes the timestamps
-// Renderer reads.
-void recordFrame(const ::vk::raii::CommandBuffer& cmd, const FrameTargets& targets,
-                 const ForwardPass& pass, const FrameInputs& inputs, int slot,
-                 const ColorTarget* target, vk::ImageState after,
-                 const ::vk::raii::QueryPool* stamps = nullptr);
 
 // The headless frame of one scene and settings.
 class Renderer {
@@ -129,6 +133,13 @@ class Renderer {
     ::vk::raii::QueryPool timestamps_{nullptr};
     std::vector<::vk::raii::CommandBuffer> commands_;
     ::vk::raii::Fence fence_{nullptr};
+};
+
+// The GPU milliseconds of one live frame's passes, from its timestamps.
+struct PassTimes {
+    double scene = 0;            // the forward pass
+    std::optional<double> gamma; // compute's gamma pass (--gamma compute only)
+    double total = 0;            // the whole frame, the copy into the caller's image included
 };
 
 // How a LiveRenderer shows the scene: everything but the scene itself.
@@ -164,13 +175,13 @@ class LiveRenderer {
     // `sceneFile`: the scene as loaded, whose objects every later scene() keeps (the controls
     // change materials, lights, the camera and the output, never the objects' textures).
     // `log` hears what the scene resources build (--verbose) and when new settings are drawn.
-    LiveRenderer(const vk::Context& context, const scene::Scene& sceneFile, bool uber,
-                 int framesInFlight, ModuleSource modules = {},
+    LiveRenderer(const vk::Context& context, const scene::Scene& sceneFile,
+                 scene::ShaderKind shader, int framesInFlight, ModuleSource modules = {},
                  std::function<void(const std::string&)> log = {});
     // Over another live renderer's scene resources (a split view's halves): its textures and
     // pipelines are shared, and what either builds is kept for both.
-    LiveRenderer(const vk::Context& context, std::shared_ptr<SceneResources> resources, bool uber,
-                 int framesInFlight);
+    LiveRenderer(const vk::Context& context, std::shared_ptr<SceneResources> resources,
+                 scene::ShaderKind shader, int framesInFlight);
     ~LiveRenderer();
 
     // The materials, lights and output of the frames recorded from now on. With `wait` false
@@ -190,12 +201,18 @@ class LiveRenderer {
     // for what they need (a screenshot, the last frame of a script).
     void finish();
     // Rewrites slot `slot`'s inputs for `scene`'s camera (the caller makes sure the device is
-    // done with the slot) and records the frame into `target` (see recordFrame). First takes
-    // new settings whose pipelines became ready.
+    // done with the slot) and records the frame into `target`: it starts in its `before` state,
+    // only its columns [x0, x1) are drawn, and it is left in `after`. First takes new settings
+    // whose pipelines became ready.
     void record(const ::vk::raii::CommandBuffer& cmd, const scene::Scene& scene, int slot,
                 const ColorTarget& target, vk::ImageState after);
     // The radiance of the last finished frame (readLinear only); the caller waits for it.
     image::ImageF linear() const;
+    // The pass times of the last frame recorded into slot `slot`, read once the caller knows
+    // the device is done with it (the slot's fence signalled); never waits. None before the
+    // slot's first frame, while its timestamps are not available, or where the queue writes
+    // none (timestampValidBits 0).
+    std::optional<PassTimes> gpuTimes(int slot) const;
 
     const SceneResources& resources() const { return *resources_; }
     const std::shared_ptr<SceneResources>& sharedResources() const { return resources_; }
@@ -222,7 +239,7 @@ class LiveRenderer {
     void advance();
 
     const vk::Context& context_;
-    bool uber_;
+    const ForwardShading& shading_;
     std::function<void(const std::string&)> log_;
     Settings drawn_;
     std::optional<Wanted> wanted_;
@@ -232,6 +249,14 @@ class LiveRenderer {
     FrameInputs inputs_;
     std::optional<ForwardPass> pass_;
     std::optional<FrameTargets> targets_;
+    // What each slot's last frame wrote of its range of kStampCount timestamps.
+    struct Stamped {
+        bool recorded = false;
+        bool gamma = false;
+    };
+    std::vector<Stamped> stamped_;
+    std::uint64_t stampMask_ = 0;               // the queue's timestampValidBits
+    ::vk::raii::QueryPool timestamps_{nullptr}; // one range per slot; none without timestamps
 };
 
 // The format of the display attachment of a gamma mode (compute: the intermediate's).
