@@ -293,6 +293,9 @@ void recordDeliver(const ::vk::raii::CommandBuffer& cmd, const FrameTargets& t, 
 struct FrameStamps {
     const ::vk::raii::QueryPool* pool = nullptr;
     std::uint32_t first = 0;
+    // Where the frame copies its stamps (at byte first * 8), so that they are read from memory:
+    // lavapipe's vkGetQueryPoolResults waits for the whole device, the next frame included.
+    const vk::Buffer* copies = nullptr;
 };
 
 // One frame: the forward pass, compute's gamma pass, and the results where `end` says (the
@@ -315,6 +318,10 @@ void recordFrame(const ::vk::raii::CommandBuffer& cmd, const FrameTargets& t,
     }
     recordDeliver(cmd, t, end, area);
     stamp(::vk::PipelineStageFlagBits2::eAllTransfer, kStampReadback);
+    if (stamps.pool && stamps.copies)
+        cmd.copyQueryPoolResults(**stamps.pool, stamps.first, kStampCount, *stamps.copies->buffer,
+                                 stamps.first * sizeof(std::uint64_t), sizeof(std::uint64_t),
+                                 ::vk::QueryResultFlagBits::e64 | ::vk::QueryResultFlagBits::eWait);
     vk::memoryBarrier(cmd, vk::MemoryState::TransferWrite, vk::MemoryState::HostRead);
 }
 
@@ -456,6 +463,9 @@ LiveRenderer::LiveRenderer(const vk::Context& context, std::shared_ptr<SceneReso
     timestamps_ = context.device.createQueryPool(
         {.queryType = ::vk::QueryType::eTimestamp,
          .queryCount = kStampCount * std::uint32_t(inputs_.slots())});
+    stampCopies_ = vk::createBuffer(
+        context, ::vk::DeviceSize(kStampCount) * inputs_.slots() * sizeof(std::uint64_t),
+        ::vk::BufferUsageFlagBits::eTransferDst, vk::MemoryUse::Readback);
 }
 
 LiveRenderer::~LiveRenderer() = default;
@@ -654,32 +664,26 @@ void LiveRenderer::record(const ::vk::raii::CommandBuffer& cmd, const scene::Sce
     if (target.siblingView && drawn_.live.targetFormat != wantedFormat_)
         into.view = target.siblingView;
     const bool stamps = bool(*timestamps_);
-    recordFrame(
-        cmd, *targets_, *pass_, inputs_, slot, CallerFrame{into, after},
-        {.pool = stamps ? &timestamps_ : nullptr, .first = std::uint32_t(slot) * kStampCount});
+    recordFrame(cmd, *targets_, *pass_, inputs_, slot, CallerFrame{into, after},
+                {.pool = stamps ? &timestamps_ : nullptr,
+                 .first = std::uint32_t(slot) * kStampCount,
+                 .copies = stamps ? &*stampCopies_ : nullptr});
     stamped_[std::size_t(slot)] = {.recorded = stamps, .gamma = bool(targets_->gamma)};
 }
 
 std::optional<PassTimes> LiveRenderer::gpuTimes(int slot) const {
     const Stamped& stamped = stamped_.at(std::size_t(slot));
     if (!stamped.recorded) return std::nullopt;
-    // Without waiting: a query not written yet reads as not ready, and then there are none.
-    auto read = [&](Stamp stamp) -> std::optional<std::uint64_t> {
-        const auto [result, value] = timestamps_.getResult<std::uint64_t>(
-            std::uint32_t(slot) * kStampCount + stamp, 1, sizeof(std::uint64_t),
-            ::vk::QueryResultFlagBits::e64);
-        if (result != ::vk::Result::eSuccess) return std::nullopt;
-        return value;
-    };
-    const auto start = read(kStampStart), scene = read(kStampScene), end = read(kStampReadback);
-    const auto gamma = stamped.gamma ? read(kStampGamma) : std::nullopt;
-    if (!start || !scene || !end || (stamped.gamma && !gamma)) return std::nullopt;
+    // The frame copied its stamps into host memory; the caller has waited for its fence.
+    const auto* stamps =
+        static_cast<const std::uint64_t*>(stampCopies_->mapped) + std::size_t(slot) * kStampCount;
     const double period = context_.properties.limits.timestampPeriod * 1e-6; // ns → ms
-    auto ms = [&](std::uint64_t a, std::uint64_t b) {
-        return double((b - a) & stampMask_) * period;
+    auto ms = [&](Stamp a, Stamp b) {
+        return double((stamps[b] - stamps[a]) & stampMask_) * period;
     };
-    PassTimes times{.scene = ms(*start, *scene), .total = ms(*start, *end)};
-    if (gamma) times.gamma = ms(*scene, *gamma);
+    PassTimes times{.scene = ms(kStampStart, kStampScene),
+                    .total = ms(kStampStart, kStampReadback)};
+    if (stamped.gamma) times.gamma = ms(kStampScene, kStampGamma);
     return times;
 }
 

@@ -210,8 +210,8 @@ class LiveRenderer {
     image::ImageF linear() const;
     // The pass times of the last frame recorded into slot `slot`, read once the caller knows
     // the device is done with it (the slot's fence signalled); never waits. None before the
-    // slot's first frame, while its timestamps are not available, or where the queue writes
-    // none (timestampValidBits 0).
+    // slot's first frame, or where the queue writes none (timestampValidBits 0). The frame
+    // copies its stamps into host memory: reading them calls nothing of the driver's.
     std::optional<PassTimes> gpuTimes(int slot) const;
 
     const SceneResources& resources() const { return *resources_; }
@@ -257,6 +257,7 @@ class LiveRenderer {
     std::vector<Stamped> stamped_;
     std::uint64_t stampMask_ = 0;               // the queue's timestampValidBits
     ::vk::raii::QueryPool timestamps_{nullptr}; // one range per slot; none without timestamps
+    std::optional<vk::Buffer> stampCopies_;     // each slot's stamps, copied by its frame
 };
 
 // The format of the display attachment of a gamma mode (compute: the intermediate's).
