@@ -3,7 +3,7 @@ add_executable(halfway main.cpp render_command.cpp devices_command.cpp cli_optio
   output_paths.cpp compare_command.cpp validate_command.cpp gallery_command.cpp gallery_sheet.cpp
   bench_command.cpp bench/plan.cpp bench/results.cpp bench/report.cpp version.cpp data_dir.cpp
   split.cpp probe_command.cpp)
-target_link_libraries(halfway PRIVATE halfway_render halfway_validate halfway_reference CLI11::CLI11 nlohmann_json::nlohmann_json)
+target_link_libraries(halfway PRIVATE halfway_render halfway_compose halfway_validate halfway_reference CLI11::CLI11 nlohmann_json::nlohmann_json)
 
 # `halfway --version`: the commit and glslang's version, found at configure time into
 # build_info.h. CMake configures again when HEAD or the branch it names moves, so the commit

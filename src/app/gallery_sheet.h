@@ -18,14 +18,6 @@ struct Tile {
 // The height of the caption strip across the top of every tile, in pixels.
 inline constexpr int kLabelStrip = 28;
 
-// Fills [x0, x1) × [y0, y1), clipped to the image, with the grey `value` (alpha 255).
-void fillRect(image::Image8& image, int x0, int y0, int x1, int y1, std::uint8_t value);
-// Draws `text` in white, 2× stb_easy_font (about 18 pixels from capital top to descender),
-// its top left corner at (x, y), clipped at column `right`.
-void drawText(image::Image8& image, int x, int y, int right, const std::string& text);
-// The width `text` takes when drawn.
-int textWidth(const std::string& text);
-
 // The tiles left to right, top to bottom, `columns` to a row, each captioned over its top
 // kLabelStrip rows; all tiles must have the same size. The sheet is columns × rows tiles.
 image::Image8 composeSheet(const std::vector<Tile>& tiles, int columns);

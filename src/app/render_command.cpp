@@ -13,6 +13,7 @@
 #include "app/render_memory.h"
 #include "app/split.h"
 #include "base/error.h"
+#include "compose/split_image.h"
 #include "image/image.h"
 #include "render/renderer.h"
 
@@ -85,10 +86,11 @@ int runSplit(const RenderArgs& args) {
     }
     const int width = images[0].width;
     if (!args.png.empty())
-        image::writePng(args.png,
-                        composeSplit(images[0], images[1], dividerColumns(width, width / 2)));
+        image::writePng(args.png, compose::composeSplit(images[0], images[1],
+                                                        compose::dividerColumns(width, width / 2)));
     if (!args.diff.empty())
-        image::writePng(args.diff, differenceMap(codeDifference(images[0], images[1])));
+        image::writePng(args.diff,
+                        compose::differenceMap(compose::codeDifference(images[0], images[1])));
     return validationExit(context);
 }
 

@@ -15,6 +15,7 @@
 #include "app/frame_stats.h"
 #include "app/output_paths.h"
 #include "app/probe_report.h"
+#include "app/split.h"
 #include "app/window/controls.h"
 #include "app/window/panel.h"
 #include "app/window/split_view.h"

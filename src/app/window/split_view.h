@@ -1,25 +1,25 @@
 // The window's split view (V, --split): the scene under two settings side by side, sharing the
-// camera. Each half is drawn by a live renderer of its own, into its own columns only, both
-// over the window renderer's scene resources (a split uploads no texture twice, and a variant
-// either side compiled is kept for both); the left side's settings are the window's Controls,
-// the right side's are held here.
+// camera. What it draws is compose::SplitFrame's; here are the keys, the pointer and the
+// divider it drags, the side the keys act on, the right side's settings (the left side's are
+// the window's Controls) and the title.
 #pragma once
 
 #include <functional>
 #include <memory>
-#include <optional>
+#include <string>
 
-#include "app/split.h"
 #include "app/window/controls.h"
+#include "compose/split_frame.h"
 #include "render/renderer.h"
 #include "vk/context.h"
-#include "vk/resources.h"
 
 namespace halfway::app {
 
 class SplitView {
   public:
     // `left`: the window's controls (their shader, uber or not, is the left half's for good).
+    // Both halves draw over the window renderer's scene resources (a split uploads no texture
+    // twice, and a variant either side compiled is kept for both).
     SplitView(const vk::Context& context, std::shared_ptr<render::SceneResources> resources,
               const Controls& left, Controls right, int framesInFlight);
 
@@ -36,7 +36,7 @@ class SplitView {
     // until Tab is pressed.
     void pointer(double x, double y, ::vk::Extent2D framebuffer, bool leftButton);
 
-    // The renderers configured for this swapchain (format UNORM, the split view's), where stale.
+    // The halves ready for images of this format (UNORM, the split view's) and extent.
     void prepare(const Controls& left, ::vk::Format format, ::vk::Extent2D extent);
     // Records both halves and the divider into `target` (in vk::ImageState::Acquired), both seen
     // from `left`'s camera, and leaves it in `after`. After prepare(), once slot `slot` is free.
@@ -48,38 +48,15 @@ class SplitView {
     int keysSide() const { return active(); } // the side the keys act on: 0 left, 1 right
 
   private:
-    // One half: its renderer and, for an `srgb` side (or either in the difference view), an
-    // image of its own it draws into: the swapchain is UNORM so that the other side's codes are
-    // stored as written, and an sRGB side's columns are copied from there, bits as they are.
-    // In the difference view each side's whole frame is read back into `codes`.
-    struct Half {
-        std::optional<render::LiveRenderer> renderer;
-        std::optional<vk::Image> image;
-        std::optional<vk::Buffer> codes;
-        bool stale = true;
-    };
     int active() const { return chosen_ >= 0 ? chosen_ : hovered_; }
-    Columns divider(int width) const;
-    void build(Half& half, const Controls& controls, ::vk::Format format, ::vk::Extent2D extent);
-    // Renders both sides (`scenes`) whole, waits, and writes their heat map (with a scale bar
-    // over the right half's columns) into maps_[slot]: a stall, acceptable for a view one looks
-    // at.
-    void drawDifference(int slot, Columns right, const scene::Scene (&scenes)[2]);
 
-    const vk::Context& context_;
     Controls right_;
-    int framesInFlight_;
     double center_ = 0.5; // the divider's middle column, as a fraction of the width
     int hovered_ = 0, chosen_ = -1;
     double lastX_ = -1;
     bool dragging_ = false;
     bool difference_ = false; // D
-    int differenceMax_ = 0;
-    ::vk::Format format_ = ::vk::Format::eUndefined;
-    ::vk::Extent2D extent_{};
-    // Nothing here is in use once destroyed: the window waits for the device first.
-    Half halves_[2];
-    std::vector<vk::Buffer> maps_; // per frame slot: the heat map the right half shows (D)
+    compose::SplitFrame frame_;
 };
 
 } // namespace halfway::app
