@@ -1,12 +1,16 @@
 // `halfway compare` as a user meets it: exit 0 within the tolerances, 4 over them, and the
 // --report JSON and --diff heat map it writes.
+#include <algorithm>
+#include <array>
 #include <filesystem>
 #include <fstream>
 #include <string>
+#include <vector>
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "image/draw.h"
 #include "image/image.h"
 #include "run_halfway.h"
 
@@ -65,6 +69,18 @@ TEST_F(CompareCliTest, DiffWritesAHeatMap) {
     const halfway::image::Image8 map = halfway::image::readPng(diff);
     EXPECT_EQ(map.width, 160);
     EXPECT_EQ(map.height, 90);
+    // Every pixel is an edge's grey or the heat maps' colour of 0, 1, 2 or 3 codes.
+    std::vector<std::array<std::uint8_t, 3>> palette = {{90, 90, 90}};
+    for (int d = 0; d <= 3; ++d)
+        palette.push_back(halfway::image::heatColor(d, 3));
+    long other = 0, black = 0;
+    for (std::size_t p = 0; p + 3 < map.rgba.size(); p += 4) {
+        const std::array<std::uint8_t, 3> c = {map.rgba[p], map.rgba[p + 1], map.rgba[p + 2]};
+        other += std::find(palette.begin(), palette.end(), c) == palette.end();
+        black += c == palette[1];
+    }
+    EXPECT_EQ(other, 0);
+    EXPECT_GT(black, 160 * 90 / 2); // within the tolerances: most pixels have no error at all
 }
 
 } // namespace

@@ -120,8 +120,8 @@ void addCompareCommand(CLI::App& app, Action& action) {
     command->add_option("--report", args->report, "Write the error figures as JSON");
     command->add_option(
         "--diff", args->diff,
-        "Write the display-code error as a PNG heat map, FILE.png (black 0, blue 1, "
-        "yellow 2, red more; edge pixels grey)");
+        "Write the display-code error as a PNG heat map, FILE.png (black 0, magenta 1, "
+        "orange 2, white more; edge pixels grey)");
     command->add_option("--tolerance-p999", args->tolerances.relativeP999,
                         "Relative radiance error allowed at the 99.9th percentile [2e-3]");
     command->add_option("--tolerance-max", args->tolerances.relativeMax,

@@ -74,20 +74,4 @@ SplitSides prepareSplit(const std::string& sceneFile, const RenderOptions& base,
     return sides;
 }
 
-std::string describeSide(const Prepared& side) {
-    std::ostringstream t;
-    if (!side.scene.objects.empty()) {
-        const auto& s = side.scene.objects.front().material.specular;
-        t << scene::label(s.model) << " " << s.shininess << ", ";
-    }
-    const auto& out = side.output;
-    t << scene::label(out.gamma);
-    if (scene::implies(out.gamma).shaderEncodes || scene::implies(out.gamma).computePass)
-        t << " " << scene::name(out.transfer);
-    t << ", " << scene::label(out.textureDecode) << ", " << scene::label(side.scene.attenuation);
-    if (out.view != scene::View::Final) t << ", " << scene::label(out.view);
-    if (side.uber) t << ", uber";
-    return t.str();
-}
-
 } // namespace halfway::app

@@ -30,7 +30,4 @@ struct SplitSides {
 SplitSides prepareSplit(const std::string& sceneFile, const RenderOptions& base,
                         const std::vector<std::string>& specs);
 
-// One line naming a side's settings, e.g. "Phong 1, gamma srgb, decode hardware, att 1/d^2".
-std::string describeSide(const Prepared& side);
-
 } // namespace halfway::app

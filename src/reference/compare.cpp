@@ -9,11 +9,14 @@
 #include <vector>
 
 #include "base/error.h"
+#include "image/draw.h"
 
 namespace halfway::reference {
 namespace {
 
 inline constexpr double kPsnrCap = 100;
+// The error map's scale ends at 3 codes, white: one code is within the default tolerance.
+inline constexpr int kErrorMapTop = 3;
 
 void checkSize(const Result& ref, int width, int height, const char* what) {
     if (width != ref.width || height != ref.height)
@@ -166,13 +169,11 @@ image::Image8 errorMap(const Result& ref, const image::Image8& refDisplay,
                        const image::Image8& display, const scene::ResolvedOutput* output) {
     checkInputs(ref, refDisplay, display, output);
     using Rgb = std::array<std::uint8_t, 3>;
-    static constexpr std::array<Rgb, 4> kScale{Rgb{0, 0, 0}, Rgb{40, 60, 255}, Rgb{255, 220, 0},
-                                               Rgb{255, 0, 0}};
     image::Image8 map{ref.width, ref.height,
                       std::vector<std::uint8_t>(refDisplay.rgba.size(), 255)};
     for (std::size_t p = 0; p < std::size_t(ref.width) * ref.height; ++p) {
         const int error = pixelCodeError(ref, refDisplay, display, output, p);
-        const Rgb color = ref.edge[p] ? Rgb{90, 90, 90} : kScale[std::min(error, 3)];
+        const Rgb color = ref.edge[p] ? Rgb{90, 90, 90} : image::heatColor(error, kErrorMapTop);
         std::copy(color.begin(), color.end(), map.rgba.begin() + std::ptrdiff_t(p * 4));
     }
     return map;

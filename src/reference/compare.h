@@ -43,8 +43,9 @@ ErrorFigures compareImages(const Result& ref, const image::Image8& refDisplay,
                            const Tolerances& tolerances,
                            const scene::ResolvedOutput* output = nullptr);
 
-// The display-code error of each pixel as a heat map (RGBA): black 0, blue 1, yellow 2, red
-// more; edge pixels grey. The error is compareImages' (outside the envelope where ref has one,
+// The display-code error of each pixel as a heat map (RGBA) in image::heatColor's palette over
+// 0 … 3 codes: black 0, then dark blue through magenta (1) and orange (2) to white (3 and
+// more); edge pixels grey. The error is compareImages' (outside the envelope where ref has one,
 // `output` then required), so the map shows what the figures count.
 image::Image8 errorMap(const Result& ref, const image::Image8& refDisplay,
                        const image::Image8& display, const scene::ResolvedOutput* output = nullptr);
