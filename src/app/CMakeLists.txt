@@ -55,7 +55,7 @@ target_link_libraries(halfway PRIVATE halfway_comparison)
 # GLFW only here: the window is an app concern, render/ and vk/ never see it.
 find_package(glfw3 CONFIG REQUIRED)
 target_sources(halfway PRIVATE window_command.cpp window/surface.cpp window/controls.cpp
-  window/split_view.cpp window/panel.cpp)
+  window/split_view.cpp window/panel.cpp window/probe_view.cpp window/window_loop.cpp)
 # GLFW after libimgui.a (from halfway_overlay), whose GLFW backend the panel uses.
 target_link_libraries(halfway PRIVATE halfway_present halfway_overlay glfw)
 

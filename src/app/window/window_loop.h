@@ -1,0 +1,152 @@
+// The window's frame loop. Each frame is input → update → record → overlay → deliver, and the
+// panel is the seam: it takes the input it wants before the keys and the camera see any, its
+// widgets change the settings in the update, and it is drawn over the recorded frame.
+#pragma once
+
+#include <chrono>
+#include <deque>
+#include <filesystem>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "app/cli_options.h"
+#include "app/window/controls.h"
+#include "app/window/panel.h"
+#include "app/window/probe_view.h"
+#include "app/window/split_view.h"
+#include "app/window/surface.h"
+#include "overlay/overlay.h"
+#include "present/presenter.h"
+#include "render/renderer.h"
+
+namespace halfway::app {
+
+// "FRAME:WxH[,FRAME:WxH...]" for --resize-at.
+struct ScriptedResize {
+    int frame = -1, width = 0, height = 0;
+};
+std::vector<ScriptedResize> parseResize(const std::string& text);
+
+// Where a screenshot goes: FILE.png, plus FILE.exr when asked for or when FILE ends in .exr
+// (then the PNG is FILE with .png); the extension in any case.
+struct ShotFiles {
+    std::filesystem::path png, exr;
+};
+ShotFiles shotFiles(const std::filesystem::path& file, bool exr);
+
+// The window's command line, checked.
+struct LoopOptions {
+    int frames = 0; // 0: until closed
+    std::vector<ScriptedKey> script;
+    std::vector<ScriptedResize> resizes;
+    std::string screenshot, screenshotUi; // of the last frame of `frames`; empty: none
+    bool screenshotExr = false;
+    bool ui = true;    // the panel at start-up
+    std::string probe; // --probe X,Y: the pixel the probe pins from the start
+    double orbit = 0;  // degrees per frame about the target
+    PresentPath present = PresentPath::Auto;
+    bool vsync = true;
+    present::TestFaults faults; // tests only (window.md)
+};
+
+// What the GLFW callbacks collect between two polls. Installed on construction, before the
+// panel's, which chain to them.
+struct WindowInput {
+    explicit WindowInput(GLFWwindow* window);
+    WindowInput(const WindowInput&) = delete;
+    WindowInput& operator=(const WindowInput&) = delete;
+    std::vector<int> pressed;
+    double scroll = 0;
+};
+
+class WindowLoop {
+  public:
+    // `left`: the window's settings (with a split, its left side's); `right`: --split's right
+    // side. Opens the window, the device, the presenter and the renderer.
+    WindowLoop(const LoopOptions& options, const RenderOptions& render, Prepared left,
+               std::optional<Prepared> right);
+    WindowLoop(const WindowLoop&) = delete;
+    WindowLoop& operator=(const WindowLoop&) = delete;
+
+    // Until the window closes, a key quits, or `frames` frames are presented.
+    void run();
+    // {"frames":N,"frame_ms":{...}} over frames 2..N (and the pinned probe), for --frames.
+    std::string exitLine();
+    const vk::Context& context() const { return context_; }
+
+  private:
+    using Clock = std::chrono::steady_clock;
+    // The input the panel left to the window, once its keys have been applied.
+    struct FrameInput {
+        double dt = 0; // the time since the previous frame began: the previous frame's length
+        Reaction reaction;
+        double x = 0, y = 0;      // the cursor, in window coordinates
+        bool pointerFree = false; // the pointer is not the panel's
+    };
+    // What the frame must do beyond drawing: its screenshots.
+    struct FramePlan {
+        double dt = 0;
+        bool lastFrame = false;
+        bool shot = false;   // the presenter copies this frame out
+        bool uiShot = false; // --screenshot-ui's
+        ShotFiles files;     // --screenshot's, or P's
+        bool linear = false; // the renderer keeps the radiance (the screenshot's EXR)
+    };
+
+    // Polls; the keys and the pointer the panel does not want go to the controls, the split
+    // view and the camera. Nothing when the window is to close.
+    std::optional<FrameInput> input();
+    // The probe, the panel's widgets, the presenter's images, the renderers' settings. Nothing
+    // while the window is minimized.
+    std::optional<FramePlan> update(const FrameInput& in);
+    // Takes the presenter's next image and draws the scene (or the split view) into it.
+    // Nothing when the images are out of date.
+    std::optional<present::Frame> record(const FramePlan& plan);
+    // The panel over the frame.
+    void overlay(const FramePlan& plan, const present::Frame& f);
+    // Presents, saves the screenshots, and times the frame.
+    void deliver(const FramePlan& plan, const present::Frame& f);
+
+    // This frame's keys, typed and scripted, into `r`; false when one quits.
+    bool keys(bool rightHeld, Reaction& r);
+    // The renderer takes the controls' settings for the presenter's images.
+    void configure(const FramePlan& plan);
+    void verbose(const std::string& line) const; // --verbose's "halfway: window: LINE"
+
+    LoopOptions options_;
+    bool verbose_;
+    // Members in creation order; destruction runs bottom-up.
+    GlfwSession glfw_;
+    Window window_;
+    vk::Context context_;
+    Controls controls_;
+    WindowInput input_;
+    Panel panel_;
+    ProbeView probe_;
+    std::unique_ptr<present::Presenter> presenter_;
+    int frame_ = 0;
+    // Built once for the scene file: settings changes reuse its textures and pipelines (a
+    // shader change too: the other shader's renderer draws over the same resources).
+    std::optional<render::LiveRenderer> renderer_;
+    bool rendererUber_;
+    overlay::Overlay overlay_;
+    bool configured_ = false, rendererLinear_ = false;
+    // V or --split: two live renderers over `renderer_`'s scene resources draw instead of it.
+    std::optional<SplitView> split_;
+    bool splitToggled_ = false; // a split view's swapchain is UNORM: recreate it
+    // After what the frames in flight use, so destroyed before it: however the loop ends (a
+    // throw from acquire, present or a PNG write included), the device is idle first.
+    present::IdleGuard idle_;
+
+    std::deque<double> frameMs_; // the last 60, for the title's median
+    Clock::time_point last_ = Clock::now();
+    double lastX_ = 0, lastY_ = 0;
+    bool looking_ = false;
+    int shots_ = 0, scriptedUpTo_ = -1;
+    bool pendingShot_ = false;        // P or F12 pressed, not yet saved
+    std::vector<double> timedFrames_; // frame times of frames 2..N, for the exit line
+};
+
+} // namespace halfway::app
