@@ -11,6 +11,7 @@
 #include "app/split.h"
 #include "app/window/controls.h"
 #include "app/window/surface.h"
+#include "app/window/test_faults.h"
 #include "app/window/window_loop.h"
 #include "base/error.h"
 
@@ -27,6 +28,8 @@ struct WindowArgs {
     bool screenshotExr = false, noVsync = false;
     double orbit = 0;  // degrees per frame about the target (--orbit)
     std::string probe; // --probe X,Y: the pixel the probe pins from the start
+    // --test-faults, hidden: the faults the window's tests inject (docs/testing.md).
+    std::string testFaults;
 };
 
 int runWindow(const WindowArgs& args) {
@@ -41,7 +44,7 @@ int runWindow(const WindowArgs& args) {
                      .probe = args.probe,
                      .orbit = args.orbit,
                      .vsync = !args.noVsync};
-    loop.faults = present::TestFaults::fromEnvironment(); // tests only (window.md)
+    loop.faults = parseTestFaults(args.testFaults);
     const auto presentPath = parsePresentPath(args.present);
     if (!presentPath)
         throwInput("--present: unknown value \"" + args.present +
@@ -122,6 +125,8 @@ void addWindowCommand(CLI::App& app, Action& action) {
                         "Turn the camera about its target by DEG degrees every frame (tests, "
                         "benchmarks); with --frames, prints {\"frames\":N,\"frame_ms\":{...}} "
                         "at exit");
+    // In no group: hidden from --help.
+    command->add_option("--test-faults", args->testFaults, "")->group("");
     command->callback([args, &action] { action = [args] { return runWindow(*args); }; });
 }
 

@@ -80,13 +80,6 @@ TargetSpec targetSpec(const scene::ResolvedOutput& output, ::vk::Extent2D extent
             .targetFormat = targetFormat};
 }
 
-std::vector<int> allObjects(const scene::Scene& scene) {
-    std::vector<int> all(scene.objects.size());
-    for (std::size_t k = 0; k < all.size(); ++k)
-        all[k] = int(k);
-    return all;
-}
-
 image::ImageF readLinear(const FrameTargets& t) {
     const int w = int(t.spec.extent.width), h = int(t.spec.extent.height);
     const std::size_t floats = std::size_t(w) * h * 4;
@@ -388,8 +381,8 @@ LiveRenderer::LiveRenderer(const vk::Context& context, const scene::Scene& scene
     // A camera that moves may show any object: all of them are drawable from the start, so
     // that turning the camera never uploads or compiles anything.
     : LiveRenderer(context,
-                   std::make_shared<SceneResources>(context, sceneFile, allObjects(sceneFile),
-                                                    std::move(modules), log),
+                   std::make_shared<SceneResources>(
+                       context, sceneFile, scene::allObjects(sceneFile), std::move(modules), log),
                    uber, framesInFlight) {
     log_ = std::move(log);
 }
@@ -480,10 +473,9 @@ bool LiveRenderer::configure(const scene::Scene& scene, const LiveSettings& sett
     // would wait behind wherever it was submitted (prefetch() uploads them ahead of the key).
     resources_->textures(settings.output.textureDecode);
     Settings wanted{.scene = scene, .live = settings};
+    wantedFormat_ = settings.targetFormat;
     // The frames before can go on only where their targets fit the caller's images.
-    const bool fits = pass_ && targets_ && targets_->spec.extent == settings.extent &&
-                      targets_->spec.targetFormat == settings.targetFormat &&
-                      drawn_.live.readLinear == settings.readLinear;
+    const bool fits = fitsTargets(settings);
     wanted_.reset();
     if (wait || !fits) return apply(wanted);
     // The shininess alone changed: the runtime exponent draws every value with one variant.
@@ -502,6 +494,16 @@ bool LiveRenderer::configure(const scene::Scene& scene, const LiveSettings& sett
     }
     if (!exponentOnly) readyFor(wanted); // queued; record() switches once compiled
     return false;
+}
+
+bool LiveRenderer::fitsTargets(const LiveSettings& settings) const {
+    if (!pass_ || !targets_ || targets_->spec.extent != settings.extent ||
+        drawn_.live.readLinear != settings.readLinear)
+        return false;
+    const ::vk::Format drawn = targets_->spec.targetFormat;
+    return drawn == settings.targetFormat ||
+           (settings.eitherEncoding &&
+            drawn == siblingFormat(settings.targetFormat, drawn_.live.output.gamma));
 }
 
 void LiveRenderer::prefetch(const scene::Scene& scene, const scene::ResolvedOutput& output) {
@@ -576,7 +578,12 @@ void LiveRenderer::record(const ::vk::raii::CommandBuffer& cmd, const scene::Sce
     drawn.camera = scene.camera;
     pass_->update(inputs_, slot, drawn,
                   buildGpuScene(drawn, int(extent.width), int(extent.height)));
-    recordFrame(cmd, *targets_, *pass_, inputs_, slot, &target, after);
+    // The settings still drawn after a change of encoding draw into the sibling view until
+    // the new ones take over.
+    ColorTarget into = target;
+    if (target.siblingView && drawn_.live.targetFormat != wantedFormat_)
+        into.view = target.siblingView;
+    recordFrame(cmd, *targets_, *pass_, inputs_, slot, &into, after);
 }
 
 image::ImageF LiveRenderer::linear() const {

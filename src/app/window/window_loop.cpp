@@ -258,12 +258,14 @@ void WindowLoop::configure(const FramePlan& plan) {
     const auto start = Clock::now();
     // Without waiting: until what the new settings need is compiled in the background, the
     // frames keep drawing the settings before (a screenshot waits for it).
-    const bool targetsNew = renderer_->configure(controls_.scene(),
-                                                 {.extent = presenter_->extent(),
-                                                  .targetFormat = presenter_->format(),
-                                                  .output = controls_.output(),
-                                                  .readLinear = plan.linear},
-                                                 /*wait=*/plan.shot);
+    const bool targetsNew =
+        renderer_->configure(controls_.scene(),
+                             {.extent = presenter_->extent(),
+                              .targetFormat = presenter_->format(),
+                              .eitherEncoding = presenter_->viewsEitherEncoding(),
+                              .output = controls_.output(),
+                              .readLinear = plan.linear},
+                             /*wait=*/plan.shot);
     if (verbose_ && targetsNew)
         std::fprintf(stderr, "halfway: window: targets built at frame %d\n", frame_);
     char took[96];

@@ -48,7 +48,7 @@ struct LoopOptions {
     double orbit = 0;  // degrees per frame about the target
     PresentPath present = PresentPath::Auto;
     bool vsync = true;
-    present::TestFaults faults; // tests only (window.md)
+    present::TestFaults faults; // --test-faults (docs/testing.md)
 };
 
 // What the GLFW callbacks collect between two polls. Installed on construction, before the
