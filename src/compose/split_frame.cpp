@@ -20,11 +20,11 @@ constexpr ::vk::ImageSubresourceLayers kColor{.aspectMask = ::vk::ImageAspectFla
 } // namespace
 
 SplitFrame::SplitFrame(const vk::Context& context,
-                       std::shared_ptr<render::SceneResources> resources, std::array<bool, 2> uber,
-                       int framesInFlight)
+                       std::shared_ptr<render::SceneResources> resources,
+                       std::array<scene::ShaderKind, 2> shader, int framesInFlight)
     : context_(context), framesInFlight_(framesInFlight) {
-    halves_[0].renderer.emplace(context, resources, uber[0], framesInFlight);
-    halves_[1].renderer.emplace(context, std::move(resources), uber[1], framesInFlight);
+    halves_[0].renderer.emplace(context, resources, shader[0], framesInFlight);
+    halves_[1].renderer.emplace(context, std::move(resources), shader[1], framesInFlight);
 }
 
 void SplitFrame::build(Half& half, const SideSettings& settings) {

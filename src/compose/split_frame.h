@@ -27,10 +27,10 @@ struct SideSettings {
 
 class SplitFrame {
   public:
-    // `uber`: each side's shader for good (the uber baseline, or the specialized variants).
+    // `shader`: each side's forward shading for good (the specialized variants, or the uber).
     // Only the frame inputs are each side's own: the textures and pipelines are `resources`'.
     SplitFrame(const vk::Context& context, std::shared_ptr<render::SceneResources> resources,
-               std::array<bool, 2> uber, int framesInFlight);
+               std::array<scene::ShaderKind, 2> shader, int framesInFlight);
 
     // Side `side`'s settings changed: the next prepare() configures its renderer again.
     void invalidate(int side) { halves_[side].stale = true; }

@@ -3,14 +3,14 @@
 
 #include <algorithm>
 
+#include "render/forward_shading.h"
 #include "shading.h"
 #include "vk/descriptors.h"
 
 namespace halfway::render {
 
 FrameInputs::FrameInputs(const vk::Context& context, const ForwardLayouts& layouts,
-                         std::size_t objectCount, bool uber, int slots)
-    : uber_(uber) {
+                         std::size_t objectCount, const ForwardShading& shading, int slots) {
     const auto count = std::uint32_t(std::max(slots, 1));
     const ::vk::DescriptorPoolSize poolSizes[] = {
         {::vk::DescriptorType::eUniformBuffer, count},
@@ -22,15 +22,15 @@ FrameInputs::FrameInputs(const vk::Context& context, const ForwardLayouts& layou
          .poolSizeCount = 3,
          .pPoolSizes = poolSizes});
     for (std::uint32_t i = 0; i < count; ++i) {
-        Slot& in = slots_.emplace_back(Slot{
-            .frame =
-                vk::createBuffer(context, uber ? sizeof(gpu::GpuUberFrame) : sizeof(gpu::GpuFrame),
-                                 ::vk::BufferUsageFlagBits::eUniformBuffer, vk::MemoryUse::Upload),
-            .objects = vk::createBuffer(
-                context, sizeof(gpu::GpuObject) * std::max<std::size_t>(objectCount, 1),
-                ::vk::BufferUsageFlagBits::eStorageBuffer |
-                    ::vk::BufferUsageFlagBits::eUniformBuffer,
-                vk::MemoryUse::Upload)});
+        Slot& in = slots_.emplace_back(
+            Slot{.frame = vk::createBuffer(context, shading.frameBlockSize(),
+                                           ::vk::BufferUsageFlagBits::eUniformBuffer,
+                                           vk::MemoryUse::Upload),
+                 .objects = vk::createBuffer(
+                     context, sizeof(gpu::GpuObject) * std::max<std::size_t>(objectCount, 1),
+                     ::vk::BufferUsageFlagBits::eStorageBuffer |
+                         ::vk::BufferUsageFlagBits::eUniformBuffer,
+                     vk::MemoryUse::Upload)});
         in.set = std::move(context.device
                                .allocateDescriptorSets({.descriptorPool = *pool_,
                                                         .descriptorSetCount = 1,
@@ -41,7 +41,7 @@ FrameInputs::FrameInputs(const vk::Context& context, const ForwardLayouts& layou
             .writeBuffer(HW_BINDING_OBJECTS, ::vk::DescriptorType::eStorageBuffer,
                          *in.objects.buffer)
             .update(context.device, *in.set);
-        if (!uber) { // the specialized pipelines' lights past HW_VARYING_LIGHTS
+        if (shading.objectSet()) { // the specialized pipelines' lights past HW_VARYING_LIGHTS
             in.objectSet = std::move(context.device
                                          .allocateDescriptorSets({.descriptorPool = *pool_,
                                                                   .descriptorSetCount = 1,

@@ -23,7 +23,7 @@ compose::SideSettings settingsOf(const Controls& controls) {
 SplitView::SplitView(const vk::Context& context, std::shared_ptr<render::SceneResources> resources,
                      const Controls& left, Controls right, int framesInFlight)
     : right_(std::move(right)),
-      frame_(context, std::move(resources), {left.uber(), right_.uber()}, framesInFlight) {}
+      frame_(context, std::move(resources), {left.shader(), right_.shader()}, framesInFlight) {}
 
 Reaction SplitView::key(int key, Controls& left) {
     if (key == GLFW_KEY_TAB) {

@@ -17,7 +17,7 @@ namespace halfway::app {
 
 class SplitView {
   public:
-    // `left`: the window's controls (their shader, uber or not, is the left half's for good).
+    // `left`: the window's controls (their shader is the left half's for good).
     // Both halves draw over the window renderer's scene resources (a split uploads no texture
     // twice, and a variant either side compiled is kept for both).
     SplitView(const vk::Context& context, std::shared_ptr<render::SceneResources> resources,

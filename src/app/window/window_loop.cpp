@@ -76,13 +76,14 @@ WindowLoop::WindowLoop(const LoopOptions& options, const RenderOptions& render, 
                                   .vsync = options.vsync,
                                   .faults = options.faults,
                                   .log = [this](const std::string& line) { verbose(line); }})),
-      renderer_(std::in_place, context_, controls_.scene(), controls_.uber(), kFramesInFlight,
+      renderer_(std::in_place, context_, controls_.scene(), controls_.shader(), kFramesInFlight,
                 render::ModuleSource{},
                 [this](const std::string& line) {
                     panel_.log(frame_, line);
                     verbose(line);
                 }),
-      rendererUber_(controls_.uber()), overlay_(context_, kFramesInFlight), idle_{context_.device} {
+      rendererShader_(controls_.shader()),
+      overlay_(context_, kFramesInFlight), idle_{context_.device} {
     if (verbose_) std::fprintf(stderr, "halfway: window: renderer built at frame 0\n");
     if (right)
         split_.emplace(context_, renderer_->sharedResources(), controls_,
@@ -236,11 +237,11 @@ std::optional<WindowLoop::FramePlan> WindowLoop::update(const FrameInput& in) {
                             r.swapchain || splitToggled_);
     splitToggled_ = false;
     overlay_.prepare(presenter_->format(), presenter_->extent());
-    if (!split_ && controls_.uber() != rendererUber_) {
+    if (!split_ && controls_.shader() != rendererShader_) {
         context_.device.waitIdle(); // the frames in flight use the old renderer
         const auto resources = renderer_->sharedResources();
-        renderer_.emplace(context_, resources, controls_.uber(), kFramesInFlight);
-        rendererUber_ = controls_.uber();
+        renderer_.emplace(context_, resources, controls_.shader(), kFramesInFlight);
+        rendererShader_ = controls_.shader();
         configured_ = false;
     }
     if (split_)
@@ -282,6 +283,8 @@ void WindowLoop::configure(const FramePlan& plan) {
 std::optional<present::Frame> WindowLoop::record(const FramePlan& plan) {
     std::optional<present::Frame> f = presenter_->begin(frame_, plan.shot);
     if (!f) return f;
+    // begin() waited for the slot's last frame: its pass times can be read.
+    gpuTimes_ = split_ ? std::nullopt : renderer_->gpuTimes(f->slot);
     // With the panel, the frame stays a colour attachment for the overlay, which leaves the
     // image where the presenter wants it.
     const vk::ImageState drawn = panel_.visible() ? vk::ImageState::ColorAttachment : f->after;
@@ -330,7 +333,7 @@ void WindowLoop::deliver(const FramePlan& plan, const present::Frame& f) {
 
     const double ms = plan.dt * 1e3;
     if (frame_ >= 2) timedFrames_.push_back(ms);
-    panel_.frameTime(ms);
+    panel_.frameTime(ms, gpuTimes_);
     frameMs_.push_back(ms);
     if (frameMs_.size() > 60) frameMs_.pop_front();
     const double median = frameStats({frameMs_.begin(), frameMs_.end()}).median;

@@ -130,7 +130,7 @@ class WindowLoop {
     // Built once for the scene file: settings changes reuse its textures and pipelines (a
     // shader change too: the other shader's renderer draws over the same resources).
     std::optional<render::LiveRenderer> renderer_;
-    bool rendererUber_;
+    scene::ShaderKind rendererShader_;
     overlay::Overlay overlay_;
     bool configured_ = false, rendererLinear_ = false;
     // V or --split: two live renderers over `renderer_`'s scene resources draw instead of it.
@@ -145,8 +145,9 @@ class WindowLoop {
     double lastX_ = 0, lastY_ = 0;
     bool looking_ = false;
     int shots_ = 0, scriptedUpTo_ = -1;
-    bool pendingShot_ = false;        // P or F12 pressed, not yet saved
-    std::vector<double> timedFrames_; // frame times of frames 2..N, for the exit line
+    bool pendingShot_ = false;                  // P or F12 pressed, not yet saved
+    std::vector<double> timedFrames_;           // frame times of frames 2..N, for the exit line
+    std::optional<render::PassTimes> gpuTimes_; // the recorded slot's last frame's, for the panel
 };
 
 } // namespace halfway::app
