@@ -109,9 +109,12 @@ void checkPixel(const vk::Buffer& readback, bool writeLinear) {
 PipelineProbe::PipelineProbe(const vk::Context& context, const shader::Words& vertex)
     : context_(context), resources_(std::make_unique<Resources>()) {
     Resources& r = *resources_;
-    // Large enough for either frame block; the uber baseline's reads zeros past GpuFrame.
-    r.frame = vk::createBuffer(context, std::max(sizeof(gpu::GpuFrame), sizeof(gpu::GpuUberFrame)),
-                               ::vk::BufferUsageFlagBits::eUniformBuffer, vk::MemoryUse::Upload);
+    // Large enough for either frame block; the uber baseline reads zeros past GpuFrame, written
+    // here: new device memory holds whatever it held (lavapipe's is malloc's).
+    const std::size_t frameBytes = std::max(sizeof(gpu::GpuFrame), sizeof(gpu::GpuUberFrame));
+    r.frame = vk::createBuffer(context, frameBytes, ::vk::BufferUsageFlagBits::eUniformBuffer,
+                               vk::MemoryUse::Upload);
+    std::memset(r.frame.mapped, 0, frameBytes);
     gpu::GpuFrame frame{};
     frame.viewProjection = gpu::mat4(1.0f);
     for (auto& color : frame.lightColors)

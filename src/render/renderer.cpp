@@ -318,10 +318,17 @@ void recordFrame(const ::vk::raii::CommandBuffer& cmd, const FrameTargets& t,
     }
     recordDeliver(cmd, t, end, area);
     stamp(::vk::PipelineStageFlagBits2::eAllTransfer, kStampReadback);
-    if (stamps.pool && stamps.copies)
-        cmd.copyQueryPoolResults(**stamps.pool, stamps.first, kStampCount, *stamps.copies->buffer,
-                                 stamps.first * sizeof(std::uint64_t), sizeof(std::uint64_t),
-                                 ::vk::QueryResultFlagBits::e64 | ::vk::QueryResultFlagBits::eWait);
+    if (stamps.pool && stamps.copies) {
+        // Only the stamps written: the gamma pass's is not without one.
+        auto copy = [&](Stamp from, std::uint32_t count) {
+            cmd.copyQueryPoolResults(
+                **stamps.pool, stamps.first + from, count, *stamps.copies->buffer,
+                (stamps.first + from) * sizeof(std::uint64_t), sizeof(std::uint64_t),
+                ::vk::QueryResultFlagBits::e64 | ::vk::QueryResultFlagBits::eWait);
+        };
+        copy(kStampStart, t.gamma ? 3 : 2);
+        copy(kStampReadback, 1);
+    }
     vk::memoryBarrier(cmd, vk::MemoryState::TransferWrite, vk::MemoryState::HostRead);
 }
 
