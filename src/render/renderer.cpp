@@ -670,7 +670,7 @@ void LiveRenderer::record(const ::vk::raii::CommandBuffer& cmd, const scene::Sce
     ColorTarget into = target;
     if (target.siblingView && drawn_.live.targetFormat != wantedFormat_)
         into.view = target.siblingView;
-    const bool stamps = bool(*timestamps_);
+    const bool stamps = timing_ && bool(*timestamps_);
     recordFrame(cmd, *targets_, *pass_, inputs_, slot, CallerFrame{into, after},
                 {.pool = stamps ? &timestamps_ : nullptr,
                  .first = std::uint32_t(slot) * kStampCount,

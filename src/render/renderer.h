@@ -213,6 +213,10 @@ class LiveRenderer {
     // slot's first frame, or where the queue writes none (timestampValidBits 0). The frame
     // copies its stamps into host memory: reading them calls nothing of the driver's.
     std::optional<PassTimes> gpuTimes(int slot) const;
+    // Whether the frames recorded from now on write timestamps (on at first). Each stamp after
+    // the first makes lavapipe finish the work before it: a window times its frames only while
+    // it shows the times.
+    void setTiming(bool on) { timing_ = on; }
 
     const SceneResources& resources() const { return *resources_; }
     const std::shared_ptr<SceneResources>& sharedResources() const { return resources_; }
@@ -255,6 +259,7 @@ class LiveRenderer {
         bool gamma = false;
     };
     std::vector<Stamped> stamped_;
+    bool timing_ = true;
     std::uint64_t stampMask_ = 0;               // the queue's timestampValidBits
     ::vk::raii::QueryPool timestamps_{nullptr}; // one range per slot; none without timestamps
     std::optional<vk::Buffer> stampCopies_;     // each slot's stamps, copied by its frame

@@ -285,6 +285,7 @@ std::optional<present::Frame> WindowLoop::record(const FramePlan& plan) {
     if (!f) return f;
     // begin() waited for the slot's last frame: its pass times can be read.
     gpuTimes_ = split_ ? std::nullopt : renderer_->gpuTimes(f->slot);
+    renderer_->setTiming(panel_.visible()); // only the panel shows the GPU times
     // With the panel, the frame stays a colour attachment for the overlay, which leaves the
     // image where the presenter wants it.
     const vk::ImageState drawn = panel_.visible() ? vk::ImageState::ColorAttachment : f->after;
