@@ -558,7 +558,6 @@ bool LiveRenderer::configure(const scene::Scene& scene, const LiveSettings& sett
     // would wait behind wherever it was submitted (prefetch() uploads them ahead of the key).
     resources_->textures(settings.output.textureDecode);
     Settings wanted{.scene = scene, .live = settings};
-    wantedFormat_ = settings.targetFormat;
     // The frames before can go on only where their targets fit the caller's images.
     const bool fits = fitsTargets(settings);
     wanted_.reset();
@@ -665,10 +664,11 @@ void LiveRenderer::record(const ::vk::raii::CommandBuffer& cmd, const scene::Sce
     drawn.camera = scene.camera;
     pass_->update(inputs_, slot, drawn,
                   buildGpuScene(drawn, int(extent.width), int(extent.height)));
-    // The settings still drawn after a change of encoding draw into the sibling view until
-    // the new ones take over.
+    // The caller's view is in the encoding of the last configure()'s settings: the ones still
+    // drawn after a change of encoding draw into the sibling view until the new ones take over.
     ColorTarget into = target;
-    if (target.siblingView && drawn_.live.targetFormat != wantedFormat_)
+    if (target.siblingView && wanted_ &&
+        wanted_->settings.live.targetFormat != drawn_.live.targetFormat)
         into.view = target.siblingView;
     const bool stamps = timing_ && bool(*timestamps_);
     recordFrame(cmd, *targets_, *pass_, inputs_, slot, CallerFrame{into, after},

@@ -247,7 +247,6 @@ class LiveRenderer {
     std::function<void(const std::string&)> log_;
     Settings drawn_;
     std::optional<Wanted> wanted_;
-    ::vk::Format wantedFormat_ = ::vk::Format::eUndefined; // the caller's images' view format
     // Members in creation order; destruction runs bottom-up.
     std::shared_ptr<SceneResources> resources_;
     FrameInputs inputs_;
