@@ -3,10 +3,13 @@
 // large allocations that fail anyway.
 #pragma once
 
+#include <sys/mman.h>
 #include <sys/resource.h>
 #include <sys/sysinfo.h>
+#include <unistd.h>
 
 #include <algorithm>
+#include <cstddef>
 #include <cstdint>
 #include <cstdio>
 #include <limits>
@@ -65,6 +68,23 @@ inline void checkMemory(const std::string& what, std::uint64_t bytes) {
     if (bytes > limit)
         throw Error(ExitCode::Internal, what + " needs " + bytesText(bytes) + ", more than the " +
                                             bytesText(limit) + " this process can have");
+}
+
+// Gives every page of [data, data + bytes) its frame now, without a fault per page
+// (MADV_POPULATE_WRITE, Linux 5.14). Fresh memory is otherwise given its pages one fault at a
+// time by whatever touches it first: about 10 µs a fault in a virtual machine, 9 ms for the
+// 900 pages of a 1280x720 frame, which would fall in the first frame drawn into it. False
+// where the kernel cannot (too old, or out of memory): the pages then come at first touch.
+inline bool populatePages(void* data, std::size_t bytes) {
+#ifdef MADV_POPULATE_WRITE
+    const std::uintptr_t page = std::uintptr_t(::sysconf(_SC_PAGESIZE));
+    const std::uintptr_t from = std::uintptr_t(data) / page * page;
+    const std::uintptr_t to = (std::uintptr_t(data) + bytes + page - 1) / page * page;
+    return ::madvise(reinterpret_cast<void*>(from), to - from, MADV_POPULATE_WRITE) == 0;
+#else
+    (void)data, (void)bytes;
+    return false;
+#endif
 }
 
 // make(), with std::bad_alloc turned into the error that names `what` and `bytes`.

@@ -20,6 +20,7 @@
 #include <sstream>
 
 #include "base/error.h"
+#include "base/memory.h"
 
 // Xlib last: its macros (None, Bool, Status, True, False) would clash with the headers above.
 #include <X11/Xlib.h>
@@ -93,6 +94,7 @@ struct ShmPresenter::X11 {
     Visual* visual = nullptr;
     int depth = 0;
     GC gc = nullptr;
+    GC unchanged = nullptr;  // GXnoop: a put through it reads the memory and changes no pixel
     bool shm = false;        // the server maps the images' memory
     int completionType = -1; // ShmCompletion's event type on this connection
     std::string why;         // why it does not, when it does not
@@ -102,6 +104,7 @@ struct ShmPresenter::X11 {
     X11& operator=(const X11&) = delete;
     ~X11() {
         if (gc) XFreeGC(display, gc);
+        if (unchanged) XFreeGC(display, unchanged);
         if (display) XCloseDisplay(display);
     }
 };
@@ -117,6 +120,7 @@ struct ShmPresenter::HostMemory {
         if (!x11.shm) {
             data = std::aligned_alloc(alignment, size);
             if (!data) throwIo("window: cannot allocate " + std::to_string(size) + " bytes");
+            populatePages(data, size);
             return;
         }
         info.shmid = shmget(IPC_PRIVATE, size, IPC_CREAT | 0600);
@@ -130,6 +134,7 @@ struct ShmPresenter::HostMemory {
             throwIo(std::string("window: shmat failed: ") + std::strerror(error));
         }
         data = info.shmaddr = static_cast<char*>(address);
+        populatePages(data, size);
         attached = attachAndSync(x11.display, &info);
         // Marked for removal at once: the system frees it when both sides have detached, even
         // if this process dies.
@@ -219,6 +224,9 @@ ShmPresenter::ShmPresenter(const vk::Context& context, const X11Target& target, 
                     "pixels (depth " +
                     std::to_string(x.depth) + ")");
     x.gc = XCreateGC(x.display, x.window, 0, nullptr);
+    XGCValues noop{};
+    noop.function = GXnoop;
+    x.unchanged = XCreateGC(x.display, x.window, GCFunction, &noop);
 
     // Whether the server can map this process's memory: a probe segment, attached and
     // detached.
@@ -428,6 +436,15 @@ bool ShmPresenter::prepare(::vk::Extent2D framebuffer, bool srgb, bool force) {
             slot->buffer = std::move(buffer);
         }
         slots_.push_back(std::move(slot));
+    }
+    if (x.shm) {
+        // The server maps a segment's pages, and the window's memory at a new size, at its first
+        // put: ~25 ms of page faults at 1280x720 that would fall in the first frames. A put that
+        // changes no pixel takes them here, where the images are made.
+        for (const auto& slot : slots_)
+            XShmPutImage(x.display, x.window, x.unchanged, slot->ximage, 0, 0, 0, 0, extent_.width,
+                         extent_.height, False);
+        XSync(x.display, False);
     }
     srgb_ = srgb;
     stale_ = false;
