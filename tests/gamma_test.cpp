@@ -5,12 +5,15 @@
 #include <cstring>
 #include <limits>
 #include <set>
+#include <stdexcept>
 
 #include "device_fixture.h"
 #include "render/gamma_pass.h"
 #include "shading.h"
 #include "shading/shading_constants.h"
 #include "vk/commands.h"
+#include "vk/resources.h"
+#include "vk/shader_module.h"
 
 namespace halfway::test {
 namespace {
@@ -104,6 +107,33 @@ class GammaTest : public DeviceTest {
         return s;
     }
 };
+
+// A program compiled ahead (on a scene resources' worker) serves only the variant it was compiled
+// for: the pass refuses one of another width's workgroup or another transfer.
+TEST_F(GammaTest, APassRefusesAProgramOfAnotherVariant) {
+    using Usage = ::vk::ImageUsageFlagBits;
+    const vk::Image image =
+        vk::createImage(context(), {.format = ::vk::Format::eR16G16B16A16Sfloat,
+                                    .extent = {64, 4},
+                                    .usage = Usage::eSampled,
+                                    .flags = ::vk::ImageCreateFlagBits::eMutableFormat});
+    const vk::Buffer codes = vk::createBuffer(
+        context(), 64 * 4 * 4, ::vk::BufferUsageFlagBits::eStorageBuffer, vk::MemoryUse::Readback);
+    const render::GammaVariant caller{.transfer = shading::kTransferSrgb};
+    const shader::Words module = vk::loadModule("gamma.comp");
+    const render::GammaProgram fits = render::compileGamma(
+        context(),
+        render::gammaVariantFor(context(), caller, ::vk::Format::eR16G16B16A16Sfloat, 64), module,
+        /*cached=*/false);
+    EXPECT_NO_THROW(render::GammaPass(context(), image, codes, caller, 2.2, &fits));
+    const render::GammaProgram wider = render::compileGamma(
+        context(),
+        render::gammaVariantFor(context(), caller, ::vk::Format::eR16G16B16A16Sfloat, 4096),
+        module);
+    EXPECT_THROW(render::GammaPass(context(), image, codes, caller, 2.2, &wider), std::logic_error);
+    const render::GammaVariant power{.transfer = shading::kTransferPower};
+    EXPECT_THROW(render::GammaPass(context(), image, codes, power, 2.2, &fits), std::logic_error);
+}
 
 TEST_F(GammaTest, ExactModesEqualTheEncodeOfTheirOwnRadiance) {
     scene::Scene s = textured();

@@ -1,7 +1,8 @@
 // The live renderer's background preparation: new settings whose pipelines are not compiled yet
 // leave the frames drawing the previous settings until the worker is done, then exactly the new
 // ones; a shininess that moves is drawn with the runtime exponent, within a code of the variant
-// with the exponent baked in; the pass times of a slot's last frame.
+// with the exponent baked in; a switch forgets the compiles queued for the settings before;
+// prepared compute targets; the pass times of a slot's last frame.
 #include <algorithm>
 #include <condition_variable>
 #include <cstring>
@@ -148,6 +149,95 @@ TEST_F(LiveTest, MovingShininessIsDrawnWithTheRuntimeExponent) {
     EXPECT_EQ(baked.rgba, drawnAlone(next).rgba);
     EXPECT_LE(largestDifference(runtime, baked), 1);
     EXPECT_GT(largestDifference(runtime, before), 8) << "the shininess changed nothing";
+}
+
+// What prefetch() queues for the settings one key press away is forgotten when the settings
+// change before it started: the worker then compiles what the new settings need, not the
+// neighbours of the settings before (at most the one it had begun).
+TEST_F(LiveTest, ASwitchForgetsWhatWasQueuedForTheNeighboursBefore) {
+    auto gate = std::make_shared<Gate>();
+    render::ModuleSource modules = [gate](const std::string& name) {
+        std::unique_lock lock(gate->mutex);
+        gate->opened.wait(lock, [&] { return !gate->closed; });
+        return vk::loadModule(name);
+    };
+    render::LiveRenderer renderer(context(), scene_, scene::ShaderKind::Specialized, 1, modules);
+    renderer.configure(scene_, live(scene_));
+    const int before = renderer.resources().pipelinesCompiled();
+
+    gate->set(true);
+    // Three views one press of C away, each its own variant.
+    for (scene::View view : {scene::View::Cutoff, scene::View::NDotH, scene::View::VDotR}) {
+        scene::ResolvedOutput output = live(scene_).output;
+        output.view = view;
+        renderer.prefetch(scene_, output);
+    }
+    scene::Scene next = scene_;
+    next.attenuation = next.attenuation == scene::Attenuation::None ? scene::Attenuation::Inverse
+                                                                    : scene::Attenuation::None;
+    renderer.configure(next, live(next), /*wait=*/false);
+    gate->set(false);
+    renderer.sharedResources()->waitIdle();
+    EXPECT_TRUE(renderer.current() || (draw(renderer, next), renderer.current()));
+    const int compiled = renderer.resources().pipelinesCompiled() - before;
+    EXPECT_GE(compiled, 1) << "the new settings' variant";
+    EXPECT_LE(compiled, 2) << "the views queued ahead were compiled after the switch";
+}
+
+// prepare() builds compute's targets and gamma pass beside the current ones, so that the switch
+// to compute builds no target and compiles nothing; what it draws is what a renderer that built
+// everything for compute draws.
+TEST_F(LiveTest, PreparedComputeTargetsAreTakenAtTheSwitch) {
+    const vk::Image unorm =
+        vk::createImage(context(), {.format = ::vk::Format::eR8G8B8A8Unorm,
+                                    .extent = {kWidth, kHeight},
+                                    .usage = ::vk::ImageUsageFlagBits::eColorAttachment |
+                                             ::vk::ImageUsageFlagBits::eTransferDst |
+                                             ::vk::ImageUsageFlagBits::eTransferSrc});
+    render::LiveSettings shader = live(scene_);
+    shader.targetFormat = ::vk::Format::eR8G8B8A8Unorm;
+    shader.output = scene::resolveOutput(scene_.output, {.gamma = scene::GammaMode::Shader});
+    render::LiveSettings compute = shader;
+    compute.output = scene::resolveOutput(scene_.output, {.gamma = scene::GammaMode::Compute});
+    auto drawInto = [&](render::LiveRenderer& renderer) {
+        vk::submitAndWait(context(), [&](const ::vk::raii::CommandBuffer& cmd) {
+            renderer.record(cmd, scene_, 0, {*unorm.image, *unorm.view},
+                            vk::ImageState::TransferSrc);
+            cmd.copyImageToBuffer(
+                *unorm.image, ::vk::ImageLayout::eTransferSrcOptimal, *readback_->buffer,
+                ::vk::BufferImageCopy{
+                    .imageSubresource = {.aspectMask = ::vk::ImageAspectFlagBits::eColor,
+                                         .layerCount = 1},
+                    .imageExtent = {kWidth, kHeight, 1}});
+            vk::memoryBarrier(cmd, vk::MemoryState::TransferWrite, vk::MemoryState::HostRead);
+        });
+        std::vector<std::uint8_t> codes(std::size_t(kWidth) * kHeight * 4);
+        std::memcpy(codes.data(), readback_->mapped, codes.size());
+        return codes;
+    };
+
+    render::LiveRenderer renderer(context(), scene_, scene::ShaderKind::Specialized, 1);
+    renderer.configure(scene_, shader);
+    drawInto(renderer);
+    renderer.prepare(scene_, compute.output);
+    const int built = renderer.targetSetsBuilt();
+    EXPECT_EQ(built, 2) << "the shader mode's targets, then compute's";
+    // Its forward pipelines, as a window prefetches them one press of G away.
+    renderer.prefetch(scene_, compute.output);
+    renderer.sharedResources()->waitIdle();
+    const int compiled = renderer.resources().pipelinesCompiled();
+    renderer.configure(scene_, compute, /*wait=*/false);
+    const std::vector<std::uint8_t> switched = drawInto(renderer);
+    EXPECT_TRUE(renderer.current());
+    EXPECT_EQ(renderer.targetSetsBuilt(), built) << "the switch built targets";
+    renderer.configure(scene_, shader, /*wait=*/false);
+    drawInto(renderer);
+    EXPECT_EQ(renderer.targetSetsBuilt(), built) << "the key back built targets";
+    EXPECT_EQ(renderer.resources().pipelinesCompiled(), compiled) << "the switch compiled";
+
+    render::LiveRenderer alone(context(), scene_, scene::ShaderKind::Specialized, 1);
+    alone.configure(scene_, compute);
+    EXPECT_EQ(switched, drawInto(alone));
 }
 
 // The pass times of a slot's last frame: none before the slot's first frame; then the scene pass

@@ -1,4 +1,5 @@
-// Compute-pass set-up from the slot's description: the layouts, pool, sets and pipeline.
+// Compute-pass set-up from the slot's description: the layouts and pipeline (the program), and
+// the pool and sets of one pass over it.
 #include "render/compute_pass.h"
 
 #include <algorithm>
@@ -14,9 +15,9 @@
 
 namespace halfway::render {
 
-ComputePass::ComputePass(const vk::Context& context, std::string_view slotName,
-                         const shader::Words& module, std::span<const ComputeResource> resources,
-                         const ::vk::SpecializationInfo* specialization)
+ComputeProgram::ComputeProgram(const vk::Context& context, std::string_view slotName,
+                               const shader::Words& module,
+                               const ::vk::SpecializationInfo* specialization, bool cached)
     : slot_(slotName) {
     const ModuleSlot* slot = findSlot(slotName);
     if (!slot || slot->expected.entryPoints.front().stage != shader::Stage::Compute)
@@ -30,15 +31,11 @@ ComputePass::ComputePass(const vk::Context& context, std::string_view slotName,
         throwInput(file + ": does not fit halfway's layout: " + joined(problems));
     pushSize_ = slot->expected.pushConstantSize;
 
-    std::vector<std::vector<::vk::DescriptorSetLayoutBinding>> bindings;
-    std::map<::vk::DescriptorType, std::uint32_t> counts;
     for (std::uint32_t set = 0; set < setCount({slotName}); ++set) {
-        bindings.push_back(layoutBindings({slotName}, set));
-        for (const auto& b : bindings.back())
-            counts[b.descriptorType] += b.descriptorCount;
+        bindings_.push_back(layoutBindings({slotName}, set));
         setLayouts_.push_back(context.device.createDescriptorSetLayout(
-            {.bindingCount = std::uint32_t(bindings.back().size()),
-             .pBindings = bindings.back().data()}));
+            {.bindingCount = std::uint32_t(bindings_.back().size()),
+             .pBindings = bindings_.back().data()}));
     }
     std::vector<::vk::DescriptorSetLayout> handles;
     for (const auto& layout : setLayouts_)
@@ -49,7 +46,36 @@ ComputePass::ComputePass(const vk::Context& context, std::string_view slotName,
                                                    .pSetLayouts = handles.data(),
                                                    .pushConstantRangeCount = pushSize_ ? 1u : 0u,
                                                    .pPushConstantRanges = &push});
+    const auto shader = vk::createShaderModule(context, module);
+    const ::vk::ComputePipelineCreateInfo info{
+        .stage = {.stage = ::vk::ShaderStageFlagBits::eCompute,
+                  .module = *shader,
+                  .pName = "main",
+                  .pSpecializationInfo = specialization},
+        .layout = *layout_};
+    pipeline_ = cached ? context.device.createComputePipeline(context.pipelineCache, info)
+                       : context.device.createComputePipeline(nullptr, info);
+}
 
+ComputePass::ComputePass(const vk::Context& context, std::string_view slot,
+                         const shader::Words& module, std::span<const ComputeResource> resources,
+                         const ::vk::SpecializationInfo* specialization)
+    : ComputePass(context,
+                  std::make_shared<const ComputeProgram>(context, slot, module, specialization),
+                  resources) {}
+
+ComputePass::ComputePass(const vk::Context& context, std::shared_ptr<const ComputeProgram> program,
+                         std::span<const ComputeResource> resources)
+    : program_(std::move(program)) {
+    const auto& bindings = program_->bindings();
+    const std::string& slot = program_->slot();
+    std::map<::vk::DescriptorType, std::uint32_t> counts;
+    for (const auto& set : bindings)
+        for (const auto& b : set)
+            counts[b.descriptorType] += b.descriptorCount;
+    std::vector<::vk::DescriptorSetLayout> handles;
+    for (const auto& layout : program_->setLayouts())
+        handles.push_back(*layout);
     if (!handles.empty()) {
         std::vector<::vk::DescriptorPoolSize> sizes;
         for (const auto& [type, count] : counts)
@@ -71,7 +97,7 @@ ComputePass::ComputePass(const vk::Context& context, std::string_view slotName,
                 return r.set == set && r.binding == b.binding;
             });
             if (resource == resources.end())
-                throw std::logic_error(slot_ + ": no resource for set " + std::to_string(set) +
+                throw std::logic_error(slot + ": no resource for set " + std::to_string(set) +
                                        " binding " + std::to_string(b.binding));
             switch (b.descriptorType) {
             case ::vk::DescriptorType::eCombinedImageSampler:
@@ -87,38 +113,31 @@ ComputePass::ComputePass(const vk::Context& context, std::string_view slotName,
                 writer.writeTexelBuffer(b.binding, b.descriptorType, resource->texelBuffer);
                 break;
             default:
-                throw std::logic_error(slot_ + ": no compute resource for descriptor type " +
+                throw std::logic_error(slot + ": no compute resource for descriptor type " +
                                        ::vk::to_string(b.descriptorType));
             }
         }
         writer.update(context.device, *sets_[set]);
     }
-
-    const auto shader = vk::createShaderModule(context, module);
-    pipeline_ = context.device.createComputePipeline(
-        context.pipelineCache, {.stage = {.stage = ::vk::ShaderStageFlagBits::eCompute,
-                                          .module = *shader,
-                                          .pName = "main",
-                                          .pSpecializationInfo = specialization},
-                                .layout = *layout_});
 }
 
 void ComputePass::dispatch(const ::vk::raii::CommandBuffer& cmd, std::uint32_t groupsX,
                            std::uint32_t groupsY, std::uint32_t groupsZ,
                            std::span<const std::byte> push) const {
-    if (push.size() != pushSize_)
-        throw std::logic_error(slot_ + ": " + std::to_string(push.size()) +
+    if (push.size() != program_->pushConstantSize())
+        throw std::logic_error(program_->slot() + ": " + std::to_string(push.size()) +
                                " bytes of push constants, the slot has " +
-                               std::to_string(pushSize_));
-    cmd.bindPipeline(::vk::PipelineBindPoint::eCompute, *pipeline_);
+                               std::to_string(program_->pushConstantSize()));
+    const ::vk::PipelineLayout layout = *program_->layout();
+    cmd.bindPipeline(::vk::PipelineBindPoint::eCompute, *program_->pipeline());
     std::vector<::vk::DescriptorSet> sets;
     for (const auto& set : sets_)
         sets.push_back(*set);
     if (!sets.empty())
-        cmd.bindDescriptorSets(::vk::PipelineBindPoint::eCompute, *layout_, 0, sets, {});
+        cmd.bindDescriptorSets(::vk::PipelineBindPoint::eCompute, layout, 0, sets, {});
     if (!push.empty())
         cmd.pushConstants<std::byte>(
-            *layout_, ::vk::ShaderStageFlagBits::eCompute, 0,
+            layout, ::vk::ShaderStageFlagBits::eCompute, 0,
             ::vk::ArrayProxy<const std::byte>(std::uint32_t(push.size()), push.data()));
     cmd.dispatch(groupsX, groupsY, groupsZ);
 }

@@ -60,8 +60,7 @@ BitsRead bitsRead(::vk::Format intermediate) {
 
 ComputePass createPass(const vk::Context& context, const ::vk::raii::Sampler& sampler,
                        const ::vk::raii::ImageView& bits, const ::vk::raii::BufferView& table,
-                       const vk::Buffer& codes, const GammaVariant& variant,
-                       const shader::Words& module) {
+                       const vk::Buffer& codes, const GammaProgram& program) {
     const ComputeResource resources[] = {
         {.binding = HW_BINDING_GAMMA_LINEAR,
          .image = {.sampler = *sampler,
@@ -70,11 +69,7 @@ ComputePass createPass(const vk::Context& context, const ::vk::raii::Sampler& sa
         {.binding = HW_BINDING_GAMMA_CODES,
          .buffer = {.buffer = *codes.buffer, .offset = 0, .range = VK_WHOLE_SIZE}},
         {.binding = HW_BINDING_GAMMA_TABLE, .texelBuffer = *table}};
-    const ::vk::SpecializationInfo specialization{.mapEntryCount = std::size(kGammaEntries),
-                                                  .pMapEntries = kGammaEntries,
-                                                  .dataSize = sizeof(GammaVariant),
-                                                  .pData = &variant};
-    return ComputePass(context, "gamma.comp", module, resources, &specialization);
+    return ComputePass(context, program.program, resources);
 }
 
 // The table as an R8_UINT texel buffer (a float intermediate's is one unused zero word: the
@@ -88,22 +83,41 @@ vk::Buffer uploadTable(const vk::Context& context, const std::vector<std::uint8_
     return table;
 }
 
-// The caller's variant with what the image decides: the read of its format, and one row per
-// workgroup, as narrow as the row allows (a multiple of 8, lavapipe's vector width): a group
-// that overhangs the row wastes its lanes.
-GammaVariant specialized(GammaVariant variant, const vk::Context& context, const vk::Image& image) {
+// The program a pass runs: the caller's, checked against the variant, or one compiled here.
+GammaProgram programFor(const vk::Context& context, const GammaVariant& variant,
+                        const GammaProgram* program) {
+    if (!program) return compileGamma(context, variant, vk::loadModule("gamma.comp"));
+    if (program->variant != variant)
+        throw std::logic_error("gamma pass: a program compiled for another variant");
+    return *program;
+}
+
+} // namespace
+
+// One row per workgroup, as narrow as the row allows (a multiple of 8, lavapipe's vector width):
+// a group that overhangs the row wastes its lanes.
+GammaVariant gammaVariantFor(const vk::Context& context, GammaVariant variant,
+                             ::vk::Format intermediate, std::uint32_t width) {
     const auto& limits = context.properties.limits;
     const std::uint32_t widest =
         std::min(limits.maxComputeWorkGroupSize[0], limits.maxComputeWorkGroupInvocations) / 8 * 8;
-    const std::uint32_t perRow = (image.desc.extent.width + HW_GAMMA_PIXELS_PER_INVOCATION - 1) /
-                                 HW_GAMMA_PIXELS_PER_INVOCATION;
-    variant.read = bitsRead(image.desc.format).read;
+    const std::uint32_t perRow =
+        (width + HW_GAMMA_PIXELS_PER_INVOCATION - 1) / HW_GAMMA_PIXELS_PER_INVOCATION;
+    variant.read = bitsRead(intermediate).read;
     variant.groupX = std::min((perRow + 7) / 8 * 8, widest);
     variant.groupY = 1;
     return variant;
 }
 
-} // namespace
+GammaProgram compileGamma(const vk::Context& context, const GammaVariant& variant,
+                          const shader::Words& module, bool cached) {
+    const ::vk::SpecializationInfo specialization{.mapEntryCount = std::size(kGammaEntries),
+                                                  .pMapEntries = kGammaEntries,
+                                                  .dataSize = sizeof(GammaVariant),
+                                                  .pData = &variant};
+    return {variant, std::make_shared<const ComputeProgram>(context, "gamma.comp", module,
+                                                            &specialization, cached)};
+}
 
 std::vector<std::uint8_t> gammaCodeTable(::vk::Format intermediate, std::int32_t transfer,
                                          double gammaValue) {
@@ -127,7 +141,7 @@ std::vector<std::uint8_t> gammaCodeTable(::vk::Format intermediate, std::int32_t
 }
 
 GammaPass::GammaPass(const vk::Context& context, const vk::Image& linear, const vk::Buffer& codes,
-                     const GammaVariant& variant, double gammaValue, const shader::Words* module)
+                     const GammaVariant& variant, double gammaValue, const GammaProgram* program)
     : sampler_(context.device.createSampler(
           {.magFilter = ::vk::Filter::eNearest, .minFilter = ::vk::Filter::eNearest})),
       bitsView_(context.device.createImageView(
@@ -143,9 +157,9 @@ GammaPass::GammaPass(const vk::Context& context, const vk::Image& linear, const 
           uploadTable(context, gammaCodeTable(linear.desc.format, variant.transfer, gammaValue))),
       tableView_(context.device.createBufferView(
           {.buffer = *table_.buffer, .format = ::vk::Format::eR8Uint, .range = VK_WHOLE_SIZE})),
-      variant_(specialized(variant, context, linear)),
-      pass_(createPass(context, sampler_, bitsView_, tableView_, codes, variant_,
-                       module ? *module : vk::loadModule("gamma.comp"))),
+      variant_(gammaVariantFor(context, variant, linear.desc.format, linear.desc.extent.width)),
+      pass_(createPass(context, sampler_, bitsView_, tableView_, codes,
+                       programFor(context, variant_, program))),
       extent_(linear.desc.extent), gammaValue_(float(gammaValue)) {}
 
 void GammaPass::record(const ::vk::raii::CommandBuffer& cmd) const {

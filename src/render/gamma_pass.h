@@ -2,7 +2,9 @@
 // RGBA8 display codes into a host-visible buffer (no readback copy needed).
 #pragma once
 
+#include <compare>
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -21,7 +23,24 @@ struct GammaVariant {
     std::uint32_t groupY = 1;
     VkBool32 bgra = VK_FALSE; // codes in B, G, R, A byte order, for a B8G8R8A8 swapchain copy
     std::int32_t read = 0;
+    auto operator<=>(const GammaVariant&) const = default;
 };
+
+// gamma.comp compiled for one variant: what a pass over an intermediate of that format and
+// width runs. It holds nothing of a frame's, so it may be compiled ahead, on another thread.
+struct GammaProgram {
+    GammaVariant variant;
+    std::shared_ptr<const ComputeProgram> program;
+};
+
+// The variant a pass over an intermediate of `format`, `width` pixels wide runs: `caller`'s
+// transfer and byte order, with the read of the format and the workgroup the width decides.
+GammaVariant gammaVariantFor(const vk::Context& context, GammaVariant caller,
+                             ::vk::Format intermediate, std::uint32_t width);
+// `module` (gamma.comp) compiled for `variant`, a gammaVariantFor() result; `cached` as
+// ComputeProgram's.
+GammaProgram compileGamma(const vk::Context& context, const GammaVariant& variant,
+                          const shader::Words& module, bool cached = true);
 
 // The display code of every table entry of an intermediate format (shading.h, HW_GAMMA_READ_*):
 // every non-negative half up to 1.0 for R16G16B16A16_SFLOAT, every byte for R8G8B8A8_UNORM, none
@@ -34,9 +53,11 @@ class GammaPass {
   public:
     // `linear` must be created with eMutableFormat: the pass reads its bits through an
     // integer view.
+    // `program`: compiled for gammaVariantFor(variant, linear's format and width) (else
+    // std::logic_error); null compiles one here from vk::loadModule("gamma.comp").
     GammaPass(const vk::Context& context, const vk::Image& linear, const vk::Buffer& codes,
               const GammaVariant& variant, double gammaValue,
-              const shader::Words* module = nullptr); // null: vk::loadModule("gamma.comp")
+              const GammaProgram* program = nullptr);
     // Dispatches over the image; the caller puts `linear` in ComputeSampled first.
     void record(const ::vk::raii::CommandBuffer& cmd) const;
     std::string describe() const;

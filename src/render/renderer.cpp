@@ -80,6 +80,24 @@ TargetSpec targetSpec(const scene::ResolvedOutput& output, ::vk::Extent2D extent
             .destination = destination};
 }
 
+// The linear intermediate's clear: the background's radiance.
+::vk::ClearColorValue linearClearValue(const scene::Scene& scene) {
+    return {.float32 = {{float(scene.background.r), float(scene.background.g),
+                         float(scene.background.b), 1.0f}}};
+}
+
+// The gamma pass's variant for targets of `spec`; none without a compute pass.
+std::optional<GammaVariant> gammaVariantOf(const vk::Context& context, const TargetSpec& spec) {
+    if (!scene::implies(spec.gamma).computePass) return std::nullopt;
+    // A B8G8R8A8 target receives the codes by a plain copy: the shader writes them in its byte
+    // order.
+    const CallerImage* caller = std::get_if<CallerImage>(&spec.destination);
+    const bool bgra = caller && caller->format == ::vk::Format::eB8G8R8A8Unorm;
+    return gammaVariantFor(
+        context, GammaVariant{.transfer = spec.transfer, .bgra = bgra ? VK_TRUE : VK_FALSE},
+        spec.formats.display, spec.extent.width);
+}
+
 image::ImageF readLinear(const FrameTargets& t) {
     const int w = int(t.spec.extent.width), h = int(t.spec.extent.height);
     const std::size_t floats = std::size_t(w) * h * 4;
@@ -93,12 +111,11 @@ image::ImageF readLinear(const FrameTargets& t) {
 
 } // namespace
 
-FrameTargets::FrameTargets(const vk::Context& context, const SceneResources& resources,
+FrameTargets::FrameTargets(const vk::Context& context, SceneResources& resources,
                            const scene::Scene& scene, const TargetSpec& spec)
     : spec(spec),
       displayClear(displayClearValue(scene, spec.gamma, spec.transfer, spec.gammaValue)),
-      linearClear{.float32 = {{float(scene.background.r), float(scene.background.g),
-                               float(scene.background.b), 1.0f}}} {
+      linearClear(linearClearValue(scene)) {
     using Usage = ::vk::ImageUsageFlagBits;
     const bool compute = scene::implies(spec.gamma).computePass;
     const OwnImage* own = std::get_if<OwnImage>(&spec.destination);
@@ -135,13 +152,10 @@ FrameTargets::FrameTargets(const vk::Context& context, const SceneResources& res
                                  ::vk::BufferUsageFlagBits::eStorageBuffer |
                                      ::vk::BufferUsageFlagBits::eTransferSrc,
                                  caller ? vk::MemoryUse::Device : vk::MemoryUse::Readback);
-        // A B8G8R8A8 target receives the codes by a plain copy: the shader writes them in its
-        // byte order.
-        const bool bgra = caller && caller->format == ::vk::Format::eB8G8R8A8Unorm;
-        const shader::Words module = resources.module("gamma.comp");
-        gamma.emplace(context, *display, *codes,
-                      GammaVariant{.transfer = spec.transfer, .bgra = bgra ? VK_TRUE : VK_FALSE},
-                      spec.gammaValue, &module);
+        // The program may have been compiled ahead (LiveRenderer's worker).
+        const GammaVariant variant = *gammaVariantOf(context, spec);
+        gamma.emplace(context, *display, *codes, variant, spec.gammaValue,
+                      &resources.gammaProgram(variant));
     } else if (readDisplay) {
         displayReadback =
             vk::createBuffer(context, pixels * vk::bytesPerTexel(formats.display),
@@ -163,6 +177,11 @@ FrameTargets::FrameTargets(const vk::Context& context, const SceneResources& res
             vk::imageBarrier(cmd, *depth->image, vk::ImageState::Undefined,
                              vk::ImageState::DepthAttachment, ::vk::ImageAspectFlagBits::eDepth);
     });
+}
+
+void FrameTargets::clearTo(const scene::Scene& scene) {
+    displayClear = displayClearValue(scene, spec.gamma, spec.transfer, spec.gammaValue);
+    linearClear = linearClearValue(scene);
 }
 
 namespace {
@@ -515,19 +534,36 @@ std::vector<PipelineKey> LiveRenderer::keysOf(const Settings& settings) {
         settings.live.output.textureDecode);
 }
 
-// Whether every pipeline `settings` draws with is compiled; queues those that are not.
-bool LiveRenderer::readyFor(const Settings& settings) {
+TargetSpec LiveRenderer::specOf(const Settings& settings) const {
+    const LiveSettings& live = settings.live;
+    return targetSpec(live.output, live.extent,
+                      liveFormats(live, shading_, settings.scene.objects.size()),
+                      CallerImage{.format = live.targetFormat});
+}
+
+// Whether every pipeline `settings` draws with (the gamma pass's too) is compiled; queues those
+// that are not.
+bool LiveRenderer::readyFor(const Settings& settings, SceneResources::Urgency urgency) {
     bool ready = true;
     for (const PipelineKey& key : keysOf(settings))
-        ready = resources_->request(key) && ready;
+        ready = resources_->request(key, urgency) && ready;
+    if (const auto gamma = gammaVariantOf(context_, specOf(settings)))
+        ready = resources_->requestGamma(*gamma, urgency) && ready;
     return ready;
+}
+
+// Whether every pipeline `settings` draws with is compiled (queues nothing).
+bool LiveRenderer::compiledFor(const Settings& settings) {
+    const auto gamma = gammaVariantOf(context_, specOf(settings));
+    return std::ranges::all_of(keysOf(settings),
+                               [&](const PipelineKey& key) { return resources_->ready(key); }) &&
+           (!gamma || resources_->ready(*gamma));
 }
 
 bool LiveRenderer::apply(const Settings& settings) {
     const LiveSettings& live = settings.live;
     const ForwardTargets formats = liveFormats(live, shading_, settings.scene.objects.size());
-    const TargetSpec spec =
-        targetSpec(live.output, live.extent, formats, CallerImage{.format = live.targetFormat});
+    const TargetSpec spec = specOf(settings);
     ForwardOptions options = forwardOptions(settings.scene, live.output, shading_.kind());
     options.runtimeExponent = settings.runtime;
     // Pipelines and textures come from the resources: only the first use of a variant or a
@@ -536,11 +572,53 @@ bool LiveRenderer::apply(const Settings& settings) {
     pass_.emplace(*resources_, settings.scene, formats, options, live.output.textureDecode);
     drawn_ = settings;
     if (targets_ && targets_->spec == spec) return false;
+    const auto spare = std::ranges::find_if(
+        spares_, [&](const std::unique_ptr<FrameTargets>& t) { return t->spec == spec; });
+    if (spare != spares_.end()) {
+        // Built ahead (buildSpare()): the frames in flight keep the targets before, which are
+        // kept as a spare, so that the key back finds them too.
+        std::swap(targets_, *spare);
+        targets_->clearTo(settings.scene);
+        return true;
+    }
     // The frames in flight still use the old targets.
     context_.device.waitIdle();
     targets_.reset();
-    targets_.emplace(context_, *resources_, settings.scene, spec);
+    targets_ = std::make_unique<FrameTargets>(context_, *resources_, settings.scene, spec);
+    ++targetSetsBuilt_;
     return true;
+}
+
+// The targets of the settings prefetch() or prepare() last found one key press away with others,
+// built once their gamma program (if any) is compiled, and their gamma pass dispatched once:
+// llvmpipe builds a compute shader's code at its first dispatch, which would otherwise fall in
+// the first frame after the key. Spares of another extent are dropped; at most kSpares are kept,
+// the oldest going first.
+void LiveRenderer::buildSpare() {
+    const TargetSpec spec = specOf(*spareFor_);
+    const bool built = (targets_ && targets_->spec == spec) ||
+                       std::ranges::any_of(spares_, [&](const auto& t) { return t->spec == spec; });
+    if (built) {
+        spareFor_.reset();
+        return;
+    }
+    if (const auto gamma = gammaVariantOf(context_, spec); gamma && !resources_->ready(*gamma))
+        return; // the worker compiles it first
+    const auto stale = [&](const std::unique_ptr<FrameTargets>& t) {
+        return t->spec.extent != spec.extent;
+    };
+    const bool dropping = std::ranges::any_of(spares_, stale) || spares_.size() >= kSpares;
+    // Frames in flight may still use a spare: the targets before the last switch.
+    if (dropping) context_.device.waitIdle();
+    std::erase_if(spares_, stale);
+    if (spares_.size() >= kSpares) spares_.erase(spares_.begin());
+    spares_.push_back(
+        std::make_unique<FrameTargets>(context_, *resources_, spareFor_->scene, spec));
+    ++targetSetsBuilt_;
+    if (const FrameTargets& spare = *spares_.back(); spare.gamma)
+        vk::submitAndWait(context_,
+                          [&](const ::vk::raii::CommandBuffer& cmd) { spare.gamma->record(cmd); });
+    spareFor_.reset();
 }
 
 bool LiveRenderer::configure(const scene::Scene& scene, const LiveSettings& settings, bool wait) {
@@ -554,6 +632,9 @@ bool LiveRenderer::configure(const scene::Scene& scene, const LiveSettings& sett
         throwIo("render target " + ::vk::to_string(settings.targetFormat) +
                 " does not suit --gamma " + std::string(scene::name(settings.output.gamma)));
     resources_->collect();
+    // What was one key press away from the settings before may be two from these; prefetch()
+    // queues their neighbours again.
+    resources_->dropAhead();
     // Textures are uploaded here: an upload is device work on the one queue, which a frame
     // would wait behind wherever it was submitted (prefetch() uploads them ahead of the key).
     resources_->textures(settings.output.textureDecode);
@@ -566,9 +647,7 @@ bool LiveRenderer::configure(const scene::Scene& scene, const LiveSettings& sett
     Settings runtime = wanted, drawnRuntime = drawn_;
     runtime.runtime = drawnRuntime.runtime = true;
     const bool exponentOnly = keysOf(runtime) == keysOf(drawnRuntime);
-    const bool specializedReady = std::ranges::all_of(
-        keysOf(wanted), [&](const PipelineKey& key) { return resources_->ready(key); });
-    if (specializedReady) return apply(wanted);
+    if (compiledFor(wanted)) return apply(wanted);
     wanted_ = Wanted{.settings = wanted,
                      .since = std::chrono::steady_clock::now(),
                      .exponentOnly = exponentOnly};
@@ -592,20 +671,41 @@ bool LiveRenderer::fitsTargets(const LiveSettings& settings) const {
             drawn == siblingFormat(settings.targetFormat, drawn_.live.output.gamma));
 }
 
-void LiveRenderer::prefetch(const scene::Scene& scene, const scene::ResolvedOutput& output) {
-    if (!pass_) return;
-    resources_->textures(output.textureDecode);
-    // One press away from the settings last configured, drawn yet or not.
+// `scene` under `output` in this renderer's images, from the settings last configured (drawn
+// yet or not): a format of the kind, sRGB or UNORM, the output asks for.
+LiveRenderer::Settings LiveRenderer::oneAway(const scene::Scene& scene,
+                                             const scene::ResolvedOutput& output) const {
     const Settings& from = wanted_ ? wanted_->settings : drawn_;
     Settings next{.scene = scene, .live = from.live};
     next.live.output = output;
     next.live.targetFormat = siblingFormat(from.live.targetFormat, output.gamma);
+    return next;
+}
+
+void LiveRenderer::prepare(const scene::Scene& scene, const scene::ResolvedOutput& output) {
+    if (!pass_) return;
+    spareFor_ = oneAway(scene, output);
+    if (const auto gamma = gammaVariantOf(context_, specOf(*spareFor_)))
+        resources_->gammaProgram(*gamma); // compiled here, not in the worker
+    buildSpare();
+}
+
+void LiveRenderer::prefetch(const scene::Scene& scene, const scene::ResolvedOutput& output) {
+    if (!pass_) return;
+    constexpr auto Ahead = SceneResources::Urgency::Ahead;
+    resources_->textures(output.textureDecode);
+    const Settings& from = wanted_ ? wanted_->settings : drawn_;
+    const Settings next = oneAway(scene, output);
     Settings runtime = next, fromRuntime = from;
     runtime.runtime = fromRuntime.runtime = true;
     if (keysOf(runtime) == keysOf(fromRuntime))
-        readyFor(runtime); // one variant for every shininess, not one per value
+        readyFor(runtime, Ahead); // one variant for every shininess, not one per value
     else
-        readyFor(next);
+        readyFor(next, Ahead);
+    // Other targets (a change of gamma mode): built ahead once their program is compiled.
+    const TargetSpec spec = specOf(next);
+    if (targets_ && spec.extent == targets_->spec.extent && spec != targets_->spec)
+        spareFor_ = next;
 }
 
 void LiveRenderer::finish() {
@@ -626,6 +726,7 @@ void LiveRenderer::finish() {
 // the runtime exponent's while a shininess settles.
 void LiveRenderer::advance() {
     resources_->collect();
+    if (spareFor_) buildSpare();
     if (!wanted_) return;
     Wanted& w = *wanted_;
     ++w.frames;

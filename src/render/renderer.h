@@ -86,8 +86,10 @@ struct TargetSpec {
 
 // The attachments, compute's intermediate and pass, and the readback buffers of one spec.
 struct FrameTargets {
-    FrameTargets(const vk::Context& context, const SceneResources& resources,
-                 const scene::Scene& scene, const TargetSpec& spec);
+    FrameTargets(const vk::Context& context, SceneResources& resources, const scene::Scene& scene,
+                 const TargetSpec& spec);
+    // The clear values of `scene`'s background under the spec's encoding.
+    void clearTo(const scene::Scene& scene);
     TargetSpec spec;
     ::vk::ClearColorValue displayClear;
     ::vk::ClearColorValue linearClear;
@@ -162,11 +164,13 @@ struct LiveSettings {
 // their pipelines are compiled; until then the frames keep drawing the settings before, the
 // scene resources' worker compiles what is missing, and record() switches when it is done.
 // prefetch() queues, after each switch, what the settings one key press away need, so that a
-// key usually finds them ready. A shininess that keeps changing ([ and ] held, a slider) is
-// drawn with the runtime-exponent variant (ForwardOptions::runtimeExponent: the same shading,
-// pow of the material's shininess), and the variant with the exponent baked in is compiled
-// once the shininess has stayed the same for kSettleSeconds. The switch is a choice over waiting
-// for the compile on the render thread: the frame never waits for a compile it can do without.
+// key usually finds them ready; those compiles come after any the frames wait for, and the
+// ones not started are forgotten at the next configure(). A shininess that keeps changing ([ and ]
+// held, a slider) is drawn with the runtime-exponent variant (ForwardOptions::runtimeExponent: the
+// same shading, pow of the material's shininess), and the variant with the exponent baked in is
+// compiled once the shininess has stayed the same for kSettleSeconds. The switch is a choice over
+// waiting for the compile on the render thread: the frame never waits for a compile it can do
+// without.
 class LiveRenderer {
   public:
     // How long a shininess stays the same before its baked-in exponent is compiled.
@@ -195,6 +199,17 @@ class LiveRenderer {
     // uploads the textures of its decode mode; a shininess alone changed queues the current
     // settings' runtime-exponent variant instead of a variant per value.
     void prefetch(const scene::Scene& scene, const scene::ResolvedOutput& output);
+    // Builds now, on this thread, the targets `scene` under `output` draws into when they are
+    // not the current ones (compute's intermediate, code buffer and gamma pass), and runs that
+    // pass once: llvmpipe builds a compute shader's code at its first dispatch, ~15 ms at
+    // 1280x720 that would otherwise fall in the first frame of the new mode. They are kept
+    // beside the current targets until the settings switch to them.
+    void prepare(const scene::Scene& scene, const scene::ResolvedOutput& output);
+    // Uploads the textures `output`'s decode mode reads, as prefetch() would: an upload is
+    // device work on the one queue, so a caller that queues compiles later uploads now.
+    void prefetchTextures(const scene::ResolvedOutput& output) {
+        resources_->textures(output.textureDecode);
+    }
     // Whether the frames draw exactly the last configure()'s settings.
     bool current() const { return !wanted_ && !drawn_.runtime; }
     // Draws the last configure()'s settings from the next record() on, compiling or waiting
@@ -220,6 +235,8 @@ class LiveRenderer {
 
     const SceneResources& resources() const { return *resources_; }
     const std::shared_ptr<SceneResources>& sharedResources() const { return resources_; }
+    // How many sets of targets were built (current and spare), for tests.
+    int targetSetsBuilt() const { return targetSetsBuilt_; }
 
   private:
     // Settings as configure() takes them; `runtime`: drawn with the runtime exponent.
@@ -236,10 +253,15 @@ class LiveRenderer {
         bool exponentOnly = false; // only the shininess differs from the settings drawn before
         bool runtimeDrawn = false; // drawn with the runtime exponent, waiting to settle
     };
+    Settings oneAway(const scene::Scene& scene, const scene::ResolvedOutput& output) const;
     std::vector<PipelineKey> keysOf(const Settings& settings);
-    bool readyFor(const Settings& settings);
+    bool readyFor(const Settings& settings,
+                  SceneResources::Urgency urgency = SceneResources::Urgency::Needed);
+    bool compiledFor(const Settings& settings);
+    TargetSpec specOf(const Settings& settings) const;
     bool fitsTargets(const LiveSettings& settings) const;
     bool apply(const Settings& settings);
+    void buildSpare();
     void advance();
 
     const vk::Context& context_;
@@ -251,7 +273,13 @@ class LiveRenderer {
     std::shared_ptr<SceneResources> resources_;
     FrameInputs inputs_;
     std::optional<ForwardPass> pass_;
-    std::optional<FrameTargets> targets_;
+    std::unique_ptr<FrameTargets> targets_;
+    // Targets built ahead for settings one key press away that need others (a new gamma mode:
+    // compute's intermediate and pass), and those left by a switch to them, oldest first.
+    static constexpr std::size_t kSpares = 4;
+    std::vector<std::unique_ptr<FrameTargets>> spares_;
+    std::optional<Settings> spareFor_; // the next spare to build, once it can be
+    int targetSetsBuilt_ = 0;
     // What each slot's last frame wrote of its range of kStampCount timestamps.
     struct Stamped {
         bool recorded = false;

@@ -189,13 +189,17 @@ SceneResources::textureSet(scene::TextureDecode decode, const ForwardShading& sh
                                  !background);
 }
 
+void SceneResources::takeOver(std::unique_lock<std::mutex>& lock, const JobKey& key) {
+    // The worker's compile of it would finish before one started here.
+    wake_.wait(lock, [&] { return !running_.contains(key); });
+    std::erase_if(queue_, [&](const Job& job) { return job.key == key; });
+}
+
 const ::vk::raii::Pipeline& SceneResources::pipeline(const PipelineKey& key) {
     const ForwardLayouts& layouts = this->layouts(forwardShading(key.shader));
     std::unique_lock lock(mutex_);
-    // The worker's compile of it would finish before one started here.
-    wake_.wait(lock, [&] { return !running_.contains(key); });
+    takeOver(lock, key);
     if (auto found = pipelines_.find(key); found != pipelines_.end()) return found->second;
-    std::erase_if(queue_, [&](const Job& job) { return job.key == key; });
     lock.unlock();
     ::vk::raii::Pipeline pipeline = compile(key, layouts, false);
     lock.lock();
@@ -205,28 +209,70 @@ const ::vk::raii::Pipeline& SceneResources::pipeline(const PipelineKey& key) {
     return kept;
 }
 
+const GammaProgram& SceneResources::gammaProgram(const GammaVariant& variant) {
+    std::unique_lock lock(mutex_);
+    takeOver(lock, variant);
+    if (auto found = gammaPrograms_.find(variant); found != gammaPrograms_.end())
+        return found->second;
+    lock.unlock();
+    GammaProgram program = compileGamma(context_, variant, modules_("gamma.comp"));
+    lock.lock();
+    return gammaPrograms_.emplace(variant, std::move(program)).first->second;
+}
+
 bool SceneResources::ready(const PipelineKey& key) const {
     std::lock_guard lock(mutex_);
     return pipelines_.contains(key);
 }
 
-bool SceneResources::request(const PipelineKey& key) {
+bool SceneResources::ready(const GammaVariant& variant) const {
+    std::lock_guard lock(mutex_);
+    return gammaPrograms_.contains(variant);
+}
+
+bool SceneResources::compiledLocked(const JobKey& key) const {
+    if (const auto* pipeline = std::get_if<PipelineKey>(&key))
+        return pipelines_.contains(*pipeline);
+    return gammaPrograms_.contains(std::get<GammaVariant>(key));
+}
+
+void SceneResources::queueLocked(const Job& job) {
+    if (running_.contains(job.key)) return;
+    const auto queued = std::find_if(queue_.begin(), queue_.end(),
+                                     [&](const Job& other) { return other.key == job.key; });
+    if (queued != queue_.end()) {
+        if (job.urgency == Urgency::Ahead || queued->urgency == Urgency::Needed) return;
+        queue_.erase(queued); // needed now: queued again below, before what is only ahead
+    }
+    // Needed jobs go after the Needed ones already queued, before every Ahead one.
+    const auto at = job.urgency == Urgency::Ahead
+                        ? queue_.end()
+                        : std::find_if(queue_.begin(), queue_.end(), [](const Job& other) {
+                              return other.urgency == Urgency::Ahead;
+                          });
+    queue_.insert(at, job);
+    if (!worker_.joinable()) worker_ = std::jthread([this](std::stop_token stop) { work(stop); });
+    wake_.notify_all();
+}
+
+bool SceneResources::request(const PipelineKey& key, Urgency urgency) {
     const auto layouts = layouts_.find(key.shader);
     if (layouts == layouts_.end())
         throw std::logic_error("scene resources: a request before the layouts were built");
     std::lock_guard lock(mutex_);
-    if (pipelines_.contains(key)) return true;
-    if (running_.contains(key) ||
-        std::any_of(queue_.begin(), queue_.end(), [&](const Job& job) { return job.key == key; }))
-        return false;
-    queue_.push_back({key, &layouts->second});
-    if (!worker_.joinable()) worker_ = std::jthread([this](std::stop_token stop) { work(stop); });
-    wake_.notify_all();
+    if (compiledLocked(key)) return true;
+    queueLocked({key, &layouts->second, urgency});
     return false;
 }
 
-// The worker: one job at a time, oldest first (a window queues what the current settings need
-// before what a key press away might).
+bool SceneResources::requestGamma(const GammaVariant& variant, Urgency urgency) {
+    std::lock_guard lock(mutex_);
+    if (compiledLocked(variant)) return true;
+    queueLocked({variant, nullptr, urgency});
+    return false;
+}
+
+// The worker: one job at a time, from the front of the queue (Needed jobs first, see request()).
 void SceneResources::work(std::stop_token stop) {
     // Below the frame's threads (render and rasterizer): a compile the frame does not wait for
     // should not take the cores from the one it does. Linux sets a nice value per thread.
@@ -241,12 +287,17 @@ void SceneResources::work(std::stop_token stop) {
         lock.unlock();
         const auto start = std::chrono::steady_clock::now();
         std::optional<::vk::raii::Pipeline> pipeline;
+        std::optional<GammaProgram> gamma;
         std::string failure;
         try {
-            pipeline.emplace(compile(job.key, *job.layouts, true));
+            if (const auto* key = std::get_if<PipelineKey>(&job.key))
+                pipeline.emplace(compile(*key, *job.layouts, true));
+            else // without the pipeline cache, which only the render thread may use
+                gamma.emplace(compileGamma(context_, std::get<GammaVariant>(job.key),
+                                           modules_("gamma.comp"), false));
         } catch (const std::exception& e) {
-            // Left uncompiled: pipeline() compiles it again on the render thread and throws
-            // there, where errors are reported.
+            // Left uncompiled: pipeline() or gammaProgram() compiles it again on the render
+            // thread and throws there, where errors are reported.
             failure = e.what();
         }
         const double ms =
@@ -254,21 +305,31 @@ void SceneResources::work(std::stop_token stop) {
                 .count();
         lock.lock();
         running_.erase(job.key);
+        std::ostringstream line;
+        line.precision(1);
         if (pipeline) {
-            pipelines_.emplace(job.key, std::move(*pipeline));
-            ++background_;
-            std::ostringstream line;
-            line.precision(1);
+            const PipelineKey& key = std::get<PipelineKey>(job.key);
+            pipelines_.emplace(key, std::move(*pipeline));
             line << std::fixed << "pipeline compiled in " << ms
-                 << " ms (background): " << describeKey(job.key);
-            finished_.push_back(line.str());
+                 << " ms (background): " << describeKey(key);
+        } else if (gamma) {
+            line << std::fixed << "gamma pass compiled in " << ms
+                 << " ms (background): transfer=" << gamma->variant.transfer
+                 << " read=" << gamma->variant.read << " groupX=" << gamma->variant.groupX
+                 << (gamma->variant.bgra ? " BGRA8" : " RGBA8");
+            gammaPrograms_.emplace(gamma->variant, std::move(*gamma));
         } else {
-            finished_.push_back("pipeline failed in the background (compiled again when "
-                                "needed): " +
-                                failure);
+            line << "compile failed in the background (compiled again when needed): " << failure;
         }
+        if (pipeline) ++background_;
+        finished_.push_back(line.str());
         wake_.notify_all();
     }
+}
+
+void SceneResources::dropAhead() {
+    std::lock_guard lock(mutex_);
+    std::erase_if(queue_, [](const Job& job) { return job.urgency == Urgency::Ahead; });
 }
 
 void SceneResources::collect() {

@@ -14,11 +14,13 @@
 #include <set>
 #include <string>
 #include <thread>
+#include <variant>
 #include <vector>
 
 #include "image/image.h"
 #include "render/forward_pass.h"
 #include "render/forward_shading.h"
+#include "render/gamma_pass.h"
 #include "render/textures.h"
 #include "scene/scene.h"
 #include "shader/spirv.h"
@@ -74,9 +76,23 @@ class SceneResources {
     const ::vk::raii::Pipeline& pipeline(const PipelineKey& key);
     // Whether `key` is compiled (queues nothing).
     bool ready(const PipelineKey& key) const;
-    // Whether `key` is compiled; if not, queues it for the worker (once) and returns false.
-    // The layouts of key.shader must exist (layouts()), as after any ForwardPass over them.
-    bool request(const PipelineKey& key);
+    bool ready(const GammaVariant& variant) const;
+    // How soon the worker compiles a request: what the frames wait for (Needed) before what a
+    // key press might want (Ahead), each in the order asked.
+    enum class Urgency { Needed, Ahead };
+    // Whether `key` is compiled; if not, queues it for the worker (once; a Needed request
+    // moves an Ahead one forward) and returns false. The layouts of key.shader must exist
+    // (layouts()), as after any ForwardPass over them.
+    bool request(const PipelineKey& key, Urgency urgency = Urgency::Needed);
+    // gamma.comp compiled for `variant` (a gammaVariantFor() result) with these resources'
+    // modules, at the first call and kept; the worker's compile is waited for or taken over,
+    // as pipeline() does.
+    const GammaProgram& gammaProgram(const GammaVariant& variant);
+    // As request(), for the gamma pass's program of `variant`.
+    bool requestGamma(const GammaVariant& variant, Urgency urgency = Urgency::Needed);
+    // Forgets the Ahead requests not started yet: the settings they were one key press away
+    // from have changed, and the frames would wait behind them for what they need now.
+    void dropAhead();
     // Logs what the worker finished since the last call ("... compiled in N ms (background)")
     // on the calling thread, so that the log hook never runs on the worker.
     void collect();
@@ -114,16 +130,25 @@ class SceneResources {
     // valid across insertions, so a pipeline handed out stays where it is.
     ::vk::raii::Pipeline compile(const PipelineKey& key, const ForwardLayouts& layouts,
                                  bool background) const;
-    void work(std::stop_token stop);
+    // What the worker compiles: a forward pipeline (with its layouts) or a gamma program.
+    using JobKey = std::variant<PipelineKey, GammaVariant>;
     struct Job {
-        PipelineKey key;
-        const ForwardLayouts* layouts;
+        JobKey key;
+        const ForwardLayouts* layouts; // a forward pipeline's; null for a gamma program
+        Urgency urgency;
     };
+    void work(std::stop_token stop);
+    // Under mutex_: whether `key` is compiled, and queueing it (request()'s rules).
+    bool compiledLocked(const JobKey& key) const;
+    void queueLocked(const Job& job);
+    // Under `lock`: waits for the worker's compile of `key`, or takes it off the queue.
+    void takeOver(std::unique_lock<std::mutex>& lock, const JobKey& key);
     mutable std::mutex mutex_;
     std::condition_variable_any wake_; // a job queued, or one finished
     std::map<PipelineKey, ::vk::raii::Pipeline> pipelines_;
+    std::map<GammaVariant, GammaProgram> gammaPrograms_;
     std::deque<Job> queue_;
-    std::set<PipelineKey> running_;
+    std::set<JobKey> running_;
     std::vector<std::string> finished_; // log lines of the worker's compiles, for collect()
     int background_ = 0;
     // Started at the first request(); declared last so that it stops and joins first.

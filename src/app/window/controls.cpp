@@ -197,6 +197,15 @@ std::vector<Controls::Neighbour> Controls::neighbours() const {
     return out;
 }
 
+Controls::Neighbour Controls::withGamma(scene::GammaMode mode) const {
+    Controls next = *this;
+    // G cycles through every mode: at most one press per mode reaches it.
+    for (std::size_t press = 0;
+         press < std::size(scene::kGammaModes) && next.output().gamma != mode; ++press)
+        next.key(GLFW_KEY_G);
+    return {next.scene(), next.output()};
+}
+
 bool Controls::look(double yawDegrees, double pitchDegrees) {
     if (yawDegrees == 0 && pitchDegrees == 0) return false;
     yaw_ += yawDegrees;

@@ -74,6 +74,9 @@ class Controls {
         scene::ResolvedOutput output;
     };
     std::vector<Neighbour> neighbours() const;
+    // The scene and output G reaches in the gamma mode `mode`: the current ones if they are in
+    // it already.
+    Neighbour withGamma(scene::GammaMode mode) const;
     // The speed of WASD, in scene units per second: the camera's distance to its target.
     double moveSpeed() const { return speed_; }
 

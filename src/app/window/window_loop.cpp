@@ -241,6 +241,7 @@ std::optional<WindowLoop::FramePlan> WindowLoop::update(const FrameInput& in) {
         context_.device.waitIdle(); // the frames in flight use the old renderer
         const auto resources = renderer_->sharedResources();
         renderer_.emplace(context_, resources, controls_.shader(), kFramesInFlight);
+        preparedFor_.reset(); // the spare targets were the old renderer's
         rendererShader_ = controls_.shader();
         configured_ = false;
     }
@@ -248,8 +249,14 @@ std::optional<WindowLoop::FramePlan> WindowLoop::update(const FrameInput& in) {
         split_->prepare(controls_, presenter_->format(), presenter_->extent());
     else if (!configured_ || swapchainNew || r.rebuild || plan.linear != rendererLinear_)
         configure(plan);
-    // A script ends on the settings it asked for, and a screenshot shows them.
-    if (!split_ && (plan.shot || plan.lastFrame)) renderer_->finish();
+    if (!split_ && prefetchFrom_ && frame_ >= *prefetchFrom_ && renderer_->current()) {
+        for (const auto& next : controls_.neighbours())
+            renderer_->prefetch(next.scene, next.output);
+        prefetchFrom_.reset();
+    }
+    // A screenshot shows the settings asked for, compiled now if they are not yet; a script's
+    // last frame without one draws what is ready, as every frame does.
+    if (!split_ && plan.shot) renderer_->finish();
     return plan;
 }
 
@@ -276,8 +283,25 @@ void WindowLoop::configure(const FramePlan& plan) {
     panel_.log(frame_, took);
     configured_ = true;
     rendererLinear_ = plan.linear;
+    // Compute's targets and pass, ready beside these from the first frame and after a resize,
+    // both frames that build targets anyway: its first dispatch never falls in a later frame.
+    if (preparedFor_ != presenter_->extent()) {
+        preparedFor_ = presenter_->extent();
+        const auto compute = controls_.withGamma(scene::GammaMode::Compute);
+        // A device that cannot build them says so when G reaches compute, not before.
+        if (controls_.output().gamma != scene::GammaMode::Compute) {
+            try {
+                renderer_->prepare(compute.scene, compute.output);
+            } catch (const Error& e) {
+                verbose(std::string("compute's targets not prepared: ") + e.what());
+            }
+        }
+    }
+    // The textures a key press away reads are uploaded now, with the settings' own; the
+    // compiles wait (prefetchFrom_).
     for (const auto& next : controls_.neighbours())
-        renderer_->prefetch(next.scene, next.output);
+        renderer_->prefetchTextures(next.output);
+    prefetchFrom_ = frame_ + 2;
 }
 
 std::optional<present::Frame> WindowLoop::record(const FramePlan& plan) {

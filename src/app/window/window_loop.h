@@ -133,6 +133,10 @@ class WindowLoop {
     scene::ShaderKind rendererShader_;
     overlay::Overlay overlay_;
     bool configured_ = false, rendererLinear_ = false;
+    // What one key press away needs is queued once the settings configured are drawn, and a
+    // frame after: the switch's frames do not share the cores with those compiles.
+    std::optional<int> prefetchFrom_;
+    std::optional<::vk::Extent2D> preparedFor_; // the extent compute's targets were prepared at
     // V or --split: two live renderers over `renderer_`'s scene resources draw instead of it.
     std::optional<SplitView> split_;
     bool splitToggled_ = false; // a split view's swapchain is UNORM: recreate it
