@@ -35,6 +35,15 @@ struct Gate {
     }
 };
 
+// halfway's modules, each handed out once `gate` is open.
+render::ModuleSource gatedModules(std::shared_ptr<Gate> gate) {
+    return [gate](const std::string& name) {
+        std::unique_lock lock(gate->mutex);
+        gate->opened.wait(lock, [&] { return !gate->closed; });
+        return vk::loadModule(name);
+    };
+}
+
 class LiveTest : public DeviceTest {
   protected:
     void SetUp() override {
@@ -58,13 +67,14 @@ class LiveTest : public DeviceTest {
                 .targetFormat = kTargetFormat,
                 .output = scene::resolveOutput(s.output, {.gamma = scene::GammaMode::Srgb})};
     }
-    // One frame of `renderer` into the target, read back.
-    image::Image8 draw(render::LiveRenderer& renderer, const scene::Scene& s) {
+    // One frame of `renderer` into `into` (the fixture's sRGB target when null), read back.
+    image::Image8 draw(render::LiveRenderer& renderer, const scene::Scene& s,
+                       const vk::Image* into = nullptr) {
+        const vk::Image& target = into ? *into : *target_;
         vk::submitAndWait(context(), [&](const ::vk::raii::CommandBuffer& cmd) {
-            renderer.record(cmd, s, 0, {*target_->image, *target_->view},
-                            vk::ImageState::TransferSrc);
+            renderer.record(cmd, s, 0, {*target.image, *target.view}, vk::ImageState::TransferSrc);
             cmd.copyImageToBuffer(
-                *target_->image, ::vk::ImageLayout::eTransferSrcOptimal, *readback_->buffer,
+                *target.image, ::vk::ImageLayout::eTransferSrcOptimal, *readback_->buffer,
                 ::vk::BufferImageCopy{
                     .imageSubresource = {.aspectMask = ::vk::ImageAspectFlagBits::eColor,
                                          .layerCount = 1},
@@ -97,11 +107,7 @@ int largestDifference(const image::Image8& a, const image::Image8& b) {
 
 TEST_F(LiveTest, SettingsBeforeAreDrawnUntilTheNewPipelinesAreCompiled) {
     auto gate = std::make_shared<Gate>();
-    render::ModuleSource modules = [gate](const std::string& name) {
-        std::unique_lock lock(gate->mutex);
-        gate->opened.wait(lock, [&] { return !gate->closed; });
-        return vk::loadModule(name);
-    };
+    const render::ModuleSource modules = gatedModules(gate);
     render::LiveRenderer renderer(context(), scene_, scene::ShaderKind::Specialized, 1, modules);
     renderer.configure(scene_, live(scene_));
     const image::Image8 before = draw(renderer, scene_);
@@ -156,11 +162,7 @@ TEST_F(LiveTest, MovingShininessIsDrawnWithTheRuntimeExponent) {
 // neighbours of the settings before (at most the one it had begun).
 TEST_F(LiveTest, ASwitchForgetsWhatWasQueuedForTheNeighboursBefore) {
     auto gate = std::make_shared<Gate>();
-    render::ModuleSource modules = [gate](const std::string& name) {
-        std::unique_lock lock(gate->mutex);
-        gate->opened.wait(lock, [&] { return !gate->closed; });
-        return vk::loadModule(name);
-    };
+    const render::ModuleSource modules = gatedModules(gate);
     render::LiveRenderer renderer(context(), scene_, scene::ShaderKind::Specialized, 1, modules);
     renderer.configure(scene_, live(scene_));
     const int before = renderer.resources().pipelinesCompiled();
@@ -200,20 +202,7 @@ TEST_F(LiveTest, PreparedComputeTargetsAreTakenAtTheSwitch) {
     render::LiveSettings compute = shader;
     compute.output = scene::resolveOutput(scene_.output, {.gamma = scene::GammaMode::Compute});
     auto drawInto = [&](render::LiveRenderer& renderer) {
-        vk::submitAndWait(context(), [&](const ::vk::raii::CommandBuffer& cmd) {
-            renderer.record(cmd, scene_, 0, {*unorm.image, *unorm.view},
-                            vk::ImageState::TransferSrc);
-            cmd.copyImageToBuffer(
-                *unorm.image, ::vk::ImageLayout::eTransferSrcOptimal, *readback_->buffer,
-                ::vk::BufferImageCopy{
-                    .imageSubresource = {.aspectMask = ::vk::ImageAspectFlagBits::eColor,
-                                         .layerCount = 1},
-                    .imageExtent = {kWidth, kHeight, 1}});
-            vk::memoryBarrier(cmd, vk::MemoryState::TransferWrite, vk::MemoryState::HostRead);
-        });
-        std::vector<std::uint8_t> codes(std::size_t(kWidth) * kHeight * 4);
-        std::memcpy(codes.data(), readback_->mapped, codes.size());
-        return codes;
+        return draw(renderer, scene_, &unorm).rgba;
     };
 
     render::LiveRenderer renderer(context(), scene_, scene::ShaderKind::Specialized, 1);

@@ -241,7 +241,7 @@ std::optional<WindowLoop::FramePlan> WindowLoop::update(const FrameInput& in) {
         context_.device.waitIdle(); // the frames in flight use the old renderer
         const auto resources = renderer_->sharedResources();
         renderer_.emplace(context_, resources, controls_.shader(), kFramesInFlight);
-        preparedFor_.reset(); // the spare targets were the old renderer's
+        computePrepared_ = false; // the spare targets were the old renderer's
         rendererShader_ = controls_.shader();
         configured_ = false;
     }
@@ -283,10 +283,11 @@ void WindowLoop::configure(const FramePlan& plan) {
     panel_.log(frame_, took);
     configured_ = true;
     rendererLinear_ = plan.linear;
-    // Compute's targets and pass, ready beside these from the first frame and after a resize,
-    // both frames that build targets anyway: its first dispatch never falls in a later frame.
-    if (preparedFor_ != presenter_->extent()) {
-        preparedFor_ = presenter_->extent();
+    // Compute's targets and pass, ready beside these from the first frame, which builds targets
+    // anyway: its first dispatch never falls in a frame after a key. (After a resize, the
+    // targets of the mode one G away are built ahead as for any key.)
+    if (!computePrepared_) {
+        computePrepared_ = true;
         const auto compute = controls_.withGamma(scene::GammaMode::Compute);
         // A device that cannot build them says so when G reaches compute, not before.
         if (controls_.output().gamma != scene::GammaMode::Compute) {

@@ -136,7 +136,7 @@ class WindowLoop {
     // What one key press away needs is queued once the settings configured are drawn, and a
     // frame after: the switch's frames do not share the cores with those compiles.
     std::optional<int> prefetchFrom_;
-    std::optional<::vk::Extent2D> preparedFor_; // the extent compute's targets were prepared at
+    bool computePrepared_ = false; // compute's targets built beside the renderer's first ones
     // V or --split: two live renderers over `renderer_`'s scene resources draw instead of it.
     std::optional<SplitView> split_;
     bool splitToggled_ = false; // a split view's swapchain is UNORM: recreate it
