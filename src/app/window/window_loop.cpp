@@ -357,15 +357,18 @@ void WindowLoop::deliver(const FramePlan& plan, const present::Frame& f) {
         pendingShot_ = false;
     }
 
-    const double ms = plan.dt * 1e3;
-    if (frame_ >= 2) timedFrames_.push_back(ms);
-    panel_.frameTime(ms, gpuTimes_);
-    frameMs_.push_back(ms);
-    if (frameMs_.size() > 60) frameMs_.pop_front();
-    const double median = frameStats({frameMs_.begin(), frameMs_.end()}).median;
-    glfwSetWindowTitle(
-        window_.get(),
-        (split_ ? split_->title(controls_, median) : controls_.title(median)).c_str());
+    // dt is the time since the frame before began: the first frame has none.
+    if (frame_ > 0) {
+        const double ms = plan.dt * 1e3;
+        if (frame_ >= 2) timedFrames_.push_back(ms);
+        panel_.frameTime(ms, gpuTimes_);
+        frameMs_.push_back(ms);
+        if (frameMs_.size() > 60) frameMs_.pop_front();
+        const double median = frameStats({frameMs_.begin(), frameMs_.end()}).median;
+        glfwSetWindowTitle(
+            window_.get(),
+            (split_ ? split_->title(controls_, median) : controls_.title(median)).c_str());
+    }
     ++frame_;
 }
 
