@@ -169,11 +169,15 @@ void GammaPass::record(const ::vk::raii::CommandBuffer& cmd) const {
                    PushConstants{extent_.width, extent_.height, gammaValue_});
 }
 
+std::string describeGamma(const GammaVariant& variant) {
+    return "transfer=" + std::to_string(variant.transfer) + ", workgroup " +
+           std::to_string(variant.groupX) + "x" + std::to_string(variant.groupY) +
+           ", integer view in, " + (variant.read == HW_GAMMA_READ_FLOAT ? "curve" : "code table") +
+           ", " + (variant.bgra ? "BGRA8" : "RGBA8") + " storage buffer out";
+}
+
 std::string GammaPass::describe() const {
-    return "pass gamma: compute, transfer=" + std::to_string(variant_.transfer) + ", workgroup " +
-           std::to_string(variant_.groupX) + "x" + std::to_string(variant_.groupY) +
-           ", integer view in, " + (variant_.read == HW_GAMMA_READ_FLOAT ? "curve" : "code table") +
-           ", " + (variant_.bgra ? "BGRA8" : "RGBA8") + " storage buffer out";
+    return "pass gamma: compute, " + describeGamma(variant_);
 }
 
 } // namespace halfway::render

@@ -37,6 +37,8 @@ struct GammaProgram {
 // transfer and byte order, with the read of the format and the workgroup the width decides.
 GammaVariant gammaVariantFor(const vk::Context& context, GammaVariant caller,
                              ::vk::Format intermediate, std::uint32_t width);
+// What a variant reads and writes, for --verbose: "transfer=0, workgroup 320x1, ...".
+std::string describeGamma(const GammaVariant& variant);
 // `module` (gamma.comp) compiled for `variant`, a gammaVariantFor() result; `cached` as
 // ComputeProgram's.
 GammaProgram compileGamma(const vk::Context& context, const GammaVariant& variant,

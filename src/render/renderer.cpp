@@ -562,8 +562,8 @@ bool LiveRenderer::compiledFor(const Settings& settings) {
 
 bool LiveRenderer::apply(const Settings& settings) {
     const LiveSettings& live = settings.live;
-    const ForwardTargets formats = liveFormats(live, shading_, settings.scene.objects.size());
     const TargetSpec spec = specOf(settings);
+    const ForwardTargets& formats = spec.formats;
     ForwardOptions options = forwardOptions(settings.scene, live.output, shading_.kind());
     options.runtimeExponent = settings.runtime;
     // Pipelines and textures come from the resources: only the first use of a variant or a

@@ -217,7 +217,10 @@ const GammaProgram& SceneResources::gammaProgram(const GammaVariant& variant) {
     lock.unlock();
     GammaProgram program = compileGamma(context_, variant, modules_("gamma.comp"));
     lock.lock();
-    return gammaPrograms_.emplace(variant, std::move(program)).first->second;
+    const GammaProgram& kept = gammaPrograms_.emplace(variant, std::move(program)).first->second;
+    lock.unlock();
+    if (log_) log_("gamma pass compiled: " + describeGamma(variant));
+    return kept;
 }
 
 bool SceneResources::ready(const PipelineKey& key) const {
@@ -314,9 +317,7 @@ void SceneResources::work(std::stop_token stop) {
                  << " ms (background): " << describeKey(key);
         } else if (gamma) {
             line << std::fixed << "gamma pass compiled in " << ms
-                 << " ms (background): transfer=" << gamma->variant.transfer
-                 << " read=" << gamma->variant.read << " groupX=" << gamma->variant.groupX
-                 << (gamma->variant.bgra ? " BGRA8" : " RGBA8");
+                 << " ms (background): " << describeGamma(gamma->variant);
             gammaPrograms_.emplace(gamma->variant, std::move(*gamma));
         } else {
             line << "compile failed in the background (compiled again when needed): " << failure;
