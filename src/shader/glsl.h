@@ -1,0 +1,66 @@
+// GLSL compiled at run time, in-process, by glslang: a learner's shader stages linked as one
+// program and turned into Vulkan SPIR-V with glslang's relaxed Vulkan rules, so that
+// LearnOpenGL's `#version 330 core` files (loose uniforms, no layout qualifiers) compile as they
+// are. halfway's own shaders are compiled at build time; nothing here runs for them.
+#pragma once
+
+#include <filesystem>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "shader/spirv.h"
+
+namespace halfway::shader {
+
+enum class GlslStage { Vertex, Fragment, Compute };
+
+// "vertex", "fragment", "compute".
+std::string toString(GlslStage stage);
+
+// The stage a file's extension names: .vert and .vs (LearnOpenGL's), .frag and .fs, .comp.
+// Throws Error(BadInput) naming the file for any other extension.
+GlslStage stageOf(const std::filesystem::path& file);
+
+// One stage's source: `path` names it in messages and is where `#include "..."` starts.
+struct GlslSource {
+    GlslStage stage = GlslStage::Fragment;
+    std::filesystem::path path;
+    std::string text;
+};
+
+struct GlslOptions {
+    // Where `#include <name>` looks (halfway.glsl's folder); `#include "name"` looks beside the
+    // including file first, then here.
+    std::vector<std::filesystem::path> systemIncludes;
+};
+
+// One compiled stage.
+struct GlslModule {
+    GlslStage stage = GlslStage::Fragment;
+    Words words;
+};
+
+// What a compile took, for --verbose: glslang's parse, link and SPIR-V generation.
+struct GlslTimes {
+    double milliseconds = 0;
+};
+
+// Compiles the stages (at most one of each) as one program: one glslang TProgram, so that the
+// loose uniforms of all stages become one merged `gl_DefaultUniformBlock` at one set and
+// binding, and the stages can share one pipeline layout. Relaxed Vulkan rules, bindings and
+// locations mapped automatically, glslang's default resource limits, Vulkan 1.3 and SPIR-V 1.6
+// targets. `#include` works without the learner enabling GL_GOOGLE_include_directive.
+//
+// Throws Error(BadInput) whose message holds every error and warning glslang reported, one per
+// line, as "FILE:LINE: message" (FILE the file the message is about, included files by their
+// path; no line: "FILE: message"), errors first.
+std::vector<GlslModule> compileGlsl(std::span<const GlslSource> stages,
+                                    const GlslOptions& options = {}, GlslTimes* times = nullptr);
+
+// Reads `file` and compiles it alone as the stage of its extension (stageOf) or `stage`.
+// Throws Error(BadInput) naming the file when it cannot be read.
+GlslSource readGlsl(const std::filesystem::path& file, GlslStage stage);
+GlslSource readGlsl(const std::filesystem::path& file);
+
+} // namespace halfway::shader
