@@ -9,7 +9,7 @@
 #include <mutex>
 
 #include "device_fixture.h"
-#include "render/renderer.h"
+#include "render/live_renderer.h"
 #include "vk/commands.h"
 #include "vk/resources.h"
 #include "vk/shader_module.h"

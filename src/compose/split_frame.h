@@ -9,7 +9,7 @@
 #include <vector>
 
 #include "compose/split_image.h"
-#include "render/renderer.h"
+#include "render/live_renderer.h"
 #include "scene/scene.h"
 #include "vk/commands.h"
 #include "vk/context.h"

@@ -11,7 +11,7 @@
 #include <vector>
 
 #include "image/image.h"
-#include "render/renderer.h"
+#include "render/frame_targets.h"
 #include "vk/commands.h"
 #include "vk/context.h"
 

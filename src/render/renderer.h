@@ -1,26 +1,21 @@
-// A scene rendered over three lifetimes: SceneResources (once per scene file), FrameInputs
-// (rewritten every frame) and FrameTargets (once per extent and formats). Renderer is the
-// headless frame (own display image, pre-recorded commands, timestamps); LiveRenderer records
-// into a caller's image (a swapchain's) and takes new settings and cameras in place.
+// The headless frame of a scene over its three lifetimes: SceneResources (once per scene file),
+// FrameInputs (written once) and FrameTargets (its own display image); the commands are recorded
+// once, and each frame is timed by its timestamps.
 #pragma once
 
-#include <chrono>
-#include <functional>
 #include <memory>
 #include <optional>
 #include <string>
-#include <variant>
 #include <vector>
 
 #include "image/image.h"
 #include "render/forward_pass.h"
 #include "render/forward_shading.h"
 #include "render/frame_inputs.h"
-#include "render/gamma_pass.h"
+#include "render/frame_targets.h"
 #include "render/gpu_scene.h"
 #include "render/scene_resources.h"
 #include "scene/scene.h"
-#include "vk/commands.h"
 #include "vk/context.h"
 
 namespace halfway::render {
@@ -33,21 +28,6 @@ struct RenderSettings {
     scene::ShaderKind shader = scene::ShaderKind::Specialized; // --shader (forward_shading.h)
 };
 
-// The caller's image the frame draws its display codes into (a swapchain image).
-struct ColorTarget {
-    ::vk::Image image;
-    ::vk::ImageView view;
-    // Where the image is when the frame begins: Acquired (contents discarded), or
-    // ColorAttachment to keep what an earlier record() into it drew (a split view's other half).
-    vk::ImageState before = vk::ImageState::Acquired;
-    // The columns [x0, x1) the frame draws (render area, scissor, copy); the others are left as
-    // they are. x1 = 0: the whole width.
-    int x0 = 0, x1 = 0;
-    // The same image seen in the other encoding (sRGB for a UNORM view, UNORM for an sRGB one),
-    // where the caller's images have both views (LiveSettings::eitherEncoding); else null.
-    ::vk::ImageView siblingView{};
-};
-
 // Milliseconds per frame; a pass the frame does not have stays empty.
 struct FrameTimes {
     std::vector<double> gpu, wall, scene, gamma, readback;
@@ -57,53 +37,6 @@ struct RenderOutput {
     image::Image8 display; // RGBA8 display codes, when readDisplay
     image::ImageF linear;  // RGBA float32 radiance, when readLinear
     FrameTimes times;
-};
-
-// Where a frame ends, headless: the targets' own display image, read back to the host when
-// `readDisplay` (compute's codes are written into host-visible memory).
-struct OwnImage {
-    bool readDisplay = false;
-    bool operator==(const OwnImage&) const = default;
-};
-// Where a frame ends in a window: a caller's image of `format` (a swapchain's); compute's codes
-// go through a device-local buffer and are copied in.
-struct CallerImage {
-    ::vk::Format format = ::vk::Format::eUndefined;
-    bool operator==(const CallerImage&) const = default;
-};
-using Destination = std::variant<OwnImage, CallerImage>;
-
-// What the targets are built for; a change of any of it rebuilds them, nothing else does.
-struct TargetSpec {
-    ::vk::Extent2D extent{};
-    ForwardTargets formats;
-    scene::GammaMode gamma = scene::GammaMode::Srgb; // compute adds the intermediate and pass
-    std::int32_t transfer = 0;                       // the display encoding's curve
-    double gammaValue = 2.2;
-    Destination destination;
-    bool operator==(const TargetSpec&) const = default;
-};
-
-// The attachments, compute's intermediate and pass, and the readback buffers of one spec.
-struct FrameTargets {
-    FrameTargets(const vk::Context& context, SceneResources& resources, const scene::Scene& scene,
-                 const TargetSpec& spec);
-    // The clear values of `scene`'s background under the spec's encoding.
-    void clearTo(const scene::Scene& scene);
-    TargetSpec spec;
-    ::vk::ClearColorValue displayClear;
-    ::vk::ClearColorValue linearClear;
-    // Members in creation order; destruction runs bottom-up.
-    // The forward pass's location 0 when it is not the caller's target: the headless display
-    // image, or compute's linear intermediate.
-    std::optional<vk::Image> display;
-    vk::ImageState displayRest = vk::ImageState::ColorAttachment; // where a frame leaves it
-    std::optional<vk::Image> linear;
-    std::optional<vk::Image> depth;
-    std::optional<vk::Buffer> codes; // compute's codes, written by the gamma pass
-    std::optional<vk::Buffer> displayReadback;
-    std::optional<vk::Buffer> linearReadback;
-    std::optional<GammaPass> gamma;
 };
 
 // The headless frame of one scene and settings.
@@ -136,163 +69,5 @@ class Renderer {
     std::vector<::vk::raii::CommandBuffer> commands_;
     ::vk::raii::Fence fence_{nullptr};
 };
-
-// The GPU milliseconds of one live frame's passes, from its timestamps.
-struct PassTimes {
-    double scene = 0;            // the forward pass
-    std::optional<double> gamma; // compute's gamma pass (--gamma compute only)
-    double total = 0;            // the whole frame, the copy into the caller's image included
-};
-
-// How a LiveRenderer shows the scene: everything but the scene itself.
-struct LiveSettings {
-    ::vk::Extent2D extent{};
-    ::vk::Format targetFormat = ::vk::Format::eUndefined; // the caller's images' (swapchain)
-    // The caller's images come with a view in the other encoding too (ColorTarget::siblingView):
-    // settings that switch between sRGB and UNORM then keep drawing the ones before until
-    // their pipelines are compiled, into the sibling view.
-    bool eitherEncoding = false;
-    scene::ResolvedOutput output;
-    bool readLinear = false; // keep the linear radiance for linear() (a screenshot's EXR)
-};
-
-// A scene drawn into a caller's images, frames in flight overlapping on the queue. The scene
-// resources are built once; new settings reuse them (a new variant compiles once and is kept);
-// the targets are rebuilt only when the extent or formats change.
-//
-// New settings need not stall the frame: configure(..., wait = false) switches at once only when
-// their pipelines are compiled; until then the frames keep drawing the settings before, the
-// scene resources' worker compiles what is missing, and record() switches when it is done.
-// prefetch() queues, after each switch, what the settings one key press away need, so that a
-// key usually finds them ready; those compiles come after any the frames wait for, and the
-// ones not started are forgotten at the next configure(). A shininess that keeps changing ([ and ]
-// held, a slider) is drawn with the runtime-exponent variant (ForwardOptions::runtimeExponent: the
-// same shading, pow of the material's shininess), and the variant with the exponent baked in is
-// compiled once the shininess has stayed the same for kSettleSeconds. The switch is a choice over
-// waiting for the compile on the render thread: the frame never waits for a compile it can do
-// without.
-class LiveRenderer {
-  public:
-    // How long a shininess stays the same before its baked-in exponent is compiled.
-    static constexpr double kSettleSeconds = 0.5;
-
-    // `sceneFile`: the scene as loaded, whose objects every later scene() keeps (the controls
-    // change materials, lights, the camera and the output, never the objects' textures).
-    // `log` hears what the scene resources build (--verbose) and when new settings are drawn.
-    LiveRenderer(const vk::Context& context, const scene::Scene& sceneFile,
-                 scene::ShaderKind shader, int framesInFlight, ModuleSource modules = {},
-                 std::function<void(const std::string&)> log = {});
-    // Over another live renderer's scene resources (a split view's halves): its textures and
-    // pipelines are shared, and what either builds is kept for both.
-    LiveRenderer(const vk::Context& context, std::shared_ptr<SceneResources> resources,
-                 scene::ShaderKind shader, int framesInFlight);
-    ~LiveRenderer();
-
-    // The materials, lights and output of the frames recorded from now on. With `wait` false
-    // and targets that still fit the caller's images (same extent and format), settings whose
-    // pipelines are not compiled yet are drawn once they are (see the class comment); else the
-    // missing pipelines are compiled here. Textures of a new decode mode are uploaded here.
-    // Waits for the device only when the targets must be rebuilt; returns whether they were.
-    bool configure(const scene::Scene& scene, const LiveSettings& settings, bool wait = true);
-    // Queues for the worker the pipelines `scene` under `output` would need in this
-    // renderer's images (a format of the same kind, sRGB or UNORM, as the output asks), and
-    // uploads the textures of its decode mode; a shininess alone changed queues the current
-    // settings' runtime-exponent variant instead of a variant per value.
-    void prefetch(const scene::Scene& scene, const scene::ResolvedOutput& output);
-    // Builds now, on this thread, the targets `scene` under `output` draws into when they are
-    // not the current ones (compute's intermediate, code buffer and gamma pass), and runs that
-    // pass once: llvmpipe builds a compute shader's code at its first dispatch, ~15 ms at
-    // 1280x720 that would otherwise fall in the first frame of the new mode. They are kept
-    // beside the current targets until the settings switch to them.
-    void prepare(const scene::Scene& scene, const scene::ResolvedOutput& output);
-    // Uploads the textures `output`'s decode mode reads, as prefetch() would: an upload is
-    // device work on the one queue, so a caller that queues compiles later uploads now.
-    void prefetchTextures(const scene::ResolvedOutput& output) {
-        resources_->textures(output.textureDecode);
-    }
-    // Whether the frames draw exactly the last configure()'s settings.
-    bool current() const { return !wanted_ && !drawn_.runtime; }
-    // Draws the last configure()'s settings from the next record() on, compiling or waiting
-    // for what they need (a screenshot, the last frame of a script).
-    void finish();
-    // Rewrites slot `slot`'s inputs for `scene`'s camera (the caller makes sure the device is
-    // done with the slot) and records the frame into `target`: it starts in its `before` state,
-    // only its columns [x0, x1) are drawn, and it is left in `after`. First takes new settings
-    // whose pipelines became ready.
-    void record(const ::vk::raii::CommandBuffer& cmd, const scene::Scene& scene, int slot,
-                const ColorTarget& target, vk::ImageState after);
-    // The radiance of the last finished frame (readLinear only); the caller waits for it.
-    image::ImageF linear() const;
-    // The pass times of the last frame recorded into slot `slot`, read once the caller knows
-    // the device is done with it (the slot's fence signalled); never waits. None before the
-    // slot's first frame, or where the queue writes none (timestampValidBits 0). The frame
-    // copies its stamps into host memory: reading them calls nothing of the driver's.
-    std::optional<PassTimes> gpuTimes(int slot) const;
-    // Whether the frames recorded from now on write timestamps (on at first). Each stamp after
-    // the first makes lavapipe finish the work before it: a window times its frames only while
-    // it shows the times.
-    void setTiming(bool on) { timing_ = on; }
-
-    const SceneResources& resources() const { return *resources_; }
-    const std::shared_ptr<SceneResources>& sharedResources() const { return resources_; }
-    // How many sets of targets were built (current and spare), for tests.
-    int targetSetsBuilt() const { return targetSetsBuilt_; }
-
-  private:
-    // Settings as configure() takes them; `runtime`: drawn with the runtime exponent.
-    struct Settings {
-        scene::Scene scene;
-        LiveSettings live;
-        bool runtime = false;
-    };
-    // Settings configured but not drawn yet (or drawn with the runtime exponent).
-    struct Wanted {
-        Settings settings;
-        std::chrono::steady_clock::time_point since; // when configure() asked for them
-        int frames = 0;                              // frames recorded since
-        bool exponentOnly = false; // only the shininess differs from the settings drawn before
-        bool runtimeDrawn = false; // drawn with the runtime exponent, waiting to settle
-    };
-    Settings oneAway(const scene::Scene& scene, const scene::ResolvedOutput& output) const;
-    std::vector<PipelineKey> keysOf(const Settings& settings);
-    bool readyFor(const Settings& settings,
-                  SceneResources::Urgency urgency = SceneResources::Urgency::Needed);
-    bool compiledFor(const Settings& settings);
-    TargetSpec specOf(const Settings& settings) const;
-    bool fitsTargets(const LiveSettings& settings) const;
-    bool apply(const Settings& settings);
-    void buildSpare();
-    void advance();
-
-    const vk::Context& context_;
-    const ForwardShading& shading_;
-    std::function<void(const std::string&)> log_;
-    Settings drawn_;
-    std::optional<Wanted> wanted_;
-    // Members in creation order; destruction runs bottom-up.
-    std::shared_ptr<SceneResources> resources_;
-    FrameInputs inputs_;
-    std::optional<ForwardPass> pass_;
-    std::unique_ptr<FrameTargets> targets_;
-    // Targets built ahead for settings one key press away that need others (a new gamma mode:
-    // compute's intermediate and pass), and those left by a switch to them, oldest first.
-    static constexpr std::size_t kSpares = 4;
-    std::vector<std::unique_ptr<FrameTargets>> spares_;
-    std::optional<Settings> spareFor_; // the next spare to build, once it can be
-    int targetSetsBuilt_ = 0;
-    // What each slot's last frame wrote of its range of kStampCount timestamps.
-    struct Stamped {
-        bool recorded = false;
-        bool gamma = false;
-    };
-    std::vector<Stamped> stamped_;
-    bool timing_ = true;
-    std::uint64_t stampMask_ = 0;               // the queue's timestampValidBits
-    ::vk::raii::QueryPool timestamps_{nullptr}; // one range per slot; none without timestamps
-    std::optional<vk::Buffer> stampCopies_;     // each slot's stamps, copied by its frame
-};
-
-// The format of the display attachment of a gamma mode (compute: the intermediate's).
-::vk::Format displayFormat(const scene::ResolvedOutput& output);
 
 } // namespace halfway::render

@@ -11,7 +11,7 @@
 #include <vector>
 
 #include "app/window/controls.h"
-#include "render/renderer.h"
+#include "render/live_renderer.h"
 
 struct GLFWwindow;
 

@@ -10,7 +10,7 @@
 
 #include "app/window/controls.h"
 #include "compose/split_frame.h"
-#include "render/renderer.h"
+#include "render/frame_targets.h"
 #include "vk/context.h"
 
 namespace halfway::app {

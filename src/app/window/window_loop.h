@@ -19,7 +19,7 @@
 #include "app/window/surface.h"
 #include "overlay/overlay.h"
 #include "present/presenter.h"
-#include "render/renderer.h"
+#include "render/live_renderer.h"
 
 namespace halfway::app {
 

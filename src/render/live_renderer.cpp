@@ -1,0 +1,349 @@
+// The live renderer: settings taken without waiting for their pipelines, spare targets built
+// ahead, and each frame recorded into a caller's image.
+#include "render/live_renderer.h"
+
+#include <algorithm>
+#include <chrono>
+#include <stdexcept>
+
+#include "base/error.h"
+#include "render/frame_recording.h"
+
+namespace halfway::render {
+
+LiveRenderer::LiveRenderer(const vk::Context& context, const scene::Scene& sceneFile,
+                           scene::ShaderKind shader, int framesInFlight, ModuleSource modules,
+                           std::function<void(const std::string&)> log)
+    // A camera that moves may show any object: all of them are drawable from the start, so
+    // that turning the camera never uploads or compiles anything.
+    : LiveRenderer(context,
+                   std::make_shared<SceneResources>(
+                       context, sceneFile, scene::allObjects(sceneFile), std::move(modules), log),
+                   shader, framesInFlight) {
+    log_ = std::move(log);
+}
+
+LiveRenderer::LiveRenderer(const vk::Context& context, std::shared_ptr<SceneResources> resources,
+                           scene::ShaderKind shader, int framesInFlight)
+    : context_(context), shading_(forwardShading(shader)), resources_(std::move(resources)),
+      inputs_(context, resources_->layouts(shading_), resources_->objectCount(), shading_,
+              framesInFlight),
+      stamped_(std::size_t(inputs_.slots())) {
+    const std::uint32_t validBits =
+        context.physicalDevice.getQueueFamilyProperties()[context.queueFamily].timestampValidBits;
+    if (validBits == 0) return; // the queue writes no timestamps: gpuTimes() has none
+    stampMask_ = validBits >= 64 ? ~std::uint64_t(0) : (std::uint64_t(1) << validBits) - 1;
+    timestamps_ = context.device.createQueryPool(
+        {.queryType = ::vk::QueryType::eTimestamp,
+         .queryCount = kStampCount * std::uint32_t(inputs_.slots())});
+    stampCopies_ = vk::createBuffer(
+        context, ::vk::DeviceSize(kStampCount) * inputs_.slots() * sizeof(std::uint64_t),
+        ::vk::BufferUsageFlagBits::eTransferDst, vk::MemoryUse::Readback);
+}
+
+LiveRenderer::~LiveRenderer() = default;
+
+namespace {
+
+// A camera that moves may bring any two objects into view: depth as for all of them visible.
+ForwardTargets liveFormats(const LiveSettings& settings, const ForwardShading& shading,
+                           std::size_t objects) {
+    const bool compute = scene::implies(settings.output.gamma).computePass;
+    return {.display = compute ? displayFormat(settings.output) : settings.targetFormat,
+            .linear = settings.readLinear,
+            .depth = shading.needsDepth(objects)};
+}
+
+// The caller's format of the same layout for `gamma`: the sRGB one for srgb, else UNORM (as a
+// swapchain is recreated for a key that switches between them).
+::vk::Format siblingFormat(::vk::Format format, scene::GammaMode gamma) {
+    const bool srgb = scene::implies(gamma).srgbAttachment;
+    switch (format) {
+    case ::vk::Format::eB8G8R8A8Srgb:
+    case ::vk::Format::eB8G8R8A8Unorm:
+        return srgb ? ::vk::Format::eB8G8R8A8Srgb : ::vk::Format::eB8G8R8A8Unorm;
+    case ::vk::Format::eR8G8B8A8Srgb:
+    case ::vk::Format::eR8G8B8A8Unorm:
+        return srgb ? ::vk::Format::eR8G8B8A8Srgb : ::vk::Format::eR8G8B8A8Unorm;
+    default:
+        return format;
+    }
+}
+
+} // namespace
+
+std::vector<PipelineKey> LiveRenderer::keysOf(const Settings& settings) {
+    ForwardOptions options = forwardOptions(settings.scene, settings.live.output, shading_.kind());
+    options.runtimeExponent = settings.runtime;
+    return ForwardPass::pipelineKeys(
+        *resources_, settings.scene,
+        liveFormats(settings.live, shading_, settings.scene.objects.size()), options,
+        settings.live.output.textureDecode);
+}
+
+TargetSpec LiveRenderer::specOf(const Settings& settings) const {
+    const LiveSettings& live = settings.live;
+    return targetSpec(live.output, live.extent,
+                      liveFormats(live, shading_, settings.scene.objects.size()),
+                      CallerImage{.format = live.targetFormat});
+}
+
+// Whether every pipeline `settings` draws with (the gamma pass's too) is compiled; queues those
+// that are not.
+bool LiveRenderer::readyFor(const Settings& settings, SceneResources::Urgency urgency) {
+    bool ready = true;
+    for (const PipelineKey& key : keysOf(settings))
+        ready = resources_->request(key, urgency) && ready;
+    if (const auto gamma = gammaVariantOf(context_, specOf(settings)))
+        ready = resources_->requestGamma(*gamma, urgency) && ready;
+    return ready;
+}
+
+// Whether every pipeline `settings` draws with is compiled (queues nothing).
+bool LiveRenderer::compiledFor(const Settings& settings) {
+    const auto gamma = gammaVariantOf(context_, specOf(settings));
+    return std::ranges::all_of(keysOf(settings),
+                               [&](const PipelineKey& key) { return resources_->ready(key); }) &&
+           (!gamma || resources_->ready(*gamma));
+}
+
+bool LiveRenderer::apply(const Settings& settings) {
+    const LiveSettings& live = settings.live;
+    const TargetSpec spec = specOf(settings);
+    const ForwardTargets& formats = spec.formats;
+    ForwardOptions options = forwardOptions(settings.scene, live.output, shading_.kind());
+    options.runtimeExponent = settings.runtime;
+    // Pipelines and textures come from the resources: only the first use of a variant or a
+    // texture decode builds anything, and nothing they built is ever destroyed here. The
+    // frames in flight keep pointing at the pipelines of the pass before, which stay.
+    pass_.emplace(*resources_, settings.scene, formats, options, live.output.textureDecode);
+    drawn_ = settings;
+    if (targets_ && targets_->spec == spec) return false;
+    const auto spare = std::ranges::find_if(
+        spares_, [&](const std::unique_ptr<FrameTargets>& t) { return t->spec == spec; });
+    if (spare != spares_.end()) {
+        // Built ahead (buildSpare()): the frames in flight keep the targets before, which are
+        // kept as a spare, so that the key back finds them too.
+        std::swap(targets_, *spare);
+        targets_->clearTo(settings.scene);
+        return true;
+    }
+    // The frames in flight still use the old targets.
+    context_.device.waitIdle();
+    targets_.reset();
+    targets_ = std::make_unique<FrameTargets>(context_, *resources_, settings.scene, spec);
+    ++targetSetsBuilt_;
+    return true;
+}
+
+// The targets of the settings prefetch() or prepare() last found one key press away with others,
+// built once their gamma program (if any) is compiled, and their gamma pass dispatched once:
+// llvmpipe builds a compute shader's code at its first dispatch, which would otherwise fall in
+// the first frame after the key. Spares of another extent are dropped; at most kSpares are kept,
+// the oldest going first.
+void LiveRenderer::buildSpare() {
+    const TargetSpec spec = specOf(*spareFor_);
+    const bool built = (targets_ && targets_->spec == spec) ||
+                       std::ranges::any_of(spares_, [&](const auto& t) { return t->spec == spec; });
+    if (built) {
+        spareFor_.reset();
+        return;
+    }
+    if (const auto gamma = gammaVariantOf(context_, spec); gamma && !resources_->ready(*gamma))
+        return; // the worker compiles it first
+    const auto stale = [&](const std::unique_ptr<FrameTargets>& t) {
+        return t->spec.extent != spec.extent;
+    };
+    const bool dropping = std::ranges::any_of(spares_, stale) || spares_.size() >= kSpares;
+    // Frames in flight may still use a spare: the targets before the last switch.
+    if (dropping) context_.device.waitIdle();
+    std::erase_if(spares_, stale);
+    if (spares_.size() >= kSpares) spares_.erase(spares_.begin());
+    spares_.push_back(
+        std::make_unique<FrameTargets>(context_, *resources_, spareFor_->scene, spec));
+    ++targetSetsBuilt_;
+    if (const FrameTargets& spare = *spares_.back(); spare.gamma)
+        vk::submitAndWait(context_,
+                          [&](const ::vk::raii::CommandBuffer& cmd) { spare.gamma->record(cmd); });
+    spareFor_.reset();
+}
+
+bool LiveRenderer::configure(const scene::Scene& scene, const LiveSettings& settings, bool wait) {
+    if (scene.objects.size() != resources_->objectCount())
+        throw std::logic_error("live renderer: the scene's objects changed");
+    // An sRGB target where the mode does not ask for one would encode once more, silently:
+    // refuse a target of the wrong kind.
+    const bool srgbTarget = settings.targetFormat == ::vk::Format::eB8G8R8A8Srgb ||
+                            settings.targetFormat == ::vk::Format::eR8G8B8A8Srgb;
+    if (srgbTarget != scene::implies(settings.output.gamma).srgbAttachment)
+        throwIo("render target " + ::vk::to_string(settings.targetFormat) +
+                " does not suit --gamma " + std::string(scene::name(settings.output.gamma)));
+    resources_->collect();
+    // What was one key press away from the settings before may be two from these; prefetch()
+    // queues their neighbours again.
+    resources_->dropAhead();
+    // Textures are uploaded here: an upload is device work on the one queue, which a frame
+    // would wait behind wherever it was submitted (prefetch() uploads them ahead of the key).
+    resources_->textures(settings.output.textureDecode);
+    Settings wanted{.scene = scene, .live = settings};
+    // The frames before can go on only where their targets fit the caller's images.
+    const bool fits = fitsTargets(settings);
+    wanted_.reset();
+    if (wait || !fits) return apply(wanted);
+    // The shininess alone changed: the runtime exponent draws every value with one variant.
+    Settings runtime = wanted, drawnRuntime = drawn_;
+    runtime.runtime = drawnRuntime.runtime = true;
+    const bool exponentOnly = keysOf(runtime) == keysOf(drawnRuntime);
+    if (compiledFor(wanted)) return apply(wanted);
+    wanted_ = Wanted{.settings = wanted,
+                     .since = std::chrono::steady_clock::now(),
+                     .exponentOnly = exponentOnly};
+    if (exponentOnly && readyFor(runtime)) {
+        wanted_->runtimeDrawn = true;
+        return apply(runtime);
+    }
+    if (!exponentOnly) readyFor(wanted); // queued; record() switches once compiled
+    return false;
+}
+
+bool LiveRenderer::fitsTargets(const LiveSettings& settings) const {
+    if (!pass_ || !targets_ || targets_->spec.extent != settings.extent ||
+        drawn_.live.readLinear != settings.readLinear)
+        return false;
+    const auto* caller = std::get_if<CallerImage>(&targets_->spec.destination);
+    if (!caller) return false;
+    const ::vk::Format drawn = caller->format;
+    return drawn == settings.targetFormat ||
+           (settings.eitherEncoding &&
+            drawn == siblingFormat(settings.targetFormat, drawn_.live.output.gamma));
+}
+
+// `scene` under `output` in this renderer's images, from the settings last configured (drawn
+// yet or not): a format of the kind, sRGB or UNORM, the output asks for.
+LiveRenderer::Settings LiveRenderer::oneAway(const scene::Scene& scene,
+                                             const scene::ResolvedOutput& output) const {
+    const Settings& from = wanted_ ? wanted_->settings : drawn_;
+    Settings next{.scene = scene, .live = from.live};
+    next.live.output = output;
+    next.live.targetFormat = siblingFormat(from.live.targetFormat, output.gamma);
+    return next;
+}
+
+void LiveRenderer::prepare(const scene::Scene& scene, const scene::ResolvedOutput& output) {
+    if (!pass_) return;
+    spareFor_ = oneAway(scene, output);
+    if (const auto gamma = gammaVariantOf(context_, specOf(*spareFor_)))
+        resources_->gammaProgram(*gamma); // compiled here, not in the worker
+    buildSpare();
+}
+
+void LiveRenderer::prefetch(const scene::Scene& scene, const scene::ResolvedOutput& output) {
+    if (!pass_) return;
+    constexpr auto Ahead = SceneResources::Urgency::Ahead;
+    resources_->textures(output.textureDecode);
+    const Settings& from = wanted_ ? wanted_->settings : drawn_;
+    const Settings next = oneAway(scene, output);
+    Settings runtime = next, fromRuntime = from;
+    runtime.runtime = fromRuntime.runtime = true;
+    if (keysOf(runtime) == keysOf(fromRuntime))
+        readyFor(runtime, Ahead); // one variant for every shininess, not one per value
+    else
+        readyFor(next, Ahead);
+    // Other targets (a change of gamma mode): built ahead once their program is compiled.
+    const TargetSpec spec = specOf(next);
+    if (targets_ && spec.extent == targets_->spec.extent && spec != targets_->spec)
+        spareFor_ = next;
+}
+
+void LiveRenderer::finish() {
+    resources_->collect();
+    if (wanted_) {
+        apply(wanted_->settings); // compiles here, or waits for the worker's compile
+        wanted_.reset();
+    }
+    if (drawn_.runtime) {
+        Settings exact = drawn_;
+        exact.runtime = false;
+        apply(exact);
+    }
+    resources_->collect();
+}
+
+// Takes the wanted settings once their pipelines are compiled: the specialized ones, or first
+// the runtime exponent's while a shininess settles.
+void LiveRenderer::advance() {
+    resources_->collect();
+    if (spareFor_) buildSpare();
+    if (!wanted_) return;
+    Wanted& w = *wanted_;
+    ++w.frames;
+    const bool settled =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - w.since).count() >=
+        kSettleSeconds;
+    // A shininess still moving is not compiled for: its value may be gone by the next frame.
+    if (w.exponentOnly && !settled) {
+        Settings runtime = w.settings;
+        runtime.runtime = true;
+        if (!w.runtimeDrawn && readyFor(runtime)) {
+            w.runtimeDrawn = true;
+            apply(runtime);
+            if (log_)
+                log_("settings drawn with the runtime exponent after " + std::to_string(w.frames) +
+                     " frames");
+        }
+        return;
+    }
+    if (!readyFor(w.settings)) return;
+    const int frames = w.frames;
+    apply(w.settings);
+    wanted_.reset();
+    if (log_)
+        log_("new settings drawn after " + std::to_string(frames) + " frames of the ones before");
+}
+
+void LiveRenderer::record(const ::vk::raii::CommandBuffer& cmd, const scene::Scene& scene, int slot,
+                          const ColorTarget& target, vk::ImageState after) {
+    if (!pass_ || !targets_) throw std::logic_error("live renderer: record() before configure()");
+    advance();
+    const ::vk::Extent2D extent = targets_->spec.extent;
+    // The materials and lights of the settings drawn (which may be the ones before the last
+    // configure()), seen from the caller's camera.
+    scene::Scene drawn = drawn_.scene;
+    drawn.camera = scene.camera;
+    pass_->update(inputs_, slot, drawn,
+                  buildGpuScene(drawn, int(extent.width), int(extent.height)));
+    // The caller's view is in the encoding of the last configure()'s settings: the ones still
+    // drawn after a change of encoding draw into the sibling view until the new ones take over.
+    ColorTarget into = target;
+    if (target.siblingView && wanted_ &&
+        wanted_->settings.live.targetFormat != drawn_.live.targetFormat)
+        into.view = target.siblingView;
+    const bool stamps = timing_ && bool(*timestamps_);
+    recordFrame(cmd, *targets_, *pass_, inputs_, slot, CallerFrame{into, after},
+                {.pool = stamps ? &timestamps_ : nullptr,
+                 .first = std::uint32_t(slot) * kStampCount,
+                 .copies = stamps ? &*stampCopies_ : nullptr});
+    stamped_[std::size_t(slot)] = {.recorded = stamps, .gamma = bool(targets_->gamma)};
+}
+
+std::optional<PassTimes> LiveRenderer::gpuTimes(int slot) const {
+    const Stamped& stamped = stamped_.at(std::size_t(slot));
+    if (!stamped.recorded) return std::nullopt;
+    // The frame copied its stamps into host memory; the caller has waited for its fence.
+    const auto* stamps =
+        static_cast<const std::uint64_t*>(stampCopies_->mapped) + std::size_t(slot) * kStampCount;
+    const double period = context_.properties.limits.timestampPeriod * 1e-6; // ns → ms
+    auto ms = [&](Stamp a, Stamp b) {
+        return double((stamps[b] - stamps[a]) & stampMask_) * period;
+    };
+    PassTimes times{.scene = ms(kStampStart, kStampScene),
+                    .total = ms(kStampStart, kStampReadback)};
+    if (stamped.gamma) times.gamma = ms(kStampScene, kStampGamma);
+    return times;
+}
+
+image::ImageF LiveRenderer::linear() const {
+    return targets_ ? readLinear(*targets_) : image::ImageF{};
+}
+
+} // namespace halfway::render
