@@ -41,9 +41,11 @@ struct GlslModule {
     Words words;
 };
 
-// What a compile took, for --verbose: glslang's parse, link and SPIR-V generation.
+// What a compile took, for --verbose: glslang's parse, link and SPIR-V generation, and apart
+// from it the check of the generated modules with spirv-val.
 struct GlslTimes {
     double milliseconds = 0;
+    double validateMilliseconds = 0;
 };
 
 // Compiles the stages (at most one of each) as one program: one glslang TProgram, so that the
@@ -54,12 +56,21 @@ struct GlslTimes {
 //
 // Throws Error(BadInput) whose message holds every error and warning glslang reported, one per
 // line, as "FILE:LINE: message" (FILE the file the message is about, included files by their
-// path; no line: "FILE: message"), errors first.
+// path; no line: "FILE: message"), errors first. glslang ends each stage at its first error (what
+// it says about its own early end is left out), so a stage reports at most one error at a line,
+// and the link runs only when every stage compiled. A loose uniform redeclared with another type,
+// which crashes glslang 12, is found before glslang parses the stage and reported in the same form.
 std::vector<GlslModule> compileGlsl(std::span<const GlslSource> stages,
                                     const GlslOptions& options = {}, GlslTimes* times = nullptr);
 
-// Reads `file` and compiles it alone as the stage of its extension (stageOf) or `stage`.
-// Throws Error(BadInput) naming the file when it cannot be read.
+// The same, and `warnings` receives the warnings of a compile that succeeds, one per line in the
+// form of the error lines (a failed compile has them in its Error's message, after the errors).
+std::vector<GlslModule> compileGlsl(std::span<const GlslSource> stages, const GlslOptions& options,
+                                    GlslTimes* times, std::vector<std::string>* warnings);
+
+// Reads `file` as the source of the stage of its extension (stageOf) or of `stage`. Throws
+// Error(BadInput) naming the file when it cannot be read (or, for the first, has no stage's
+// extension).
 GlslSource readGlsl(const std::filesystem::path& file, GlslStage stage);
 GlslSource readGlsl(const std::filesystem::path& file);
 
