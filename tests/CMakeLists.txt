@@ -50,6 +50,8 @@ if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/reference_test.cpp)
 endif()
 
 halfway_add_gtest(spirv_test SOURCES spirv_test.cpp LIBS halfway_shader)
+# The run-time GLSL compiler: LearnOpenGL's dialect, messages, #include, one layout for a program.
+halfway_add_gtest(glsl_test SOURCES glsl_test.cpp LIBS halfway_shader)
 
 # The documentation against the code: scene-format.md and cli.md name every value the loader
 # accepts; every relative link in README.md and docs/ resolves.
