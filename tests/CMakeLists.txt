@@ -183,13 +183,17 @@ if(HALFWAY_FUZZ AND HALFWAY_CLANGXX)
     CMAKE_ARGS -DCMAKE_CXX_COMPILER=${HALFWAY_CLANGXX} -DCMAKE_BUILD_TYPE=RelWithDebInfo
     BUILD_ALWAYS ON
     INSTALL_COMMAND ""
-    BUILD_BYPRODUCTS ${HALFWAY_FUZZ_DIR}/scene_fuzzer ${HALFWAY_FUZZ_DIR}/texture_fuzzer)
+    BUILD_BYPRODUCTS ${HALFWAY_FUZZ_DIR}/scene_fuzzer ${HALFWAY_FUZZ_DIR}/texture_fuzzer
+                     ${HALFWAY_FUZZ_DIR}/glsl_fuzzer)
   set(run_fuzzer ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/run_fuzzer.sh)
   add_test(NAME fuzz_scene COMMAND ${run_fuzzer} ${HALFWAY_FUZZ_DIR}/scene_fuzzer 20000
            ${HALFWAY_FUZZ_DIR}/artifacts/scene ${CMAKE_SOURCE_DIR}/scenes ${CMAKE_SOURCE_DIR}/scenes/hard)
   add_test(NAME fuzz_texture COMMAND ${run_fuzzer} ${HALFWAY_FUZZ_DIR}/texture_fuzzer 1000
            ${HALFWAY_FUZZ_DIR}/artifacts/texture ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/corpus/texture)
-  set_tests_properties(fuzz_scene fuzz_texture PROPERTIES TIMEOUT 300 ${HALFWAY_ALL_CORES})
+  # glslang takes far longer per input than the JSON reader: fewer runs (about 30 s on 2 cores).
+  add_test(NAME fuzz_glsl COMMAND ${run_fuzzer} ${HALFWAY_FUZZ_DIR}/glsl_fuzzer 10000
+           ${HALFWAY_FUZZ_DIR}/artifacts/glsl ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/corpus/glsl)
+  set_tests_properties(fuzz_scene fuzz_texture fuzz_glsl PROPERTIES TIMEOUT 300 ${HALFWAY_ALL_CORES})
 else()
   message(STATUS "halfway: no clang++, so no libFuzzer targets (tests/fuzz/README.md)")
 endif()

@@ -1,5 +1,6 @@
-# libFuzzer targets for the scene and texture loaders: a project of its own, built with clang
-# only, from just the scene and image sources (the renderer needs neither clang nor ASan here).
+# libFuzzer targets for the scene and texture loaders and the GLSL compiler: a project of its own,
+# built with clang only, from just the scene, image and shader sources (the renderer needs neither
+# clang nor ASan here).
 #   cmake -S tests/fuzz -B build-fuzz -G Ninja -DCMAKE_CXX_COMPILER=clang++
 cmake_minimum_required(VERSION 3.25)
 project(halfway_fuzz LANGUAGES CXX)
@@ -34,3 +35,23 @@ add_executable(scene_fuzzer scene_fuzzer.cpp)
 target_link_libraries(scene_fuzzer PRIVATE fuzz_scene)
 add_executable(texture_fuzzer texture_fuzzer.cpp)
 target_link_libraries(texture_fuzzer PRIVATE fuzz_image)
+
+# The shader library's sources over Debian's glslang, SPIRV-Tools and SPIRV-Cross. Those are not
+# instrumented: ASan sees their crashes and their misuse of the allocator, not every bad read or
+# write inside them.
+find_package(SPIRV-Tools-opt CONFIG REQUIRED)
+find_package(spirv_cross_core CONFIG REQUIRED)
+find_package(Threads REQUIRED) # glslang's config names Threads::Threads without finding it
+find_package(glslang CONFIG REQUIRED)
+add_library(fuzz_shader STATIC ${HALFWAY_SRC}/shader/spirv.cpp ${HALFWAY_SRC}/shader/reflect.cpp
+                               ${HALFWAY_SRC}/shader/glsl.cpp)
+target_include_directories(fuzz_shader PUBLIC ${HALFWAY_SRC})
+# Debian builds glslang without RTTI, and UBSan's vptr check needs the typeinfo of TShader and
+# TProgram; the other checks stay.
+set_source_files_properties(${HALFWAY_SRC}/shader/glsl.cpp PROPERTIES COMPILE_OPTIONS
+                            -fno-sanitize=vptr)
+target_link_libraries(fuzz_shader PRIVATE SPIRV-Tools-opt SPIRV-Tools-static spirv-cross-core
+                                          glslang::glslang glslang::SPIRV
+                                          glslang::glslang-default-resource-limits)
+add_executable(glsl_fuzzer glsl_fuzzer.cpp)
+target_link_libraries(glsl_fuzzer PRIVATE fuzz_shader)
