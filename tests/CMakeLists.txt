@@ -50,6 +50,8 @@ if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/reference_test.cpp)
 endif()
 
 halfway_add_gtest(spirv_test SOURCES spirv_test.cpp LIBS halfway_shader)
+# The run-time GLSL compiler: LearnOpenGL's dialect, messages, #include, one layout for a program.
+halfway_add_gtest(glsl_test SOURCES glsl_test.cpp LIBS halfway_shader)
 
 # The documentation against the code: scene-format.md and cli.md name every value the loader
 # accepts; every relative link in README.md and docs/ resolves.
@@ -181,13 +183,17 @@ if(HALFWAY_FUZZ AND HALFWAY_CLANGXX)
     CMAKE_ARGS -DCMAKE_CXX_COMPILER=${HALFWAY_CLANGXX} -DCMAKE_BUILD_TYPE=RelWithDebInfo
     BUILD_ALWAYS ON
     INSTALL_COMMAND ""
-    BUILD_BYPRODUCTS ${HALFWAY_FUZZ_DIR}/scene_fuzzer ${HALFWAY_FUZZ_DIR}/texture_fuzzer)
+    BUILD_BYPRODUCTS ${HALFWAY_FUZZ_DIR}/scene_fuzzer ${HALFWAY_FUZZ_DIR}/texture_fuzzer
+                     ${HALFWAY_FUZZ_DIR}/glsl_fuzzer)
   set(run_fuzzer ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/run_fuzzer.sh)
   add_test(NAME fuzz_scene COMMAND ${run_fuzzer} ${HALFWAY_FUZZ_DIR}/scene_fuzzer 20000
            ${HALFWAY_FUZZ_DIR}/artifacts/scene ${CMAKE_SOURCE_DIR}/scenes ${CMAKE_SOURCE_DIR}/scenes/hard)
   add_test(NAME fuzz_texture COMMAND ${run_fuzzer} ${HALFWAY_FUZZ_DIR}/texture_fuzzer 1000
            ${HALFWAY_FUZZ_DIR}/artifacts/texture ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/corpus/texture)
-  set_tests_properties(fuzz_scene fuzz_texture PROPERTIES TIMEOUT 300 ${HALFWAY_ALL_CORES})
+  # glslang takes far longer per input than the JSON reader: fewer runs (about 30 s on 2 cores).
+  add_test(NAME fuzz_glsl COMMAND ${run_fuzzer} ${HALFWAY_FUZZ_DIR}/glsl_fuzzer 10000
+           ${HALFWAY_FUZZ_DIR}/artifacts/glsl ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/corpus/glsl)
+  set_tests_properties(fuzz_scene fuzz_texture fuzz_glsl PROPERTIES TIMEOUT 300 ${HALFWAY_ALL_CORES})
 else()
   message(STATUS "halfway: no clang++, so no libFuzzer targets (tests/fuzz/README.md)")
 endif()
