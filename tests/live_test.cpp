@@ -2,7 +2,8 @@
 // leave the frames drawing the previous settings until the worker is done, then exactly the new
 // ones; a shininess that moves is drawn with the runtime exponent, within a code of the variant
 // with the exponent baked in; a switch forgets the compiles queued for the settings before;
-// prepared compute targets; the pass times of a slot's last frame.
+// prepared compute targets; the pass times of a slot's last frame, across a wrap of the queue's
+// timestamp counter too.
 #include <algorithm>
 #include <condition_variable>
 #include <cstring>
@@ -269,6 +270,16 @@ TEST_F(LiveTest, GpuPassTimesOfASlotsLastFrame) {
     EXPECT_GT(times->scene, 0);
     EXPECT_GT(*times->gamma, 0);
     EXPECT_LE(times->scene + *times->gamma, times->total * (1 + 1e-9));
+}
+
+// A queue writes only the low timestampValidBits of a stamp: a pass across the counter's wrap
+// lasts what it lasted, as the headless and the live renderers decode it.
+TEST(StampClockTest, DecodesAcrossTheWrapOfTheValidBits) {
+    const render::StampClock clock{.mask = (std::uint64_t(1) << 36) - 1, .msPerTick = 1e-6};
+    EXPECT_DOUBLE_EQ(clock.ms(1000, 3000), 2000e-6);
+    EXPECT_DOUBLE_EQ(clock.ms(clock.mask - 999, 1000), 2000e-6);
+    const render::StampClock full{.mask = ~std::uint64_t(0), .msPerTick = 1e-6};
+    EXPECT_DOUBLE_EQ(full.ms(~std::uint64_t(0) - 999, 1000), 2000e-6);
 }
 
 } // namespace

@@ -122,6 +122,13 @@ void recordDeliver(const ::vk::raii::CommandBuffer& cmd, const FrameTargets& t, 
 
 } // namespace
 
+StampClock stampClock(const vk::Context& context) {
+    const std::uint32_t validBits =
+        context.physicalDevice.getQueueFamilyProperties()[context.queueFamily].timestampValidBits;
+    return {.mask = validBits >= 64 ? ~std::uint64_t(0) : (std::uint64_t(1) << validBits) - 1,
+            .msPerTick = context.properties.limits.timestampPeriod * 1e-6}; // ns → ms
+}
+
 void recordFrame(const ::vk::raii::CommandBuffer& cmd, const FrameTargets& t,
                  const ForwardPass& pass, const FrameInputs& inputs, int slot, const FrameEnd& end,
                  const FrameStamps& stamps) {

@@ -9,6 +9,7 @@
 #include "render/frame_inputs.h"
 #include "render/frame_targets.h"
 #include "vk/commands.h"
+#include "vk/context.h"
 #include "vk/resources.h"
 
 namespace halfway::render {
@@ -16,6 +17,19 @@ namespace halfway::render {
 // Timestamp slots: the frame's first, after the scene pass, after the gamma pass (compute
 // only), after the readback copies.
 enum Stamp : std::uint32_t { kStampStart, kStampScene, kStampGamma, kStampReadback, kStampCount };
+
+// How a queue's timestamps count: only the low timestampValidBits of a stamp are written, so the
+// counter wraps there, and a tick lasts timestampPeriod nanoseconds.
+struct StampClock {
+    std::uint64_t mask = 0; // the valid bits; 0: the queue writes no timestamps
+    double msPerTick = 0;
+    // The milliseconds from stamp `from` to the later stamp `to`, across a wrap between them.
+    double ms(std::uint64_t from, std::uint64_t to) const {
+        return double((to - from) & mask) * msPerTick;
+    }
+};
+// The clock of `context`'s queue.
+StampClock stampClock(const vk::Context& context);
 
 // A caller's image as one frame ends in it (CallerImage): drawn, or compute's codes copied in,
 // from its `before` state, and left in `after`.

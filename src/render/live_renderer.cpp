@@ -28,11 +28,8 @@ LiveRenderer::LiveRenderer(const vk::Context& context, std::shared_ptr<SceneReso
     : context_(context), shading_(forwardShading(shader)), resources_(std::move(resources)),
       inputs_(context, resources_->layouts(shading_), resources_->objectCount(), shading_,
               framesInFlight),
-      stamped_(std::size_t(inputs_.slots())) {
-    const std::uint32_t validBits =
-        context.physicalDevice.getQueueFamilyProperties()[context.queueFamily].timestampValidBits;
-    if (validBits == 0) return; // the queue writes no timestamps: gpuTimes() has none
-    stampMask_ = validBits >= 64 ? ~std::uint64_t(0) : (std::uint64_t(1) << validBits) - 1;
+      stamped_(std::size_t(inputs_.slots())), stampClock_(stampClock(context)) {
+    if (stampClock_.mask == 0) return; // the queue writes no timestamps: gpuTimes() has none
     timestamps_ = context.device.createQueryPool(
         {.queryType = ::vk::QueryType::eTimestamp,
          .queryCount = kStampCount * std::uint32_t(inputs_.slots())});
@@ -332,10 +329,7 @@ std::optional<PassTimes> LiveRenderer::gpuTimes(int slot) const {
     // The frame copied its stamps into host memory; the caller has waited for its fence.
     const auto* stamps =
         static_cast<const std::uint64_t*>(stampCopies_->mapped) + std::size_t(slot) * kStampCount;
-    const double period = context_.properties.limits.timestampPeriod * 1e-6; // ns → ms
-    auto ms = [&](Stamp a, Stamp b) {
-        return double((stamps[b] - stamps[a]) & stampMask_) * period;
-    };
+    auto ms = [&](Stamp a, Stamp b) { return stampClock_.ms(stamps[a], stamps[b]); };
     PassTimes times{.scene = ms(kStampStart, kStampScene),
                     .total = ms(kStampStart, kStampReadback)};
     if (stamped.gamma) times.gamma = ms(kStampScene, kStampGamma);

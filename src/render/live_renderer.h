@@ -15,6 +15,7 @@
 #include "render/forward_pass.h"
 #include "render/forward_shading.h"
 #include "render/frame_inputs.h"
+#include "render/frame_recording.h"
 #include "render/frame_targets.h"
 #include "render/scene_resources.h"
 #include "scene/scene.h"
@@ -174,7 +175,7 @@ class LiveRenderer {
     };
     std::vector<Stamped> stamped_;
     bool timing_ = true;
-    std::uint64_t stampMask_ = 0;               // the queue's timestampValidBits
+    StampClock stampClock_;                     // the queue's valid bits and period
     ::vk::raii::QueryPool timestamps_{nullptr}; // one range per slot; none without timestamps
     std::optional<vk::Buffer> stampCopies_;     // each slot's stamps, copied by its frame
 };

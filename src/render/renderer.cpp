@@ -64,7 +64,7 @@ Renderer::~Renderer() = default;
 RenderOutput Renderer::render(int frames) {
     const FrameTargets& t = *targets_;
     RenderOutput out;
-    const double period = context_.properties.limits.timestampPeriod * 1e-6; // ns → ms
+    const StampClock clock = stampClock(context_);
     ::vk::CommandBufferSubmitInfo cmdInfo{.commandBuffer = *commands_.front()};
     for (int frame = 0; frame <= frames; ++frame) {
         context_.device.resetFences(*fence_);
@@ -81,7 +81,7 @@ RenderOutput Renderer::render(int frames) {
         if (frame == 0) continue; // warm-up: lavapipe compiles shaders at first use
         // Clang 14 lambdas cannot capture a structured binding (C++20 allows it).
         const auto& values = stamps;
-        auto ms = [&](Stamp a, Stamp b) { return double(values[b] - values[a]) * period; };
+        auto ms = [&](Stamp a, Stamp b) { return clock.ms(values[a], values[b]); };
         const Stamp lastPass = t.gamma ? kStampGamma : kStampScene;
         const bool copies = t.displayReadback || t.linearReadback;
         out.times.wall.push_back(wall);
