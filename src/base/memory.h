@@ -62,14 +62,6 @@ inline std::uint64_t memoryLimit() {
     throw Error(ExitCode::Internal, what + " needs " + bytesText(bytes) + ": not enough memory");
 }
 
-// Refuses, before allocating, what cannot fit in memoryLimit() at all.
-inline void checkMemory(const std::string& what, std::uint64_t bytes) {
-    const std::uint64_t limit = memoryLimit();
-    if (bytes > limit)
-        throw Error(ExitCode::Internal, what + " needs " + bytesText(bytes) + ", more than the " +
-                                            bytesText(limit) + " this process can have");
-}
-
 // Gives every page of [data, data + bytes) its frame now, without a fault per page
 // (MADV_POPULATE_WRITE, Linux 5.14). Fresh memory is otherwise given its pages one fault at a
 // time by whatever touches it first: about 10 µs a fault in a virtual machine, 9 ms for the

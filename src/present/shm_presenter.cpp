@@ -271,10 +271,6 @@ ShmPresenter::~ShmPresenter() {
     if (log_ && !clock_.summary().empty()) log_("shm presenter: " + clock_.summary());
 }
 
-bool ShmPresenter::sharesMemory() const {
-    return x11_->shm;
-}
-
 int ShmPresenter::segmentsHeld() {
     std::ifstream table("/proc/sysvipc/shm");
     if (!table) return -1;

@@ -44,9 +44,6 @@ class ShmPresenter final : public Presenter {
     // The bytes put into the window (the slot's host memory), as RGBA.
     image::Image8 screenshot() override;
 
-    // Whether the server maps the images' memory (MIT-SHM) rather than reading them from the
-    // socket (XPutImage).
-    bool sharesMemory() const;
     // SysV segments this process holds, counted by the system (/proc/sysvipc/shm), not by the
     // presenter: a segment leaked by it or still attached by the server shows here.
     static int segmentsHeld();

@@ -133,7 +133,6 @@ class ForwardPass {
 
     // One line per pipeline variant this pass draws with.
     std::vector<std::string> describe() const;
-    std::size_t pipelineCount() const { return variants_.size(); }
 
   private:
     // What a frame's draw of object k uses that no camera changes.

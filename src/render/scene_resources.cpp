@@ -106,10 +106,6 @@ const TextureSet& SceneResources::textures(scene::TextureDecode decode) {
     return found->second;
 }
 
-bool SceneResources::hasTextures(scene::TextureDecode decode) const {
-    return textures_.contains(uploadDecode(decode)); // as textures()
-}
-
 int SceneResources::textureMode(scene::TextureDecode decode, int object) {
     // From the texels alone, so that asking uploads nothing (a decode a key press away).
     const auto& texture = scene_.objects[std::size_t(object)].material.texture;

@@ -69,8 +69,6 @@ class SceneResources {
     // Object k's texture set (HW_SET_TEXTURE) for `decode`; null when it samples nothing.
     const ::vk::raii::DescriptorSet* textureSet(scene::TextureDecode decode,
                                                 const ForwardShading& shading, int object);
-    // Whether the textures of `decode` are uploaded (textures() would upload nothing).
-    bool hasTextures(scene::TextureDecode decode) const;
     // The pipeline of `key`, compiled at the first request and kept. One the worker is
     // compiling is waited for; one only queued is taken off the queue and compiled here.
     const ::vk::raii::Pipeline& pipeline(const PipelineKey& key);
@@ -98,8 +96,6 @@ class SceneResources {
     void collect();
     // Blocks until the worker's queue is empty and nothing is being compiled.
     void waitIdle();
-    // Module `name` from the source the resources were given.
-    shader::Words module(const std::string& name) const { return modules_(name); }
 
     int pipelinesCompiled() const;
     int pipelinesCompiledInBackground() const;
