@@ -78,6 +78,17 @@ std::vector<PipelineKey> LiveRenderer::keysOf(const Settings& settings) {
         settings.live.output.textureDecode);
 }
 
+LiveRenderer::Settings LiveRenderer::withRuntime(Settings settings) {
+    settings.runtime = true;
+    return settings;
+}
+
+// Whether the runtime exponent draws `a` and `b` with the same pipelines: they differ at most in
+// their shininess.
+bool LiveRenderer::sameUnderRuntime(const Settings& a, const Settings& b) {
+    return keysOf(withRuntime(a)) == keysOf(withRuntime(b));
+}
+
 TargetSpec LiveRenderer::specOf(const Settings& settings) const {
     const LiveSettings& live = settings.live;
     return targetSpec(live.output, live.extent,
@@ -188,9 +199,8 @@ bool LiveRenderer::configure(const scene::Scene& scene, const LiveSettings& sett
     wanted_.reset();
     if (wait || !fits) return apply(wanted);
     // The shininess alone changed: the runtime exponent draws every value with one variant.
-    Settings runtime = wanted, drawnRuntime = drawn_;
-    runtime.runtime = drawnRuntime.runtime = true;
-    const bool exponentOnly = keysOf(runtime) == keysOf(drawnRuntime);
+    const Settings runtime = withRuntime(wanted);
+    const bool exponentOnly = sameUnderRuntime(wanted, drawn_);
     if (compiledFor(wanted)) return apply(wanted);
     wanted_ = Wanted{.settings = wanted,
                      .since = std::chrono::steady_clock::now(),
@@ -240,10 +250,8 @@ void LiveRenderer::prefetch(const scene::Scene& scene, const scene::ResolvedOutp
     resources_->textures(output.textureDecode);
     const Settings& from = wanted_ ? wanted_->settings : drawn_;
     const Settings next = oneAway(scene, output);
-    Settings runtime = next, fromRuntime = from;
-    runtime.runtime = fromRuntime.runtime = true;
-    if (keysOf(runtime) == keysOf(fromRuntime))
-        readyFor(runtime, Ahead); // one variant for every shininess, not one per value
+    if (sameUnderRuntime(next, from))
+        readyFor(withRuntime(next), Ahead); // one variant for every shininess, not one per value
     else
         readyFor(next, Ahead);
     // Other targets (a change of gamma mode): built ahead once their program is compiled.
@@ -279,8 +287,7 @@ void LiveRenderer::advance() {
         kSettleSeconds;
     // A shininess still moving is not compiled for: its value may be gone by the next frame.
     if (w.exponentOnly && !settled) {
-        Settings runtime = w.settings;
-        runtime.runtime = true;
+        const Settings runtime = withRuntime(w.settings);
         if (!w.runtimeDrawn && readyFor(runtime)) {
             w.runtimeDrawn = true;
             apply(runtime);

@@ -143,6 +143,9 @@ class LiveRenderer {
     };
     Settings oneAway(const scene::Scene& scene, const scene::ResolvedOutput& output) const;
     std::vector<PipelineKey> keysOf(const Settings& settings);
+    // `settings` drawn with the runtime exponent.
+    static Settings withRuntime(Settings settings);
+    bool sameUnderRuntime(const Settings& a, const Settings& b);
     bool readyFor(const Settings& settings,
                   SceneResources::Urgency urgency = SceneResources::Urgency::Needed);
     bool compiledFor(const Settings& settings);
