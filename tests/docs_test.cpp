@@ -201,15 +201,11 @@ TEST(DocsTest, SceneFormatNamesEveryValueTheLoaderAccepts) {
     }
 }
 
-// The enumerations' names as the scene module gives them, counting up from 0 until name()
-// has no name for the value.
+// The enumerations' names as the scene module gives them: one per row of the setting's table.
 template <typename E> std::vector<std::string> enumNames() {
     std::vector<std::string> out;
-    for (int i = 0;; ++i) {
-        std::string_view n = halfway::scene::name(static_cast<E>(i));
-        if (n.empty() || n == "?") break;
-        out.emplace_back(n);
-    }
+    for (const E value : halfway::scene::values<E>())
+        out.emplace_back(halfway::scene::name(value));
     return out;
 }
 

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <set>
+#include <stdexcept>
 #include <string>
 
 #include <gtest/gtest.h>
@@ -49,6 +50,28 @@ TEST(SettingsTest, EveryTableParsesItsNamesAndCyclesItsExactValues) {
     expectTableIsConsistent<scene::Intermediate>();
     expectTableIsConsistent<scene::View>();
     expectTableIsConsistent<scene::ShaderKind>();
+}
+
+// A value the table has no row for (one past the last, or below the first) is refused, not read
+// past the table.
+template <typename E> void expectValuesPastTheTableAreRefused() {
+    const auto setting = scene::setting<E>();
+    SCOPED_TRACE(std::string(setting.name));
+    EXPECT_THROW(scene::name(static_cast<E>(setting.choices.size())), std::out_of_range);
+    EXPECT_THROW(scene::name(static_cast<E>(-1)), std::out_of_range);
+    EXPECT_THROW(scene::label(static_cast<E>(setting.choices.size())), std::out_of_range);
+    EXPECT_EQ(scene::name(setting.choices.back().value), setting.choices.back().name);
+}
+
+TEST(SettingsTest, NameOfAValuePastTheTableThrows) {
+    expectValuesPastTheTableAreRefused<scene::SpecularModel>();
+    expectValuesPastTheTableAreRefused<scene::Attenuation>();
+    expectValuesPastTheTableAreRefused<scene::GammaMode>();
+    expectValuesPastTheTableAreRefused<scene::Transfer>();
+    expectValuesPastTheTableAreRefused<scene::TextureDecode>();
+    expectValuesPastTheTableAreRefused<scene::Intermediate>();
+    expectValuesPastTheTableAreRefused<scene::View>();
+    expectValuesPastTheTableAreRefused<scene::ShaderKind>();
 }
 
 TEST(SettingsTest, TheSceneFileAndTheResolvedOutputTakeTheNewValues) {

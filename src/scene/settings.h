@@ -8,6 +8,7 @@
 #include <cstddef>
 #include <optional>
 #include <span>
+#include <stdexcept>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -209,8 +210,15 @@ static_assert(inOrder<SpecularModel>() && inOrder<Attenuation>() && inOrder<Gamm
               inOrder<Transfer>() && inOrder<TextureDecode>() && inOrder<Intermediate>() &&
               inOrder<View>() && inOrder<ShaderKind>());
 
+// A value's row. An enumeration can hold a value its table has no row for (a cast, a count past
+// the last value): that is refused here, for every lookup below, rather than read past the table.
 template <typename E> constexpr const Choice<E>& choice(E value) {
-    return setting<E>().choices[static_cast<std::size_t>(value)];
+    const auto choices = setting<E>().choices;
+    const auto row = static_cast<std::size_t>(value);
+    if (row >= choices.size())
+        throw std::out_of_range(std::string(setting<E>().name) + " has no value " +
+                                std::to_string(static_cast<long long>(value)));
+    return choices[row];
 }
 template <typename E> constexpr std::string_view name(E value) {
     return choice(value).name;
