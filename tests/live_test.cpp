@@ -2,13 +2,14 @@
 // leave the frames drawing the previous settings until the worker is done, then exactly the new
 // ones; a shininess that moves is drawn with the runtime exponent, within a code of the variant
 // with the exponent baked in; a switch forgets the compiles queued for the settings before;
-// prepared compute targets; the pass times of a slot's last frame, across a wrap of the queue's
-// timestamp counter too.
+// a compile that fails is kept as failed; prepared compute targets; the pass times of a slot's last
+// frame, across a wrap of the queue's timestamp counter too.
 #include <algorithm>
 #include <condition_variable>
 #include <cstring>
 #include <mutex>
 
+#include "base/error.h"
 #include "device_fixture.h"
 #include "render/live_renderer.h"
 #include "vk/commands.h"
@@ -228,6 +229,63 @@ TEST_F(LiveTest, PreparedComputeTargetsAreTakenAtTheSwitch) {
     render::LiveRenderer alone(context(), scene_, scene::ShaderKind::Specialized, 1);
     alone.configure(scene_, compute);
     EXPECT_EQ(switched, drawInto(alone));
+}
+
+// A compile the new settings need that fails in the worker is kept as failed, not retried: it is
+// attempted once and reported once, the frames keep drawing the settings before, nothing waits
+// for the new ones any more, and failure() (and finish(), for a screenshot) say why.
+TEST_F(LiveTest, ACompileThatFailsInTheBackgroundIsTriedOnceAndTheSettingsBeforeStay) {
+    // halfway's modules, but a forward.frag cut short after its header once `broken` is set.
+    struct Broken {
+        std::mutex mutex;
+        bool on = false;
+        int calls = 0; // forward.frag asked for while on
+    };
+    auto broken = std::make_shared<Broken>();
+    const render::ModuleSource modules = [broken](const std::string& name) {
+        {
+            std::lock_guard lock(broken->mutex);
+            if (broken->on && name == "forward.frag") {
+                ++broken->calls;
+                return shader::Words{0x07230203, 0x00010000, 0};
+            }
+        }
+        return vk::loadModule(name);
+    };
+    std::vector<std::string> failures; // the log's lines of failed compiles
+    render::LiveRenderer renderer(context(), scene_, scene::ShaderKind::Specialized, 1, modules,
+                                  [&](const std::string& line) {
+                                      if (line.find("failed") != std::string::npos)
+                                          failures.push_back(line);
+                                  });
+    renderer.configure(scene_, live(scene_));
+    const image::Image8 before = draw(renderer, scene_);
+
+    scene::Scene next = scene_;
+    next.attenuation = next.attenuation == scene::Attenuation::None ? scene::Attenuation::Inverse
+                                                                    : scene::Attenuation::None;
+    {
+        std::lock_guard lock(broken->mutex);
+        broken->on = true;
+    }
+    renderer.configure(next, live(next), /*wait=*/false);
+    for (int frame = 0; frame < 4; ++frame) {
+        renderer.sharedResources()->waitIdle(); // whatever the worker was asked has run
+        EXPECT_EQ(draw(renderer, next).rgba, before.rgba) << "frame " << frame;
+    }
+    {
+        std::lock_guard lock(broken->mutex);
+        EXPECT_EQ(broken->calls, 1) << "the failed compile was tried again";
+    }
+    EXPECT_EQ(failures.size(), 1u) << "the failure was not reported once";
+    EXPECT_TRUE(renderer.current()) << "still waiting for settings that cannot be drawn";
+    ASSERT_TRUE(renderer.failure());
+    EXPECT_NE(std::string(renderer.failure()->what()).find("forward.frag"), std::string::npos)
+        << renderer.failure()->what();
+    EXPECT_THROW(renderer.finish(), Error);
+    EXPECT_EQ(draw(renderer, next).rgba, before.rgba);
+    std::lock_guard lock(broken->mutex);
+    EXPECT_EQ(broken->calls, 1) << "finish() compiled it again";
 }
 
 // The pass times of a slot's last frame: none before the slot's first frame; then the scene pass

@@ -115,6 +115,16 @@ bool LiveRenderer::compiledFor(const Settings& settings) {
            (!gamma || resources_->ready(*gamma));
 }
 
+// The error of a compile `settings` draws with that failed in the worker; none while each is
+// compiled or may still be.
+std::optional<Error> LiveRenderer::failureOf(const Settings& settings) {
+    for (const PipelineKey& key : keysOf(settings))
+        if (std::optional<Error> failed = resources_->failure(key)) return failed;
+    if (const auto gamma = gammaVariantOf(context_, specOf(settings)))
+        return resources_->failure(*gamma);
+    return std::nullopt;
+}
+
 bool LiveRenderer::apply(const Settings& settings) {
     const LiveSettings& live = settings.live;
     const TargetSpec spec = specOf(settings);
@@ -157,8 +167,11 @@ void LiveRenderer::buildSpare() {
         spareFor_.reset();
         return;
     }
-    if (const auto gamma = gammaVariantOf(context_, spec); gamma && !resources_->ready(*gamma))
-        return; // the worker compiles it first
+    if (const auto gamma = gammaVariantOf(context_, spec); gamma && !resources_->ready(*gamma)) {
+        // The worker compiles it first; one whose compile failed is never built.
+        if (resources_->failure(*gamma)) spareFor_.reset();
+        return;
+    }
     const auto stale = [&](const std::unique_ptr<FrameTargets>& t) {
         return t->spec.extent != spec.extent;
     };
@@ -197,6 +210,7 @@ bool LiveRenderer::configure(const scene::Scene& scene, const LiveSettings& sett
     // The frames before can go on only where their targets fit the caller's images.
     const bool fits = fitsTargets(settings);
     wanted_.reset();
+    failure_.reset();
     if (wait || !fits) return apply(wanted);
     // The shininess alone changed: the runtime exponent draws every value with one variant.
     const Settings runtime = withRuntime(wanted);
@@ -262,6 +276,7 @@ void LiveRenderer::prefetch(const scene::Scene& scene, const scene::ResolvedOutp
 
 void LiveRenderer::finish() {
     resources_->collect();
+    if (failure_) throw *failure_; // the settings asked for cannot be drawn
     if (wanted_) {
         apply(wanted_->settings); // compiles here, or waits for the worker's compile
         wanted_.reset();
@@ -295,6 +310,12 @@ void LiveRenderer::advance() {
                 log_("settings drawn with the runtime exponent after " + std::to_string(w.frames) +
                      " frames");
         }
+        return;
+    }
+    // A compile they need failed: they are never drawn, and nothing waits for them any more.
+    if (std::optional<Error> failed = failureOf(w.settings)) {
+        failure_ = std::move(failed);
+        wanted_.reset();
         return;
     }
     if (!readyFor(w.settings)) return;

@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "base/error.h"
 #include "image/image.h"
 #include "render/forward_pass.h"
 #include "render/forward_shading.h"
@@ -58,7 +59,8 @@ struct LiveSettings {
 // same shading, pow of the material's shininess), and the variant with the exponent baked in is
 // compiled once the shininess has stayed the same for kSettleSeconds. The switch is a choice over
 // waiting for the compile on the render thread: the frame never waits for a compile it can do
-// without.
+// without. New settings whose compile fails in the worker are never drawn: nothing waits for
+// them any more, the frames keep the settings before, and failure() says why.
 class LiveRenderer {
   public:
     // How long a shininess stays the same before its baked-in exponent is compiled.
@@ -98,10 +100,16 @@ class LiveRenderer {
     void prefetchTextures(const scene::ResolvedOutput& output) {
         resources_->textures(output.textureDecode);
     }
-    // Whether the frames draw exactly the last configure()'s settings.
-    bool current() const { return !wanted_ && !drawn_.runtime; }
+    // Whether nothing configured waits to be drawn: the frames draw exactly the last
+    // configure()'s settings, or those failed to compile (failure()) and the frames keep the
+    // settings before.
+    bool current() const { return !wanted_ && (!drawn_.runtime || failure_); }
+    // Why the last configure()'s settings are not drawn: the error of a compile they need that
+    // failed in the scene resources' worker. None while they are drawn or still compiling.
+    const std::optional<Error>& failure() const { return failure_; }
     // Draws the last configure()'s settings from the next record() on, compiling or waiting
-    // for what they need (a screenshot, the last frame of a script).
+    // for what they need (a screenshot, the last frame of a script); throws the error of a
+    // compile they need that failed (failure()).
     void finish();
     // Rewrites slot `slot`'s inputs for `scene`'s camera (the caller makes sure the device is
     // done with the slot) and records the frame into `target`: it starts in its `before` state,
@@ -149,6 +157,7 @@ class LiveRenderer {
     bool readyFor(const Settings& settings,
                   SceneResources::Urgency urgency = SceneResources::Urgency::Needed);
     bool compiledFor(const Settings& settings);
+    std::optional<Error> failureOf(const Settings& settings);
     TargetSpec specOf(const Settings& settings) const;
     bool fitsTargets(const LiveSettings& settings) const;
     bool apply(const Settings& settings);
@@ -160,6 +169,7 @@ class LiveRenderer {
     std::function<void(const std::string&)> log_;
     Settings drawn_;
     std::optional<Wanted> wanted_;
+    std::optional<Error> failure_; // of the last configure()'s settings (failure())
     // Members in creation order; destruction runs bottom-up.
     std::shared_ptr<SceneResources> resources_;
     FrameInputs inputs_;

@@ -196,6 +196,7 @@ const ::vk::raii::Pipeline& SceneResources::pipeline(const PipelineKey& key) {
     std::unique_lock lock(mutex_);
     takeOver(lock, key);
     if (auto found = pipelines_.find(key); found != pipelines_.end()) return found->second;
+    if (auto failed = failed_.find(key); failed != failed_.end()) throw failed->second;
     lock.unlock();
     ::vk::raii::Pipeline pipeline = compile(key, layouts, false);
     lock.lock();
@@ -210,6 +211,7 @@ const GammaProgram& SceneResources::gammaProgram(const GammaVariant& variant) {
     takeOver(lock, variant);
     if (auto found = gammaPrograms_.find(variant); found != gammaPrograms_.end())
         return found->second;
+    if (auto failed = failed_.find(variant); failed != failed_.end()) throw failed->second;
     lock.unlock();
     GammaProgram program = compileGamma(context_, variant, modules_("gamma.comp"));
     lock.lock();
@@ -235,8 +237,25 @@ bool SceneResources::compiledLocked(const JobKey& key) const {
     return gammaPrograms_.contains(std::get<GammaVariant>(key));
 }
 
+std::optional<Error> SceneResources::failureLocked(const JobKey& key) const {
+    const auto failed = failed_.find(key);
+    if (failed == failed_.end()) return std::nullopt;
+    return failed->second;
+}
+
+std::optional<Error> SceneResources::failure(const PipelineKey& key) const {
+    std::lock_guard lock(mutex_);
+    return failureLocked(key);
+}
+
+std::optional<Error> SceneResources::failure(const GammaVariant& variant) const {
+    std::lock_guard lock(mutex_);
+    return failureLocked(variant);
+}
+
 void SceneResources::queueLocked(const Job& job) {
-    if (running_.contains(job.key)) return;
+    // A compile that failed would fail again, every time it was asked for.
+    if (running_.contains(job.key) || failed_.contains(job.key)) return;
     const auto queued = std::find_if(queue_.begin(), queue_.end(),
                                      [&](const Job& other) { return other.key == job.key; });
     if (queued != queue_.end()) {
@@ -287,17 +306,20 @@ void SceneResources::work(std::stop_token stop) {
         const auto start = std::chrono::steady_clock::now();
         std::optional<::vk::raii::Pipeline> pipeline;
         std::optional<GammaProgram> gamma;
-        std::string failure;
+        // A compile that throws is kept as failed (failed_): its key is never queued again,
+        // collect() logs it once, and pipeline() or gammaProgram() throw its error on the render
+        // thread, where errors are reported.
+        std::optional<Error> failure;
         try {
             if (const auto* key = std::get_if<PipelineKey>(&job.key))
                 pipeline.emplace(compile(*key, *job.layouts, true));
             else // without the pipeline cache, which only the render thread may use
                 gamma.emplace(compileGamma(context_, std::get<GammaVariant>(job.key),
                                            modules_("gamma.comp"), false));
+        } catch (const Error& e) {
+            failure = e;
         } catch (const std::exception& e) {
-            // Left uncompiled: pipeline() or gammaProgram() compiles it again on the render
-            // thread and throws there, where errors are reported.
-            failure = e.what();
+            failure = Error(ExitCode::Internal, e.what());
         }
         const double ms =
             std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
@@ -316,7 +338,14 @@ void SceneResources::work(std::stop_token stop) {
                  << " ms (background): " << describeGamma(gamma->variant);
             gammaPrograms_.emplace(gamma->variant, std::move(*gamma));
         } else {
-            line << "compile failed in the background (compiled again when needed): " << failure;
+            if (const auto* key = std::get_if<PipelineKey>(&job.key))
+                line << "pipeline compile failed (background, not tried again): "
+                     << describeKey(*key);
+            else
+                line << "gamma pass compile failed (background, not tried again): "
+                     << describeGamma(std::get<GammaVariant>(job.key));
+            line << ": " << failure->what();
+            failed_.emplace(job.key, std::move(*failure));
         }
         if (pipeline) ++background_;
         finished_.push_back(line.str());

@@ -1,7 +1,8 @@
 // What a scene file needs on the device whatever its settings: textures, samplers, layouts,
 // texture descriptor sets and a cache of specialized pipelines. Built once per scene file;
 // a setting that needs something new (a variant, a texture decode) builds it once and keeps it.
-// A window asks for pipelines ahead of use: a worker thread compiles them in the background.
+// A window asks for pipelines ahead of use: a worker thread compiles them in the background; a
+// compile that fails there is kept as failed, not tried again.
 #pragma once
 
 #include <condition_variable>
@@ -17,6 +18,7 @@
 #include <variant>
 #include <vector>
 
+#include "base/error.h"
 #include "image/image.h"
 #include "render/forward_pass.h"
 #include "render/forward_shading.h"
@@ -70,7 +72,8 @@ class SceneResources {
     const ::vk::raii::DescriptorSet* textureSet(scene::TextureDecode decode,
                                                 const ForwardShading& shading, int object);
     // The pipeline of `key`, compiled at the first request and kept. One the worker is
-    // compiling is waited for; one only queued is taken off the queue and compiled here.
+    // compiling is waited for; one only queued is taken off the queue and compiled here; one
+    // whose compile failed in the worker throws that compile's error (failure()).
     const ::vk::raii::Pipeline& pipeline(const PipelineKey& key);
     // Whether `key` is compiled (queues nothing).
     bool ready(const PipelineKey& key) const;
@@ -79,8 +82,8 @@ class SceneResources {
     // key press might want (Ahead), each in the order asked.
     enum class Urgency { Needed, Ahead };
     // Whether `key` is compiled; if not, queues it for the worker (once; a Needed request
-    // moves an Ahead one forward) and returns false. The layouts of key.shader must exist
-    // (layouts()), as after any ForwardPass over them.
+    // moves an Ahead one forward; never one whose compile failed) and returns false. The
+    // layouts of key.shader must exist (layouts()), as after any ForwardPass over them.
     bool request(const PipelineKey& key, Urgency urgency = Urgency::Needed);
     // gamma.comp compiled for `variant` (a gammaVariantFor() result) with these resources'
     // modules, at the first call and kept; the worker's compile is waited for or taken over,
@@ -88,11 +91,17 @@ class SceneResources {
     const GammaProgram& gammaProgram(const GammaVariant& variant);
     // As request(), for the gamma pass's program of `variant`.
     bool requestGamma(const GammaVariant& variant, Urgency urgency = Urgency::Needed);
+    // The error of the worker's compile of `key` where it failed; none otherwise. A compile
+    // that failed stays failed: it is logged once (collect()), never queued again, and
+    // pipeline() or gammaProgram() throw its error.
+    std::optional<Error> failure(const PipelineKey& key) const;
+    std::optional<Error> failure(const GammaVariant& variant) const;
     // Forgets the Ahead requests not started yet: the settings they were one key press away
     // from have changed, and the frames would wait behind them for what they need now.
     void dropAhead();
-    // Logs what the worker finished since the last call ("... compiled in N ms (background)")
-    // on the calling thread, so that the log hook never runs on the worker.
+    // Logs what the worker finished since the last call ("... compiled in N ms (background)",
+    // or the error of a compile that failed) on the calling thread, so that the log hook never
+    // runs on the worker.
     void collect();
     // Blocks until the worker's queue is empty and nothing is being compiled.
     void waitIdle();
@@ -136,6 +145,7 @@ class SceneResources {
     void work(std::stop_token stop);
     // Under mutex_: whether `key` is compiled, and queueing it (request()'s rules).
     bool compiledLocked(const JobKey& key) const;
+    std::optional<Error> failureLocked(const JobKey& key) const;
     void queueLocked(const Job& job);
     // Under `lock`: waits for the worker's compile of `key`, or takes it off the queue.
     void takeOver(std::unique_lock<std::mutex>& lock, const JobKey& key);
@@ -143,6 +153,7 @@ class SceneResources {
     std::condition_variable_any wake_; // a job queued, or one finished
     std::map<PipelineKey, ::vk::raii::Pipeline> pipelines_;
     std::map<GammaVariant, GammaProgram> gammaPrograms_;
+    std::map<JobKey, Error> failed_; // the worker's compiles that threw, never queued again
     std::deque<Job> queue_;
     std::set<JobKey> running_;
     std::vector<std::string> finished_; // log lines of the worker's compiles, for collect()
