@@ -28,11 +28,8 @@ LiveRenderer::LiveRenderer(const vk::Context& context, std::shared_ptr<SceneReso
     : context_(context), shading_(forwardShading(shader)), resources_(std::move(resources)),
       inputs_(context, resources_->layouts(shading_), resources_->objectCount(), shading_,
               framesInFlight),
-      stamped_(std::size_t(inputs_.slots())) {
-    const std::uint32_t validBits =
-        context.physicalDevice.getQueueFamilyProperties()[context.queueFamily].timestampValidBits;
-    if (validBits == 0) return; // the queue writes no timestamps: gpuTimes() has none
-    stampMask_ = validBits >= 64 ? ~std::uint64_t(0) : (std::uint64_t(1) << validBits) - 1;
+      stamped_(std::size_t(inputs_.slots())), stampClock_(stampClock(context)) {
+    if (stampClock_.mask == 0) return; // the queue writes no timestamps: gpuTimes() has none
     timestamps_ = context.device.createQueryPool(
         {.queryType = ::vk::QueryType::eTimestamp,
          .queryCount = kStampCount * std::uint32_t(inputs_.slots())});
@@ -81,6 +78,17 @@ std::vector<PipelineKey> LiveRenderer::keysOf(const Settings& settings) {
         settings.live.output.textureDecode);
 }
 
+LiveRenderer::Settings LiveRenderer::withRuntime(Settings settings) {
+    settings.runtime = true;
+    return settings;
+}
+
+// Whether the runtime exponent draws `a` and `b` with the same pipelines: they differ at most in
+// their shininess.
+bool LiveRenderer::sameUnderRuntime(const Settings& a, const Settings& b) {
+    return keysOf(withRuntime(a)) == keysOf(withRuntime(b));
+}
+
 TargetSpec LiveRenderer::specOf(const Settings& settings) const {
     const LiveSettings& live = settings.live;
     return targetSpec(live.output, live.extent,
@@ -105,6 +113,16 @@ bool LiveRenderer::compiledFor(const Settings& settings) {
     return std::ranges::all_of(keysOf(settings),
                                [&](const PipelineKey& key) { return resources_->ready(key); }) &&
            (!gamma || resources_->ready(*gamma));
+}
+
+// The error of a compile `settings` draws with that failed in the worker; none while each is
+// compiled or may still be.
+std::optional<Error> LiveRenderer::failureOf(const Settings& settings) {
+    for (const PipelineKey& key : keysOf(settings))
+        if (std::optional<Error> failed = resources_->failure(key)) return failed;
+    if (const auto gamma = gammaVariantOf(context_, specOf(settings)))
+        return resources_->failure(*gamma);
+    return std::nullopt;
 }
 
 bool LiveRenderer::apply(const Settings& settings) {
@@ -149,8 +167,11 @@ void LiveRenderer::buildSpare() {
         spareFor_.reset();
         return;
     }
-    if (const auto gamma = gammaVariantOf(context_, spec); gamma && !resources_->ready(*gamma))
-        return; // the worker compiles it first
+    if (const auto gamma = gammaVariantOf(context_, spec); gamma && !resources_->ready(*gamma)) {
+        // The worker compiles it first; one whose compile failed is never built.
+        if (resources_->failure(*gamma)) spareFor_.reset();
+        return;
+    }
     const auto stale = [&](const std::unique_ptr<FrameTargets>& t) {
         return t->spec.extent != spec.extent;
     };
@@ -189,11 +210,11 @@ bool LiveRenderer::configure(const scene::Scene& scene, const LiveSettings& sett
     // The frames before can go on only where their targets fit the caller's images.
     const bool fits = fitsTargets(settings);
     wanted_.reset();
+    failure_.reset();
     if (wait || !fits) return apply(wanted);
     // The shininess alone changed: the runtime exponent draws every value with one variant.
-    Settings runtime = wanted, drawnRuntime = drawn_;
-    runtime.runtime = drawnRuntime.runtime = true;
-    const bool exponentOnly = keysOf(runtime) == keysOf(drawnRuntime);
+    const Settings runtime = withRuntime(wanted);
+    const bool exponentOnly = sameUnderRuntime(wanted, drawn_);
     if (compiledFor(wanted)) return apply(wanted);
     wanted_ = Wanted{.settings = wanted,
                      .since = std::chrono::steady_clock::now(),
@@ -243,10 +264,8 @@ void LiveRenderer::prefetch(const scene::Scene& scene, const scene::ResolvedOutp
     resources_->textures(output.textureDecode);
     const Settings& from = wanted_ ? wanted_->settings : drawn_;
     const Settings next = oneAway(scene, output);
-    Settings runtime = next, fromRuntime = from;
-    runtime.runtime = fromRuntime.runtime = true;
-    if (keysOf(runtime) == keysOf(fromRuntime))
-        readyFor(runtime, Ahead); // one variant for every shininess, not one per value
+    if (sameUnderRuntime(next, from))
+        readyFor(withRuntime(next), Ahead); // one variant for every shininess, not one per value
     else
         readyFor(next, Ahead);
     // Other targets (a change of gamma mode): built ahead once their program is compiled.
@@ -257,6 +276,7 @@ void LiveRenderer::prefetch(const scene::Scene& scene, const scene::ResolvedOutp
 
 void LiveRenderer::finish() {
     resources_->collect();
+    if (failure_) throw *failure_; // the settings asked for cannot be drawn
     if (wanted_) {
         apply(wanted_->settings); // compiles here, or waits for the worker's compile
         wanted_.reset();
@@ -282,8 +302,7 @@ void LiveRenderer::advance() {
         kSettleSeconds;
     // A shininess still moving is not compiled for: its value may be gone by the next frame.
     if (w.exponentOnly && !settled) {
-        Settings runtime = w.settings;
-        runtime.runtime = true;
+        const Settings runtime = withRuntime(w.settings);
         if (!w.runtimeDrawn && readyFor(runtime)) {
             w.runtimeDrawn = true;
             apply(runtime);
@@ -291,6 +310,12 @@ void LiveRenderer::advance() {
                 log_("settings drawn with the runtime exponent after " + std::to_string(w.frames) +
                      " frames");
         }
+        return;
+    }
+    // A compile they need failed: they are never drawn, and nothing waits for them any more.
+    if (std::optional<Error> failed = failureOf(w.settings)) {
+        failure_ = std::move(failed);
+        wanted_.reset();
         return;
     }
     if (!readyFor(w.settings)) return;
@@ -332,10 +357,7 @@ std::optional<PassTimes> LiveRenderer::gpuTimes(int slot) const {
     // The frame copied its stamps into host memory; the caller has waited for its fence.
     const auto* stamps =
         static_cast<const std::uint64_t*>(stampCopies_->mapped) + std::size_t(slot) * kStampCount;
-    const double period = context_.properties.limits.timestampPeriod * 1e-6; // ns → ms
-    auto ms = [&](Stamp a, Stamp b) {
-        return double((stamps[b] - stamps[a]) & stampMask_) * period;
-    };
+    auto ms = [&](Stamp a, Stamp b) { return stampClock_.ms(stamps[a], stamps[b]); };
     PassTimes times{.scene = ms(kStampStart, kStampScene),
                     .total = ms(kStampStart, kStampReadback)};
     if (stamped.gamma) times.gamma = ms(kStampScene, kStampGamma);
