@@ -1,6 +1,7 @@
 # shaders: GLSL compiled to SPIR-V at build time (build/spirv/); `update-spirv` refreshes the
 # committed copies in spirv/ and records the glslang version that made them.
-set(HALFWAY_SHADERS forward.vert forward.frag uber.vert uber.frag decode_table.comp gamma.comp bench_copy.comp)
+set(HALFWAY_SHADERS forward.vert forward.frag uber.vert uber.frag decode_table.comp gamma.comp bench_copy.comp
+  learner.vert)
 halfway_add_shaders(halfway_shaders ${HALFWAY_SHADERS})
 
 get_property(spirv_outputs GLOBAL PROPERTY HALFWAY_SPIRV_OUTPUTS)

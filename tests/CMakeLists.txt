@@ -108,6 +108,13 @@ target_compile_definitions(split_test PRIVATE HALFWAY_BINARY="$<TARGET_FILE:half
   HALFWAY_SOURCE="${CMAKE_SOURCE_DIR}")
 add_dependencies(split_test halfway)
 
+# A learner's shader (--fragment, --vertex): equal to the built-in render, bad shaders named
+# line by line, NaN counted, a frame that never ends given up on; validate of GLSL.
+halfway_add_gtest(your_shader_test SOURCES your_shader_test.cpp LIBS halfway_image)
+target_compile_definitions(your_shader_test PRIVATE HALFWAY_BINARY="$<TARGET_FILE:halfway>"
+  HALFWAY_SOURCE="${CMAKE_SOURCE_DIR}")
+add_dependencies(your_shader_test halfway)
+
 # The installed halfway on its own: `cmake --install` into a temporary prefix that is then moved,
 # run with the source and build trees hidden (tests/install_test.sh). bench_smoke is the
 # installed binary's `halfway bench --quick`: its three files with finite error figures (not a

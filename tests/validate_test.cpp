@@ -117,9 +117,20 @@ TEST_F(ValidateTest, ModuleOfAnotherStage) {
                   {"vertex shader", "forward.frag must be a fragment shader"});
 }
 
-TEST_F(ValidateTest, GlslSourceByMistake) {
+// A GLSL file is compiled (docs/your-shader.md; its includes are found beside halfway.glsl
+// too) and checked against the names halfway feeds: halfway's own forward.frag is not fed by
+// name, and every problem is a line at its declaration.
+TEST_F(ValidateTest, GlslSourceIsCompiledAndChecked) {
     auto file = write("forward.frag", slurp(fs::path(HALFWAY_SHADER_DIR) / "forward.frag"));
-    expectMessage(runHalfway("validate " + file.string()), file, {"GLSL source"});
+    Outcome run = runHalfway("validate " + file.string());
+    EXPECT_EQ(run.code, 2);
+    EXPECT_EQ(run.err.rfind("halfway: " + file.string() + ":", 0), 0u) << run.err;
+    EXPECT_NE(run.err.find(file.string() + ":13: uniform `frame` is not a name halfway feeds"),
+              std::string::npos)
+        << run.err;
+    EXPECT_NE(run.err.find(file.string() + ":18: input `inPlane` is not a name halfway feeds"),
+              std::string::npos)
+        << run.err;
 }
 
 TEST_F(ValidateTest, EmptyFileAndFolder) {

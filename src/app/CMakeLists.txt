@@ -2,7 +2,7 @@
 add_executable(halfway main.cpp render_command.cpp devices_command.cpp cli_options.cpp
   output_paths.cpp compare_command.cpp validate_command.cpp gallery_command.cpp gallery_sheet.cpp
   bench_command.cpp bench/plan.cpp bench/results.cpp bench/report.cpp version.cpp data_dir.cpp
-  split.cpp probe_command.cpp)
+  split.cpp probe_command.cpp shader_names_command.cpp)
 target_link_libraries(halfway PRIVATE halfway_render halfway_compose halfway_validate halfway_reference CLI11::CLI11 nlohmann_json::nlohmann_json)
 
 # `halfway --version`: the commit and glslang's version, found at configure time into
@@ -71,3 +71,7 @@ set_source_files_properties(data_dir.cpp PROPERTIES COMPILE_DEFINITIONS
 install(TARGETS halfway RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(DIRECTORY ${CMAKE_SOURCE_DIR}/scenes/ DESTINATION ${CMAKE_INSTALL_DATADIR}/halfway/scenes)
 install(PROGRAMS ${CMAKE_SOURCE_DIR}/tools/plot_bench.py DESTINATION ${CMAKE_INSTALL_DATADIR}/halfway)
+# What a learner's shader includes, and halfway's own dialect's example.
+install(FILES ${CMAKE_SOURCE_DIR}/shaders/halfway.glsl ${CMAKE_SOURCE_DIR}/shaders/halfway.frag
+              ${CMAKE_SOURCE_DIR}/shaders/shading.h
+        DESTINATION ${CMAKE_INSTALL_DATADIR}/halfway/shaders)

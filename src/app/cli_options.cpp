@@ -1,11 +1,14 @@
 // Render options: parsing, checking and applying them over the scene file.
 #include "app/cli_options.h"
 
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 
+#include "app/data_dir.h"
 #include "base/error.h"
+#include "vk/shader_module.h"
 
 namespace halfway::app {
 
@@ -30,6 +33,37 @@ void addRenderOptions(CLI::App& command, RenderOptions& o) {
                      "Say on stderr which variants, images and passes were needed");
 }
 
+void addShaderOptions(CLI::App& command, RenderOptions& o) {
+    command.add_option("--fragment", o.fragment,
+                       "Your fragment shader (GLSL; LearnOpenGL's dialect or halfway's), compiled "
+                       "at run time, in place of halfway's (docs/your-shader.md)");
+    command.add_option("--vertex", o.vertex, "Your vertex shader (GLSL), in place of halfway's");
+    command.add_option("--timeout", o.timeout,
+                       "Seconds a frame may take before halfway gives up on it (exit 6) [5]");
+}
+
+render::ShaderLibrary shaderLibrary() {
+    return {.directory = shaderDirectory(), .learnerVertex = vk::loadModule("learner.vert")};
+}
+
+std::shared_ptr<const render::ForwardShading> loadFileShading(const render::ShaderFiles& files,
+                                                              bool verbose) {
+    const auto start = std::chrono::steady_clock::now();
+    render::FileProgram program = render::compileFiles(files, shaderLibrary());
+    const double total =
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+    if (verbose) {
+        if (files.vertex)
+            std::fprintf(stderr, "halfway: %s: glslang %.1f ms\n", files.vertex->c_str(),
+                         program.vertexGlslangMs);
+        std::fprintf(stderr, "halfway: %s: glslang %.1f ms\n",
+                     files.fragment ? files.fragment->c_str() : "halfway.frag", program.glslangMs);
+        std::fprintf(stderr, "halfway: %s: %.1f ms in all (compiles, names check, relocation)\n",
+                     program.name.c_str(), total);
+    }
+    return render::fileShading(std::move(program));
+}
+
 Prepared prepare(const std::string& sceneFile, const RenderOptions& o) {
     // Options are checked before the scene is read, so a usage error never depends on it.
     for (auto [name, value] : {std::pair{"--width", o.width}, std::pair{"--height", o.height}})
@@ -38,6 +72,8 @@ Prepared prepare(const std::string& sceneFile, const RenderOptions& o) {
                        ")");
     if (o.shininess && !(std::isfinite(*o.shininess) && *o.shininess >= 0 && *o.shininess <= 1e6))
         throwInput("--shininess: must be a finite number in [0, 1e6]");
+    if (!(std::isfinite(o.timeout) && o.timeout > 0))
+        throwInput("--timeout: must be a number of seconds > 0");
     if (o.gammaValue &&
         !(std::isfinite(*o.gammaValue) && *o.gammaValue > 0 && *o.gammaValue <= 1e6))
         throwInput("--gamma-value: must be a finite number > 0");
@@ -60,6 +96,16 @@ Prepared prepare(const std::string& sceneFile, const RenderOptions& o) {
     if (p.shader == scene::ShaderKind::Uber && p.output.view != scene::View::Final)
         throwInput("--view " + std::string(scene::name(p.output.view)) +
                    ": --shader uber draws the final view only (use --shader specialized)");
+    if (o.fragment) p.files.fragment = *o.fragment;
+    if (o.vertex) p.files.vertex = *o.vertex;
+    if (!p.files.empty()) {
+        if (o.shader)
+            throwInput("--shader: a shader of your own (--fragment, --vertex) replaces halfway's");
+        if (p.output.view != scene::View::Final)
+            throwInput("--view " + std::string(scene::name(p.output.view)) +
+                       ": your shader draws what it draws; --view is for halfway's own");
+        p.file = loadFileShading(p.files, o.verbose);
+    }
     return p;
 }
 
@@ -82,10 +128,16 @@ vk::Context openDevice(const std::string& deviceName, const std::vector<SizeChec
 }
 
 vk::Context openDevice(const RenderOptions& o, const Prepared& p, vk::ContextOptions extra) {
-    return openDevice(o.device,
-                      {{"--width: " + std::to_string(p.width), p.width},
-                       {"--height: " + std::to_string(p.height), p.height}},
-                      std::move(extra));
+    vk::Context context = openDevice(o.device,
+                                     {{"--width: " + std::to_string(p.width), p.width},
+                                      {"--height: " + std::to_string(p.height), p.height}},
+                                     std::move(extra));
+    // Only a learner's shader may never end; halfway's own frames are waited for.
+    if (p.file) {
+        context.frameTimeoutSeconds = o.timeout;
+        context.frameTimeoutCause = "the shader " + p.files.describe();
+    }
+    return context;
 }
 
 int validationExit(const vk::Context& context) {

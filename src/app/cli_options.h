@@ -2,12 +2,14 @@
 // CLI11 subcommand and their application to a scene (command line over scene over defaults).
 #pragma once
 
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
 
 #include <CLI/CLI.hpp>
 
+#include "render/file_shading.h"
 #include "scene/scene.h"
 #include "vk/context.h"
 
@@ -26,9 +28,15 @@ struct RenderOptions {
     std::optional<double> shininess, gammaValue;
     std::string device;
     bool verbose = false;
+    // A learner's shader (addShaderOptions): the files, and how long a frame may take.
+    std::optional<std::string> fragment, vertex;
+    double timeout = kDefaultTimeout;
+    static constexpr double kDefaultTimeout = 5; // seconds
 };
 
 void addRenderOptions(CLI::App& command, RenderOptions& options);
+// --fragment, --vertex and --timeout: for the commands that draw a learner's shader.
+void addShaderOptions(CLI::App& command, RenderOptions& options);
 
 // `--NAME VALUE` for an enumerated setting (scene/settings.h): the help lists the table's names,
 // an unknown value is a usage error that lists them too.
@@ -54,7 +62,15 @@ struct Prepared {
     scene::ResolvedOutput output;
     int width = 1280, height = 720;
     scene::ShaderKind shader = scene::ShaderKind::Specialized;
+    // The learner's shading, compiled and checked, when --fragment or --vertex is given.
+    std::shared_ptr<const render::ForwardShading> file;
+    render::ShaderFiles files;
 };
+// The library a learner's shader is compiled with: halfway.glsl's folder, learner.vert.
+render::ShaderLibrary shaderLibrary();
+// The learner's files of `options` compiled (--verbose: the compile times on stderr).
+std::shared_ptr<const render::ForwardShading> loadFileShading(const render::ShaderFiles& files,
+                                                              bool verbose);
 Prepared prepare(const std::string& sceneFile, const RenderOptions& options);
 
 // An image size a command will render at, checked against the device's maxImageDimension2D;

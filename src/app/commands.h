@@ -18,5 +18,6 @@ void addGalleryCommand(CLI::App& app, Action& action);
 void addWindowCommand(CLI::App& app, Action& action);
 void addBenchCommand(CLI::App& app, Action& action);
 void addProbeCommand(CLI::App& app, Action& action);
+void addShaderNamesCommand(CLI::App& app, Action& action);
 
 } // namespace halfway::app

@@ -36,16 +36,21 @@ void print(const Comparison& c, const CompareArgs& args, const Prepared& p, bool
     const reference::Tolerances& t = args.tolerances;
     std::printf("scene %s, %d×%d, gamma %s\n", args.scene.c_str(), p.width, p.height,
                 std::string(scene::name(p.output.gamma)).c_str());
-    std::printf("linear radiance, relative error (R G B): max %.3g %.3g %.3g, 99.9th "
-                "percentile %.3g %.3g %.3g\n",
-                f.relativeMax[0], f.relativeMax[1], f.relativeMax[2], f.relativeP999[0],
-                f.relativeP999[1], f.relativeP999[2]);
+    if (f.codesOnly)
+        std::printf("linear radiance: not compared (your shader's output is compared as display "
+                    "codes)\n");
+    else
+        std::printf("linear radiance, relative error (R G B): max %.3g %.3g %.3g, 99.9th "
+                    "percentile %.3g %.3g %.3g\n",
+                    f.relativeMax[0], f.relativeMax[1], f.relativeMax[2], f.relativeP999[0],
+                    f.relativeP999[1], f.relativeP999[2]);
     std::printf("display codes: max error %d, mean %.4f, off by more than one: %.4f%%\n", f.codeMax,
                 f.codeMean, 100 * f.shareOverOneCode);
     std::printf("PSNR %.2f dB, non-finite values %lld, worst pixel (%d, %d)\n", f.psnr,
                 static_cast<long long>(f.nonFinite), f.worstX, f.worstY);
     std::printf("pixels compared %lld, excluded (edges) %lld\n", static_cast<long long>(f.compared),
                 static_cast<long long>(f.excluded));
+    if (f.nonFinitePixels) std::printf("%s\n", reference::describeNonFinite(f).c_str());
     if (c.decode)
         std::printf("device sRGB texture decode vs the exact curve (codes 1..255): absolute max "
                     "%.3g, relative max %.3g (code %d)\n",
@@ -92,7 +97,8 @@ int runCompare(const CompareArgs& args) {
     checkRenderMemory(prepared.width, prepared.height,
                       {.display = true, .linear = true, .referenceBytes = 38});
     Comparison c = compareWithReference(context, prepared.scene, prepared.output, prepared.width,
-                                        prepared.height, args.tolerances, prepared.shader);
+                                        prepared.height, args.tolerances, prepared.shader, nullptr,
+                                        prepared.file);
     const bool within = c.figures.within(args.tolerances);
     print(c, args, prepared, within);
     if (!args.report.empty())
@@ -117,6 +123,7 @@ void addCompareCommand(CLI::App& app, Action& action) {
                                       "reference, and print the error");
     command->add_option("scene", args->scene, "Scene file (JSON)")->required();
     addRenderOptions(*command, args->options);
+    addShaderOptions(*command, args->options);
     command->add_option("--report", args->report, "Write the error figures as JSON");
     command->add_option(
         "--diff", args->diff,

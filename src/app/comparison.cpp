@@ -22,7 +22,8 @@ bool decodesSrgbTextures(const scene::Scene& scene, const scene::ResolvedOutput&
 Comparison compareWithReference(const vk::Context& context, scene::Scene scene,
                                 const scene::ResolvedOutput& output, int width, int height,
                                 const reference::Tolerances& tolerances, scene::ShaderKind shader,
-                                render::SceneResourcesCache* resources) {
+                                render::SceneResourcesCache* resources,
+                                std::shared_ptr<const render::ForwardShading> file) {
     for (auto& object : scene.objects)
         if (object.material.texture) object.material.texture->mipmaps = false;
 
@@ -32,7 +33,8 @@ Comparison compareWithReference(const vk::Context& context, scene::Scene scene,
                                           .output = output,
                                           .readDisplay = true,
                                           .readLinear = true,
-                                          .shader = shader};
+                                          .shader = shader,
+                                          .file = file};
     result.device =
         (resources ? render::Renderer(context, resources->resources(scene), scene, settings)
                    : render::Renderer(context, scene, settings))
@@ -54,7 +56,7 @@ Comparison compareWithReference(const vk::Context& context, scene::Scene scene,
     result.referenceDisplay = reference::encodeDisplay(result.reference, output);
     result.figures =
         reference::compareImages(result.reference, result.referenceDisplay, result.device.linear,
-                                 result.device.display, tolerances, &output);
+                                 result.device.display, tolerances, &output, file != nullptr);
     return result;
 }
 

@@ -2,6 +2,7 @@
 // error between them: what `halfway compare` prints and what the device tests assert.
 #pragma once
 
+#include <memory>
 #include <optional>
 
 #include "image/image.h"
@@ -28,10 +29,13 @@ struct Comparison {
 // (the reference filters level 0 only), texels decoded through the device's own sRGB decode, and
 // the filtering slack of the device's subTexelPrecisionBits. With `resources`, the device
 // renders over the cache's resources for the scene (bench: one per scene, not per comparison).
+// With `file` (a learner's shading) only the display codes are compared: what its shader writes
+// is radiance only where it does not encode.
 Comparison compareWithReference(const vk::Context& context, scene::Scene scene,
                                 const scene::ResolvedOutput& output, int width, int height,
                                 const reference::Tolerances& tolerances,
                                 scene::ShaderKind shader = scene::ShaderKind::Specialized,
-                                render::SceneResourcesCache* resources = nullptr);
+                                render::SceneResourcesCache* resources = nullptr,
+                                std::shared_ptr<const render::ForwardShading> file = nullptr);
 
 } // namespace halfway::app

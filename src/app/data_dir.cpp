@@ -27,6 +27,10 @@ fs::path dataDirectory() {
     return (executableDirectory() / HALFWAY_DATA_RELATIVE).lexically_normal();
 }
 
+fs::path shaderDirectory() {
+    return dataDirectory() / "shaders";
+}
+
 fs::path sceneDirectory() {
     return dataDirectory() / "scenes";
 }

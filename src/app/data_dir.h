@@ -11,6 +11,10 @@ namespace halfway::app {
 // CMAKE_INSTALL_BINDIR), or the source tree for the binary in the build tree.
 std::filesystem::path dataDirectory();
 
+// dataDirectory()/shaders: what a learner's shader includes (halfway.glsl, shading.h) and
+// halfway.frag (the source tree's shaders/).
+std::filesystem::path shaderDirectory();
+
 // dataDirectory()/scenes: the seed scenes (the source tree's scenes/).
 std::filesystem::path sceneDirectory();
 

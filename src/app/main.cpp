@@ -1,8 +1,10 @@
 // halfway's entry point: parses the command line, runs one subcommand, and maps every error to
 // the documented exit code with a one-line "halfway: ..." message.
+#include <algorithm>
 #include <cstdio>
 #include <exception>
 #include <new>
+#include <string>
 
 #include <vulkan/vulkan_raii.hpp>
 
@@ -30,6 +32,7 @@ int main(int argc, char** argv) {
     halfway::app::addWindowCommand(app, action);
     halfway::app::addBenchCommand(app, action);
     halfway::app::addProbeCommand(app, action);
+    halfway::app::addShaderNamesCommand(app, action);
     if (argc < 2) { // no subcommand: the usage, not one line about what is missing
         std::fputs(app.help().c_str(), stdout);
         return int(ExitCode::BadInput);
@@ -49,7 +52,14 @@ int main(int argc, char** argv) {
     try {
         return action();
     } catch (const halfway::Error& e) {
-        std::fprintf(stderr, "halfway: %s\n", e.what());
+        // A message of several lines (every error of a shader's compile) is a "halfway:" line
+        // each.
+        const std::string message = e.what();
+        for (std::size_t at = 0; at <= message.size();) {
+            const std::size_t end = std::min(message.find('\n', at), message.size());
+            std::fprintf(stderr, "halfway: %.*s\n", int(end - at), message.data() + at);
+            at = end + 1;
+        }
         return int(e.code());
     } catch (const vk::SystemError& e) {
         // Vulkan-Hpp names the failing call, e.g. "vk::Device::createImage:

@@ -69,7 +69,8 @@ DevicePixel renderOnDevice(const vk::Context& context, const Prepared& prepared,
                                .output = prepared.output,
                                .readDisplay = true,
                                .readLinear = true,
-                               .shader = prepared.shader});
+                               .shader = prepared.shader,
+                               .file = prepared.file});
     if (verbose)
         for (const auto& line : renderer.describe())
             std::fprintf(stderr, "halfway: %s\n", line.c_str());
@@ -220,6 +221,7 @@ void addProbeCommand(CLI::App& app, Action& action) {
                  "code, beside the device's code");
     command->add_option("scene", args->scene, "Scene file (JSON)")->required();
     addRenderOptions(*command, args->options);
+    addShaderOptions(*command, args->options);
     command
         ->add_option("--pixel", args->pixel,
                      "X,Y: the pixel (its centre; row 0 at the top, as in --png), inside the image")

@@ -15,6 +15,7 @@
 #include "base/error.h"
 #include "compose/split_image.h"
 #include "image/image.h"
+#include "reference/compare.h"
 #include "render/renderer.h"
 
 namespace halfway::app {
@@ -116,7 +117,8 @@ int runRender(const RenderArgs& args) {
     checkOutputs(sceneInputs(prepared.scene), outputs);
     vk::Context context = openDevice(args.options, prepared);
     checkRenderMemory(prepared.width, prepared.height,
-                      {.display = !args.png.empty(), .linear = !args.exr.empty()});
+                      {.display = !args.png.empty(),
+                       .linear = !args.exr.empty() || (prepared.file && !args.png.empty())});
     if (args.timing && context.properties.limits.timestampComputeAndGraphics == VK_FALSE)
         throwDevice(std::string(context.properties.deviceName.data()) +
                     " has no timestamps (--timing)");
@@ -125,14 +127,25 @@ int runRender(const RenderArgs& args) {
                                     .height = prepared.height,
                                     .output = prepared.output,
                                     .readDisplay = !args.png.empty(),
-                                    .readLinear = !args.exr.empty(),
-                                    .shader = prepared.shader};
+                                    // A learner's shader whose image is written writes the
+                                    // float target too: its NaN and infinities are counted
+                                    // there. A --timing run alone times the frame as it is.
+                                    .readLinear =
+                                        !args.exr.empty() || (prepared.file && !args.png.empty()),
+                                    .shader = prepared.shader,
+                                    .file = prepared.file};
     render::Renderer renderer(context, prepared.scene, settings);
     if (args.options.verbose)
         for (const auto& line : renderer.describe())
             std::fprintf(stderr, "halfway: %s\n", line.c_str());
     render::RenderOutput out = renderer.render(args.frames);
 
+    if (prepared.file && !out.linear.rgba.empty()) {
+        const reference::ErrorFigures finite = reference::countNonFinite(out.linear);
+        if (finite.nonFinitePixels)
+            std::fprintf(stderr, "halfway: %s: %s\n", prepared.files.describe().c_str(),
+                         reference::describeNonFinite(finite).c_str());
+    }
     if (!args.png.empty()) image::writePng(args.png, out.display);
     if (!args.exr.empty()) image::writeExr(args.exr, out.linear);
     if (args.timing) {
@@ -155,6 +168,7 @@ void addRenderCommand(CLI::App& app, Action& action) {
     CLI::App* command = app.add_subcommand("render", "Render one scene headless");
     command->add_option("scene", args->scene, "Scene file (JSON)")->required();
     addRenderOptions(*command, args->options);
+    addShaderOptions(*command, args->options);
     command->add_option("--png", args->png,
                         "Write the 8-bit display image (RGB PNG; FILE ends in .png)");
     command->add_option("--exr", args->exr,

@@ -19,6 +19,7 @@
 #include "base/text.h"
 #include "render/pipeline_interface.h"
 #include "render/renderer.h"
+#include "render/shader_names.h"
 #include "shader/reflect.h"
 #include "validate/module_check.h"
 #include "validate/variant_sweep.h"
@@ -42,6 +43,8 @@ struct ValidateArgs {
     bool optimize = false;
     bool json = false;
     std::string sceneDir = sceneDirectory().string();
+    std::vector<std::string> fragments, vertices; // GLSL of a stage whatever the extension
+    bool names = false;
 };
 
 // One whole line, flushed at once: with stdout and stderr in one log, lines never interleave.
@@ -286,6 +289,7 @@ void runOptimize(const ValidateArgs& args, Report& report) {
 
 // The interface line of an OK module: what it was compared with, or why it was not.
 std::string interfaceVerdict(const ModuleReport& m) {
+    if (m.glsl) return "uses only names halfway feeds (halfway shader-names)";
     if (m.slot) return "matches halfway's " + m.slotName;
     if (!render::findSlot(m.slotName)) return "not checked: no module slot named " + m.slotName;
     return "not compared with halfway's " + m.slotName + " without --interface halfway";
@@ -294,7 +298,11 @@ std::string interfaceVerdict(const ModuleReport& m) {
 int runValidate(const ValidateArgs& args) {
     // halfway's own modules (none named: the built-in ones or $HALFWAY_SPIRV_DIR's) are
     // compared with its slots; files named on the command line only when asked.
-    const bool own = args.paths.empty();
+    if (args.names && args.paths.empty() && args.fragments.empty() && args.vertices.empty()) {
+        std::fputs(render::namesTable().c_str(), stdout);
+        return 0;
+    }
+    const bool own = args.paths.empty() && args.fragments.empty() && args.vertices.empty();
     const validate::InterfaceCheck check =
         args.interface == "halfway" || (args.interface.empty() && own)
             ? validate::InterfaceCheck::Halfway
@@ -306,8 +314,15 @@ int runValidate(const ValidateArgs& args) {
         files = validate::inputs(args.paths);
     else if (spirvDir)
         files = validate::modulesIn(*spirvDir, false); // halfway loads its top level only
+    const std::vector<fs::path> includes = {shaderDirectory()};
     for (const fs::path& file : files)
-        report.modules.push_back(validate::checkModule(file, check));
+        report.modules.push_back(validate::isGlsl(file)
+                                     ? validate::checkGlsl(file, shader::stageOf(file), includes)
+                                     : validate::checkModule(file, check));
+    for (const auto& [list, stage] : {std::pair{&args.fragments, shader::GlslStage::Fragment},
+                                      std::pair{&args.vertices, shader::GlslStage::Vertex}})
+        for (const std::string& file : *list)
+            report.modules.push_back(validate::checkGlsl(file, stage, includes));
     if (own && !spirvDir)
         for (const std::string& name : vk::moduleNames())
             report.modules.push_back(validate::checkBuiltin(name, vk::loadModule(name), check));
@@ -335,6 +350,9 @@ int runValidate(const ValidateArgs& args) {
         if (status == Status::Ok)
             printLine(stdout, m.path.string() + ": OK (valid for Vulkan 1.3; interface " +
                                   interfaceVerdict(m) + ")");
+        else if (m.glsl)
+            for (const std::string& problem : problems)
+                printLine(stderr, "halfway: " + problem);
         else
             printLine(stderr, "halfway: " + m.path.string() + ": " + joined(problems));
         if (m.interface) printLine(stdout, describeInterface(*m.interface));
@@ -390,7 +408,14 @@ void addValidateCommand(CLI::App& app, Action& action) {
     auto args = std::make_shared<ValidateArgs>();
     CLI::App* command = app.add_subcommand(
         "validate", "Validate SPIR-V modules and their interface (default: halfway's own)");
-    command->add_option("paths", args->paths, ".spv files or folders of them (searched in full)");
+    command->add_option("paths", args->paths,
+                        ".spv files or folders of them (searched in full), or GLSL files (.vert "
+                        ".vs .frag .fs .comp), compiled and checked against halfway's names");
+    command->add_option("--fragment", args->fragments,
+                        "A GLSL fragment shader, whatever its extension");
+    command->add_option("--vertex", args->vertices, "A GLSL vertex shader, whatever its extension");
+    command->add_flag("--names", args->names,
+                      "Print the names halfway feeds a shader by (as `halfway shader-names`)");
     command
         ->add_option("--interface", args->interface,
                      "halfway: compare each module with halfway's module of its name "

@@ -92,6 +92,7 @@ void addWindowCommand(CLI::App& app, Action& action) {
     command->footer(controlsHelp());
     command->add_option("scene", args->scene, "Scene file (JSON) [scenes/gamma_correction.json]");
     addRenderOptions(*command, args->options);
+    addShaderOptions(*command, args->options);
     command->add_option("--frames", args->frames, "Quit after N frames [0: when closed]");
     command->add_option("--keys", args->keys,
                         "Press keys at given frames, e.g. \"b:10,g:20\" (a-z, 0-9, [, ], space, "

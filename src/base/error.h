@@ -14,6 +14,7 @@ enum class ExitCode : int {
     NoDevice = 3, // no usable Vulkan device, no display, a missing feature
     OverTolerance = 4,
     NotChecked = 5, // validate: a module uses what the linked SPIRV-Tools does not know
+    Timeout = 6,    // a frame did not finish within --timeout (a shader that never ends)
 };
 
 class Error : public std::runtime_error {

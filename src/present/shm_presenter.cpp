@@ -459,8 +459,7 @@ std::optional<Frame> ShmPresenter::begin(int number, bool screenshot) {
     Slot& s = *slots_[std::size_t(slot)];
     const ::vk::raii::Fence& fence = fences_[std::size_t(slot)];
     clock_.mark();
-    if (context_.device.waitForFences(*fence, true, UINT64_MAX) != ::vk::Result::eSuccess)
-        throwIo("vkWaitForFences: a frame did not finish");
+    vk::waitFrame(context_, fence);
     clock_.lap(Fence);
     // The test faults of the swapchain's acquire, where this presenter takes its image: out of
     // date recreates the images, an error ends the loop as a lost surface would.
@@ -514,8 +513,7 @@ void ShmPresenter::present(const Frame& frame) {
     context_.queue.submit2(
         ::vk::SubmitInfo2{.commandBufferInfoCount = 1, .pCommandBufferInfos = &cmdInfo}, *fence);
     // The server reads the memory as soon as the request arrives: the frame must be in it.
-    if (context_.device.waitForFences(*fence, true, UINT64_MAX) != ::vk::Result::eSuccess)
-        throwIo("vkWaitForFences: a frame did not finish");
+    vk::waitFrame(context_, fence);
     clock_.lap(Render);
     X11& x = *x11_;
     if (x.shm) {

@@ -56,8 +56,7 @@ std::optional<Frame> SwapchainPresenter::begin(int number, bool screenshot) {
     const int slot = number % int(frames_.size());
     FrameSync& f = frames_[std::size_t(slot)];
     clock_.mark();
-    if (context_.device.waitForFences(*f.done, true, UINT64_MAX) != ::vk::Result::eSuccess)
-        throwIo("vkWaitForFences: a frame did not finish");
+    vk::waitFrame(context_, f.done);
     clock_.lap(Fence);
     // The test faults stand in for the acquire's own results: before it, as nothing is acquired.
     if (faults_.outOfDateAt.erase(number) > 0) {
@@ -139,8 +138,7 @@ void SwapchainPresenter::present(const Frame& frame) {
 image::Image8 SwapchainPresenter::screenshot() {
     if (shotSlot_ < 0) throw std::logic_error("presenter: no screenshot frame");
     const FrameSync& f = frames_[std::size_t(shotSlot_)];
-    if (context_.device.waitForFences(*f.done, true, UINT64_MAX) != ::vk::Result::eSuccess)
-        throwIo("vkWaitForFences: the screenshot frame did not finish");
+    vk::waitFrame(context_, f.done);
     const int w = int(swapchain_.extent.width), h = int(swapchain_.extent.height);
     image::Image8 codes{w, h, std::vector<std::uint8_t>(std::size_t(w) * h * 4)};
     const auto* bytes = static_cast<const std::uint8_t*>(shotBuffer_->mapped);

@@ -89,12 +89,39 @@ bool ErrorFigures::within(const Tolerances& tolerances) const {
     return true;
 }
 
+ErrorFigures countNonFinite(const image::ImageF& linear) {
+    ErrorFigures f;
+    for (std::size_t p = 0; p < std::size_t(linear.width) * linear.height; ++p) {
+        int bad = 0;
+        for (int c = 0; c < 3; ++c)
+            bad += !std::isfinite(linear.rgba[4 * p + c]);
+        f.nonFinite += bad;
+        if (bad && f.nonFinitePixels++ == 0) {
+            f.nonFiniteX = static_cast<int>(p % linear.width);
+            f.nonFiniteY = static_cast<int>(p / linear.width);
+        }
+    }
+    return f;
+}
+
+std::string describeNonFinite(const ErrorFigures& f) {
+    if (f.nonFinitePixels == 0) return "";
+    return std::to_string(f.nonFinitePixels) +
+           (f.nonFinitePixels == 1 ? " pixel is" : " pixels are") + " NaN or infinite, e.g. (" +
+           std::to_string(f.nonFiniteX) + ", " + std::to_string(f.nonFiniteY) + ")";
+}
+
 std::string ErrorFigures::json() const {
     return "{\"relative_max\":" + triple(relativeMax) +
            ",\"relative_p999\":" + triple(relativeP999) +
            ",\"code_max\":" + std::to_string(codeMax) + ",\"code_mean\":" + number(codeMean) +
            ",\"share_over_one_code\":" + number(shareOverOneCode) + ",\"psnr\":" + number(psnr) +
-           ",\"non_finite\":" + std::to_string(nonFinite) + ",\"worst\":[" +
+           ",\"non_finite\":" + std::to_string(nonFinite) +
+           ",\"non_finite_pixels\":" + std::to_string(nonFinitePixels) +
+           (nonFinitePixels ? ",\"non_finite_at\":[" + std::to_string(nonFiniteX) + "," +
+                                  std::to_string(nonFiniteY) + "]"
+                            : "") +
+           ",\"codes_only\":" + (codesOnly ? "true" : "false") + ",\"worst\":[" +
            std::to_string(worstX) + "," + std::to_string(worstY) +
            "],\"compared\":" + std::to_string(compared) +
            ",\"excluded\":" + std::to_string(excluded) + "}";
@@ -102,12 +129,14 @@ std::string ErrorFigures::json() const {
 
 ErrorFigures compareImages(const Result& ref, const image::Image8& refDisplay,
                            const image::ImageF& linear, const image::Image8& display,
-                           const Tolerances& tolerances, const scene::ResolvedOutput* output) {
+                           const Tolerances& tolerances, const scene::ResolvedOutput* output,
+                           bool codesOnly) {
     checkInputs(ref, refDisplay, display, output);
     checkSize(ref, linear.width, linear.height, "the linear image");
     const bool envelope = ref.hasEnvelope();
 
     ErrorFigures figures;
+    figures.codesOnly = codesOnly;
     const std::size_t pixels = static_cast<std::size_t>(ref.width) * ref.height;
     std::array<std::vector<double>, 3> relative;
     for (auto& channel : relative)
@@ -115,10 +144,18 @@ ErrorFigures compareImages(const Result& ref, const image::Image8& refDisplay,
     double worst = -1, squaredSum = 0, codeSum = 0;
     std::int64_t overOne = 0;
     for (std::size_t p = 0; p < pixels; ++p) {
+        bool finite = true;
         for (int c = 0; c < 3; ++c) {
             const double d = double(display.rgba[4 * p + c]) - double(refDisplay.rgba[4 * p + c]);
             squaredSum += d * d;
-            if (!std::isfinite(linear.rgba[4 * p + c])) ++figures.nonFinite;
+            if (!std::isfinite(linear.rgba[4 * p + c])) {
+                ++figures.nonFinite;
+                finite = false;
+            }
+        }
+        if (!finite && figures.nonFinitePixels++ == 0) {
+            figures.nonFiniteX = static_cast<int>(p % ref.width);
+            figures.nonFiniteY = static_cast<int>(p / ref.width);
         }
         if (ref.edge[p]) {
             ++figures.excluded;
@@ -126,7 +163,7 @@ ErrorFigures compareImages(const Result& ref, const image::Image8& refDisplay,
         }
         ++figures.compared;
         double pixelWorst = 0;
-        for (int c = 0; c < 3; ++c) {
+        for (int c = 0; c < 3 && !codesOnly; ++c) {
             // Without an envelope low = high = the exact value, and the distances below are
             // |device − reference|.
             const std::size_t i = 3 * p + c;
@@ -144,6 +181,7 @@ ErrorFigures compareImages(const Result& ref, const image::Image8& refDisplay,
             pixelWorst = std::max(pixelWorst, e);
         }
         const int codeError = pixelCodeError(ref, refDisplay, display, output, p);
+        if (codesOnly) pixelWorst = codeError;
         if (pixelWorst > worst) {
             worst = pixelWorst;
             figures.worstX = static_cast<int>(p % ref.width);

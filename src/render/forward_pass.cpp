@@ -1,6 +1,7 @@
 // The forward pass: descriptor layouts, pipeline creation, each object's variant, and the draws.
 #include "render/forward_pass.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstddef>
 #include <cstring>
@@ -47,6 +48,7 @@ std::vector<shader::SpecValue> specValues(const ForwardVariant& variant) {
 }
 
 ::vk::raii::Pipeline createForwardPipeline(const vk::Context& context,
+                                           const ForwardShading& shading,
                                            const ::vk::raii::PipelineLayout& layout,
                                            const ::vk::raii::ShaderModule& vertex,
                                            const ::vk::raii::ShaderModule& fragment,
@@ -54,7 +56,15 @@ std::vector<shader::SpecValue> specValues(const ForwardVariant& variant) {
     ::vk::PipelineShaderStageCreateInfo stages[] = {
         {.stage = ::vk::ShaderStageFlagBits::eVertex, .module = *vertex, .pName = "main"},
         {.stage = ::vk::ShaderStageFlagBits::eFragment, .module = *fragment, .pName = "main"}};
+    const ::vk::VertexInputBindingDescription vertexBinding{.binding = 0,
+                                                            .stride = shading.vertexStride()};
+    const auto attributes = shading.vertexAttributes();
     ::vk::PipelineVertexInputStateCreateInfo vertexInput{};
+    if (vertexBinding.stride > 0)
+        vertexInput = {.vertexBindingDescriptionCount = 1,
+                       .pVertexBindingDescriptions = &vertexBinding,
+                       .vertexAttributeDescriptionCount = std::uint32_t(attributes.size()),
+                       .pVertexAttributeDescriptions = attributes.data()};
     ::vk::PipelineInputAssemblyStateCreateInfo assembly{
         .topology = ::vk::PrimitiveTopology::eTriangleStrip};
     ::vk::PipelineViewportStateCreateInfo viewport{.viewportCount = 1, .scissorCount = 1};
@@ -101,32 +111,21 @@ std::vector<shader::SpecValue> specValues(const ForwardVariant& variant) {
 }
 
 std::vector<::vk::DescriptorSetLayoutBinding> forwardObjectBindings() {
-    // The same buffer at each draw's offset: a dynamic uniform block.
-    auto out = layoutBindings({"forward.vert", "forward.frag"}, HW_SET_OBJECT);
-    for (auto& b : out)
-        b.descriptorType = ::vk::DescriptorType::eUniformBufferDynamic;
-    return out;
+    return forwardShading(scene::ShaderKind::Specialized).setBindings(HW_SET_OBJECT);
 }
 
 ForwardLayouts createForwardLayouts(const vk::Context& context, const ForwardShading& shading) {
     ForwardLayouts out;
-    const ForwardStages stages = shading.stages();
-    auto bindings = [&](std::uint32_t set) {
-        return layoutBindings({stages.vertex, stages.fragment}, set);
+    auto layout = [&](std::uint32_t set) {
+        const auto bindings = shading.setBindings(set);
+        return context.device.createDescriptorSetLayout(
+            {.bindingCount = std::uint32_t(bindings.size()), .pBindings = bindings.data()});
     };
-    const auto frameBindings = bindings(HW_SET_FRAME);
-    out.frame = context.device.createDescriptorSetLayout(
-        {.bindingCount = std::uint32_t(frameBindings.size()), .pBindings = frameBindings.data()});
-    const auto textureBindings = bindings(HW_SET_TEXTURE);
-    out.texture = context.device.createDescriptorSetLayout(
-        {.bindingCount = std::uint32_t(textureBindings.size()),
-         .pBindings = textureBindings.data()});
+    out.frame = layout(HW_SET_FRAME);
+    out.texture = layout(HW_SET_TEXTURE);
     std::vector<::vk::DescriptorSetLayout> setLayouts = {*out.frame, *out.texture};
     if (shading.objectSet()) {
-        const auto objectBindings = forwardObjectBindings();
-        out.object = context.device.createDescriptorSetLayout(
-            {.bindingCount = std::uint32_t(objectBindings.size()),
-             .pBindings = objectBindings.data()});
+        out.object = layout(HW_SET_OBJECT);
         setLayouts.push_back(*out.object);
     }
     const ::vk::PushConstantRange push{.stageFlags = ::vk::ShaderStageFlagBits::eFragment,
@@ -185,9 +184,13 @@ ForwardVariant variantOf(const scene::Scene& scene, int object, int textureMode,
 
 namespace {
 
+const ForwardShading& shadingOf(const ForwardOptions& options) {
+    return options.shading ? *options.shading : forwardShading(scene::ShaderKind::Specialized);
+}
+
 PipelineKey keyOf(const ForwardShading& shading, const scene::Scene& scene, int object,
                   int textureMode, const ForwardTargets& targets, const ForwardOptions& options) {
-    PipelineKey key{.shader = shading.kind(),
+    PipelineKey key{.shading = &shading,
                     .variant = shading.variant(scene, object, textureMode, options, targets.linear),
                     .targets = targets};
     if (options.runtimeExponent) key.variant.exponent = 0;
@@ -201,7 +204,7 @@ std::vector<PipelineKey> ForwardPass::pipelineKeys(SceneResources& resources,
                                                    const ForwardTargets& targets,
                                                    const ForwardOptions& options,
                                                    scene::TextureDecode decode) {
-    const ForwardShading& shading = forwardShading(options.shader);
+    const ForwardShading& shading = shadingOf(options);
     std::vector<PipelineKey> keys;
     for (int k : resources.drawable())
         keys.push_back(
@@ -212,14 +215,15 @@ std::vector<PipelineKey> ForwardPass::pipelineKeys(SceneResources& resources,
 ForwardPass::ForwardPass(SceneResources& resources, const scene::Scene& scene,
                          const ForwardTargets& targets, const ForwardOptions& options,
                          scene::TextureDecode decode)
-    : shading_(&forwardShading(options.shader)), layouts_(&resources.layouts(*shading_)),
-      options_(options) {
+    : shading_(&shadingOf(options)), layouts_(&resources.layouts(*shading_)), options_(options) {
     objects_.resize(scene.objects.size());
+    textureModes_.assign(scene.objects.size(), shading::kTextureNone);
     for (int k : resources.drawable()) {
         const int textureMode = resources.textureMode(decode, k);
         const PipelineKey key = keyOf(*shading_, scene, k, textureMode, targets, options);
         const ::vk::raii::Pipeline& pipeline = resources.pipeline(key);
         variants_.emplace(key.variant, &pipeline);
+        textureModes_[std::size_t(k)] = textureMode;
         objects_[std::size_t(k)] = {.pipeline = &pipeline,
                                     .textureSet = resources.textureSet(decode, *shading_, k),
                                     .textureMode = textureMode};
@@ -230,8 +234,8 @@ void ForwardPass::update(FrameInputs& inputs, int slot, const scene::Scene& scen
                          const GpuScene& gpuScene) const {
     FrameInputs::Slot& in = inputs.slot(slot);
     shading_->writeFrame(in.frame.mapped, scene, gpuScene, options_);
-    std::memcpy(in.objects.mapped, gpuScene.objects.data(),
-                sizeof(gpu::GpuObject) * gpuScene.objects.size());
+    shading_->writeObjects(in.objects.mapped, scene, gpuScene, options_, textureModes_);
+    if (in.vertices) shading_->writeVertices(in.vertices->mapped, scene, gpuScene);
     in.draws.clear();
     for (int k : gpuScene.visible) {
         const ObjectDraw& o = objects_[std::size_t(k)];
@@ -257,6 +261,10 @@ void ForwardPass::record(const ::vk::raii::CommandBuffer& cmd, const FrameInputs
     cmd.setScissor(0, scissor ? *scissor : ::vk::Rect2D{.offset = {0, 0}, .extent = extent});
     cmd.bindDescriptorSets(::vk::PipelineBindPoint::eGraphics, *layouts_->pipeline, HW_SET_FRAME,
                            *in.set, {});
+    if (in.vertices) cmd.bindVertexBuffers(0, *in.vertices->buffer, ::vk::DeviceSize(0));
+    // Every block of the object set sits in the draw's share of the object buffer.
+    std::vector<std::uint32_t> offsets(shading_->objectBindings().size());
+    const std::uint32_t vertexStep = in.vertices ? HW_MAX_POLYGON : 0;
     const ::vk::raii::Pipeline* bound = nullptr;
     for (const ForwardDraw& draw : in.draws) {
         if (draw.pipeline != bound) {
@@ -266,15 +274,18 @@ void ForwardPass::record(const ::vk::raii::CommandBuffer& cmd, const FrameInputs
         if (draw.textureSet)
             cmd.bindDescriptorSets(::vk::PipelineBindPoint::eGraphics, *layouts_->pipeline,
                                    HW_SET_TEXTURE, **draw.textureSet, {});
-        if (draw.objectBlock)
+        if (draw.objectBlock) {
+            std::fill(offsets.begin(), offsets.end(),
+                      std::uint32_t(std::size_t(draw.object) * shading_->objectBlockSize()));
             cmd.bindDescriptorSets(::vk::PipelineBindPoint::eGraphics, *layouts_->pipeline,
-                                   HW_SET_OBJECT, *in.objectSet,
-                                   std::uint32_t(draw.object * sizeof(gpu::GpuObject)));
+                                   HW_SET_OBJECT, *in.objectSet, offsets);
+        }
         if (draw.push)
             cmd.pushConstants<gpu::GpuUberObject>(
                 *layouts_->pipeline, ::vk::ShaderStageFlagBits::eFragment, 0, *draw.push);
-        cmd.draw(std::uint32_t(draw.vertexCount), 1, 0,
-                 std::uint32_t(draw.object)); // firstInstance indexes the objects
+        // firstInstance indexes the objects; a vertex buffer holds HW_MAX_POLYGON an object.
+        cmd.draw(std::uint32_t(draw.vertexCount), 1, vertexStep * std::uint32_t(draw.object),
+                 std::uint32_t(draw.object));
     }
 }
 

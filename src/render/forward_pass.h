@@ -47,6 +47,8 @@ struct ForwardTargets {
 inline constexpr ::vk::Format kLinearFormat = ::vk::Format::eR32G32B32A32Sfloat;
 inline constexpr ::vk::Format kDepthFormat = ::vk::Format::eD32Sfloat;
 
+class ForwardShading;
+
 // Per-scene choices that are the same for every object.
 struct ForwardOptions {
     std::int32_t attenuation = 0;
@@ -55,8 +57,9 @@ struct ForwardOptions {
     std::int32_t view = 0; // kView*
     double minLightDistance = 0.01;
     double gammaValue = 2.2;
-    // --shader: the forward shading the pass draws with (render/forward_shading.h).
-    scene::ShaderKind shader = scene::ShaderKind::Specialized;
+    // The forward shading the pass draws with (render/forward_shading.h): one of --shader's, or
+    // a learner's; null: the specialized pipelines.
+    const ForwardShading* shading = nullptr;
     // Every object's exponent read at run time (HW_SPEC_EXPONENT 0: pow of the material's
     // shininess), not baked in: one pipeline serves a shininess that keeps changing.
     bool runtimeExponent = false;
@@ -73,15 +76,16 @@ struct ForwardLayouts {
     ::vk::raii::DescriptorSetLayout object{nullptr};
     ::vk::raii::PipelineLayout pipeline{nullptr};
 };
-class ForwardShading;
 ForwardLayouts createForwardLayouts(const vk::Context& context, const ForwardShading& shading);
 // The bindings of the specialized pipelines' HW_SET_OBJECT: the slots' uniform block, dynamic.
 std::vector<::vk::DescriptorSetLayoutBinding> forwardObjectBindings();
 
-// One forward pipeline from its vertex and (specialized) fragment modules, through the
+// One forward pipeline of `shading` (its vertex input) from its vertex and (specialized)
+// fragment modules, through the
 // context's pipeline cache unless `withCache` is false (a worker thread: the cache must be
 // externally synchronized).
 ::vk::raii::Pipeline createForwardPipeline(const vk::Context& context,
+                                           const ForwardShading& shading,
                                            const ::vk::raii::PipelineLayout& layout,
                                            const ::vk::raii::ShaderModule& vertex,
                                            const ::vk::raii::ShaderModule& fragment,
@@ -145,6 +149,7 @@ class ForwardPass {
     const ForwardLayouts* layouts_;
     ForwardOptions options_;
     std::vector<ObjectDraw> objects_;
+    std::vector<int> textureModes_; // objects_' texture modes, for the shading's object blocks
     std::map<ForwardVariant, const ::vk::raii::Pipeline*> variants_; // for describe()
 };
 

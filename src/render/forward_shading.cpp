@@ -4,10 +4,35 @@
 
 #include <cstring>
 
+#include "render/pipeline_interface.h"
 #include "shading.h"
 #include "shading/shading_constants.h"
 
 namespace halfway::render {
+
+std::vector<::vk::DescriptorSetLayoutBinding> ForwardShading::setBindings(std::uint32_t set) const {
+    const ForwardStages slots = stages();
+    std::vector<::vk::DescriptorSetLayoutBinding> out =
+        layoutBindings({slots.vertex, slots.fragment}, set);
+    if (set == HW_SET_OBJECT) // the same buffer at each draw's offset
+        for (auto& b : out)
+            b.descriptorType = ::vk::DescriptorType::eUniformBufferDynamic;
+    return out;
+}
+
+std::size_t ForwardShading::objectBlockSize() const {
+    return sizeof(gpu::GpuObject);
+}
+
+std::vector<ForwardShading::ObjectBinding> ForwardShading::objectBindings() const {
+    return {{.binding = HW_BINDING_OBJECT, .offset = 0, .size = sizeof(gpu::GpuObject)}};
+}
+
+void ForwardShading::writeObjects(void* objects, const scene::Scene&, const GpuScene& gpuScene,
+                                  const ForwardOptions&, std::span<const int>) const {
+    std::memcpy(objects, gpuScene.objects.data(), sizeof(gpu::GpuObject) * gpuScene.objects.size());
+}
+
 namespace {
 
 const char* textureName(int mode) {

@@ -12,10 +12,13 @@ namespace halfway::render {
 FrameInputs::FrameInputs(const vk::Context& context, const ForwardLayouts& layouts,
                          std::size_t objectCount, const ForwardShading& shading, int slots) {
     const auto count = std::uint32_t(std::max(slots, 1));
+    const auto objectBindings = shading.objectBindings();
     const ::vk::DescriptorPoolSize poolSizes[] = {
         {::vk::DescriptorType::eUniformBuffer, count},
         {::vk::DescriptorType::eStorageBuffer, count},
-        {::vk::DescriptorType::eUniformBufferDynamic, count}};
+        {::vk::DescriptorType::eUniformBufferDynamic,
+         count * std::uint32_t(std::max<std::size_t>(objectBindings.size(), 1))}};
+    const std::size_t objects = std::max<std::size_t>(objectCount, 1);
     pool_ = context.device.createDescriptorPool(
         {.flags = ::vk::DescriptorPoolCreateFlagBits::eFreeDescriptorSet,
          .maxSets = 2 * count,
@@ -26,11 +29,14 @@ FrameInputs::FrameInputs(const vk::Context& context, const ForwardLayouts& layou
             Slot{.frame = vk::createBuffer(context, shading.frameBlockSize(),
                                            ::vk::BufferUsageFlagBits::eUniformBuffer,
                                            vk::MemoryUse::Upload),
-                 .objects = vk::createBuffer(
-                     context, sizeof(gpu::GpuObject) * std::max<std::size_t>(objectCount, 1),
-                     ::vk::BufferUsageFlagBits::eStorageBuffer |
-                         ::vk::BufferUsageFlagBits::eUniformBuffer,
-                     vk::MemoryUse::Upload)});
+                 .objects = vk::createBuffer(context, shading.objectBlockSize() * objects,
+                                             ::vk::BufferUsageFlagBits::eStorageBuffer |
+                                                 ::vk::BufferUsageFlagBits::eUniformBuffer,
+                                             vk::MemoryUse::Upload)});
+        if (shading.vertexStride() > 0)
+            in.vertices = vk::createBuffer(
+                context, std::size_t(shading.vertexStride()) * HW_MAX_POLYGON * objects,
+                ::vk::BufferUsageFlagBits::eVertexBuffer, vk::MemoryUse::Upload);
         in.set = std::move(context.device
                                .allocateDescriptorSets({.descriptorPool = *pool_,
                                                         .descriptorSetCount = 1,
@@ -41,16 +47,18 @@ FrameInputs::FrameInputs(const vk::Context& context, const ForwardLayouts& layou
             .writeBuffer(HW_BINDING_OBJECTS, ::vk::DescriptorType::eStorageBuffer,
                          *in.objects.buffer)
             .update(context.device, *in.set);
-        if (shading.objectSet()) { // the specialized pipelines' lights past HW_VARYING_LIGHTS
+        // The specialized pipelines' lights past HW_VARYING_LIGHTS, a learner's uniform blocks.
+        if (shading.objectSet()) {
             in.objectSet = std::move(context.device
                                          .allocateDescriptorSets({.descriptorPool = *pool_,
                                                                   .descriptorSetCount = 1,
                                                                   .pSetLayouts = &*layouts.object})
                                          .front());
-            vk::DescriptorWriter()
-                .writeBuffer(HW_BINDING_OBJECT, ::vk::DescriptorType::eUniformBufferDynamic,
-                             *in.objects.buffer, sizeof(gpu::GpuObject))
-                .update(context.device, *in.objectSet);
+            vk::DescriptorWriter writer;
+            for (const ForwardShading::ObjectBinding& b : objectBindings)
+                writer.writeBuffer(b.binding, ::vk::DescriptorType::eUniformBufferDynamic,
+                                   *in.objects.buffer, b.size, b.offset);
+            writer.update(context.device, *in.objectSet);
         }
     }
 }

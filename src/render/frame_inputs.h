@@ -2,6 +2,7 @@
 // descriptor set and the draw list. The camera lives here, so moving it rebuilds nothing.
 #pragma once
 
+#include <optional>
 #include <vector>
 
 #include "render/forward_pass.h"
@@ -19,8 +20,9 @@ class FrameInputs {
 
     // Host-written, device-read: the caller rewrites a slot only once the device is done with it.
     struct Slot {
-        vk::Buffer frame;   // the shading's frame block
-        vk::Buffer objects; // GpuObject per scene object
+        vk::Buffer frame;                   // the shading's frame block
+        vk::Buffer objects;                 // each object's share (ForwardShading::objectBlockSize)
+        std::optional<vk::Buffer> vertices; // HW_MAX_POLYGON per object, where the shading has
         ::vk::raii::DescriptorSet set{nullptr};
         ::vk::raii::DescriptorSet objectSet{nullptr}; // `objects` as a dynamic uniform block
         std::vector<ForwardDraw> draws;

@@ -52,14 +52,14 @@ using shading::transferConstant;
 
 // The forward pass's options for a scene and output.
 ForwardOptions forwardOptions(const scene::Scene& scene, const scene::ResolvedOutput& output,
-                              scene::ShaderKind shader) {
+                              const ForwardShading& shading) {
     return {.attenuation = attenuationConstant(scene.attenuation),
             .encode = shading::encodeConstant(output.gamma),
             .transfer = transferConstant(output.transfer),
             .view = shading::viewConstant(output.view),
             .minLightDistance = scene.minLightDistance,
             .gammaValue = output.gammaValue,
-            .shader = shader};
+            .shading = &shading};
 }
 
 TargetSpec targetSpec(const scene::ResolvedOutput& output, ::vk::Extent2D extent,

@@ -86,7 +86,7 @@ struct FrameTargets {
 
 // The forward pass's options for a scene and output.
 ForwardOptions forwardOptions(const scene::Scene& scene, const scene::ResolvedOutput& output,
-                              scene::ShaderKind shader);
+                              const ForwardShading& shading);
 // The spec of targets of `formats` for `output` at `extent`, ending in `destination`.
 TargetSpec targetSpec(const scene::ResolvedOutput& output, ::vk::Extent2D extent,
                       const ForwardTargets& formats, const Destination& destination);

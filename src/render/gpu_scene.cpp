@@ -4,19 +4,27 @@
 #include <algorithm>
 #include <cmath>
 
+#include <glm/gtc/matrix_transform.hpp>
+
 #include "scene/polygon.h"
 
 namespace halfway::render {
 
-glm::dmat4 viewProjection(const scene::Camera& camera, int width, int height) {
+namespace {
+
+// The view rotation only: the camera sits at the origin of camera-relative space.
+glm::dmat4 viewRotation(const scene::Camera& camera) {
     scene::CameraFrame axes = scene::cameraFrame(camera);
-    // View rotation only: the camera sits at the origin of camera-relative space.
     glm::dmat4 view(1.0);
     for (int c = 0; c < 3; ++c) {
         view[c][0] = axes.right[c];
         view[c][1] = axes.up[c];
         view[c][2] = -axes.forward[c];
     }
+    return view;
+}
+
+glm::dmat4 projectionOf(const scene::Camera& camera, int width, int height) {
     double t = std::tan(glm::radians(camera.fovY) / 2.0);
     double aspect = double(width) / double(height);
     double n = camera.near, f = camera.far;
@@ -27,7 +35,13 @@ glm::dmat4 viewProjection(const scene::Camera& camera, int width, int height) {
     projection[2][2] = n / (f - n);     // −a, times z_view = −distance
     projection[3][2] = n * f / (f - n); // b
     projection[2][3] = -1.0;            // w = distance
-    return projection * view;
+    return projection;
+}
+
+} // namespace
+
+glm::dmat4 viewProjection(const scene::Camera& camera, int width, int height) {
+    return projectionOf(camera, width, height) * viewRotation(camera);
 }
 
 namespace {
@@ -66,6 +80,8 @@ GpuScene buildGpuScene(const scene::Scene& scene, int width, int height) {
     GpuScene result;
     const glm::dvec3 eye = scene.camera.position;
     result.frame.viewProjection = glm::mat4(viewProjection(scene.camera, width, height));
+    result.projection = projectionOf(scene.camera, width, height);
+    result.view = viewRotation(scene.camera) * glm::translate(glm::dmat4(1.0), -eye);
     for (std::size_t i = 0; i < scene.lights.size(); ++i)
         result.frame.lightColors[i] = toVec4(scene.lights[i].color, 1.0);
     for (std::size_t k = 0; k < scene.objects.size(); ++k) {

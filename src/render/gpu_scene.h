@@ -10,6 +10,9 @@ namespace halfway::render {
 
 struct GpuScene {
     gpu::GpuFrame frame{};
+    // World → view (glm::lookAt's) and view → clip, as a learner's shader takes them; the
+    // frame's viewProjection is their product without the camera's translation.
+    glm::dmat4 view{1.0}, projection{1.0};
     std::vector<gpu::GpuObject> objects; // one per scene object, in scene order
     std::vector<int> visible;            // objects facing the camera and in view, in scene order
     std::vector<int> vertexCount;        // per object: its clipped polygon's corners (0: unseen)

@@ -12,7 +12,7 @@
 namespace halfway::render {
 
 LiveRenderer::LiveRenderer(const vk::Context& context, const scene::Scene& sceneFile,
-                           scene::ShaderKind shader, int framesInFlight, ModuleSource modules,
+                           ShadingChoice shader, int framesInFlight, ModuleSource modules,
                            std::function<void(const std::string&)> log)
     // A camera that moves may show any object: all of them are drawable from the start, so
     // that turning the camera never uploads or compiles anything.
@@ -24,8 +24,9 @@ LiveRenderer::LiveRenderer(const vk::Context& context, const scene::Scene& scene
 }
 
 LiveRenderer::LiveRenderer(const vk::Context& context, std::shared_ptr<SceneResources> resources,
-                           scene::ShaderKind shader, int framesInFlight)
-    : context_(context), shading_(forwardShading(shader)), resources_(std::move(resources)),
+                           ShadingChoice shader, int framesInFlight)
+    : context_(context), choice_(std::move(shader)), shading_(choice_.shading()),
+      resources_(std::move(resources)),
       inputs_(context, resources_->layouts(shading_), resources_->objectCount(), shading_,
               framesInFlight),
       stamped_(std::size_t(inputs_.slots())), stampClock_(stampClock(context)) {
@@ -70,7 +71,7 @@ ForwardTargets liveFormats(const LiveSettings& settings, const ForwardShading& s
 } // namespace
 
 std::vector<PipelineKey> LiveRenderer::keysOf(const Settings& settings) {
-    ForwardOptions options = forwardOptions(settings.scene, settings.live.output, shading_.kind());
+    ForwardOptions options = forwardOptions(settings.scene, settings.live.output, shading_);
     options.runtimeExponent = settings.runtime;
     return ForwardPass::pipelineKeys(
         *resources_, settings.scene,
@@ -129,7 +130,7 @@ bool LiveRenderer::apply(const Settings& settings) {
     const LiveSettings& live = settings.live;
     const TargetSpec spec = specOf(settings);
     const ForwardTargets& formats = spec.formats;
-    ForwardOptions options = forwardOptions(settings.scene, live.output, shading_.kind());
+    ForwardOptions options = forwardOptions(settings.scene, live.output, shading_);
     options.runtimeExponent = settings.runtime;
     // Pipelines and textures come from the resources: only the first use of a variant or a
     // texture decode builds anything, and nothing they built is ever destroyed here. The

@@ -69,13 +69,13 @@ class LiveRenderer {
     // `sceneFile`: the scene as loaded, whose objects every later scene() keeps (the controls
     // change materials, lights, the camera and the output, never the objects' textures).
     // `log` hears what the scene resources build (--verbose) and when new settings are drawn.
-    LiveRenderer(const vk::Context& context, const scene::Scene& sceneFile,
-                 scene::ShaderKind shader, int framesInFlight, ModuleSource modules = {},
+    LiveRenderer(const vk::Context& context, const scene::Scene& sceneFile, ShadingChoice shader,
+                 int framesInFlight, ModuleSource modules = {},
                  std::function<void(const std::string&)> log = {});
     // Over another live renderer's scene resources (a split view's halves): its textures and
     // pipelines are shared, and what either builds is kept for both.
     LiveRenderer(const vk::Context& context, std::shared_ptr<SceneResources> resources,
-                 scene::ShaderKind shader, int framesInFlight);
+                 ShadingChoice shader, int framesInFlight);
     ~LiveRenderer();
 
     // The materials, lights and output of the frames recorded from now on. With `wait` false
@@ -165,6 +165,7 @@ class LiveRenderer {
     void advance();
 
     const vk::Context& context_;
+    ShadingChoice choice_; // owns a learner's shading
     const ForwardShading& shading_;
     std::function<void(const std::string&)> log_;
     Settings drawn_;

@@ -222,9 +222,9 @@ void PipelineProbe::drawForward(const shader::Words& fragment, bool writeLinear,
     const ForwardLayouts& layouts = uber ? r.uber : r.forward;
     const auto& sets = uber ? r.uberSets : r.forwardSets;
     const auto module = vk::createShaderModule(context_, fragment);
-    const auto pipeline =
-        createForwardPipeline(context_, layouts.pipeline, uber ? r.uberVertex : r.vertex, module,
-                              {.display = kProbeDisplay, .linear = writeLinear, .depth = false});
+    const auto pipeline = createForwardPipeline(
+        context_, shading, layouts.pipeline, uber ? r.uberVertex : r.vertex, module,
+        {.display = kProbeDisplay, .linear = writeLinear, .depth = false});
     vk::submitAndWait(context_, [&](const ::vk::raii::CommandBuffer& cmd) {
         std::vector<::vk::RenderingAttachmentInfo> colors;
         for (const vk::Image* image : {&r.display, &r.linear}) {

@@ -32,12 +32,11 @@ Renderer::Renderer(const vk::Context& context, std::shared_ptr<SceneResources> r
     if (!resources_->serves(scene, gpuScene_.visible))
         throw std::logic_error("renderer: the scene resources were built for another scene");
     const ::vk::Extent2D extent{std::uint32_t(settings.width), std::uint32_t(settings.height)};
-    const ForwardShading& shading = forwardShading(settings.shader);
+    const ForwardShading& shading = settings.shading();
     const ForwardTargets formats{.display = displayFormat(settings.output),
                                  .linear = settings.readLinear,
                                  .depth = shading.needsDepth(gpuScene_.visible.size())};
-    pass_.emplace(*resources_, scene, formats,
-                  forwardOptions(scene, settings.output, settings.shader),
+    pass_.emplace(*resources_, scene, formats, forwardOptions(scene, settings.output, shading),
                   settings.output.textureDecode);
     inputs_.emplace(context, resources_->layouts(shading), scene.objects.size(), shading, 1);
     pass_->update(*inputs_, 0, scene_, gpuScene_);
@@ -72,8 +71,7 @@ RenderOutput Renderer::render(int frames) {
         context_.queue.submit2(
             ::vk::SubmitInfo2{.commandBufferInfoCount = 1, .pCommandBufferInfos = &cmdInfo},
             *fence_);
-        if (context_.device.waitForFences(*fence_, true, UINT64_MAX) != ::vk::Result::eSuccess)
-            throwIo("vkWaitForFences: the frame did not finish");
+        vk::waitFrame(context_, fence_);
         double wall = std::chrono::duration<double, std::milli>(Clock::now() - start).count();
         auto [result, stamps] = timestamps_.getResults<std::uint64_t>(
             0, kStampCount, kStampCount * sizeof(std::uint64_t), sizeof(std::uint64_t),

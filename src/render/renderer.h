@@ -26,6 +26,9 @@ struct RenderSettings {
     bool readDisplay = false; // read the 8-bit display image back (--png)
     bool readLinear = false;  // render and read back float32 radiance (--exr)
     scene::ShaderKind shader = scene::ShaderKind::Specialized; // --shader (forward_shading.h)
+    // A learner's shading (--fragment, --vertex: render/file_shading.h) instead of --shader's.
+    std::shared_ptr<const ForwardShading> file;
+    const ForwardShading& shading() const { return file ? *file : forwardShading(shader); }
 };
 
 // Milliseconds per frame; a pass the frame does not have stays empty.

@@ -40,7 +40,7 @@ vk::Image blankTexture(const vk::Context& context) {
 
 // The variant and the attachments it was built for.
 std::string describeKey(const PipelineKey& key) {
-    return forwardShading(key.shader).describeKey(key.variant, key.targets);
+    return key.shading->describeKey(key.variant, key.targets);
 }
 
 } // namespace
@@ -118,24 +118,26 @@ int SceneResources::textureMode(scene::TextureDecode decode, int object) {
 }
 
 const ForwardLayouts& SceneResources::layouts(const ForwardShading& shading) {
-    auto found = layouts_.find(shading.kind());
+    auto found = layouts_.find(&shading);
     if (found == layouts_.end())
-        found = layouts_.emplace(shading.kind(), createForwardLayouts(context_, shading)).first;
+        found = layouts_.emplace(&shading, createForwardLayouts(context_, shading)).first;
     return found->second;
 }
 
 const ::vk::raii::DescriptorSet*
 SceneResources::textureSet(scene::TextureDecode decode, const ForwardShading& shading, int object) {
     decode = uploadDecode(decode); // as textures()
-    auto& entry = textureSets_[{decode, shading.kind()}];
+    auto& entry = textureSets_[{decode, &shading}];
     if (!entry) {
         const TextureSet& textures = this->textures(decode);
         const ForwardLayouts& layouts = this->layouts(shading);
         entry = std::make_unique<TextureSets>();
         entry->setOf.assign(objectCount_, -1);
         std::vector<int> textured;
+        const bool samples = !shading.setBindings(HW_SET_TEXTURE).empty();
         for (int k : drawable_)
-            if (shading.texturesEveryObject() || textures.textureOf(k) >= 0) textured.push_back(k);
+            if (samples && (shading.texturesEveryObject() || textures.textureOf(k) >= 0))
+                textured.push_back(k);
         if (!textured.empty()) {
             const ::vk::DescriptorPoolSize size{::vk::DescriptorType::eCombinedImageSampler,
                                                 std::uint32_t(textured.size())};
@@ -175,14 +177,13 @@ SceneResources::textureSet(scene::TextureDecode decode, const ForwardShading& sh
     // Specialized in SPIR-V rather than through VkSpecializationInfo, so that dead code (the
     // sampler of an untextured variant) is gone before the driver or the validation layer sees
     // the module.
-    const auto [vertexWords, fragmentWords] =
-        forwardShading(key.shader).modules(modules_, key.variant);
+    const auto [vertexWords, fragmentWords] = key.shading->modules(modules_, key.variant);
     const ::vk::raii::ShaderModule vertex = vk::createShaderModule(context_, vertexWords);
     const ::vk::raii::ShaderModule fragment = vk::createShaderModule(context_, fragmentWords);
     // The pipeline cache must be externally synchronized: the worker compiles without one
     // (lavapipe's cache stores nothing that makes a compile cheaper).
-    return createForwardPipeline(context_, layouts.pipeline, vertex, fragment, key.targets,
-                                 !background);
+    return createForwardPipeline(context_, *key.shading, layouts.pipeline, vertex, fragment,
+                                 key.targets, !background);
 }
 
 void SceneResources::takeOver(std::unique_lock<std::mutex>& lock, const JobKey& key) {
@@ -192,7 +193,7 @@ void SceneResources::takeOver(std::unique_lock<std::mutex>& lock, const JobKey& 
 }
 
 const ::vk::raii::Pipeline& SceneResources::pipeline(const PipelineKey& key) {
-    const ForwardLayouts& layouts = this->layouts(forwardShading(key.shader));
+    const ForwardLayouts& layouts = this->layouts(*key.shading);
     std::unique_lock lock(mutex_);
     takeOver(lock, key);
     if (auto found = pipelines_.find(key); found != pipelines_.end()) return found->second;
@@ -274,7 +275,7 @@ void SceneResources::queueLocked(const Job& job) {
 }
 
 bool SceneResources::request(const PipelineKey& key, Urgency urgency) {
-    const auto layouts = layouts_.find(key.shader);
+    const auto layouts = layouts_.find(key.shading);
     if (layouts == layouts_.end())
         throw std::logic_error("scene resources: a request before the layouts were built");
     std::lock_guard lock(mutex_);

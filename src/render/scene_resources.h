@@ -36,7 +36,8 @@ ModuleSource builtinModules();
 // What a forward pipeline is built for: its shading, the variant the shading makes of an object
 // (ForwardShading::variant) and its attachments.
 struct PipelineKey {
-    scene::ShaderKind shader = scene::ShaderKind::Specialized;
+    // One of forwardShading()'s, or a learner's, which outlives the resources it is used with.
+    const ForwardShading* shading = nullptr;
     ForwardVariant variant;
     ForwardTargets targets;
     auto operator<=>(const PipelineKey&) const = default;
@@ -83,7 +84,7 @@ class SceneResources {
     enum class Urgency { Needed, Ahead };
     // Whether `key` is compiled; if not, queues it for the worker (once; a Needed request
     // moves an Ahead one forward; never one whose compile failed) and returns false. The
-    // layouts of key.shader must exist (layouts()), as after any ForwardPass over them.
+    // layouts of key.shading must exist (layouts()), as after any ForwardPass over them.
     bool request(const PipelineKey& key, Urgency urgency = Urgency::Needed);
     // gamma.comp compiled for `variant` (a gammaVariantFor() result) with these resources'
     // modules, at the first call and kept; the worker's compile is waited for or taken over,
@@ -122,11 +123,11 @@ class SceneResources {
     int uploads_ = 0;
     // Members in creation order; destruction runs bottom-up.
     std::map<scene::TextureDecode, TextureSet> textures_;
-    std::map<scene::ShaderKind, ForwardLayouts> layouts_;
+    std::map<const ForwardShading*, ForwardLayouts> layouts_;
     // What an untextured object samples under a shading that textures every object.
     std::optional<vk::Image> blank_;
     ::vk::raii::Sampler blankSampler_{nullptr};
-    std::map<std::pair<scene::TextureDecode, scene::ShaderKind>, std::unique_ptr<TextureSets>>
+    std::map<std::pair<scene::TextureDecode, const ForwardShading*>, std::unique_ptr<TextureSets>>
         textureSets_;
     // Each texture source decoded once, whatever decodes it is uploaded for.
     std::map<std::string, image::TextureData> decoded_;

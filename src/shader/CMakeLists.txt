@@ -7,7 +7,7 @@ find_package(spirv_cross_core CONFIG REQUIRED)
 # glslang's config names Threads::Threads without finding it.
 find_package(Threads REQUIRED)
 find_package(glslang CONFIG REQUIRED)
-add_library(halfway_shader STATIC spirv.cpp reflect.cpp glsl.cpp)
+add_library(halfway_shader STATIC spirv.cpp reflect.cpp glsl.cpp named_interface.cpp)
 target_link_libraries(halfway_shader PUBLIC halfway_base
   PRIVATE SPIRV-Tools-opt SPIRV-Tools-static spirv-cross-core
           glslang::glslang glslang::SPIRV glslang::glslang-default-resource-limits)

@@ -498,6 +498,9 @@ class GlobalScope {
 
     // `name [sizes] [= initializer], ... ;`
     std::optional<std::string> declarators(const std::string& type, bool uniform) {
+        // glslang's grammar lets the first declarator be empty: `uniform float, x;` declares x.
+        while (is(","))
+            ++at_;
         while (isIdentifier()) {
             const Token& name = tokens_[at_++];
             std::string declared = type;

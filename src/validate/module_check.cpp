@@ -6,6 +6,7 @@
 
 #include "base/error.h"
 #include "base/text.h"
+#include "render/shader_names.h"
 
 namespace halfway::validate {
 namespace {
@@ -59,6 +60,40 @@ ModuleReport check(ModuleReport m, const shader::Words* words, InterfaceCheck in
 
 ModuleReport checkModule(const fs::path& file, InterfaceCheck interface) {
     return check({.path = file, .fileName = file.filename().string()}, nullptr, interface);
+}
+
+bool isGlsl(const fs::path& file) {
+    const std::string ext = file.extension().string();
+    return ext == ".vert" || ext == ".vs" || ext == ".frag" || ext == ".fs" || ext == ".comp";
+}
+
+ModuleReport checkGlsl(const fs::path& file, shader::GlslStage stage,
+                       const std::vector<fs::path>& includes) {
+    ModuleReport m{.path = file, .glsl = true, .fileName = file.filename().string()};
+    std::string source;
+    shader::Words words;
+    try {
+        const shader::GlslSource glsl = shader::readGlsl(file, stage);
+        source = glsl.text;
+        words = std::move(
+            shader::compileGlsl(std::span(&glsl, 1), {.systemIncludes = includes}).front().words);
+    } catch (const Error& e) {
+        // Every error glslang reported, each "FILE:LINE: message".
+        const std::string text = e.what();
+        for (std::size_t at = 0; at < text.size();) {
+            const std::size_t end = std::min(text.find('\n', at), text.size());
+            m.problems.push_back(text.substr(at, end - at));
+            at = end + 1;
+        }
+        return m;
+    }
+    m = check(std::move(m), &words, InterfaceCheck::None);
+    for (std::string& problem : m.problems) // check()'s messages do not name the file
+        problem = file.string() + ": " + problem;
+    if (m.problems.empty() && stage != shader::GlslStage::Compute)
+        for (std::string& problem : render::checkNames(m.words, file.string(), source))
+            m.problems.push_back(std::move(problem));
+    return m;
 }
 
 ModuleReport checkBuiltin(const std::string& name, const shader::Words& words,

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "render/pipeline_interface.h"
+#include "shader/glsl.h"
 #include "shader/reflect.h"
 #include "shader/spirv.h"
 
@@ -25,10 +26,11 @@ enum class Status { Ok, NotChecked, Invalid };
 enum class InterfaceCheck { Halfway, None };
 
 struct ModuleReport {
-    std::filesystem::path path;               // as given, or "built-in NAME.spv"
-    bool builtin = false;                     // built into halfway
-    std::string fileName;                     // NAME.spv
-    std::string slotName;                     // the file name without ".spv"
+    std::filesystem::path path; // as given, or "built-in NAME.spv"
+    bool builtin = false;       // built into halfway
+    bool glsl = false;          // compiled from GLSL: each problem is a line that names the file
+    std::string fileName;       // NAME.spv
+    std::string slotName;       // the file name without ".spv"
     const render::ModuleSlot* slot = nullptr; // compared with it; nullptr: validated on its own
     shader::Words words;                      // empty when unreadable
     std::vector<std::string> problems;
@@ -44,6 +46,14 @@ struct ModuleReport {
 
 // Read, spirv-val, reflect, compare: the first failing step's message is the problem.
 ModuleReport checkModule(const std::filesystem::path& file, InterfaceCheck check);
+// A GLSL file (a learner's shader) compiled in-process as `stage` (glslang, `includes` for
+// `#include <...>`), then checked as a module is, and a vertex or fragment stage against the
+// names halfway feeds (render/shader_names.h). Compile errors are its problems, one a line.
+ModuleReport checkGlsl(const std::filesystem::path& file, shader::GlslStage stage,
+                       const std::vector<std::filesystem::path>& includes);
+// Whether a file's extension is one of GLSL's (.vert .vs .frag .fs .comp).
+bool isGlsl(const std::filesystem::path& file);
+
 // halfway's built-in module `name` ("forward.frag"), reported as "built-in forward.frag.spv".
 ModuleReport checkBuiltin(const std::string& name, const shader::Words& words,
                           InterfaceCheck check);

@@ -1,6 +1,13 @@
 // Command submission and barriers: every barrier in halfway goes through this table.
 #include "vk/commands.h"
 
+#include <algorithm>
+#include <cstdio>
+#include <cstdlib>
+#include <string>
+
+#include "base/error.h"
+
 namespace halfway::vk {
 namespace {
 
@@ -62,6 +69,23 @@ Usage usageOf(MemoryState state) {
 
 } // namespace
 
+void waitFrame(const Context& context, const ::vk::raii::Fence& fence) {
+    const double seconds = context.frameTimeoutSeconds;
+    const std::uint64_t ns = seconds > 0 ? std::uint64_t(std::min(seconds, 1e9) * 1e9) : UINT64_MAX;
+    const ::vk::Result result = context.device.waitForFences(*fence, true, ns);
+    if (result == ::vk::Result::eSuccess) return;
+    if (result != ::vk::Result::eTimeout)
+        throw ::vk::SystemError(::vk::make_error_code(result), "vkWaitForFences");
+    const std::string cause =
+        context.frameTimeoutCause.empty() ? "the frame" : context.frameTimeoutCause;
+    std::fprintf(stderr,
+                 "halfway: %s did not finish a frame within %g s (--timeout): it may loop for "
+                 "ever; nothing was written\n",
+                 cause.c_str(), seconds);
+    std::fflush(stderr);
+    std::_Exit(int(ExitCode::Timeout));
+}
+
 void submitAndWait(const Context& context,
                    const std::function<void(const ::vk::raii::CommandBuffer&)>& record) {
     ::vk::raii::CommandBuffers buffers(context.device, {.commandPool = *context.commandPool,
@@ -75,8 +99,7 @@ void submitAndWait(const Context& context,
     ::vk::CommandBufferSubmitInfo cmdInfo{.commandBuffer = *cmd};
     context.queue.submit2(
         ::vk::SubmitInfo2{.commandBufferInfoCount = 1, .pCommandBufferInfos = &cmdInfo}, *fence);
-    if (context.device.waitForFences(*fence, true, UINT64_MAX) != ::vk::Result::eSuccess)
-        throw ::vk::SystemError(::vk::make_error_code(::vk::Result::eTimeout), "vkWaitForFences");
+    waitFrame(context, fence);
 }
 
 void imageBarrier(const ::vk::raii::CommandBuffer& cmd, ::vk::Image image, ImageState from,

@@ -8,6 +8,12 @@
 namespace halfway::vk {
 
 // Records into a fresh primary command buffer, submits it and waits for it to finish.
+// Waits for a frame's fence up to the context's frameTimeoutSeconds. Past it the frame is taken
+// to never end (a shader stuck in a loop): the process says so on stderr and exits with
+// ExitCode::Timeout at once, without unwinding, since every destructor from here up would wait
+// for the device that will not finish (and on a GPU may be lost).
+void waitFrame(const Context& context, const ::vk::raii::Fence& fence);
+
 void submitAndWait(const Context& context,
                    const std::function<void(const ::vk::raii::CommandBuffer&)>& record);
 

@@ -51,6 +51,10 @@ struct Context {
     ::vk::raii::Queue queue{nullptr};
     ::vk::raii::CommandPool commandPool{nullptr};
     ::vk::raii::PipelineCache pipelineCache{nullptr};
+    // How long waitFrame() waits for a frame (0: for ever), and what it names when it gives
+    // up (a learner's shader: "the shader my.frag").
+    double frameTimeoutSeconds = 0;
+    std::string frameTimeoutCause;
 
     int validationMessages() const { return validationLog->messages.load(); }
 };

@@ -43,9 +43,12 @@ find_package(SPIRV-Tools-opt CONFIG REQUIRED)
 find_package(spirv_cross_core CONFIG REQUIRED)
 find_package(Threads REQUIRED) # glslang's config names Threads::Threads without finding it
 find_package(glslang CONFIG REQUIRED)
+# The names check and relocation of a learner's module too (render/shader_names.cpp knows no
+# Vulkan).
 add_library(fuzz_shader STATIC ${HALFWAY_SRC}/shader/spirv.cpp ${HALFWAY_SRC}/shader/reflect.cpp
-                               ${HALFWAY_SRC}/shader/glsl.cpp)
-target_include_directories(fuzz_shader PUBLIC ${HALFWAY_SRC})
+                               ${HALFWAY_SRC}/shader/glsl.cpp ${HALFWAY_SRC}/shader/named_interface.cpp
+                               ${HALFWAY_SRC}/render/shader_names.cpp)
+target_include_directories(fuzz_shader PUBLIC ${HALFWAY_SRC} ${HALFWAY_SRC}/../shaders)
 # Debian builds glslang without RTTI, and UBSan's vptr check needs the typeinfo of TShader and
 # TProgram; the other checks stay.
 set_source_files_properties(${HALFWAY_SRC}/shader/glsl.cpp PROPERTIES COMPILE_OPTIONS

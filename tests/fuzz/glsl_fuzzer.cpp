@@ -1,7 +1,8 @@
 // libFuzzer target: shader::compileGlsl on arbitrary bytes as a fragment stage or, split at the
-// marker line, as a vertex and a fragment stage, then shader::reflect on every module that
-// compiles. Both must return or throw halfway::Error(BadInput); any other outcome aborts, so
-// that libFuzzer records the input.
+// marker line, as a vertex and a fragment stage, then on every module that compiles
+// shader::reflect, the names check of a learner's shader (render::checkNames) and its
+// relocation by name (shader::relocate), reflected again where still valid. Each must return or
+// throw halfway::Error(BadInput); any other outcome aborts, so that libFuzzer records the input.
 #include <cstddef>
 #include <cstdint>
 #include <cstdlib>
@@ -10,7 +11,9 @@
 #include <vector>
 
 #include "base/error.h"
+#include "render/shader_names.h"
 #include "shader/glsl.h"
+#include "shader/named_interface.h"
 #include "shader/reflect.h"
 
 namespace {
@@ -32,8 +35,31 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
         stages.push_back({GlslStage::Fragment, "fuzz.frag", std::string(input)});
     }
     try {
-        for (const GlslModule& module : compileGlsl(stages))
+        for (const GlslModule& module : compileGlsl(stages)) {
             reflect(module.words, "fuzz.spv");
+            // The names check, and the module relocated as halfway relocates a learner's: every
+            // block, sampler and varying moved; what is still valid must reflect again.
+            halfway::render::checkNames(module.words, "fuzz", std::string(input));
+            const NamedInterface names = reflectNamed(module.words, "fuzz.spv");
+            Relocation relocation;
+            std::uint32_t binding = 0, location = 0;
+            for (const NamedBlock& block : names.uniformBlocks)
+                relocation.descriptors[block.variable] = {2, binding++};
+            for (const NamedResource& resource : names.resources)
+                relocation.descriptors[resource.variable] = {1, binding++};
+            for (const auto* list : {&names.inputs, &names.outputs})
+                for (const NamedVarying& v : *list) {
+                    if (v.inBlock) {
+                        relocation.variableLocations[v.variable] = ~0u;
+                        relocation.memberLocations[{v.blockType, v.member}] = location;
+                    } else {
+                        relocation.variableLocations[v.variable] = location;
+                    }
+                    location += v.type.columns * (v.type.arraySize ? v.type.arraySize : 1);
+                }
+            const Words moved = relocate(module.words, relocation);
+            if (validate(moved).empty()) reflectNamed(moved, "fuzz.spv");
+        }
     } catch (const halfway::Error& e) {
         if (e.code() != halfway::ExitCode::BadInput) std::abort();
     }

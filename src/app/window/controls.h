@@ -52,6 +52,8 @@ class Controls {
     scene::Scene scene() const;
     const scene::ResolvedOutput& output() const { return current_.output; }
     scene::ShaderKind shader() const { return current_.shader; }
+    // The renderer's shading: --shader's, or the learner's (--fragment, --vertex).
+    render::ShadingChoice shading() const { return {current_.shader, current_.file}; }
     // The first object's specular model and exponent (the panel's; the setters set every one).
     scene::SpecularModel specularModel() const;
     double shininess() const;

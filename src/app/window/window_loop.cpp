@@ -76,7 +76,7 @@ WindowLoop::WindowLoop(const LoopOptions& options, const RenderOptions& render, 
                                   .vsync = options.vsync,
                                   .faults = options.faults,
                                   .log = [this](const std::string& line) { verbose(line); }})),
-      renderer_(std::in_place, context_, controls_.scene(), controls_.shader(), kFramesInFlight,
+      renderer_(std::in_place, context_, controls_.scene(), controls_.shading(), kFramesInFlight,
                 render::ModuleSource{},
                 [this](const std::string& line) {
                     panel_.log(frame_, line);
@@ -240,7 +240,7 @@ std::optional<WindowLoop::FramePlan> WindowLoop::update(const FrameInput& in) {
     if (!split_ && controls_.shader() != rendererShader_) {
         context_.device.waitIdle(); // the frames in flight use the old renderer
         const auto resources = renderer_->sharedResources();
-        renderer_.emplace(context_, resources, controls_.shader(), kFramesInFlight);
+        renderer_.emplace(context_, resources, controls_.shading(), kFramesInFlight);
         computePrepared_ = false; // the spare targets were the old renderer's
         rendererShader_ = controls_.shader();
         configured_ = false;
