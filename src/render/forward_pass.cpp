@@ -218,15 +218,17 @@ ForwardPass::ForwardPass(SceneResources& resources, const scene::Scene& scene,
     : shading_(&shadingOf(options)), layouts_(&resources.layouts(*shading_)), options_(options) {
     objects_.resize(scene.objects.size());
     textureModes_.assign(scene.objects.size(), shading::kTextureNone);
+    objectBindings_ = shading_->objectBindings().size();
     for (int k : resources.drawable()) {
         const int textureMode = resources.textureMode(decode, k);
         const PipelineKey key = keyOf(*shading_, scene, k, textureMode, targets, options);
         const ::vk::raii::Pipeline& pipeline = resources.pipeline(key);
         variants_.emplace(key.variant, &pipeline);
         textureModes_[std::size_t(k)] = textureMode;
-        objects_[std::size_t(k)] = {.pipeline = &pipeline,
-                                    .textureSet = resources.textureSet(decode, *shading_, k),
-                                    .textureMode = textureMode};
+        objects_[std::size_t(k)] = {
+            .pipeline = &pipeline,
+            .textureSet = resources.textureSet(decode, *shading_, k),
+        };
     }
 }
 
@@ -245,7 +247,7 @@ void ForwardPass::update(FrameInputs& inputs, int slot, const scene::Scene& scen
                                               .pipeline = o.pipeline,
                                               .textureSet = o.textureSet,
                                               .vertexCount = gpuScene.vertexCount[std::size_t(k)]});
-        shading_->fillDraw(draw, scene, o.textureMode);
+        shading_->fillDraw(draw, scene, textureModes_[std::size_t(k)]);
     }
 }
 
@@ -263,7 +265,7 @@ void ForwardPass::record(const ::vk::raii::CommandBuffer& cmd, const FrameInputs
                            *in.set, {});
     if (in.vertices) cmd.bindVertexBuffers(0, *in.vertices->buffer, ::vk::DeviceSize(0));
     // Every block of the object set sits in the draw's share of the object buffer.
-    std::vector<std::uint32_t> offsets(shading_->objectBindings().size());
+    std::vector<std::uint32_t> offsets(objectBindings_);
     const std::uint32_t vertexStep = in.vertices ? HW_MAX_POLYGON : 0;
     const ::vk::raii::Pipeline* bound = nullptr;
     for (const ForwardDraw& draw : in.draws) {

@@ -143,13 +143,13 @@ class ForwardPass {
     struct ObjectDraw {
         const ::vk::raii::Pipeline* pipeline = nullptr; // null: never drawn
         const ::vk::raii::DescriptorSet* textureSet = nullptr;
-        int textureMode = 0;
     };
     const ForwardShading* shading_;
     const ForwardLayouts* layouts_;
     ForwardOptions options_;
     std::vector<ObjectDraw> objects_;
-    std::vector<int> textureModes_; // objects_' texture modes, for the shading's object blocks
+    std::vector<int> textureModes_;  // each object's (shading::kTexture*), beside objects_
+    std::size_t objectBindings_ = 0; // the shading's dynamic blocks, an offset each a draw
     std::map<ForwardVariant, const ::vk::raii::Pipeline*> variants_; // for describe()
 };
 
