@@ -115,6 +115,14 @@ target_compile_definitions(your_shader_test PRIVATE HALFWAY_BINARY="$<TARGET_FIL
   HALFWAY_SOURCE="${CMAKE_SOURCE_DIR}")
 add_dependencies(your_shader_test halfway)
 
+# The exercises: starters fail, solutions pass, every known mistake is named, the cache serves a
+# second check, bad shaders are refused.
+halfway_add_gtest(exercise_test SOURCES exercise_test.cpp LIBS halfway_image
+  nlohmann_json::nlohmann_json)
+target_compile_definitions(exercise_test PRIVATE HALFWAY_BINARY="$<TARGET_FILE:halfway>"
+  HALFWAY_SOURCE="${CMAKE_SOURCE_DIR}")
+add_dependencies(exercise_test halfway)
+
 # The installed halfway on its own: `cmake --install` into a temporary prefix that is then moved,
 # run with the source and build trees hidden (tests/install_test.sh). bench_smoke is the
 # installed binary's `halfway bench --quick`: its three files with finite error figures (not a

@@ -70,6 +70,12 @@ run)
   grep -q "^built-in forward.frag.spv: OK" validate.txt || { cat validate.txt; fail "validate: no built-in modules"; }
   "$halfway" validate --json >validate.json || fail "validate --json exited $?"
   grep -q '"ok":true' validate.json || fail "validate --json: not ok"
+  # An exercise from the installed starters, scenes and halfway.glsl's folder: the starter fails
+  # and is named as itself.
+  "$halfway" exercise start encode . >start.txt || fail "exercise start exited $?"
+  HALFWAY_CACHE_DIR=$PWD/cache "$halfway" exercise check encode encode.fs >check.txt
+  [ $? = 4 ] || { cat check.txt; fail "exercise check of the starter did not exit 4"; }
+  grep -q 'matches "not encoded"' check.txt || { cat check.txt; fail "exercise check: no mistake named"; }
   if command -v xvfb-run >/dev/null; then
     # The window on its default scene (share/halfway/scenes/gamma_correction.json).
     xvfb-run -a "$halfway" window --frames 3 --screenshot window.png >window.txt 2>&1 ||
@@ -78,7 +84,7 @@ run)
   else
     echo "note: no xvfb-run, the window was not opened"
   fi
-  echo "the installed halfway renders, compares, validates and opens the window" ;;
+  echo "the installed halfway renders, compares, validates, checks an exercise and opens the window" ;;
 bench)
   # speed_vs_error.png is drawn only when the installed plot script was found.
   exec bash ./bench_smoke.sh "$halfway" ;;

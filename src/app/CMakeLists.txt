@@ -2,7 +2,8 @@
 add_executable(halfway main.cpp render_command.cpp devices_command.cpp cli_options.cpp
   output_paths.cpp compare_command.cpp validate_command.cpp gallery_command.cpp gallery_sheet.cpp
   bench_command.cpp bench/plan.cpp bench/results.cpp bench/report.cpp version.cpp data_dir.cpp
-  split.cpp probe_command.cpp shader_names_command.cpp)
+  split.cpp probe_command.cpp shader_names_command.cpp exercise_command.cpp
+  exercise/exercises.cpp exercise/grader.cpp)
 target_link_libraries(halfway PRIVATE halfway_render halfway_compose halfway_validate halfway_reference CLI11::CLI11 nlohmann_json::nlohmann_json)
 
 # `halfway --version`: the commit and glslang's version, found at configure time into
@@ -75,3 +76,5 @@ install(PROGRAMS ${CMAKE_SOURCE_DIR}/tools/plot_bench.py DESTINATION ${CMAKE_INS
 install(FILES ${CMAKE_SOURCE_DIR}/shaders/halfway.glsl ${CMAKE_SOURCE_DIR}/shaders/halfway.frag
               ${CMAKE_SOURCE_DIR}/shaders/shading.h
         DESTINATION ${CMAKE_INSTALL_DATADIR}/halfway/shaders)
+# The exercises' starters and known mistakes (app/exercise/exercises.h).
+install(DIRECTORY ${CMAKE_SOURCE_DIR}/exercises/ DESTINATION ${CMAKE_INSTALL_DATADIR}/halfway/exercises)

@@ -19,5 +19,6 @@ void addWindowCommand(CLI::App& app, Action& action);
 void addBenchCommand(CLI::App& app, Action& action);
 void addProbeCommand(CLI::App& app, Action& action);
 void addShaderNamesCommand(CLI::App& app, Action& action);
+void addExerciseCommand(CLI::App& app, Action& action);
 
 } // namespace halfway::app

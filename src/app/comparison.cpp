@@ -19,14 +19,34 @@ bool decodesSrgbTextures(const scene::Scene& scene, const scene::ResolvedOutput&
 
 } // namespace
 
+ReferenceImage renderReference(const vk::Context& context, scene::Scene scene,
+                               const scene::ResolvedOutput& output, int width, int height) {
+    for (auto& object : scene.objects)
+        if (object.material.texture) object.material.texture->mipmaps = false;
+    ReferenceImage r{.scene = std::move(scene)};
+    const int subTexelBits = int(context.properties.limits.subTexelPrecisionBits);
+    r.options = {.width = width,
+                 .height = height,
+                 .output = output,
+                 .uvSlackTexels = std::ldexp(1.0, -subTexelBits),
+                 .subTexelBits = subTexelBits,
+                 .filteredUnormSlack = 1.0 / 255};
+    // The table is read back from the device only where a texture goes through it.
+    if (decodesSrgbTextures(r.scene, output)) {
+        r.options.srgbDecode = render::readSrgbDecodeTable(context);
+        r.decode = reference::decodeError(r.options.srgbDecode);
+    }
+    r.result = reference::render(r.scene, r.options);
+    r.display = reference::encodeDisplay(r.result, output);
+    return r;
+}
+
 Comparison compareWithReference(const vk::Context& context, scene::Scene scene,
                                 const scene::ResolvedOutput& output, int width, int height,
                                 const reference::Tolerances& tolerances, scene::ShaderKind shader,
                                 render::SceneResourcesCache* resources,
                                 std::shared_ptr<const render::ForwardShading> file) {
-    for (auto& object : scene.objects)
-        if (object.material.texture) object.material.texture->mipmaps = false;
-
+    ReferenceImage ref = renderReference(context, std::move(scene), output, width, height);
     Comparison result;
     const render::RenderSettings settings{.width = width,
                                           .height = height,
@@ -36,27 +56,15 @@ Comparison compareWithReference(const vk::Context& context, scene::Scene scene,
                                           .shader = shader,
                                           .file = file};
     result.device =
-        (resources ? render::Renderer(context, resources->resources(scene), scene, settings)
-                   : render::Renderer(context, scene, settings))
+        (resources ? render::Renderer(context, resources->resources(ref.scene), ref.scene, settings)
+                   : render::Renderer(context, ref.scene, settings))
             .render(1);
-
-    const int subTexelBits = int(context.properties.limits.subTexelPrecisionBits);
-    reference::Options options{.width = width,
-                               .height = height,
-                               .output = output,
-                               .uvSlackTexels = std::ldexp(1.0, -subTexelBits),
-                               .subTexelBits = subTexelBits,
-                               .filteredUnormSlack = 1.0 / 255};
-    // The table is read back from the device only where a texture goes through it.
-    if (decodesSrgbTextures(scene, output)) {
-        options.srgbDecode = render::readSrgbDecodeTable(context);
-        result.decode = reference::decodeError(options.srgbDecode);
-    }
-    result.reference = reference::render(scene, options);
-    result.referenceDisplay = reference::encodeDisplay(result.reference, output);
     result.figures =
-        reference::compareImages(result.reference, result.referenceDisplay, result.device.linear,
+        reference::compareImages(ref.result, ref.display, result.device.linear,
                                  result.device.display, tolerances, &output, file != nullptr);
+    result.decode = ref.decode;
+    result.reference = std::move(ref.result);
+    result.referenceDisplay = std::move(ref.display);
     return result;
 }
 

@@ -33,6 +33,7 @@ int main(int argc, char** argv) {
     halfway::app::addBenchCommand(app, action);
     halfway::app::addProbeCommand(app, action);
     halfway::app::addShaderNamesCommand(app, action);
+    halfway::app::addExerciseCommand(app, action);
     if (argc < 2) { // no subcommand: the usage, not one line about what is missing
         std::fputs(app.help().c_str(), stdout);
         return int(ExitCode::BadInput);

@@ -1,0 +1,35 @@
+#version 330 core
+// A mistake of the exercise decode: the texel raised to 2.2 twice.
+out vec4 FragColor;
+
+in VS_OUT {
+    vec3 FragPos;
+    vec3 Normal;
+    vec2 TexCoords;
+} fs_in;
+
+uniform sampler2D floorTexture;
+uniform vec3 lightPositions[4];
+uniform vec3 lightColors[4];
+uniform vec3 viewPos;
+uniform float shininess;
+
+vec3 light(vec3 N, vec3 P, vec3 lightPosition, vec3 color)
+{
+    vec3 L = normalize(lightPosition - P);
+    vec3 V = normalize(viewPos - P);
+    vec3 H = normalize(L + V);
+    float d = length(lightPosition - P);
+    float attenuation = 1.0 / (d * d);
+    return attenuation * color * (max(dot(L, N), 0.0) + pow(max(dot(N, H), 0.0), shininess));
+}
+
+void main()
+{
+    vec3 albedo = pow(pow(texture(floorTexture, fs_in.TexCoords).rgb, vec3(2.2)), vec3(2.2));
+    vec3 sum = vec3(0.0);
+    for (int i = 0; i < 4; ++i)
+        sum += light(normalize(fs_in.Normal), fs_in.FragPos, lightPositions[i], lightColors[i]);
+    vec3 color = albedo * sum;
+    FragColor = vec4(color, 1.0);
+}
