@@ -251,3 +251,35 @@ TEST_F(PanelTest, TheWindowsProbeIsTheCommandsProbe) {
     EXPECT_EQ(outside.code, 2);
     EXPECT_NE(outside.err.find("--probe"), std::string::npos) << outside.err;
 }
+
+namespace {
+
+// At the window's default size the probe is seen whole without scrolling: its column ends with
+// the lobe plot, whose cut at V·R = 0 is drawn in magenta (a colour the scene has nowhere at
+// this view), and those lines are in the frame, in a column at the right edge.
+TEST_F(PanelTest, TheProbeIsSeenWholeAtTheDefaultSize) {
+    runClean(
+        scene("advanced_lighting.json") +
+        " --specular phong --shininess 1 --probe 640,420 --frames 3 --no-vsync --screenshot-ui " +
+        file("ui.png"));
+    const Image8 ui = png("ui.png");
+    ASSERT_EQ(ui.width, 1280);
+    ASSERT_EQ(ui.height, 720);
+    long magenta = 0;
+    int left = ui.width, bottom = 0;
+    for (int y = 0; y < ui.height; ++y)
+        for (int x = 0; x < ui.width; ++x) {
+            const std::uint8_t* p = &ui.rgba[(std::size_t(y) * ui.width + x) * 4];
+            if (p[0] > 200 && p[1] < 80 && p[2] > 200) {
+                ++magenta;
+                left = std::min(left, x);
+                bottom = std::max(bottom, y);
+            }
+        }
+    EXPECT_GE(magenta, 100) << "no lobe plot in the frame";
+    EXPECT_GE(left, ui.width / 2) << "the probe is not in the right column";
+    // Below the plot, its three lines of legend are in the frame too.
+    EXPECT_LT(bottom, ui.height - 60);
+}
+
+} // namespace

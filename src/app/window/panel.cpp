@@ -223,29 +223,36 @@ Reaction Panel::build(Controls& controls, SplitView* split, int width, int heigh
     }
     if (ImGui::CollapsingHeader("Frame time", ImGuiTreeNodeFlags_DefaultOpen)) frameGraph();
     if (ImGui::CollapsingHeader("Built", ImGuiTreeNodeFlags_DefaultOpen)) logLines();
-    // The pixel probe's numbers, as the probe fills them in.
-    if (ImGui::CollapsingHeader("Probe", ImGuiTreeNodeFlags_DefaultOpen)) {
-        if (probe.rows.empty()) {
-            ImGui::TextDisabled("no pixel probed");
-        } else {
-            ImGui::TextUnformatted(probe.pixel.c_str());
-            if (ImGui::BeginTable("probe", 2, ImGuiTableFlags_SizingStretchProp)) {
-                for (const auto& [name, value] : probe.rows) {
-                    ImGui::TableNextRow();
-                    ImGui::TableNextColumn();
-                    ImGui::TextUnformatted(name.c_str());
-                    ImGui::TableNextColumn();
-                    ImGui::TextUnformatted(value.c_str());
-                }
-                ImGui::EndTable();
-            }
-            if (probe.lobe) lobePlot(*probe.lobe);
-        }
-    }
+    if (probe.rows.empty()) ImGui::TextDisabled("Probe: point at the scene, a click pins it");
     ImGui::PopItemWidth();
     ImGui::End();
+    if (!probe.rows.empty()) probeColumn(probe, panelWidth);
     ImGui::Render();
     return r;
+}
+
+// The probe in a column of its own at the right edge, as tall as its rows and plot: at
+// 1280x720 a pixel lit by one light is seen whole, with no scrolling past the settings first.
+void Panel::probeColumn(const ProbeReport& probe, float width) {
+    const ImVec2 display = ImGui::GetIO().DisplaySize;
+    ImGui::SetNextWindowPos({display.x - width, 0});
+    ImGui::SetNextWindowSizeConstraints({width, 0}, {width, display.y});
+    ImGui::Begin("Probe", nullptr,
+                 ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize | ImGuiWindowFlags_NoCollapse |
+                     ImGuiWindowFlags_NoSavedSettings | ImGuiWindowFlags_AlwaysAutoResize);
+    ImGui::TextUnformatted(probe.pixel.c_str());
+    if (ImGui::BeginTable("probe", 2, ImGuiTableFlags_SizingStretchProp)) {
+        for (const auto& [name, value] : probe.rows) {
+            ImGui::TableNextRow();
+            ImGui::TableNextColumn();
+            ImGui::TextUnformatted(name.c_str());
+            ImGui::TableNextColumn();
+            ImGui::TextUnformatted(value.c_str());
+        }
+        ImGui::EndTable();
+    }
+    if (probe.lobe) lobePlot(*probe.lobe);
+    ImGui::End();
 }
 
 void Panel::settings(const Controls& side, int sideIndex, bool splitView, Reaction& r,

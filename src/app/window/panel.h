@@ -1,6 +1,6 @@
 // The window's panel (Dear ImGui): a widget for every setting, over the same Controls the keys
 // change; the frame-time graphs (the CPU frame, the GPU passes); the log of what each change
-// built; the probe's section.
+// built; and, in a column of its own, the probe.
 #pragma once
 
 #include <array>
@@ -66,6 +66,7 @@ class Panel {
   private:
     void settings(const Controls& side, int sideIndex, bool splitView, Reaction& r,
                   Controls& controls, SplitView* split);
+    void probeColumn(const ProbeReport& probe, float width);
     void frameGraph();
     void gpuGraph();
     void logLines();

@@ -213,7 +213,8 @@ std::optional<WindowLoop::FramePlan> WindowLoop::update(const FrameInput& in) {
     // The panel's widgets change the settings as keys do, before this frame is configured.
     Reaction r = in.reaction;
     const Reaction edited =
-        panel_.build(controls_, split_ ? &*split_ : nullptr, fbWidth, fbHeight, probe_.report());
+        panel_.build(controls_, split_ ? &*split_ : nullptr, fbWidth, fbHeight,
+                     split_ ? ProbeReport{} : probe_.report()); // the probe is off in a split
     r.rebuild |= edited.rebuild;
     r.swapchain |= edited.swapchain;
 
