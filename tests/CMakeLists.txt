@@ -53,6 +53,12 @@ halfway_add_gtest(spirv_test SOURCES spirv_test.cpp LIBS halfway_shader)
 # The run-time GLSL compiler: LearnOpenGL's dialect, messages, #include, one layout for a program.
 halfway_add_gtest(glsl_test SOURCES glsl_test.cpp LIBS halfway_shader)
 
+# The window's key table against H's help, --keys and docs/window.md (no window, no device).
+find_package(glfw3 CONFIG REQUIRED)
+halfway_add_gtest(keys_test SOURCES keys_test.cpp ${CMAKE_SOURCE_DIR}/src/app/window/keys.cpp
+                  LIBS halfway_scene glfw)
+target_compile_definitions(keys_test PRIVATE HALFWAY_TEST_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+
 # The documentation against the code: scene-format.md and cli.md name every value the loader
 # accepts; every relative link in README.md and docs/ resolves.
 halfway_add_gtest(docs_test SOURCES docs_test.cpp LIBS halfway_scene nlohmann_json::nlohmann_json)

@@ -497,6 +497,31 @@ TEST_F(WindowTest, VSplitsAndTabChoosesTheRightHalf) {
     EXPECT_EQ(difference(a, b, 0).pixelsOver, 0);
 }
 
+// The split view is built ahead once the settings have stayed the same for 30 frames: V then
+// shows the same halves as V at once, a key between the build and V is in both halves, and V
+// again shows the single view as it was.
+TEST_F(WindowTest, VAfterTheSplitIsBuiltAheadShowsTheSameFrames) {
+    const std::string common = scene("advanced_lighting.json") + kSize;
+    auto shot = [&](const std::string& args, const std::string& name) {
+        const Outcome w = window(common + args + " --screenshot " + file(name));
+        EXPECT_EQ(w.code, 0) << w.err;
+        EXPECT_EQ(w.err.find("validation"), std::string::npos) << w.err;
+        return halfway::image::readPng(file(name));
+    };
+    const auto split =
+        shot(" --frames 5 --split gamma=off gamma=srgb,texture-decode=none", "a.png");
+    const auto ahead = shot(" --gamma off --keys v:40,tab:41,g:42 --frames 44", "b.png");
+    EXPECT_EQ(difference(split, ahead, 0).pixelsOver, 0);
+    const auto keyedSplit = shot(" --frames 5 --split gamma=off,specular=phong,shininess=8 "
+                                 "gamma=srgb,texture-decode=none,specular=phong,shininess=8",
+                                 "c.png");
+    const auto keyedAhead = shot(" --gamma off --keys b:38,v:40,tab:41,g:42 --frames 44", "d.png");
+    EXPECT_EQ(difference(keyedSplit, keyedAhead, 0).pixelsOver, 0);
+    const auto single = shot(" --gamma off --frames 5", "e.png");
+    const auto back = shot(" --gamma off --keys v:40,v:45 --frames 48", "f.png");
+    EXPECT_EQ(difference(single, back, 0).pixelsOver, 0);
+}
+
 // D: the right half shows `render --split ... --diff`'s heat map, its scale bar over the half's
 // bottom rows (28, as under the headless map).
 TEST_F(WindowTest, DShowsTheDifferenceMapInTheRightHalf) {

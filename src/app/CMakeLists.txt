@@ -54,9 +54,9 @@ target_link_libraries(halfway_comparison PUBLIC halfway_render halfway_reference
 target_link_libraries(halfway PRIVATE halfway_comparison)
 # GLFW only here: the window is an app concern, render/ and vk/ never see it.
 find_package(glfw3 CONFIG REQUIRED)
-target_sources(halfway PRIVATE window_command.cpp window/surface.cpp window/controls.cpp
-  window/split_view.cpp window/panel.cpp window/probe_view.cpp window/window_loop.cpp
-  window/test_faults.cpp)
+target_sources(halfway PRIVATE window_command.cpp window/surface.cpp window/keys.cpp
+  window/controls.cpp window/single_view.cpp window/split_view.cpp window/panel.cpp
+  window/probe_view.cpp window/shot_writer.cpp window/window_loop.cpp window/test_faults.cpp)
 # GLFW after libimgui.a (from halfway_overlay), whose GLFW backend the panel uses.
 target_link_libraries(halfway PRIVATE halfway_present halfway_overlay glfw)
 

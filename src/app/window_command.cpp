@@ -95,8 +95,7 @@ void addWindowCommand(CLI::App& app, Action& action) {
     addShaderOptions(*command, args->options);
     command->add_option("--frames", args->frames, "Quit after N frames [0: when closed]");
     command->add_option("--keys", args->keys,
-                        "Press keys at given frames, e.g. \"b:10,g:20\" (a-z, 0-9, [, ], space, "
-                        "tab, f1, f12, esc)");
+                        "Press keys at given frames, e.g. \"b:10,g:20\" (" + scriptNames() + ")");
     command
         ->add_option("--split", args->split,
                      "Start in the split view: LEFT RIGHT, each NAME=VALUE,... of the render "

@@ -59,7 +59,8 @@ void SplitFrame::prepare(const std::array<SideSettings, 2>& sides, SplitMode mod
                          ::vk::Format format, ::vk::Extent2D extent) {
     const bool resized = format != format_ || extent != extent_ || mode != mode_;
     if (!resized && !halves_[0].stale && !halves_[1].stale) return;
-    context_.device.waitIdle(); // the frames in flight still use the old images and targets
+    if (recorded_) context_.device.waitIdle(); // the frames in flight use the old images
+    recorded_ = false;
     format_ = format;
     extent_ = extent;
     mode_ = mode; // each side needs an image of its own in the difference mode, or not
@@ -75,6 +76,7 @@ void SplitFrame::prepare(const std::array<SideSettings, 2>& sides, SplitMode mod
 void SplitFrame::record(const ::vk::raii::CommandBuffer& cmd, const render::ColorTarget& target,
                         vk::ImageState after, int slot, const std::array<scene::Scene, 2>& scenes,
                         Columns divider) {
+    recorded_ = true;
     const int width = int(extent_.width);
     const bool difference = mode_ == SplitMode::Difference;
     const Columns columns[2] = {{0, divider.begin}, {divider.end, width}};

@@ -35,8 +35,9 @@ class SplitFrame {
     // Side `side`'s settings changed: the next prepare() configures its renderer again.
     void invalidate(int side) { halves_[side].stale = true; }
     // Frames of `mode` into UNORM images of `format` and `extent` from now on. Where anything
-    // is stale (a side's settings, the mode, the images), waits for the device and rebuilds it,
-    // a side's renderer configured for `sides`' settings.
+    // is stale (a side's settings, the mode, the images), rebuilds it, a side's renderer
+    // configured for `sides`' settings; it waits for the device first only when a frame was
+    // recorded since the last rebuild (a split view prepared ahead waits for nothing).
     void prepare(const std::array<SideSettings, 2>& sides, SplitMode mode, ::vk::Format format,
                  ::vk::Extent2D extent);
     // Records the composed frame into `target` (in vk::ImageState::Acquired): side i seen as
@@ -75,6 +76,7 @@ class SplitFrame {
     ::vk::Format format_ = ::vk::Format::eUndefined;
     ::vk::Extent2D extent_{};
     int differenceMax_ = 0;
+    bool recorded_ = false; // a frame recorded since the last wait for the device
     // Nothing here is in use once destroyed: the window waits for the device first.
     Half halves_[2];
     std::vector<vk::Buffer> maps_; // per frame slot: the heat map shown in the difference mode

@@ -8,11 +8,6 @@
 
 #include <glm/glm.hpp>
 
-#define GLFW_INCLUDE_NONE
-#include <GLFW/glfw3.h>
-
-#include "base/error.h"
-
 namespace halfway::app {
 
 Controls::Controls(Prepared prepared)
@@ -29,40 +24,29 @@ void Controls::resetCamera() {
     speed_ = std::max(glm::length(c.target - c.position), 1e-3);
 }
 
-Reaction Controls::key(int key) {
+Reaction Controls::apply(const KeyPress& press) {
     const auto& out = current_.output;
-    switch (key) {
-    case GLFW_KEY_B:
+    switch (press.action) {
+    case KeyAction::SwitchModel:
         return switchModelFourTimes();
-    case GLFW_KEY_G:
-    case GLFW_KEY_SPACE:
+    case KeyAction::NextGamma:
         return setGamma(scene::next(out.gamma));
-    case GLFW_KEY_T:
+    case KeyAction::NextTextureDecode:
         return setTextureDecode(scene::next(out.textureDecode));
-    case GLFW_KEY_A:
+    case KeyAction::NextAttenuation:
         return setAttenuation(scene::next(current_.scene.attenuation));
-    case GLFW_KEY_C:
+    case KeyAction::NextView:
         return setView(scene::next(out.view));
-    case GLFW_KEY_LEFT_BRACKET:
-    case GLFW_KEY_RIGHT_BRACKET:
-        return scaleShininess(key == GLFW_KEY_RIGHT_BRACKET ? 2.0 : 0.5);
-    case GLFW_KEY_R:
-        return reset();
-    case GLFW_KEY_P:
-    case GLFW_KEY_F12:
-        return {.screenshot = true};
-    case GLFW_KEY_H:
-        std::fputs(controlsHelp().c_str(), stdout);
-        std::fflush(stdout);
+    case KeyAction::ScaleShininess:
+        return scaleShininess(press.index == 0 ? 0.5 : 2.0);
+    case KeyAction::ToggleLight:
+        if (press.index < lightOn_.size()) return setLight(press.index, !lightOn_[press.index]);
         return {};
-    case GLFW_KEY_ESCAPE:
-        return {.quit = true};
+    case KeyAction::Reset:
+        return reset();
     default:
-        if (key >= GLFW_KEY_1 && key <= GLFW_KEY_9 &&
-            std::size_t(key - GLFW_KEY_1) < lightOn_.size())
-            return setLight(std::size_t(key - GLFW_KEY_1), !lightOn_[key - GLFW_KEY_1]);
+        return {};
     }
-    return {};
 }
 
 Reaction Controls::setSpecularModel(scene::SpecularModel model) {
@@ -179,20 +163,20 @@ double Controls::shininess() const {
 }
 
 std::vector<Controls::Neighbour> Controls::neighbours() const {
-    std::vector<int> keys = {GLFW_KEY_B,
-                             GLFW_KEY_G,
-                             GLFW_KEY_T,
-                             GLFW_KEY_A,
-                             GLFW_KEY_C,
-                             GLFW_KEY_LEFT_BRACKET,
-                             GLFW_KEY_RIGHT_BRACKET};
-    for (std::size_t i = 0; i < lightOn_.size() && i < 9; ++i)
-        keys.push_back(GLFW_KEY_1 + int(i));
     std::vector<Neighbour> out;
-    for (int key : keys) {
-        Controls next = *this;
-        next.key(key);
-        out.push_back({next.scene(), next.output()});
+    for (const KeyBinding& row : keyBindings()) {
+        if (!row.neighbour) continue;
+        // A row's keys that do the same (G and Space) are one neighbour; a light's key is one
+        // for each light there is.
+        const std::size_t presses =
+            row.action == KeyAction::ToggleLight
+                ? std::min(row.keys.size(), lightOn_.size())
+                : (row.action == KeyAction::ScaleShininess ? row.keys.size() : 1);
+        for (std::size_t index = 0; index < presses; ++index) {
+            Controls next = *this;
+            next.apply({row.action, index});
+            out.push_back({next.scene(), next.output()});
+        }
     }
     return out;
 }
@@ -202,7 +186,7 @@ Controls::Neighbour Controls::withGamma(scene::GammaMode mode) const {
     // G cycles through every mode: at most one press per mode reaches it.
     for (std::size_t press = 0;
          press < std::size(scene::kGammaModes) && next.output().gamma != mode; ++press)
-        next.key(GLFW_KEY_G);
+        next.apply({KeyAction::NextGamma});
     return {next.scene(), next.output()};
 }
 
@@ -277,83 +261,6 @@ std::string Controls::describe() const {
         t << (lightOn_[i] ? char('1' + std::min<std::size_t>(i, 8)) : '-');
     t << " | fov " << current_.scene.camera.fovY;
     return t.str();
-}
-
-std::string controlsHelp() {
-    return "halfway window controls:\n"
-           "  B          Phong <-> Blinn-Phong, Phong e <-> Blinn-Phong 4e (the 4x rule: holds "
-           "seen from above, not at a grazing view)\n"
-           "  G, Space   gamma: " +
-           scene::cycleNames<scene::GammaMode>() +
-           "\n"
-           "  T          texture decode: " +
-           scene::cycleNames<scene::TextureDecode>() +
-           "\n"
-           "  A          attenuation: " +
-           scene::cycleNames<scene::Attenuation>() +
-           "\n"
-           "  C          view: " +
-           scene::cycleNames<scene::View>() +
-           "\n"
-           "  [ / ]      halve / double the shininess\n"
-           "  1-9        toggle light 1-9\n"
-           "  right drag look around, and W A S D move meanwhile (so A alone stays attenuation)\n"
-           "  scroll     zoom (field of view, 1-120 degrees)\n"
-           "  V          split view: two settings side by side (the keys act on the half under\n"
-           "             the cursor, or the one chosen with Tab; drag the divider with the left\n"
-           "             mouse button)\n"
-           "  Tab        split view: the keys act on the other half\n"
-           "  R          reset everything\n"
-           "  P, F12     save the frame: PNG (display codes) and EXR (linear radiance)\n"
-           "  F1         show or hide the panel (its widgets change what the keys change; the\n"
-           "             keys go to the panel while it edits a value, the mouse while over it)\n"
-           "  H          print these controls\n"
-           "  Esc        quit\n";
-}
-
-std::vector<ScriptedKey> parseKeyScript(const std::string& script) {
-    std::vector<ScriptedKey> keys;
-    std::stringstream in(script);
-    std::string entry;
-    while (std::getline(in, entry, ',')) {
-        auto colon = entry.rfind(':');
-        if (colon == std::string::npos || colon == 0)
-            throwInput("--keys: \"" + entry + "\" is not KEY:FRAME... expected e.g. b:10");
-        std::string name = entry.substr(0, colon);
-        std::transform(name.begin(), name.end(), name.begin(), ::tolower);
-        int frame = -1;
-        try {
-            std::size_t used = 0;
-            frame = std::stoi(entry.substr(colon + 1), &used);
-            if (used != entry.size() - colon - 1) frame = -1;
-        } catch (const std::exception&) {
-        }
-        if (frame < 0) throwInput("--keys: \"" + entry + "\": the frame must be a number >= 0");
-        int key = GLFW_KEY_UNKNOWN;
-        if (name.size() == 1 && name[0] >= 'a' && name[0] <= 'z')
-            key = GLFW_KEY_A + (name[0] - 'a');
-        else if (name.size() == 1 && name[0] >= '0' && name[0] <= '9')
-            key = GLFW_KEY_0 + (name[0] - '0');
-        else if (name == "[")
-            key = GLFW_KEY_LEFT_BRACKET;
-        else if (name == "]")
-            key = GLFW_KEY_RIGHT_BRACKET;
-        else if (name == "space")
-            key = GLFW_KEY_SPACE;
-        else if (name == "tab")
-            key = GLFW_KEY_TAB;
-        else if (name == "f12")
-            key = GLFW_KEY_F12;
-        else if (name == "f1")
-            key = GLFW_KEY_F1;
-        else if (name == "esc" || name == "escape")
-            key = GLFW_KEY_ESCAPE;
-        if (key == GLFW_KEY_UNKNOWN)
-            throwInput("--keys: unknown key \"" + name +
-                       "\" (a-z, 0-9, [, ], space, tab, f1, f12, esc)");
-        keys.push_back({frame, key});
-    }
-    return keys;
 }
 
 } // namespace halfway::app

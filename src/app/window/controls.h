@@ -5,15 +5,19 @@
 #include <vector>
 
 #include "app/cli_options.h"
+#include "app/window/keys.h"
 
 namespace halfway::app {
 
 // What the frame loop must do after an input.
 struct Reaction {
-    bool rebuild = false;    // the scene or its encoding changed: new renderer settings
-    bool swapchain = false;  // the encoding changed between sRGB and UNORM: a new swapchain too
-    bool screenshot = false; // save this frame (P, F12)
-    bool quit = false;
+    bool rebuild = false;   // the scene or its encoding changed: new renderer settings
+    bool swapchain = false; // the encoding changed between sRGB and UNORM: a new swapchain too
+    Reaction& operator|=(const Reaction& other) {
+        rebuild |= other.rebuild;
+        swapchain |= other.swapchain;
+        return *this;
+    }
 };
 
 // The scene as loaded (for R) and as the controls left it.
@@ -21,7 +25,8 @@ class Controls {
   public:
     explicit Controls(Prepared prepared);
 
-    Reaction key(int glfwKey); // one press
+    // A settings key of the table (keys.h); any other action changes nothing here.
+    Reaction apply(const KeyPress& press);
 
     // The settings one at a time: the keys and the panel's widgets change them through these
     // (each material of the scene alike). Each asks for a rebuild only when something changed.
@@ -69,8 +74,8 @@ class Controls {
     std::string title(double frameMs) const;
     // The settings as the title names them, e.g. "Phong 8 | gamma off | decode none | ...".
     std::string describe() const;
-    // The scene and output one press away, for each key that changes them (B, G, T, A, [, ],
-    // the light toggles): what a renderer can prepare before the key is pressed.
+    // The scene and output one press away, for each key the table marks as a neighbour (each
+    // light's toggle for the lights there are): what a renderer can prepare before the key.
     struct Neighbour {
         scene::Scene scene;
         scene::ResolvedOutput output;
@@ -88,15 +93,5 @@ class Controls {
     std::vector<bool> lightOn_;
     double yaw_ = 0, pitch_ = 0, speed_ = 1; // degrees; the LearnOpenGL camera's angles
 };
-
-// The controls, for H and --help.
-std::string controlsHelp();
-
-// "b:10,g:20" → (frame, GLFW key) pairs; throws (exit 2) naming a bad entry.
-struct ScriptedKey {
-    int frame;
-    int key;
-};
-std::vector<ScriptedKey> parseKeyScript(const std::string& script);
 
 } // namespace halfway::app

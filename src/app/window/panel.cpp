@@ -14,7 +14,7 @@
 #include <backends/imgui_impl_glfw.h>
 #include <imgui.h>
 
-#include "app/window/split_view.h"
+#include "app/window/window_view.h"
 
 namespace halfway::app {
 namespace {
@@ -62,14 +62,6 @@ template <typename E> bool combo(const char* label, E current, E& chosen) {
         ImGui::EndCombo();
     }
     return changed;
-}
-
-// A widget's change, applied to the window's controls or through the split view to a side.
-template <typename Change>
-void apply(Reaction& r, int side, Controls& controls, SplitView* split, Change change) {
-    const Reaction k = split ? split->edit(side, controls, change) : change(controls);
-    r.rebuild |= k.rebuild;
-    r.swapchain |= k.swapchain;
 }
 
 } // namespace
@@ -176,7 +168,7 @@ static void lobePlot(const SpecularLobe& lobe) {
     ImGui::TextDisabled("magenta V.R = 0, dot: this pixel");
 }
 
-Reaction Panel::build(Controls& controls, SplitView* split, int width, int height,
+Reaction Panel::build(Controls& controls, WindowView& view, int width, int height,
                       const ProbeReport& probe) {
     if (!visible_) return {};
     ImGui_ImplGlfw_NewFrame();
@@ -205,16 +197,15 @@ Reaction Panel::build(Controls& controls, SplitView* split, int width, int heigh
 
     Reaction r;
     if (ImGui::CollapsingHeader("Settings", ImGuiTreeNodeFlags_DefaultOpen)) {
-        if (!split) {
-            settings(controls, 0, false, r, controls, split);
+        if (view.sides() == 1) {
+            settings(0, r, controls, view);
         } else if (ImGui::BeginTabBar("sides")) {
-            const int keys = split->keysSide();
-            for (int side = 0; side < 2; ++side) {
-                const char* label = side == 0
-                                        ? (keys == 0 ? "left (keys)###left" : "left###left")
-                                        : (keys == 1 ? "right (keys)###right" : "right###right");
-                if (ImGui::BeginTabItem(label)) {
-                    settings(side == 0 ? controls : split->right(), side, true, r, controls, split);
+            for (int side = 0; side < view.sides(); ++side) {
+                const std::string name = view.sideName(side);
+                const std::string label =
+                    name + (view.keysSide() == side ? " (keys)" : "") + "###" + name;
+                if (ImGui::BeginTabItem(label.c_str())) {
+                    settings(side, r, controls, view);
                     ImGui::EndTabItem();
                 }
             }
@@ -255,10 +246,10 @@ void Panel::probeColumn(const ProbeReport& probe, float width) {
     ImGui::End();
 }
 
-void Panel::settings(const Controls& side, int sideIndex, bool splitView, Reaction& r,
-                     Controls& controls, SplitView* split) {
+void Panel::settings(int sideIndex, Reaction& r, Controls& controls, WindowView& shown) {
     ImGui::PushID(sideIndex);
-    auto change = [&](auto edit) { apply(r, sideIndex, controls, split, edit); };
+    const Controls& side = shown.side(sideIndex, controls);
+    auto change = [&](auto edit) { r |= shown.edit(sideIndex, controls, edit); };
 
     scene::SpecularModel model = side.specularModel();
     if (combo("specular", model, model))
@@ -293,8 +284,8 @@ void Panel::settings(const Controls& side, int sideIndex, bool splitView, Reacti
         change([intermediate](Controls& c) { return c.setIntermediate(intermediate); });
     scene::View view = out.view;
     if (combo("view", view, view)) change([view](Controls& c) { return c.setView(view); });
-    // A split view's halves keep the shader they were made with.
-    ImGui::BeginDisabled(splitView);
+    // A view of several sides keeps the shaders its sides were made with.
+    ImGui::BeginDisabled(shown.sides() > 1);
     scene::ShaderKind shader = side.shader();
     if (combo("shader", shader, shader))
         change([shader](Controls& c) { return c.setShader(shader); });

@@ -17,7 +17,7 @@ struct GLFWwindow;
 
 namespace halfway::app {
 
-class SplitView;
+class WindowView;
 
 // What the pixel probe reports, shown in the panel's Probe section: filled by the probe, empty
 // while there is none.
@@ -56,16 +56,15 @@ class Panel {
     void log(int frame, std::string line);
 
     // Builds this frame's panel for a target of `width` x `height` pixels (ImGui::Render()
-    // included: the overlay records its draw data), over `controls` or, with `split`, over both
-    // of its sides. The widgets change the settings through the Controls' setters (a side's
-    // through SplitView::edit()); returns what the frame loop must do about it. Nothing while
-    // hidden.
-    Reaction build(Controls& controls, SplitView* split, int width, int height,
+    // included: the overlay records its draw data), over each side of the view shown (a tab
+    // each where it has several; `controls` are the window's). The widgets change the
+    // settings through WindowView::edit() and the Controls' setters; returns what the frame loop
+    // must do about it. Nothing while hidden.
+    Reaction build(Controls& controls, WindowView& view, int width, int height,
                    const ProbeReport& probe);
 
   private:
-    void settings(const Controls& side, int sideIndex, bool splitView, Reaction& r,
-                  Controls& controls, SplitView* split);
+    void settings(int side, Reaction& r, Controls& controls, WindowView& shown);
     void probeColumn(const ProbeReport& probe, float width);
     void frameGraph();
     void gpuGraph();

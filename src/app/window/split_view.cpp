@@ -6,9 +6,6 @@
 #include <cmath>
 #include <cstdio>
 
-#define GLFW_INCLUDE_NONE
-#include <GLFW/glfw3.h>
-
 namespace halfway::app {
 namespace {
 
@@ -18,6 +15,17 @@ compose::SideSettings settingsOf(const Controls& controls) {
     return {controls.scene(), controls.output()};
 }
 
+::vk::Format unormOf(::vk::Format format) {
+    switch (format) {
+    case ::vk::Format::eB8G8R8A8Srgb:
+        return ::vk::Format::eB8G8R8A8Unorm;
+    case ::vk::Format::eR8G8B8A8Srgb:
+        return ::vk::Format::eR8G8B8A8Unorm;
+    default:
+        return format;
+    }
+}
+
 } // namespace
 
 SplitView::SplitView(const vk::Context& context, std::shared_ptr<render::SceneResources> resources,
@@ -25,32 +33,36 @@ SplitView::SplitView(const vk::Context& context, std::shared_ptr<render::SceneRe
     : right_(std::move(right)),
       frame_(context, std::move(resources), {left.shader(), right_.shader()}, framesInFlight) {}
 
-Reaction SplitView::key(int key, Controls& left) {
-    if (key == GLFW_KEY_TAB) {
+Reaction SplitView::key(const KeyPress& press, Controls& left) {
+    if (press.action == KeyAction::OtherHalf) {
         chosen_ = 1 - active();
         return {};
     }
-    if (key == GLFW_KEY_D) {
+    if (press.action == KeyAction::Difference) {
         difference_ = !difference_;
         return {};
     }
-    if (key == GLFW_KEY_R) { // the camera is shared: both sides start over
-        Reaction r = left.key(key);
-        right_.key(key);
+    if (press.action == KeyAction::Reset) { // the camera is shared: both sides start over
+        left.apply(press);
+        right_.apply(press);
         frame_.invalidate(0);
         frame_.invalidate(1);
-        r.rebuild = r.swapchain = false; // the window's swapchain stays UNORM
-        return r;
+        return {}; // the window's swapchain stays UNORM
     }
-    return edit(active(), left, [key](Controls& side) { return side.key(key); });
+    return edit(active(), left, [press](Controls& side) { return side.apply(press); });
 }
 
 Reaction SplitView::edit(int side, Controls& left,
                          const std::function<Reaction(Controls&)>& change) {
-    Reaction r = change(side == 0 ? left : right_);
+    const Reaction r = change(side == 0 ? left : right_);
     if (r.rebuild) frame_.invalidate(side);
-    r.rebuild = r.swapchain = false; // the window's swapchain stays UNORM
-    return r;
+    return {}; // the window's swapchain stays UNORM
+}
+
+void SplitView::enter(const Controls& /*left*/) {
+    chosen_ = -1;
+    difference_ = false;
+    entered_ = true;
 }
 
 void SplitView::pointer(double x, double y, ::vk::Extent2D framebuffer, bool leftButton) {
@@ -67,10 +79,30 @@ void SplitView::pointer(double x, double y, ::vk::Extent2D framebuffer, bool lef
     hovered_ = x < middle ? 0 : 1;
 }
 
-void SplitView::prepare(const Controls& left, ::vk::Format format, ::vk::Extent2D extent) {
+void SplitView::ahead(const Controls& left, const ViewFrame& frame) {
+    if (aheadFor_ == frame.revision && aheadExtent_ == frame.extent) return;
+    right_ = left;
+    frame_.invalidate(0);
+    frame_.invalidate(1);
+    // The split view's images are UNORM whatever the window's encoding.
+    frame_.prepare({settingsOf(left), settingsOf(right_)}, compose::SplitMode::Halves,
+                   unormOf(frame.format), frame.extent);
+    aheadFor_ = frame.revision;
+    aheadExtent_ = frame.extent;
+}
+
+void SplitView::prepare(const Controls& left, const ViewFrame& frame) {
+    // Entered with V: both halves as the window was, built ahead for it unless it changed since.
+    if (entered_ && (aheadFor_ != frame.revision || aheadExtent_ != frame.extent)) {
+        right_ = left;
+        frame_.invalidate(0);
+        frame_.invalidate(1);
+    }
+    entered_ = false;
+    aheadFor_.reset();
     frame_.prepare({settingsOf(left), settingsOf(right_)},
                    difference_ ? compose::SplitMode::Difference : compose::SplitMode::Halves,
-                   format, extent);
+                   frame.format, frame.extent);
 }
 
 void SplitView::record(const ::vk::raii::CommandBuffer& cmd, const render::ColorTarget& target,

@@ -6,46 +6,51 @@
 
 #include <functional>
 #include <memory>
+#include <optional>
 #include <string>
 
-#include "app/window/controls.h"
+#include "app/window/window_view.h"
 #include "compose/split_frame.h"
-#include "render/frame_targets.h"
 #include "vk/context.h"
 
 namespace halfway::app {
 
-class SplitView {
+class SplitView final : public WindowView {
   public:
     // `left`: the window's controls (their shader is the left half's for good).
-    // Both halves draw over the window renderer's scene resources (a split uploads no texture
-    // twice, and a variant either side compiled is kept for both).
+    // Both halves draw over the window's scene resources (a split uploads no texture twice, and
+    // a variant either side compiled is kept for both).
     SplitView(const vk::Context& context, std::shared_ptr<render::SceneResources> resources,
               const Controls& left, Controls right, int framesInFlight);
 
-    // A key for the side the keys act on (`left` is the window's controls): Tab chooses the
-    // other side, D shows the difference map in place of the right half, R resets both; the side's
-    // renderer takes its new settings at the next frame. The returned Reaction asks the window
-    // for no rebuild of its own.
-    Reaction key(int glfwKey, Controls& left);
-    // A panel widget's change of one side's settings (0: `left`, the window's controls; 1: the
-    // right side's), taken as key() takes a key's.
-    Reaction edit(int side, Controls& left, const std::function<Reaction(Controls&)>& change);
-    // The cursor in framebuffer pixels and the left button: pressed on the divider it drags
-    // it; the side under the cursor (the left one until it enters the window) gets the keys
-    // until Tab is pressed.
-    void pointer(double x, double y, ::vk::Extent2D framebuffer, bool leftButton);
+    // A key for the side the keys act on: Tab chooses the other side, D shows the difference
+    // map in place of the right half, R resets both; the side's renderer takes its new settings
+    // at the next frame. The returned Reaction asks the window for no rebuild of its own.
+    Reaction key(const KeyPress& press, Controls& left) override;
+    // Pressed on the divider, the left button drags it; the side under the cursor (the left
+    // one until it enters the window) gets the keys until Tab is pressed.
+    void pointer(double x, double y, ::vk::Extent2D framebuffer, bool leftButton) override;
 
+    int sides() const override { return 2; }
+    std::string sideName(int side) const override { return side == 0 ? "left" : "right"; }
+    int keysSide() const override { return active(); } // 0 left, 1 right
+    const Controls& side(int side, const Controls& left) const override {
+        return side == 0 ? left : right_;
+    }
+    Reaction edit(int side, Controls& left,
+                  const std::function<Reaction(Controls&)>& change) override;
+
+    bool oneSetting() const override { return false; }
+    // Both halves start as the window's settings.
+    void enter(const Controls& left) override;
+    // Both halves built for the window's settings at the presenter's extent, unless they are
+    // already; without waiting for the device, which uses none of them.
+    void ahead(const Controls& left, const ViewFrame& frame) override;
     // The halves ready for images of this format (UNORM, the split view's) and extent.
-    void prepare(const Controls& left, ::vk::Format format, ::vk::Extent2D extent);
-    // Records both halves and the divider into `target` (in vk::ImageState::Acquired), both seen
-    // from `left`'s camera, and leaves it in `after`. After prepare(), once slot `slot` is free.
+    void prepare(const Controls& left, const ViewFrame& frame) override;
     void record(const ::vk::raii::CommandBuffer& cmd, const render::ColorTarget& target,
-                vk::ImageState after, int slot, const Controls& left);
-
-    std::string title(const Controls& left, double frameMs) const;
-    const Controls& right() const { return right_; }
-    int keysSide() const { return active(); } // the side the keys act on: 0 left, 1 right
+                vk::ImageState after, int slot, const Controls& left) override;
+    std::string title(const Controls& left, double frameMs) const override;
 
   private:
     int active() const { return chosen_ >= 0 ? chosen_ : hovered_; }
@@ -56,6 +61,11 @@ class SplitView {
     double lastX_ = -1;
     bool dragging_ = false;
     bool difference_ = false; // D
+    // The revision of the window's settings ahead() built both halves for (ViewFrame::revision),
+    // and the images' extent; none once a key or a widget changed a half.
+    std::optional<int> aheadFor_;
+    ::vk::Extent2D aheadExtent_{};
+    bool entered_ = false; // V: the next prepare() starts both halves from the window's settings
     compose::SplitFrame frame_;
 };
 

@@ -6,6 +6,7 @@
 
 #include "app/frame_stats.h"
 #include "app/output_paths.h"
+#include "app/window/split_view.h"
 #include "base/error.h"
 #include "image/image.h"
 
@@ -13,6 +14,9 @@ namespace halfway::app {
 namespace {
 
 constexpr int kFramesInFlight = 2;
+// How many frames the settings stay the same before the other view is built ahead for them:
+// a key's own frames and the compiles it queues come first.
+constexpr int kAheadFrames = 30;
 
 int windowWidth(GLFWwindow* window) {
     int width = 0, height = 0;
@@ -76,18 +80,16 @@ WindowLoop::WindowLoop(const LoopOptions& options, const RenderOptions& render, 
                                   .vsync = options.vsync,
                                   .faults = options.faults,
                                   .log = [this](const std::string& line) { verbose(line); }})),
-      renderer_(std::in_place, context_, controls_.scene(), controls_.shading(), kFramesInFlight,
-                render::ModuleSource{},
-                [this](const std::string& line) {
-                    panel_.log(frame_, line);
-                    verbose(line);
-                }),
-      rendererShader_(controls_.shader()),
+      single_(std::make_unique<SingleView>(
+          context_, controls_, kFramesInFlight,
+          ViewLog{.verbose = [this](const std::string& line) { verbose(line); },
+                  .panel = [this](const std::string& line) { panel_.log(frame_, line); }})),
+      other_(std::make_unique<SplitView>(context_, single_->resources(), controls_,
+                                         right ? Controls(std::move(*right)) : controls_,
+                                         kFramesInFlight)),
+      view_(right ? other_.get() : single_.get()),
       overlay_(context_, kFramesInFlight), idle_{context_.device} {
-    if (verbose_) std::fprintf(stderr, "halfway: window: renderer built at frame 0\n");
-    if (right)
-        split_.emplace(context_, renderer_->sharedResources(), controls_,
-                       Controls(std::move(*right)), kFramesInFlight);
+    verbose("renderer built at frame 0");
 }
 
 void WindowLoop::verbose(const std::string& line) const {
@@ -107,6 +109,7 @@ void WindowLoop::run() {
         deliver(*plan, *f);
     }
     context_.device.waitIdle();
+    shots_.finish(); // the last frame's files exist before the exit line
 }
 
 std::optional<WindowLoop::FrameInput> WindowLoop::input() {
@@ -137,14 +140,14 @@ std::optional<WindowLoop::FrameInput> WindowLoop::input() {
     lastY_ = in.y;
     // After the keys: F1 may have hidden the panel, and a hidden panel wants nothing.
     in.pointerFree = !panel_.wantsMouse();
-    if (split_ && in.pointerFree) {
+    if (in.pointerFree) {
         int windowW = 0, windowH = 0, fbWidth = 0, fbHeight = 0;
         glfwGetWindowSize(window_.get(), &windowW, &windowH);
         glfwGetFramebufferSize(window_.get(), &fbWidth, &fbHeight);
         const double scale = double(fbWidth) / std::max(windowW, 1);
-        split_->pointer(in.x * scale, in.y * scale,
-                        {std::uint32_t(fbWidth), std::uint32_t(fbHeight)},
-                        glfwGetMouseButton(window_.get(), GLFW_MOUSE_BUTTON_LEFT) == GLFW_PRESS);
+        view_->pointer(in.x * scale, in.y * scale,
+                       {std::uint32_t(fbWidth), std::uint32_t(fbHeight)},
+                       glfwGetMouseButton(window_.get(), GLFW_MOUSE_BUTTON_LEFT) == GLFW_PRESS);
     }
     // The camera is per-frame data: looking, moving, zooming and orbiting rebuild nothing.
     if (in.pointerFree) controls_.zoom(input_.scroll);
@@ -165,31 +168,41 @@ bool WindowLoop::keys(bool rightHeld, Reaction& r) {
             if (k.frame == frame_) keys.push_back(k.key);
         scriptedUpTo_ = frame_;
     }
+    bool quit = false;
     for (int key : keys) {
-        if (key == GLFW_KEY_F1) {
-            panel_.toggle();
-            continue;
-        }
+        const std::optional<KeyPress> press = keyPress(key);
+        if (!press) continue;
         if (rightHeld && (key == GLFW_KEY_A || key == GLFW_KEY_D))
-            continue;            // strafing, not attenuation or the difference view
-        if (key == GLFW_KEY_V) { // split view on or off; the left half keeps these settings
-            context_.device.waitIdle();
-            if (split_)
-                split_.reset();
-            else
-                split_.emplace(context_, renderer_->sharedResources(), controls_, controls_,
-                               kFramesInFlight);
-            splitToggled_ = true;
-            configured_ = false; // leaving the split view, the renderer takes the swapchain's
-            continue;
+            continue; // strafing, not attenuation or the difference view
+        switch (press->action) {
+        case KeyAction::Panel:
+            panel_.toggle();
+            break;
+        case KeyAction::SwapView:
+            swapViews();
+            break;
+        case KeyAction::Screenshot:
+            pendingShot_ = true;
+            break;
+        case KeyAction::Help:
+            std::fputs(controlsHelp().c_str(), stdout);
+            std::fflush(stdout);
+            break;
+        case KeyAction::Quit:
+            quit = true;
+            break;
+        default:
+            r |= view_->key(*press, controls_);
         }
-        const Reaction k = split_ ? split_->key(key, controls_) : controls_.key(key);
-        r.rebuild |= k.rebuild;
-        r.swapchain |= k.swapchain;
-        pendingShot_ |= k.screenshot;
-        r.quit |= k.quit;
     }
-    return !r.quit;
+    return !quit;
+}
+
+void WindowLoop::swapViews() {
+    // The other view's frames start at the next update; the left half keeps these settings.
+    view_ = view_ == single_.get() ? other_.get() : static_cast<WindowView*>(single_.get());
+    view_->enter(controls_);
+    settledSince_ = frame_;
 }
 
 std::optional<WindowLoop::FramePlan> WindowLoop::update(const FrameInput& in) {
@@ -199,24 +212,27 @@ std::optional<WindowLoop::FramePlan> WindowLoop::update(const FrameInput& in) {
         glfwWaitEvents();
         return std::nullopt;
     }
-    // The probe follows the pointer, and a click pins it, outside scripted runs only.
+    // The probe reads a frame of one setting. It follows the pointer, and a click pins it,
+    // outside scripted runs only.
+    const bool oneSetting = view_->oneSetting();
     const bool pointerProbes = in.pointerFree && options_.frames == 0;
     const int windowW = std::max(windowWidth(window_.get()), 1);
     const Pixel under{(long long)(in.x * fbWidth / windowW), (long long)(in.y * fbWidth / windowW)};
-    if (!split_ && pointerProbes &&
+    if (oneSetting && pointerProbes &&
         glfwGetMouseButton(window_.get(), GLFW_MOUSE_BUTTON_LEFT) == GLFW_PRESS)
         probe_.pin(under);
-    if (!split_)
+    if (oneSetting)
         probe_.update(controls_,
                       pointerProbes && in.x >= 0 && in.y >= 0 ? std::optional(under) : std::nullopt,
                       fbWidth, fbHeight);
-    // The panel's widgets change the settings as keys do, before this frame is configured.
+    // The panel's widgets change the settings as keys do, before this frame is prepared.
     Reaction r = in.reaction;
-    const Reaction edited =
-        panel_.build(controls_, split_ ? &*split_ : nullptr, fbWidth, fbHeight,
-                     split_ ? ProbeReport{} : probe_.report()); // the probe is off in a split
-    r.rebuild |= edited.rebuild;
-    r.swapchain |= edited.swapchain;
+    r |= panel_.build(controls_, *view_, fbWidth, fbHeight,
+                      oneSetting ? probe_.report() : ProbeReport{});
+    if (r.rebuild) {
+        ++revision_;
+        settledSince_ = frame_;
+    }
 
     FramePlan plan{.dt = in.dt};
     plan.lastFrame = options_.frames != 0 && frame_ == options_.frames - 1;
@@ -224,101 +240,47 @@ std::optional<WindowLoop::FramePlan> WindowLoop::update(const FrameInput& in) {
     plan.uiShot = plan.lastFrame && !options_.screenshotUi.empty();
     plan.shot = pendingShot_ || lastShot || plan.uiShot;
     if (pendingShot_ || lastShot)
-        plan.files = shotFiles(pendingShot_ ? std::filesystem::path("halfway-window-" +
-                                                                    std::to_string(shots_) + ".png")
-                                            : std::filesystem::path(options_.screenshot),
-                               (options_.screenshotExr || pendingShot_) && !split_);
-    plan.linear = plan.shot && !plan.files.exr.empty() && !split_; // one setting's radiance
+        plan.files = shotFiles(
+            pendingShot_
+                ? std::filesystem::path("halfway-window-" + std::to_string(shotCount_) + ".png")
+                : std::filesystem::path(options_.screenshot),
+            (options_.screenshotExr || pendingShot_) && oneSetting);
+    plan.linear = plan.shot && !plan.files.exr.empty() && oneSetting; // one setting's radiance
 
-    // Only what changed is rebuilt: the swapchain for a new size or encoding, the targets with
-    // it; new settings look their pipelines up in the renderer's scene resources.
-    const bool swapchainNew =
-        presenter_->prepare({std::uint32_t(fbWidth), std::uint32_t(fbHeight)},
-                            !split_ && scene::implies(controls_.output().gamma).srgbAttachment,
-                            r.swapchain || splitToggled_);
-    splitToggled_ = false;
+    // Only what changed is rebuilt: the presenter's images for a new size or encoding (a view
+    // of several settings draws into UNORM ones); new settings look their pipelines up in the
+    // scene resources.
+    const bool imagesNew = presenter_->prepare(
+        {std::uint32_t(fbWidth), std::uint32_t(fbHeight)},
+        oneSetting && scene::implies(controls_.output().gamma).srgbAttachment, r.swapchain);
     overlay_.prepare(presenter_->format(), presenter_->extent());
-    if (!split_ && controls_.shader() != rendererShader_) {
-        context_.device.waitIdle(); // the frames in flight use the old renderer
-        const auto resources = renderer_->sharedResources();
-        renderer_.emplace(context_, resources, controls_.shading(), kFramesInFlight);
-        computePrepared_ = false; // the spare targets were the old renderer's
-        rendererShader_ = controls_.shader();
-        configured_ = false;
-    }
-    if (split_)
-        split_->prepare(controls_, presenter_->format(), presenter_->extent());
-    else if (!configured_ || swapchainNew || r.rebuild || plan.linear != rendererLinear_)
-        configure(plan);
-    if (!split_ && prefetchFrom_ && frame_ >= *prefetchFrom_ && renderer_->current()) {
-        for (const auto& next : controls_.neighbours())
-            renderer_->prefetch(next.scene, next.output);
-        prefetchFrom_.reset();
-    }
-    // A screenshot shows the settings asked for, compiled now if they are not yet; a script's
-    // last frame without one draws what is ready, as every frame does.
-    if (!split_ && plan.shot) renderer_->finish();
+    const ViewFrame frame{.number = frame_,
+                          .format = presenter_->format(),
+                          .extent = presenter_->extent(),
+                          .eitherEncoding = presenter_->viewsEitherEncoding(),
+                          .imagesNew = imagesNew,
+                          .rebuild = r.rebuild,
+                          .revision = revision_,
+                          .shot = plan.shot,
+                          .linear = plan.linear};
+    view_->prepare(controls_, frame);
+    // V finds the other view ready: it is built once the single view has settled (its settings
+    // drawn, what one press away needs queued) and they have stayed the same a while.
+    if (view_ == single_.get() && single_->settled() && frame_ - settledSince_ >= kAheadFrames)
+        other_->ahead(controls_, frame);
     return plan;
-}
-
-void WindowLoop::configure(const FramePlan& plan) {
-    // Said before: what the new settings build (--verbose) follows it.
-    if (verbose_) std::fprintf(stderr, "halfway: window: settings applied at frame %d\n", frame_);
-    const auto start = Clock::now();
-    // Without waiting: until what the new settings need is compiled in the background, the
-    // frames keep drawing the settings before (a screenshot waits for it).
-    const bool targetsNew =
-        renderer_->configure(controls_.scene(),
-                             {.extent = presenter_->extent(),
-                              .targetFormat = presenter_->format(),
-                              .eitherEncoding = presenter_->viewsEitherEncoding(),
-                              .output = controls_.output(),
-                              .readLinear = plan.linear},
-                             /*wait=*/plan.shot);
-    if (verbose_ && targetsNew)
-        std::fprintf(stderr, "halfway: window: targets built at frame %d\n", frame_);
-    char took[96];
-    std::snprintf(took, sizeof took, "settings applied%s in %.1f ms",
-                  targetsNew ? ", targets built," : "",
-                  std::chrono::duration<double, std::milli>(Clock::now() - start).count());
-    panel_.log(frame_, took);
-    configured_ = true;
-    rendererLinear_ = plan.linear;
-    // Compute's targets and pass, ready beside these from the first frame, which builds targets
-    // anyway: its first dispatch never falls in a frame after a key. (After a resize, the
-    // targets of the mode one G away are built ahead as for any key.)
-    if (!computePrepared_) {
-        computePrepared_ = true;
-        const auto compute = controls_.withGamma(scene::GammaMode::Compute);
-        // A device that cannot build them says so when G reaches compute, not before.
-        if (controls_.output().gamma != scene::GammaMode::Compute) {
-            try {
-                renderer_->prepare(compute.scene, compute.output);
-            } catch (const Error& e) {
-                verbose(std::string("compute's targets not prepared: ") + e.what());
-            }
-        }
-    }
-    // The textures a key press away reads are uploaded now, with the settings' own; the
-    // compiles wait (prefetchFrom_).
-    for (const auto& next : controls_.neighbours())
-        renderer_->prefetchTextures(next.output);
-    prefetchFrom_ = frame_ + 2;
 }
 
 std::optional<present::Frame> WindowLoop::record(const FramePlan& plan) {
     std::optional<present::Frame> f = presenter_->begin(frame_, plan.shot);
     if (!f) return f;
     // begin() waited for the slot's last frame: its pass times can be read.
-    gpuTimes_ = split_ ? std::nullopt : renderer_->gpuTimes(f->slot);
-    renderer_->setTiming(panel_.visible()); // only the panel shows the GPU times
+    gpuTimes_ = view_->gpuTimes(f->slot);
+    view_->setTiming(panel_.visible()); // only the panel shows the GPU times
     // With the panel, the frame stays a colour attachment for the overlay, which leaves the
     // image where the presenter wants it.
     const vk::ImageState drawn = panel_.visible() ? vk::ImageState::ColorAttachment : f->after;
-    if (split_)
-        split_->record(f->cmd, f->target, drawn, f->slot, controls_);
-    else
-        renderer_->record(f->cmd, controls_.scene(), f->slot, f->target, drawn);
+    view_->record(f->cmd, f->target, drawn, f->slot, controls_);
     return f;
 }
 
@@ -333,28 +295,19 @@ void WindowLoop::overlay(const FramePlan& plan, const present::Frame& f) {
 void WindowLoop::deliver(const FramePlan& plan, const present::Frame& f) {
     presenter_->present(f);
     if (plan.shot) {
-        const bool overlaid = panel_.visible();
-        const image::Image8 presented = presenter_->screenshot();
+        image::Image8 presented = presenter_->screenshot();
         // The frame before the panel.
-        const image::Image8& frame = overlaid ? overlay_.copied() : presented;
-        if (!plan.files.png.empty()) {
-            image::writePng(plan.files.png, frame);
-            if (plan.linear) image::writeExr(plan.files.exr, renderer_->linear());
-            std::fprintf(stderr, "halfway: saved %s%s%s\n", plan.files.png.string().c_str(),
-                         plan.linear ? " and " : "",
-                         plan.linear ? plan.files.exr.string().c_str() : "");
-        }
-        if (!split_) {
-            // What the device drew at the probed pixel, before the panel.
-            const std::optional<image::ImageF> linear =
-                plan.linear && probe_.pinned() ? std::optional(renderer_->linear()) : std::nullopt;
-            probe_.readDevice(frame, linear ? &*linear : nullptr);
-        }
-        if (plan.uiShot) {
-            image::writePng(options_.screenshotUi, presented);
-            std::fprintf(stderr, "halfway: saved %s\n", options_.screenshotUi.c_str());
-        }
-        shots_ += pendingShot_;
+        const image::Image8& frame = panel_.visible() ? overlay_.copied() : presented;
+        std::optional<image::ImageF> linear;
+        if (plan.linear) linear = view_->linear();
+        // What the device drew at the probed pixel, before the panel.
+        if (view_->oneSetting())
+            probe_.readDevice(frame, probe_.pinned() && linear ? &*linear : nullptr);
+        // The files are written on their own thread: the frames go on meanwhile.
+        if (!plan.files.png.empty())
+            shots_.write(plan.files.png, frame, plan.files.exr, std::move(linear));
+        if (plan.uiShot) shots_.write(options_.screenshotUi, std::move(presented));
+        shotCount_ += pendingShot_;
         pendingShot_ = false;
     }
 
@@ -366,9 +319,7 @@ void WindowLoop::deliver(const FramePlan& plan, const present::Frame& f) {
         frameMs_.push_back(ms);
         if (frameMs_.size() > 60) frameMs_.pop_front();
         const double median = frameStats({frameMs_.begin(), frameMs_.end()}).median;
-        glfwSetWindowTitle(
-            window_.get(),
-            (split_ ? split_->title(controls_, median) : controls_.title(median)).c_str());
+        glfwSetWindowTitle(window_.get(), view_->title(controls_, median).c_str());
     }
     ++frame_;
 }

@@ -1,6 +1,7 @@
-// The window's frame loop. Each frame is input → update → record → overlay → deliver, and the
-// panel is the seam: it takes the input it wants before the keys and the camera see any, its
-// widgets change the settings in the update, and it is drawn over the recorded frame.
+// The window's frame loop. Each frame is input → update → record → overlay → deliver, over the
+// view shown (view.h: the single or the split view, V swaps them), and the panel is the seam:
+// it takes the input it wants before the keys and the camera see any, its widgets change the
+// settings in the update, and it is drawn over the recorded frame.
 #pragma once
 
 #include <chrono>
@@ -15,8 +16,10 @@
 #include "app/window/controls.h"
 #include "app/window/panel.h"
 #include "app/window/probe_view.h"
-#include "app/window/split_view.h"
+#include "app/window/shot_writer.h"
+#include "app/window/single_view.h"
 #include "app/window/surface.h"
+#include "app/window/window_view.h"
 #include "overlay/overlay.h"
 #include "present/presenter.h"
 #include "render/live_renderer.h"
@@ -95,24 +98,24 @@ class WindowLoop {
         bool linear = false; // the renderer keeps the radiance (the screenshot's EXR)
     };
 
-    // Polls; the keys and the pointer the panel does not want go to the controls, the split
-    // view and the camera. Nothing when the window is to close.
+    // Polls; the keys and the pointer the panel does not want go to the loop, the view and the
+    // camera. Nothing when the window is to close.
     std::optional<FrameInput> input();
-    // The probe, the panel's widgets, the presenter's images, the renderers' settings. Nothing
-    // while the window is minimized.
+    // The probe, the panel's widgets, the presenter's images, the view's preparation for the
+    // settings (and the other view's, built ahead). Nothing while the window is minimized.
     std::optional<FramePlan> update(const FrameInput& in);
-    // Takes the presenter's next image and draws the scene (or the split view) into it.
-    // Nothing when the images are out of date.
+    // Takes the presenter's next image and has the view draw into it. Nothing when the images
+    // are out of date.
     std::optional<present::Frame> record(const FramePlan& plan);
     // The panel over the frame.
     void overlay(const FramePlan& plan, const present::Frame& f);
-    // Presents, saves the screenshots, and times the frame.
+    // Presents, hands the screenshots to their thread, and times the frame.
     void deliver(const FramePlan& plan, const present::Frame& f);
 
     // This frame's keys, typed and scripted, into `r`; false when one quits.
     bool keys(bool rightHeld, Reaction& r);
-    // The renderer takes the controls' settings for the presenter's images.
-    void configure(const FramePlan& plan);
+    // V: the other view is shown from the next frame on.
+    void swapViews();
     void verbose(const std::string& line) const; // --verbose's "halfway: window: LINE"
 
     LoopOptions options_;
@@ -127,28 +130,25 @@ class WindowLoop {
     ProbeView probe_;
     std::unique_ptr<present::Presenter> presenter_;
     int frame_ = 0;
-    // Built once for the scene file: settings changes reuse its textures and pipelines (a
-    // shader change too: the other shader's renderer draws over the same resources).
-    std::optional<render::LiveRenderer> renderer_;
-    scene::ShaderKind rendererShader_;
+    // The single view builds the scene resources once for the scene file: settings changes and
+    // the other view reuse its textures and pipelines.
+    std::unique_ptr<SingleView> single_;
+    // The view V swaps with the single one (the split view), built from the start and kept.
+    std::unique_ptr<WindowView> other_;
+    WindowView* view_ = nullptr; // the one shown
+    int revision_ = 0;     // ViewFrame::revision: frames whose keys or widgets changed settings
+    int settledSince_ = 0; // the first frame of the single view's settings as they are
     overlay::Overlay overlay_;
-    bool configured_ = false, rendererLinear_ = false;
-    // What one key press away needs is queued once the settings configured are drawn, and a
-    // frame after: the switch's frames do not share the cores with those compiles.
-    std::optional<int> prefetchFrom_;
-    bool computePrepared_ = false; // compute's targets built beside the renderer's first ones
-    // V or --split: two live renderers over `renderer_`'s scene resources draw instead of it.
-    std::optional<SplitView> split_;
-    bool splitToggled_ = false; // a split view's swapchain is UNORM: recreate it
-    // After what the frames in flight use, so destroyed before it: however the loop ends (a
-    // throw from acquire, present or a PNG write included), the device is idle first.
+    // After the views, whose frames are in flight, so destroyed before them: however the loop
+    // ends (a throw from acquire, present or a PNG write included), the device is idle first.
     present::IdleGuard idle_;
+    ShotWriter shots_; // before the device is idle: its files hold no Vulkan object
 
     std::deque<double> frameMs_; // the last 60, for the title's median
     Clock::time_point last_ = Clock::now();
     double lastX_ = 0, lastY_ = 0;
     bool looking_ = false;
-    int shots_ = 0, scriptedUpTo_ = -1;
+    int shotCount_ = 0, scriptedUpTo_ = -1;
     bool pendingShot_ = false;                  // P or F12 pressed, not yet saved
     std::vector<double> timedFrames_;           // frame times of frames 2..N, for the exit line
     std::optional<render::PassTimes> gpuTimes_; // the recorded slot's last frame's, for the panel

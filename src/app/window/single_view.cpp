@@ -1,0 +1,100 @@
+// The single view: one live renderer, configured when the settings or the images change.
+#include "app/window/single_view.h"
+
+#include <chrono>
+#include <cstdio>
+
+#include "base/error.h"
+
+namespace halfway::app {
+
+SingleView::SingleView(const vk::Context& context, const Controls& controls, int framesInFlight,
+                       ViewLog log)
+    : context_(context), framesInFlight_(framesInFlight), log_(std::move(log)),
+      renderer_(std::in_place, context, controls.scene(), controls.shading(), framesInFlight,
+                render::ModuleSource{},
+                [this](const std::string& line) {
+                    log_.panel(line);
+                    log_.verbose(line);
+                }),
+      rendererShader_(controls.shader()) {}
+
+void SingleView::prepare(const Controls& controls, const ViewFrame& frame) {
+    if (controls.shader() != rendererShader_) rebuildForShader(controls);
+    if (!configured_ || frame.imagesNew || frame.rebuild || frame.linear != configuredLinear_ ||
+        frame.format != configuredFormat_ || frame.extent != configuredExtent_)
+        configure(controls, frame);
+    prefetchNeighbours(controls, frame.number);
+    // A screenshot shows the settings asked for, compiled now if they are not yet; a script's
+    // last frame without one draws what is ready, as every frame does.
+    if (frame.shot) renderer_->finish();
+}
+
+void SingleView::rebuildForShader(const Controls& controls) {
+    context_.device.waitIdle(); // the frames in flight use the old renderer
+    const auto resources = renderer_->sharedResources();
+    renderer_.emplace(context_, resources, controls.shading(), framesInFlight_);
+    computePrepared_ = false; // the spare targets were the old renderer's
+    rendererShader_ = controls.shader();
+    configured_ = false;
+}
+
+void SingleView::configure(const Controls& controls, const ViewFrame& frame) {
+    // Said before: what the new settings build (--verbose) follows it.
+    log_.verbose("settings applied at frame " + std::to_string(frame.number));
+    const auto start = std::chrono::steady_clock::now();
+    // Without waiting: until what the new settings need is compiled in the background, the
+    // frames keep drawing the settings before (a screenshot waits for it).
+    const bool targetsNew = renderer_->configure(controls.scene(),
+                                                 {.extent = frame.extent,
+                                                  .targetFormat = frame.format,
+                                                  .eitherEncoding = frame.eitherEncoding,
+                                                  .output = controls.output(),
+                                                  .readLinear = frame.linear},
+                                                 /*wait=*/frame.shot);
+    if (targetsNew) log_.verbose("targets built at frame " + std::to_string(frame.number));
+    char took[96];
+    std::snprintf(
+        took, sizeof took, "settings applied%s in %.1f ms", targetsNew ? ", targets built," : "",
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
+            .count());
+    log_.panel(took);
+    configured_ = true;
+    configuredLinear_ = frame.linear;
+    configuredFormat_ = frame.format;
+    configuredExtent_ = frame.extent;
+    prepareCompute(controls);
+    // The textures a key press away reads are uploaded now, with the settings' own; the
+    // compiles wait (prefetchNeighbours).
+    for (const auto& next : controls.neighbours())
+        renderer_->prefetchTextures(next.output);
+    prefetchFrom_ = frame.number + 2;
+}
+
+void SingleView::prepareCompute(const Controls& controls) {
+    // After a resize, the targets of the mode one G away are built ahead as for any key.
+    if (computePrepared_) return;
+    computePrepared_ = true;
+    // A device that cannot build them says so when G reaches compute, not before.
+    if (controls.output().gamma == scene::GammaMode::Compute) return;
+    const auto compute = controls.withGamma(scene::GammaMode::Compute);
+    try {
+        renderer_->prepare(compute.scene, compute.output);
+    } catch (const Error& e) {
+        log_.verbose(std::string("compute's targets not prepared: ") + e.what());
+    }
+}
+
+void SingleView::prefetchNeighbours(const Controls& controls, int frame) {
+    if (!prefetchFrom_ || frame < *prefetchFrom_ || !renderer_->current()) return;
+    for (const auto& next : controls.neighbours())
+        renderer_->prefetch(next.scene, next.output);
+    prefetchFrom_.reset();
+}
+
+void SingleView::record(const ::vk::raii::CommandBuffer& cmd, const render::ColorTarget& target,
+                        vk::ImageState after, int slot, const Controls& controls) {
+    renderer_->record(cmd, controls.scene(), slot, target, after);
+}
+
+} // namespace halfway::app

@@ -1,0 +1,76 @@
+// The window's single view: the controls' settings drawn whole by one live renderer, which
+// compiles ahead what a key one press away needs.
+#pragma once
+
+#include <memory>
+#include <optional>
+
+#include "app/window/window_view.h"
+#include "render/live_renderer.h"
+#include "vk/context.h"
+
+namespace halfway::app {
+
+class SingleView final : public WindowView {
+  public:
+    // Builds the scene resources (textures, the pipelines' worker) for the controls' scene.
+    SingleView(const vk::Context& context, const Controls& controls, int framesInFlight,
+               ViewLog log);
+
+    // The scene resources every view draws over: a texture is uploaded and a variant compiled
+    // once for all of them.
+    const std::shared_ptr<render::SceneResources>& resources() const {
+        return renderer_->sharedResources();
+    }
+    // Whether the frames draw the controls' settings and what one press away needs is queued:
+    // the view has nothing left to do for them.
+    bool settled() const { return configured_ && !prefetchFrom_ && renderer_->current(); }
+
+    Reaction key(const KeyPress& press, Controls& controls) override {
+        return controls.apply(press);
+    }
+    bool oneSetting() const override { return true; }
+    // Back from another view, whose keys changed the controls without a rebuild of this one.
+    void enter(const Controls& /*controls*/) override { configured_ = false; }
+    // A new shader's renderer; the settings configured when they changed; the neighbours' compiles
+    // queued two frames after; for a screenshot, the settings asked for compiled now.
+    void prepare(const Controls& controls, const ViewFrame& frame) override;
+    void record(const ::vk::raii::CommandBuffer& cmd, const render::ColorTarget& target,
+                vk::ImageState after, int slot, const Controls& controls) override;
+    std::string title(const Controls& controls, double frameMs) const override {
+        return controls.title(frameMs);
+    }
+    std::optional<render::PassTimes> gpuTimes(int slot) const override {
+        return renderer_->gpuTimes(slot);
+    }
+    void setTiming(bool on) override { renderer_->setTiming(on); }
+    image::ImageF linear() const override { return renderer_->linear(); }
+
+  private:
+    // The uber baseline and the specialized variants are two renderers: the other one is built
+    // over the same scene resources, once the frames in flight are done with this one.
+    void rebuildForShader(const Controls& controls);
+    // The renderer takes the controls' settings for the presenter's images, without waiting
+    // for their pipelines unless the frame is a screenshot's.
+    void configure(const Controls& controls, const ViewFrame& frame);
+    // Compute's targets and pass, built beside the first frame's, which builds targets anyway:
+    // its first dispatch never falls in a frame after a key.
+    void prepareCompute(const Controls& controls);
+    // What one press away needs, queued once the configured settings are drawn and a frame
+    // after: the switch's frames do not share the cores with those compiles.
+    void prefetchNeighbours(const Controls& controls, int frame);
+
+    const vk::Context& context_;
+    int framesInFlight_;
+    ViewLog log_;
+    std::optional<render::LiveRenderer> renderer_;
+    scene::ShaderKind rendererShader_;
+    // What the renderer was last configured for.
+    bool configured_ = false, configuredLinear_ = false;
+    ::vk::Format configuredFormat_ = ::vk::Format::eUndefined;
+    ::vk::Extent2D configuredExtent_{};
+    std::optional<int> prefetchFrom_;
+    bool computePrepared_ = false;
+};
+
+} // namespace halfway::app
