@@ -14,7 +14,7 @@
 #include <backends/imgui_impl_glfw.h>
 #include <imgui.h>
 
-#include "app/window/split_view.h"
+#include "app/window/window_view.h"
 
 namespace halfway::app {
 namespace {
@@ -62,14 +62,6 @@ template <typename E> bool combo(const char* label, E current, E& chosen) {
         ImGui::EndCombo();
     }
     return changed;
-}
-
-// A widget's change, applied to the window's controls or through the split view to a side.
-template <typename Change>
-void apply(Reaction& r, int side, Controls& controls, SplitView* split, Change change) {
-    const Reaction k = split ? split->edit(side, controls, change) : change(controls);
-    r.rebuild |= k.rebuild;
-    r.swapchain |= k.swapchain;
 }
 
 } // namespace
@@ -176,7 +168,7 @@ static void lobePlot(const SpecularLobe& lobe) {
     ImGui::TextDisabled("magenta V.R = 0, dot: this pixel");
 }
 
-Reaction Panel::build(Controls& controls, SplitView* split, int width, int height,
+Reaction Panel::build(Controls& controls, WindowView& view, int width, int height,
                       const ProbeReport& probe) {
     if (!visible_) return {};
     ImGui_ImplGlfw_NewFrame();
@@ -205,16 +197,15 @@ Reaction Panel::build(Controls& controls, SplitView* split, int width, int heigh
 
     Reaction r;
     if (ImGui::CollapsingHeader("Settings", ImGuiTreeNodeFlags_DefaultOpen)) {
-        if (!split) {
-            settings(controls, 0, false, r, controls, split);
+        if (view.sides() == 1) {
+            settings(0, r, controls, view);
         } else if (ImGui::BeginTabBar("sides")) {
-            const int keys = split->keysSide();
-            for (int side = 0; side < 2; ++side) {
-                const char* label = side == 0
-                                        ? (keys == 0 ? "left (keys)###left" : "left###left")
-                                        : (keys == 1 ? "right (keys)###right" : "right###right");
-                if (ImGui::BeginTabItem(label)) {
-                    settings(side == 0 ? controls : split->right(), side, true, r, controls, split);
+            for (int side = 0; side < view.sides(); ++side) {
+                const std::string name = view.sideName(side);
+                const std::string label =
+                    name + (view.keysSide() == side ? " (keys)" : "") + "###" + name;
+                if (ImGui::BeginTabItem(label.c_str())) {
+                    settings(side, r, controls, view);
                     ImGui::EndTabItem();
                 }
             }
@@ -223,35 +214,42 @@ Reaction Panel::build(Controls& controls, SplitView* split, int width, int heigh
     }
     if (ImGui::CollapsingHeader("Frame time", ImGuiTreeNodeFlags_DefaultOpen)) frameGraph();
     if (ImGui::CollapsingHeader("Built", ImGuiTreeNodeFlags_DefaultOpen)) logLines();
-    // The pixel probe's numbers, as the probe fills them in.
-    if (ImGui::CollapsingHeader("Probe", ImGuiTreeNodeFlags_DefaultOpen)) {
-        if (probe.rows.empty()) {
-            ImGui::TextDisabled("no pixel probed");
-        } else {
-            ImGui::TextUnformatted(probe.pixel.c_str());
-            if (ImGui::BeginTable("probe", 2, ImGuiTableFlags_SizingStretchProp)) {
-                for (const auto& [name, value] : probe.rows) {
-                    ImGui::TableNextRow();
-                    ImGui::TableNextColumn();
-                    ImGui::TextUnformatted(name.c_str());
-                    ImGui::TableNextColumn();
-                    ImGui::TextUnformatted(value.c_str());
-                }
-                ImGui::EndTable();
-            }
-            if (probe.lobe) lobePlot(*probe.lobe);
-        }
-    }
+    if (probe.rows.empty()) ImGui::TextDisabled("Probe: point at the scene, a click pins it");
     ImGui::PopItemWidth();
     ImGui::End();
+    if (!probe.rows.empty()) probeColumn(probe, panelWidth);
     ImGui::Render();
     return r;
 }
 
-void Panel::settings(const Controls& side, int sideIndex, bool splitView, Reaction& r,
-                     Controls& controls, SplitView* split) {
+// The probe in a column of its own at the right edge, as tall as its rows and plot: at
+// 1280x720 a pixel lit by one light is seen whole, with no scrolling past the settings first.
+void Panel::probeColumn(const ProbeReport& probe, float width) {
+    const ImVec2 display = ImGui::GetIO().DisplaySize;
+    ImGui::SetNextWindowPos({display.x - width, 0});
+    ImGui::SetNextWindowSizeConstraints({width, 0}, {width, display.y});
+    ImGui::Begin("Probe", nullptr,
+                 ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize | ImGuiWindowFlags_NoCollapse |
+                     ImGuiWindowFlags_NoSavedSettings | ImGuiWindowFlags_AlwaysAutoResize);
+    ImGui::TextUnformatted(probe.pixel.c_str());
+    if (ImGui::BeginTable("probe", 2, ImGuiTableFlags_SizingStretchProp)) {
+        for (const auto& [name, value] : probe.rows) {
+            ImGui::TableNextRow();
+            ImGui::TableNextColumn();
+            ImGui::TextUnformatted(name.c_str());
+            ImGui::TableNextColumn();
+            ImGui::TextUnformatted(value.c_str());
+        }
+        ImGui::EndTable();
+    }
+    if (probe.lobe) lobePlot(*probe.lobe);
+    ImGui::End();
+}
+
+void Panel::settings(int sideIndex, Reaction& r, Controls& controls, WindowView& shown) {
     ImGui::PushID(sideIndex);
-    auto change = [&](auto edit) { apply(r, sideIndex, controls, split, edit); };
+    const Controls& side = shown.side(sideIndex, controls);
+    auto change = [&](auto edit) { r |= shown.edit(sideIndex, controls, edit); };
 
     scene::SpecularModel model = side.specularModel();
     if (combo("specular", model, model))
@@ -286,8 +284,8 @@ void Panel::settings(const Controls& side, int sideIndex, bool splitView, Reacti
         change([intermediate](Controls& c) { return c.setIntermediate(intermediate); });
     scene::View view = out.view;
     if (combo("view", view, view)) change([view](Controls& c) { return c.setView(view); });
-    // A split view's halves keep the shader they were made with.
-    ImGui::BeginDisabled(splitView);
+    // A view of several sides keeps the shaders its sides were made with.
+    ImGui::BeginDisabled(shown.sides() > 1);
     scene::ShaderKind shader = side.shader();
     if (combo("shader", shader, shader))
         change([shader](Controls& c) { return c.setShader(shader); });
