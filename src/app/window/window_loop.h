@@ -1,7 +1,7 @@
 // The window's frame loop. Each frame is input → update → record → overlay → deliver, over the
-// view shown (view.h: the single or the split view, V swaps them), and the panel is the seam:
-// it takes the input it wants before the keys and the camera see any, its widgets change the
-// settings in the update, and it is drawn over the recorded frame.
+// view shown (window_view.h: the single or the split view, V swaps them), and the panel is the
+// seam: it takes the input it wants before the keys and the camera see any, its widgets change
+// the settings in the update, and it is drawn over the recorded frame.
 #pragma once
 
 #include <chrono>
@@ -142,7 +142,7 @@ class WindowLoop {
     // After the views, whose frames are in flight, so destroyed before them: however the loop
     // ends (a throw from acquire, present or a PNG write included), the device is idle first.
     present::IdleGuard idle_;
-    ShotWriter shots_; // before the device is idle: its files hold no Vulkan object
+    ShotWriter shots_; // destroyed first: it writes what was queued, which holds no Vulkan object
 
     std::deque<double> frameMs_; // the last 60, for the title's median
     Clock::time_point last_ = Clock::now();
