@@ -645,3 +645,98 @@ TEST_F(WindowTest, BadKeyScriptIsUsageError) {
 }
 
 } // namespace
+
+namespace {
+
+std::string source(const std::string& path) {
+    return std::string(HALFWAY_TEST_SOURCE_DIR) + "/" + path;
+}
+std::string slurp(const fs::path& file) {
+    std::ifstream in(file, std::ios::binary);
+    return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+// As an editor saves: a new file renamed over the old one.
+void save(const fs::path& file, const std::string& text) {
+    const fs::path temporary = file.string() + ".swp";
+    std::ofstream(temporary, std::ios::binary) << text;
+    fs::rename(temporary, file);
+}
+
+// With a shader of one's own, V splits it against halfway's built-in shading of the same
+// settings: the left half is the learner's render, the right one the built-in.
+TEST_F(WindowTest, VSplitsYourShaderAgainstTheBuiltIn) {
+    const std::string settings = scene("gamma_correction.json") + kSize +
+                                 " --gamma shader --transfer power --gamma-value 2.2";
+    const std::string mine = " --fragment " + source("exercises/encode/starter.fs");
+    ASSERT_EQ(halfway("render " + settings + mine + " --png " + file("mine.png")).code, 0);
+    ASSERT_EQ(halfway("render " + settings + " --png " + file("builtin.png")).code, 0);
+    const Outcome w =
+        window(settings + mine + " --frames 5 --keys v:1 --screenshot " + file("split.png"));
+    ASSERT_EQ(w.code, 0) << w.err;
+    const auto split = halfway::image::readPng(file("split.png"));
+    const auto a = halfway::image::readPng(file("mine.png"));
+    const auto b = halfway::image::readPng(file("builtin.png"));
+    const int w2 = split.width / 2, margin = 4; // the divider's columns left out
+    EXPECT_EQ(difference(split, a, 1, 0, 0, w2 - margin).pixelsOver, 0);
+    EXPECT_EQ(difference(split, b, 1, w2 + margin, 0).pixelsOver, 0);
+    EXPECT_GT(difference(a, b, 1).pixelsOver, 1000) << "the starter must differ from the built-in";
+}
+
+// `window --exercise`: the starter is checked and its mistake named; a save that does not
+// compile leaves the last good shader drawing and says why with the line; the next save is
+// drawn (--verbose's reload line) and passes, and the last frame is its render.
+TEST_F(WindowTest, ASaveIsDrawnAndCheckedLive) {
+    const fs::path shader = dir_ / "encode.fs";
+    fs::copy_file(source("exercises/encode/starter.fs"), shader);
+    const fs::path err = dir_ / "live_stderr.txt";
+    const std::string command = "cd " + dir_.string() + " && DISPLAY=" + xvfb_->display() +
+                                " HALFWAY_CACHE_DIR=" + (dir_ / "cache").string() + " " +
+                                HALFWAY_BINARY + " window --exercise encode" + kSize +
+                                " --frames 1200 --no-vsync --verbose --screenshot " +
+                                file("live.png") + " >/dev/null 2>" + err.string();
+    pid_t pid = 0;
+    const char* argv[] = {"sh", "-c", command.c_str(), nullptr};
+    ASSERT_EQ(posix_spawn(&pid, "/bin/sh", nullptr, nullptr, const_cast<char**>(argv), environ), 0);
+    // Each step waits for the window to say it took the one before (30 s at most).
+    int status = 0;
+    bool exited = false;
+    auto await = [&](const std::string& text) {
+        for (int i = 0; i < 3000 && !exited; ++i) {
+            if (slurp(err).find(text) != std::string::npos) return true;
+            exited = waitpid(pid, &status, WNOHANG) == pid;
+            usleep(10000);
+        }
+        return slurp(err).find(text) != std::string::npos;
+    };
+    EXPECT_TRUE(await("window: watching ")) << slurp(err);
+    EXPECT_TRUE(await("exercise encode (save 0, ")) << slurp(err);
+    save(shader, slurp(shader) + "\nthis does not compile\n");
+    EXPECT_TRUE(await("does not compile (save 1)")) << slurp(err);
+    save(shader, slurp(source("tests/data/exercises/encode.fs")));
+    EXPECT_TRUE(await("reloaded (save 2)")) << slurp(err);
+    if (!exited) {
+        ASSERT_EQ(waitpid(pid, &status, 0), pid);
+    }
+    EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << slurp(err);
+    const std::string log = slurp(err);
+    EXPECT_NE(log.find("FAIL: your image matches \"not encoded\""), std::string::npos) << log;
+    EXPECT_NE(log.find("encode.fs:42: "), std::string::npos) << log; // the appended line
+    EXPECT_NE(log.find("ms from the save seen to the first frame drawn with it"), std::string::npos)
+        << log;
+    EXPECT_NE(log.find("exercise encode (save 2, "), std::string::npos) << log;
+    EXPECT_NE(log.find("PASS: every case within 1 code"), std::string::npos) << log;
+    EXPECT_EQ(log.find("validation"), std::string::npos) << log;
+
+    ASSERT_EQ(halfway("render " + scene("gamma_correction.json") + kSize +
+                      " --gamma shader --transfer power --gamma-value 2.2 --fragment " +
+                      source("tests/data/exercises/encode.fs") + " --png " + file("solution.png"))
+                  .code,
+              0);
+    // Within a code, as the window's frames of these settings are of the headless ones.
+    EXPECT_EQ(difference(halfway::image::readPng(file("live.png")),
+                         halfway::image::readPng(file("solution.png")), 1)
+                  .pixelsOver,
+              0);
+}
+
+} // namespace

@@ -3,7 +3,7 @@ add_executable(halfway main.cpp render_command.cpp devices_command.cpp cli_optio
   output_paths.cpp compare_command.cpp validate_command.cpp gallery_command.cpp gallery_sheet.cpp
   bench_command.cpp bench/plan.cpp bench/results.cpp bench/report.cpp version.cpp data_dir.cpp
   split.cpp probe_command.cpp shader_names_command.cpp exercise_command.cpp
-  exercise/exercises.cpp exercise/grader.cpp)
+  exercise/exercises.cpp exercise/grader.cpp exercise/live_check.cpp)
 target_link_libraries(halfway PRIVATE halfway_render halfway_compose halfway_validate halfway_reference CLI11::CLI11 nlohmann_json::nlohmann_json)
 
 # `halfway --version`: the commit and glslang's version, found at configure time into
@@ -57,7 +57,8 @@ target_link_libraries(halfway PRIVATE halfway_comparison)
 find_package(glfw3 CONFIG REQUIRED)
 target_sources(halfway PRIVATE window_command.cpp window/surface.cpp window/keys.cpp
   window/controls.cpp window/single_view.cpp window/split_view.cpp window/panel.cpp
-  window/probe_view.cpp window/shot_writer.cpp window/window_loop.cpp window/test_faults.cpp)
+  window/probe_view.cpp window/shot_writer.cpp window/window_loop.cpp window/test_faults.cpp
+  window/shader_reload.cpp)
 # GLFW after libimgui.a (from halfway_overlay), whose GLFW backend the panel uses.
 target_link_libraries(halfway PRIVATE halfway_present halfway_overlay glfw)
 

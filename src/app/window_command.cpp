@@ -2,11 +2,13 @@
 // (window/window_loop.h) draws each frame into an image that a present::Presenter (a
 // swapchain's, or shared memory on X11) presents, with the panel over it.
 #include <cstdio>
+#include <filesystem>
 #include <optional>
 
 #include "app/cli_options.h"
 #include "app/commands.h"
 #include "app/data_dir.h"
+#include "app/exercise/exercises.h"
 #include "app/output_paths.h"
 #include "app/split.h"
 #include "app/window/controls.h"
@@ -19,7 +21,8 @@ namespace halfway::app {
 namespace {
 
 struct WindowArgs {
-    std::string scene = (sceneDirectory() / "gamma_correction.json").string();
+    std::string scene;    // empty: scenes/gamma_correction.json, or the exercise's
+    std::string exercise; // --exercise NAME
     RenderOptions options;
     int frames = 0; // 0: until closed
     std::string keys, resizeAt, screenshot, screenshotUi, present = "auto";
@@ -32,7 +35,38 @@ struct WindowArgs {
     std::string testFaults;
 };
 
-int runWindow(const WindowArgs& args) {
+// --exercise: the exercise's scene and settings, the learner's file (--fragment, else NAME.fs
+// here, as `exercise start` writes it); the window's own options (size, device, timeout) stay.
+WindowArgs withExercise(WindowArgs args, const exercise::Exercise& e) {
+    if (!args.scene.empty())
+        throwInput("--exercise " + e.name + ": the exercise's scene is drawn (" + e.scene +
+                   "); leave SCENE.json out");
+    if (!args.split.empty()) throwInput("--exercise: V shows the split view; leave --split out");
+    const RenderOptions given = args.options;
+    args.scene = (sceneDirectory() / e.scene).string();
+    args.options = e.settings;
+    args.options.view.reset(); // the learner's shader draws what the view shows
+    args.options.width = given.width;
+    args.options.height = given.height;
+    args.options.device = given.device;
+    args.options.verbose = given.verbose;
+    args.options.timeout = given.timeout;
+    args.options.vertex = given.vertex;
+    args.options.fragment = given.fragment.value_or(e.name + ".fs");
+    std::error_code ec;
+    if (!std::filesystem::exists(*args.options.fragment, ec))
+        throwInput(*args.options.fragment + ": no such file (`halfway exercise start " + e.name +
+                   "` writes it)");
+    return args;
+}
+
+int runWindow(WindowArgs args) {
+    const exercise::Exercise* ex = nullptr;
+    if (!args.exercise.empty()) {
+        ex = &exercise::find(args.exercise);
+        args = withExercise(std::move(args), *ex);
+    }
+    if (args.scene.empty()) args.scene = (sceneDirectory() / "gamma_correction.json").string();
     if (args.frames < 0) throwInput("--frames: must be at least 0");
     LoopOptions loop{.frames = args.frames,
                      .script = parseKeyScript(args.keys),
@@ -45,6 +79,7 @@ int runWindow(const WindowArgs& args) {
                      .orbit = args.orbit,
                      .vsync = !args.noVsync};
     loop.faults = parseTestFaults(args.testFaults);
+    loop.exercise = ex;
     const auto presentPath = parsePresentPath(args.present);
     if (!presentPath)
         throwInput("--present: unknown value \"" + args.present +
@@ -80,6 +115,13 @@ int runWindow(const WindowArgs& args) {
         std::printf("%s\n", window.exitLine().c_str());
         std::fflush(stdout);
     }
+    if (int messages = window.checkValidationMessages(); messages > 0) {
+        std::fprintf(stderr,
+                     "halfway: the validation layer reported %d message%s on the "
+                     "exercise check's device\n",
+                     messages, messages == 1 ? "" : "s");
+        return int(ExitCode::Internal);
+    }
     return validationExit(window.context());
 }
 
@@ -93,6 +135,9 @@ void addWindowCommand(CLI::App& app, Action& action) {
     command->add_option("scene", args->scene, "Scene file (JSON) [scenes/gamma_correction.json]");
     addRenderOptions(*command, args->options);
     addShaderOptions(*command, args->options);
+    command->add_option("--exercise", args->exercise,
+                        "Draw an exercise's scene and settings with your shader (--fragment, "
+                        "else NAME.fs here), checked after every save (docs/exercises.md)");
     command->add_option("--frames", args->frames, "Quit after N frames [0: when closed]");
     command->add_option("--keys", args->keys,
                         "Press keys at given frames, e.g. \"b:10,g:20\" (" + scriptNames() + ")");

@@ -21,10 +21,20 @@ constexpr ::vk::ImageSubresourceLayers kColor{.aspectMask = ::vk::ImageAspectFla
 
 SplitFrame::SplitFrame(const vk::Context& context,
                        std::shared_ptr<render::SceneResources> resources,
-                       std::array<scene::ShaderKind, 2> shader, int framesInFlight)
-    : context_(context), framesInFlight_(framesInFlight) {
-    halves_[0].renderer.emplace(context, resources, shader[0], framesInFlight);
-    halves_[1].renderer.emplace(context, std::move(resources), shader[1], framesInFlight);
+                       std::array<render::ShadingChoice, 2> shading, int framesInFlight)
+    : context_(context), resources_(resources), framesInFlight_(framesInFlight) {
+    for (int i = 0; i < 2; ++i) {
+        halves_[i].shading = shading[std::size_t(i)];
+        halves_[i].renderer.emplace(context, resources, shading[std::size_t(i)], framesInFlight);
+    }
+}
+
+void SplitFrame::setShading(int side, const render::ShadingChoice& shading) {
+    Half& half = halves_[side];
+    if (half.shading == shading) return;
+    half.shading = shading;
+    half.reshade = true;
+    half.stale = true;
 }
 
 void SplitFrame::build(Half& half, const SideSettings& settings) {
@@ -64,8 +74,13 @@ void SplitFrame::prepare(const std::array<SideSettings, 2>& sides, SplitMode mod
     format_ = format;
     extent_ = extent;
     mode_ = mode; // each side needs an image of its own in the difference mode, or not
-    for (int i = 0; i < 2; ++i)
-        if (resized || halves_[i].stale) build(halves_[i], sides[std::size_t(i)]);
+    for (int i = 0; i < 2; ++i) {
+        Half& half = halves_[i];
+        if (half.reshade)
+            half.renderer.emplace(context_, resources_, half.shading, framesInFlight_);
+        half.reshade = false;
+        if (resized || half.stale) build(half, sides[std::size_t(i)]);
+    }
     maps_.clear();
     for (int slot = 0; mode_ == SplitMode::Difference && slot < framesInFlight_; ++slot)
         maps_.push_back(

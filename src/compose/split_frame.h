@@ -27,10 +27,15 @@ struct SideSettings {
 
 class SplitFrame {
   public:
-    // `shader`: each side's forward shading for good (the specialized variants, or the uber).
+    // `shading`: each side's forward shading (the specialized variants, the uber, a learner's).
     // Only the frame inputs are each side's own: the textures and pipelines are `resources`'.
     SplitFrame(const vk::Context& context, std::shared_ptr<render::SceneResources> resources,
-               std::array<scene::ShaderKind, 2> shader, int framesInFlight);
+               std::array<render::ShadingChoice, 2> shading, int framesInFlight);
+
+    // Side `side` draws with `shading` from the next prepare() on (a learner's shader saved
+    // again): its renderer is built anew, after the frames in flight.
+    void setShading(int side, const render::ShadingChoice& shading);
+    const render::ShadingChoice& shading(int side) const { return halves_[side].shading; }
 
     // Side `side`'s settings changed: the next prepare() configures its renderer again.
     void invalidate(int side) { halves_[side].stale = true; }
@@ -59,6 +64,8 @@ class SplitFrame {
     // they are. In the difference mode each side's whole frame is read back into `codes`.
     struct Half {
         std::optional<render::LiveRenderer> renderer;
+        render::ShadingChoice shading;
+        bool reshade = false; // the renderer is built for `shading` at the next prepare()
         std::optional<vk::Image> image;
         std::optional<vk::Buffer> codes;
         bool stale = true;
@@ -71,6 +78,7 @@ class SplitFrame {
                      Columns divider) const;
 
     const vk::Context& context_;
+    std::shared_ptr<render::SceneResources> resources_;
     int framesInFlight_;
     SplitMode mode_ = SplitMode::Halves;
     ::vk::Format format_ = ::vk::Format::eUndefined;

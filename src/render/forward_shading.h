@@ -101,6 +101,7 @@ struct ShadingChoice {
     scene::ShaderKind kind;
     std::shared_ptr<const ForwardShading> file;
     const ForwardShading& shading() const { return file ? *file : forwardShading(kind); }
+    bool operator==(const ShadingChoice&) const = default;
 };
 
 } // namespace halfway::render

@@ -100,6 +100,17 @@ class LiveRenderer {
     void prefetchTextures(const scene::ResolvedOutput& output) {
         resources_->textures(output.textureDecode);
     }
+    // Queues for the worker what `scene` under `settings` draws with, as frames waiting for it
+    // would, and returns whether all of it is compiled; failureFor() says when a compile of it
+    // failed. For a renderer not drawing yet (a new shading's): once this is true, configure()
+    // compiles nothing on the calling thread.
+    bool request(const scene::Scene& scene, const LiveSettings& settings) {
+        return readyFor({.scene = scene, .live = settings});
+    }
+    std::optional<Error> failureFor(const scene::Scene& scene, const LiveSettings& settings) {
+        return failureOf({.scene = scene, .live = settings});
+    }
+    const ShadingChoice& shadingChoice() const { return choice_; }
     // Whether nothing configured waits to be drawn: the frames draw exactly the last
     // configure()'s settings, or those failed to compile (failure()) and the frames keep the
     // settings before.

@@ -260,6 +260,7 @@ std::string Controls::describe() const {
     for (std::size_t i = 0; i < lightOn_.size(); ++i)
         t << (lightOn_[i] ? char('1' + std::min<std::size_t>(i, 8)) : '-');
     t << " | fov " << current_.scene.camera.fovY;
+    if (current_.file) t << " | " << current_.files.describe();
     return t.str();
 }
 

@@ -44,6 +44,11 @@ class Controls {
     Reaction setView(scene::View view);
     // The uber baseline or the specialized variants: the window draws with another renderer.
     Reaction setShader(scene::ShaderKind shader);
+    // A learner's shading recompiled after a save: drawn from now on (R keeps it).
+    void setFile(std::shared_ptr<const render::ForwardShading> file) {
+        current_.file = file;
+        initial_.file = std::move(file);
+    }
     Reaction setLight(std::size_t index, bool on);
     Reaction reset(); // R: everything as loaded, the camera included
     // Mouse look (degrees of yaw and pitch), movement (units along forward, right), zoom.
@@ -57,6 +62,8 @@ class Controls {
     scene::Scene scene() const;
     const scene::ResolvedOutput& output() const { return current_.output; }
     scene::ShaderKind shader() const { return current_.shader; }
+    // The learner's files (--fragment, --vertex); empty without them.
+    const render::ShaderFiles& files() const { return current_.files; }
     // The renderer's shading: --shader's, or the learner's (--fragment, --vertex).
     render::ShadingChoice shading() const { return {current_.shader, current_.file}; }
     // The first object's specular model and exponent (the panel's; the setters set every one).

@@ -169,7 +169,7 @@ static void lobePlot(const SpecularLobe& lobe) {
 }
 
 Reaction Panel::build(Controls& controls, WindowView& view, int width, int height,
-                      const ProbeReport& probe) {
+                      const ProbeReport& probe, const ShaderReport* shader) {
     if (!visible_) return {};
     ImGui_ImplGlfw_NewFrame();
     ImGuiIO& io = ImGui::GetIO();
@@ -196,6 +196,8 @@ Reaction Panel::build(Controls& controls, WindowView& view, int width, int heigh
     ImGui::PushItemWidth(-ImGui::GetFontSize() * 7);
 
     Reaction r;
+    if (shader && ImGui::CollapsingHeader("Your shader", ImGuiTreeNodeFlags_DefaultOpen))
+        shaderSection(*shader);
     if (ImGui::CollapsingHeader("Settings", ImGuiTreeNodeFlags_DefaultOpen)) {
         if (view.sides() == 1) {
             settings(0, r, controls, view);
@@ -393,6 +395,37 @@ void Panel::gpuGraph() {
         ImGui::SameLine();
         ImGui::TextColored(ImColor(kGammaColor), "gamma pass");
     }
+}
+
+void Panel::shaderSection(const ShaderReport& shader) {
+    ImGui::TextWrapped("%s: %s", shader.files.c_str(), shader.state.c_str());
+    if (!shader.errors.empty()) {
+        ImGui::TextDisabled("a click prints the message whole on stderr");
+        ImGui::PushStyleColor(ImGuiCol_Text, ImVec4(1.0f, 0.45f, 0.4f, 1.0f));
+        for (std::size_t i = 0; i < shader.errors.size(); ++i) {
+            ImGui::PushID(int(i));
+            if (ImGui::Selectable(shader.errors[i].c_str()))
+                std::fprintf(stderr, "halfway: %s\n", shader.errors[i].c_str());
+            ImGui::PopID();
+        }
+        ImGui::PopStyleColor();
+    }
+    if (shader.exercise.empty()) return;
+    ImGui::Separator();
+    if (shader.verdict.empty()) {
+        ImGui::TextWrapped("exercise %s: %s", shader.exercise.c_str(),
+                           shader.grading ? "checking..." : "waiting for a shader that compiles");
+        return;
+    }
+    ImGui::TextColored(shader.pass ? ImVec4(0.4f, 0.9f, 0.4f, 1.0f)
+                                   : ImVec4(1.0f, 0.5f, 0.4f, 1.0f),
+                       "exercise %s: %s%s", shader.exercise.c_str(), shader.pass ? "PASS" : "FAIL",
+                       shader.grading ? " (checking the new save...)" : "");
+    for (const std::string& line : shader.cases) {
+        ImGui::Bullet();
+        ImGui::TextWrapped("%s", line.c_str());
+    }
+    ImGui::TextWrapped("%s", shader.verdict.c_str());
 }
 
 void Panel::logLines() {

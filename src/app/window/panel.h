@@ -33,6 +33,19 @@ struct ProbeReport {
     std::optional<SpecularLobe> lobe;                      // with an object and a light
 };
 
+// A learner's shader as the panel's "Your shader" section shows it: the files, what the last save
+// gave, glslang's messages (a click prints one whole to stderr) and, with --exercise, the check.
+struct ShaderReport {
+    std::string files;               // "my.frag"
+    std::string state;               // "drawn, compiled in 4.1 ms", "does not compile: ..."
+    std::vector<std::string> errors; // FILE:LINE: message, a line each
+    // --exercise: its name, the last verdict (empty until the first), its cases' lines.
+    std::string exercise;
+    std::string verdict;
+    bool pass = false, grading = false;
+    std::vector<std::string> cases;
+};
+
 class Panel {
   public:
     // Creates the ImGui context and its GLFW backend, whose callbacks chain to those the window
@@ -61,7 +74,7 @@ class Panel {
     // settings through WindowView::edit() and the Controls' setters; returns what the frame loop
     // must do about it. Nothing while hidden.
     Reaction build(Controls& controls, WindowView& view, int width, int height,
-                   const ProbeReport& probe);
+                   const ProbeReport& probe, const ShaderReport* shader = nullptr);
 
   private:
     void settings(int side, Reaction& r, Controls& controls, WindowView& shown);
@@ -69,6 +82,7 @@ class Panel {
     void frameGraph();
     void gpuGraph();
     void logLines();
+    void shaderSection(const ShaderReport& shader);
 
     bool visible_;
     bool scripted_;

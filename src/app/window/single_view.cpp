@@ -11,16 +11,16 @@ namespace halfway::app {
 SingleView::SingleView(const vk::Context& context, const Controls& controls, int framesInFlight,
                        ViewLog log)
     : context_(context), framesInFlight_(framesInFlight), log_(std::move(log)),
-      renderer_(std::in_place, context, controls.scene(), controls.shading(), framesInFlight,
-                render::ModuleSource{},
-                [this](const std::string& line) {
-                    log_.panel(line);
-                    log_.verbose(line);
-                }),
-      rendererShader_(controls.shader()) {}
+      renderer_(std::make_unique<render::LiveRenderer>(
+          context, controls.scene(), controls.shading(), framesInFlight, render::ModuleSource{},
+          [this](const std::string& line) {
+              log_.panel(line);
+              log_.verbose(line);
+          })) {}
 
 void SingleView::prepare(const Controls& controls, const ViewFrame& frame) {
-    if (controls.shader() != rendererShader_) rebuildForShader(controls);
+    std::erase_if(retired_, [&](const Retired& r) { return frame.number >= r.until; });
+    if (controls.shading() != renderer_->shadingChoice()) switchShading(controls, frame);
     if (!configured_ || frame.imagesNew || frame.rebuild || frame.linear != configuredLinear_ ||
         frame.format != configuredFormat_ || frame.extent != configuredExtent_)
         configure(controls, frame);
@@ -30,13 +30,42 @@ void SingleView::prepare(const Controls& controls, const ViewFrame& frame) {
     if (frame.shot) renderer_->finish();
 }
 
-void SingleView::rebuildForShader(const Controls& controls) {
-    context_.device.waitIdle(); // the frames in flight use the old renderer
-    const auto resources = renderer_->sharedResources();
-    renderer_.emplace(context_, resources, controls.shading(), framesInFlight_);
+void SingleView::switchShading(const Controls& controls, const ViewFrame& frame) {
+    const render::ShadingChoice wanted = controls.shading();
+    if (failed_ == wanted) return; // said once; the frames keep the shading before
+    if (!next_ || next_->shadingChoice() != wanted) {
+        // What was one key away under the old shading would only delay the new one's compiles.
+        renderer_->sharedResources()->dropAhead();
+        next_ = std::make_unique<render::LiveRenderer>(context_, renderer_->sharedResources(),
+                                                       wanted, framesInFlight_);
+    }
+    const render::LiveSettings settings{.extent = frame.extent,
+                                        .targetFormat = frame.format,
+                                        .eitherEncoding = frame.eitherEncoding,
+                                        .output = controls.output(),
+                                        .readLinear = frame.linear};
+    if (frame.shot) renderer_->sharedResources()->waitIdle();
+    bool ready = next_->request(controls.scene(), settings);
+    if (frame.shot && !ready) {
+        next_->sharedResources()->waitIdle();
+        ready = next_->request(controls.scene(), settings);
+    }
+    if (!ready) {
+        if (const auto failure = next_->failureFor(controls.scene(), settings)) {
+            log_.panel(std::string("the new shader's pipeline failed: ") + failure->what());
+            log_.verbose(std::string("the new shader's pipeline failed: ") + failure->what());
+            failed_ = wanted;
+            next_.reset();
+        }
+        return;
+    }
+    // Two frames in flight may still read the old renderer's inputs: kept until they are done.
+    retired_.push_back({std::move(renderer_), frame.number + framesInFlight_ + 1});
+    renderer_ = std::move(next_);
+    failed_.reset();
     computePrepared_ = false; // the spare targets were the old renderer's
-    rendererShader_ = controls.shader();
     configured_ = false;
+    log_.verbose("shading switched at frame " + std::to_string(frame.number));
 }
 
 void SingleView::configure(const Controls& controls, const ViewFrame& frame) {

@@ -4,6 +4,7 @@
 
 #include <memory>
 #include <optional>
+#include <vector>
 
 #include "app/window/window_view.h"
 #include "render/live_renderer.h"
@@ -40,6 +41,8 @@ class SingleView final : public WindowView {
     std::string title(const Controls& controls, double frameMs) const override {
         return controls.title(frameMs);
     }
+    // The shading the frames draw with now (a new one is drawn once its pipelines are compiled).
+    const render::ShadingChoice& drawing() const { return renderer_->shadingChoice(); }
     std::optional<render::PassTimes> gpuTimes(int slot) const override {
         return renderer_->gpuTimes(slot);
     }
@@ -47,9 +50,12 @@ class SingleView final : public WindowView {
     image::ImageF linear() const override { return renderer_->linear(); }
 
   private:
-    // The uber baseline and the specialized variants are two renderers: the other one is built
-    // over the same scene resources, once the frames in flight are done with this one.
-    void rebuildForShader(const Controls& controls);
+    // Another shading (the uber baseline, the specialized variants, a learner's shader saved
+    // again) is another renderer over the same scene resources. It is built beside this one,
+    // whose frames go on while the worker compiles its pipelines; the frame after they are
+    // compiled switches to it, and this one is destroyed once the frames in flight are done
+    // with it. A screenshot's frame waits for the compiles.
+    void switchShading(const Controls& controls, const ViewFrame& frame);
     // The renderer takes the controls' settings for the presenter's images, without waiting
     // for their pipelines unless the frame is a screenshot's.
     void configure(const Controls& controls, const ViewFrame& frame);
@@ -63,8 +69,14 @@ class SingleView final : public WindowView {
     const vk::Context& context_;
     int framesInFlight_;
     ViewLog log_;
-    std::optional<render::LiveRenderer> renderer_;
-    scene::ShaderKind rendererShader_;
+    std::unique_ptr<render::LiveRenderer> renderer_;
+    std::unique_ptr<render::LiveRenderer> next_;  // a new shading's, until its pipelines are ready
+    std::optional<render::ShadingChoice> failed_; // a shading whose pipelines did not compile
+    struct Retired {
+        std::unique_ptr<render::LiveRenderer> renderer;
+        int until = 0; // the frame from which no frame in flight uses it
+    };
+    std::vector<Retired> retired_;
     // What the renderer was last configured for.
     bool configured_ = false, configuredLinear_ = false;
     ::vk::Format configuredFormat_ = ::vk::Format::eUndefined;

@@ -11,6 +11,12 @@ namespace {
 
 constexpr double kGrab = 6; // pixels either side of the divider's middle that pick it up
 
+// The right side draws halfway's own shading: with a learner's shader on the left, the split
+// view is the learner's against the built-in one of the same settings.
+render::ShadingChoice builtIn(const Controls& controls) {
+    return {controls.shader()};
+}
+
 compose::SideSettings settingsOf(const Controls& controls) {
     return {controls.scene(), controls.output()};
 }
@@ -31,7 +37,9 @@ compose::SideSettings settingsOf(const Controls& controls) {
 SplitView::SplitView(const vk::Context& context, std::shared_ptr<render::SceneResources> resources,
                      const Controls& left, Controls right, int framesInFlight)
     : right_(std::move(right)),
-      frame_(context, std::move(resources), {left.shader(), right_.shader()}, framesInFlight) {}
+      frame_(context, std::move(resources), {left.shading(), builtIn(right_)}, framesInFlight) {
+    right_.setFile(nullptr);
+}
 
 Reaction SplitView::key(const KeyPress& press, Controls& left) {
     if (press.action == KeyAction::OtherHalf) {
@@ -82,6 +90,7 @@ void SplitView::pointer(double x, double y, ::vk::Extent2D framebuffer, bool lef
 void SplitView::ahead(const Controls& left, const ViewFrame& frame) {
     if (aheadFor_ == frame.revision && aheadExtent_ == frame.extent) return;
     right_ = left;
+    right_.setFile(nullptr);
     frame_.invalidate(0);
     frame_.invalidate(1);
     // The split view's images are UNORM whatever the window's encoding.
@@ -95,11 +104,13 @@ void SplitView::prepare(const Controls& left, const ViewFrame& frame) {
     // Entered with V: both halves as the window was, built ahead for it unless it changed since.
     if (entered_ && (aheadFor_ != frame.revision || aheadExtent_ != frame.extent)) {
         right_ = left;
+        right_.setFile(nullptr);
         frame_.invalidate(0);
         frame_.invalidate(1);
     }
     entered_ = false;
     aheadFor_.reset();
+    frame_.setShading(0, left.shading()); // the learner's shader, saved again
     frame_.prepare({settingsOf(left), settingsOf(right_)},
                    difference_ ? compose::SplitMode::Difference : compose::SplitMode::Halves,
                    frame.format, frame.extent);

@@ -90,6 +90,80 @@ WindowLoop::WindowLoop(const LoopOptions& options, const RenderOptions& render, 
       view_(right ? other_.get() : single_.get()),
       overlay_(context_, kFramesInFlight), idle_{context_.device} {
     verbose("renderer built at frame 0");
+    const render::ShaderFiles& files = controls_.files();
+    if (files.empty()) return;
+    shadings_.push_back(controls_.shading().file);
+    reloader_ = std::make_unique<ShaderReloader>(files, shaderLibrary());
+    shaderReport_.files = files.describe();
+    shaderReport_.state = "drawn; a save of the file draws it again";
+    verbose("watching " + files.describe());
+    if (!options.exercise || !files.fragment) return;
+    check_ = std::make_unique<exercise::LiveCheck>(*options.exercise, render.device,
+                                                   files.fragment->string(), render.timeout);
+    check_->submit(controls_.shading().file, 0);
+    shaderReport_.exercise = options.exercise->name;
+    shaderReport_.grading = true;
+}
+
+void WindowLoop::takeReload() {
+    if (check_)
+        if (auto verdict = check_->take()) {
+            shaderReport_.grading = false;
+            shaderReport_.pass = verdict->pass;
+            shaderReport_.verdict =
+                verdict->error.empty() ? verdict->summary : "the check failed: " + verdict->error;
+            shaderReport_.cases = verdict->cases;
+            verbose("exercise " + shaderReport_.exercise + " (save " +
+                    std::to_string(verdict->serial) + ", " + std::to_string(int(verdict->ms)) +
+                    " ms): " + shaderReport_.verdict);
+        }
+    if (!reloader_) return;
+    std::optional<ShaderReload> reload = reloader_->take();
+    if (!reload) return;
+    char took[160];
+    if (!reload->shading) {
+        // The last good shader keeps drawing; the messages are the panel's.
+        shaderReport_.errors = reload->errors;
+        std::snprintf(took, sizeof took,
+                      "does not compile (save %d): %zu message%s; the last good shader draws",
+                      reload->serial, reload->errors.size(), reload->errors.size() == 1 ? "" : "s");
+        shaderReport_.state = took;
+        panel_.log(frame_, shaderReport_.files + " " + took);
+        verbose(shaderReport_.files + " " + took);
+        for (const std::string& line : reload->errors)
+            verbose(line);
+        return;
+    }
+    shaderReport_.errors.clear();
+    std::snprintf(took, sizeof took, "compiled (save %d) in %.1f ms; its pipeline compiling",
+                  reload->serial, reload->compileMs);
+    shaderReport_.state = took;
+    shadings_.push_back(reload->shading);
+    controls_.setFile(reload->shading);
+    if (check_) {
+        check_->submit(reload->shading, reload->serial);
+        shaderReport_.grading = true;
+    }
+    reloading_ = std::move(reload);
+    reloadTaken_ = Clock::now();
+}
+
+void WindowLoop::reloadDrawn(const ShaderReload& reload) {
+    const auto now = Clock::now();
+    auto ms = [](Clock::duration d) {
+        return std::chrono::duration<double, std::milli>(d).count();
+    };
+    char line[256];
+    std::snprintf(line, sizeof line,
+                  "%s reloaded (save %d): glslang %.1f ms, compile %.1f ms, pipeline %.1f ms; "
+                  "%.1f ms from the save seen to the first frame drawn with it",
+                  shaderReport_.files.c_str(), reload.serial, reload.glslangMs, reload.compileMs,
+                  ms(now - reloadTaken_), ms(now - reload.seen));
+    verbose(line);
+    panel_.log(frame_, line);
+    std::snprintf(line, sizeof line, "drawn (save %d), %.0f ms after the save", reload.serial,
+                  ms(now - reload.seen));
+    shaderReport_.state = line;
 }
 
 void WindowLoop::verbose(const std::string& line) const {
@@ -227,8 +301,12 @@ std::optional<WindowLoop::FramePlan> WindowLoop::update(const FrameInput& in) {
                       fbWidth, fbHeight);
     // The panel's widgets change the settings as keys do, before this frame is prepared.
     Reaction r = in.reaction;
+    // A scripted run's last frame shows the check of the shader it draws (--screenshot-ui).
+    if (check_ && options_.frames != 0 && frame_ == options_.frames - 1) check_->waitIdle();
+    takeReload();
     r |= panel_.build(controls_, *view_, fbWidth, fbHeight,
-                      oneSetting ? probe_.report() : ProbeReport{});
+                      oneSetting ? probe_.report() : ProbeReport{},
+                      reloader_ ? &shaderReport_ : nullptr);
     if (r.rebuild) {
         ++revision_;
         settledSince_ = frame_;
@@ -264,6 +342,8 @@ std::optional<WindowLoop::FramePlan> WindowLoop::update(const FrameInput& in) {
                           .shot = plan.shot,
                           .linear = plan.linear};
     view_->prepare(controls_, frame);
+    if (reloading_ && (view_ != single_.get() || single_->drawing().file == reloading_->shading))
+        plan.reloaded = std::exchange(reloading_, std::nullopt);
     // V finds the other view ready: it is built once the single view has settled (its settings
     // drawn, what one press away needs queued) and they have stayed the same a while.
     if (view_ == single_.get() && single_->settled() && frame_ - settledSince_ >= kAheadFrames)
@@ -294,6 +374,7 @@ void WindowLoop::overlay(const FramePlan& plan, const present::Frame& f) {
 
 void WindowLoop::deliver(const FramePlan& plan, const present::Frame& f) {
     presenter_->present(f);
+    if (plan.reloaded) reloadDrawn(*plan.reloaded);
     if (plan.shot) {
         image::Image8 presented = presenter_->screenshot();
         // The frame before the panel.

@@ -13,9 +13,11 @@
 #include <vector>
 
 #include "app/cli_options.h"
+#include "app/exercise/live_check.h"
 #include "app/window/controls.h"
 #include "app/window/panel.h"
 #include "app/window/probe_view.h"
+#include "app/window/shader_reload.h"
 #include "app/window/shot_writer.h"
 #include "app/window/single_view.h"
 #include "app/window/surface.h"
@@ -52,6 +54,8 @@ struct LoopOptions {
     PresentPath present = PresentPath::Auto;
     bool vsync = true;
     present::TestFaults faults; // --test-faults (docs/testing.md)
+    // --exercise: the learner's shader is checked after every save (the panel shows the verdict).
+    const exercise::Exercise* exercise = nullptr;
 };
 
 // What the GLFW callbacks collect between two polls. Installed on construction, before the
@@ -78,6 +82,9 @@ class WindowLoop {
     // {"frames":N,"frame_ms":{...}} over frames 2..N (and the pinned probe), for --frames.
     std::string exitLine();
     const vk::Context& context() const { return context_; }
+    // The validation layer's messages on the exercise check's device (--exercise), which has its
+    // own.
+    int checkValidationMessages() const { return check_ ? check_->validationMessages() : 0; }
 
   private:
     using Clock = std::chrono::steady_clock;
@@ -96,6 +103,8 @@ class WindowLoop {
         bool uiShot = false; // --screenshot-ui's
         ShotFiles files;     // --screenshot's, or P's
         bool linear = false; // the renderer keeps the radiance (the screenshot's EXR)
+        // The frame is the first drawn with a shader saved again: said once it is presented.
+        std::optional<ShaderReload> reloaded;
     };
 
     // Polls; the keys and the pointer the panel does not want go to the loop, the view and the
@@ -117,10 +126,18 @@ class WindowLoop {
     // V: the other view is shown from the next frame on.
     void swapViews();
     void verbose(const std::string& line) const; // --verbose's "halfway: window: LINE"
+    // A learner's shader saved again: a compile the reloader finished is drawn once its
+    // pipelines are compiled (the single view switches), its errors shown meanwhile; the
+    // exercise check's verdicts taken.
+    void takeReload();
+    void reloadDrawn(const ShaderReload& reload);
 
     LoopOptions options_;
     bool verbose_;
     // Members in creation order; destruction runs bottom-up.
+    // Every learner's shading drawn so far: the scene resources key their pipelines by a
+    // shading's address, so none may be freed before them.
+    std::vector<std::shared_ptr<const render::ForwardShading>> shadings_;
     GlfwSession glfw_;
     Window window_;
     vk::Context context_;
@@ -143,6 +160,11 @@ class WindowLoop {
     // ends (a throw from acquire, present or a PNG write included), the device is idle first.
     present::IdleGuard idle_;
     ShotWriter shots_; // destroyed first: it writes what was queued, which holds no Vulkan object
+    std::unique_ptr<ShaderReloader> reloader_;   // with --fragment or --vertex
+    std::unique_ptr<exercise::LiveCheck> check_; // with --exercise
+    std::optional<ShaderReload> reloading_;      // compiled, its pipelines not yet drawn
+    Clock::time_point reloadTaken_;              // when reloading_ was taken
+    ShaderReport shaderReport_;
 
     std::deque<double> frameMs_; // the last 60, for the title's median
     Clock::time_point last_ = Clock::now();
