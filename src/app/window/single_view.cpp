@@ -3,6 +3,7 @@
 
 #include <chrono>
 #include <cstdio>
+#include <utility>
 
 #include "base/error.h"
 
@@ -65,6 +66,7 @@ void SingleView::switchShading(const Controls& controls, const ViewFrame& frame)
     failed_.reset();
     computePrepared_ = false; // the spare targets were the old renderer's
     configured_ = false;
+    switched_ = true;
     log_.verbose("shading switched at frame " + std::to_string(frame.number));
 }
 
@@ -92,7 +94,8 @@ void SingleView::configure(const Controls& controls, const ViewFrame& frame) {
     configuredLinear_ = frame.linear;
     configuredFormat_ = frame.format;
     configuredExtent_ = frame.extent;
-    prepareCompute(controls);
+    // A new shading's first frame builds its targets already: compute's wait for the neighbours.
+    if (!switched_) prepareCompute(controls);
     // The textures a key press away reads are uploaded now, with the settings' own; the
     // compiles wait (prefetchNeighbours).
     for (const auto& next : controls.neighbours())
@@ -116,6 +119,7 @@ void SingleView::prepareCompute(const Controls& controls) {
 
 void SingleView::prefetchNeighbours(const Controls& controls, int frame) {
     if (!prefetchFrom_ || frame < *prefetchFrom_ || !renderer_->current()) return;
+    if (std::exchange(switched_, false)) prepareCompute(controls);
     for (const auto& next : controls.neighbours())
         renderer_->prefetch(next.scene, next.output);
     prefetchFrom_.reset();

@@ -83,6 +83,7 @@ class SingleView final : public WindowView {
     ::vk::Extent2D configuredExtent_{};
     std::optional<int> prefetchFrom_;
     bool computePrepared_ = false;
+    bool switched_ = false; // a new shading drawn: compute's targets wait for the neighbours
 };
 
 } // namespace halfway::app

@@ -144,12 +144,15 @@ void WindowLoop::takeReload() {
         check_->submit(reload->shading, reload->serial);
         shaderReport_.grading = true;
     }
+    if (!reloadFrames_) reloadSlowest_ = 0;
+    reloadFrames_ = {reload->serial, -1};
     reloading_ = std::move(reload);
     reloadTaken_ = Clock::now();
 }
 
 void WindowLoop::reloadDrawn(const ShaderReload& reload) {
     const auto now = Clock::now();
+    if (reloadFrames_) reloadFrames_->second = frame_;
     auto ms = [](Clock::duration d) {
         return std::chrono::duration<double, std::milli>(d).count();
     };
@@ -401,6 +404,19 @@ void WindowLoop::deliver(const FramePlan& plan, const present::Frame& f) {
         if (frameMs_.size() > 60) frameMs_.pop_front();
         const double median = frameStats({frameMs_.begin(), frameMs_.end()}).median;
         glfwSetWindowTitle(window_.get(), view_->title(controls_, median).c_str());
+        // A frame's time is known at the next one: the reload's frames end two after its first.
+        if (reloadFrames_) {
+            reloadSlowest_ = std::max(reloadSlowest_, ms);
+            if (reloadFrames_->second >= 0 && frame_ >= reloadFrames_->second + 2) {
+                char line[160];
+                std::snprintf(line, sizeof line,
+                              "the frames of save %d: slowest %.1f ms, the last 60 frames' "
+                              "median %.1f ms",
+                              reloadFrames_->first, reloadSlowest_, median);
+                verbose(line);
+                reloadFrames_.reset();
+            }
+        }
     }
     ++frame_;
 }

@@ -164,6 +164,10 @@ class WindowLoop {
     std::unique_ptr<exercise::LiveCheck> check_; // with --exercise
     std::optional<ShaderReload> reloading_;      // compiled, its pipelines not yet drawn
     Clock::time_point reloadTaken_;              // when reloading_ was taken
+    // --verbose: the save whose frames are timed and the frame that first drew it (-1: not
+    // yet), and the slowest of them so far.
+    std::optional<std::pair<int, int>> reloadFrames_;
+    double reloadSlowest_ = 0;
     ShaderReport shaderReport_;
 
     std::deque<double> frameMs_; // the last 60, for the title's median
