@@ -159,11 +159,12 @@ TEST_F(ExerciseTest, AnAnswerHardCodedForOneImageFailsTheOtherCases) {
         << verdict.dump(1);
 }
 
-// The text a learner reads, and the heat maps of --diff: one case below the other.
-TEST_F(ExerciseTest, TheVerdictNamesTheMistakeAndTheDiffHoldsEveryCase) {
+// The text a learner reads, and the heat maps of --diff: one case below the other. The first
+// check renders the mistakes' images, the second reads them from the cache and says the same.
+TEST_F(ExerciseTest, TheVerdictNamesTheMistakeAndASecondCheckReadsTheCache) {
     const fs::path diff = dir_ / "diff.png";
-    const Outcome o = check("encode-once", (library("encode-once") / "starter.fs").string(),
-                            "--diff " + diff.string());
+    const std::string starter = (library("encode-once") / "starter.fs").string();
+    const Outcome o = check("encode-once", starter, "--verbose --diff " + diff.string());
     ASSERT_EQ(o.code, 4) << o.out << o.err;
     EXPECT_NE(o.out.find("FAIL: your image matches \"encoded twice\" within 1 code on every "
                          "case: the framebuffer is sRGB, so the shader must not encode"),
@@ -171,21 +172,16 @@ TEST_F(ExerciseTest, TheVerdictNamesTheMistakeAndTheDiffHoldsEveryCase) {
         << o.out;
     EXPECT_NE(o.out.find("worst pixel ("), std::string::npos) << o.out;
     EXPECT_NE(o.out.find("N.L "), std::string::npos) << o.out;
+    EXPECT_NE(o.err.find("starter: rendered"), std::string::npos) << o.err;
     const halfway::image::Image8 map = halfway::image::readPng(diff);
     EXPECT_EQ(map.width, 640);
     EXPECT_EQ(map.height, 3 * 360);
-}
 
-TEST_F(ExerciseTest, ASecondCheckReadsTheMistakesFromTheCache) {
-    const std::string starter = (library("decode") / "starter.fs").string();
-    const Outcome first = check("decode", starter, "--verbose");
-    ASSERT_EQ(first.code, 4) << first.err;
-    EXPECT_NE(first.err.find("starter: rendered"), std::string::npos) << first.err;
-    const Outcome second = check("decode", starter, "--verbose");
+    const Outcome second = check("encode-once", starter, "--verbose");
     ASSERT_EQ(second.code, 4) << second.err;
     EXPECT_EQ(second.err.find(": rendered"), std::string::npos) << second.err;
     EXPECT_NE(second.err.find("starter: cached in "), std::string::npos) << second.err;
-    EXPECT_EQ(first.out, second.out);
+    EXPECT_EQ(o.out, second.out);
 }
 
 TEST_F(ExerciseTest, BadShadersAreRefusedOrFailWithTheirReason) {

@@ -38,7 +38,11 @@ void addShaderOptions(CLI::App& command, RenderOptions& o) {
                        "Your fragment shader (GLSL; LearnOpenGL's dialect or halfway's), compiled "
                        "at run time, in place of halfway's (docs/your-shader.md)");
     command.add_option("--vertex", o.vertex, "Your vertex shader (GLSL), in place of halfway's");
-    command.add_option("--timeout", o.timeout,
+    addTimeoutOption(command, o.timeout);
+}
+
+void addTimeoutOption(CLI::App& command, double& timeout) {
+    command.add_option("--timeout", timeout,
                        "Seconds a frame may take before halfway gives up on it (exit 6) [5]");
 }
 

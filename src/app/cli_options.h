@@ -37,6 +37,8 @@ struct RenderOptions {
 void addRenderOptions(CLI::App& command, RenderOptions& options);
 // --fragment, --vertex and --timeout: for the commands that draw a learner's shader.
 void addShaderOptions(CLI::App& command, RenderOptions& options);
+// --timeout alone (`exercise check`, whose files are its arguments).
+void addTimeoutOption(CLI::App& command, double& timeout);
 
 // `--NAME VALUE` for an enumerated setting (scene/settings.h): the help lists the table's names,
 // an unknown value is a usage error that lists them too.

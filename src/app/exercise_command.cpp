@@ -110,8 +110,7 @@ void addExerciseCommand(CLI::App& app, Action& action) {
     check->add_flag("--json", args->json, "Print each file's verdict as a JSON object, one a line");
     check->add_option("--device", args->device,
                       "Use the first Vulkan device whose name contains NAME");
-    check->add_option("--timeout", args->timeout,
-                      "Seconds a frame may take before halfway gives up on it (exit 6) [5]");
+    addTimeoutOption(*check, args->timeout);
     check->add_flag("--verbose", args->verbose,
                     "Say on stderr the compile times and whether the mistakes came from the cache");
     check->callback([args, &action] { action = [args] { return runCheck(*args); }; });
