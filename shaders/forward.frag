@@ -14,11 +14,13 @@ layout(set = HW_SET_FRAME, binding = HW_BINDING_FRAME, std140) uniform Frame { G
 // The draw's own object (a dynamic offset), for lights past HW_VARYING_LIGHTS.
 layout(set = HW_SET_OBJECT, binding = HW_BINDING_OBJECT, std140) uniform Object { GpuObject object; };
 layout(set = HW_SET_TEXTURE, binding = HW_BINDING_TEXTURE) uniform sampler2D albedoTexture;
+layout(set = HW_SET_TEXTURE, binding = HW_BINDING_NORMAL_MAP) uniform sampler2D normalMapTexture;
+layout(set = HW_SET_TEXTURE, binding = HW_BINDING_SPECULAR_MAP) uniform sampler2D specularMapTexture;
 
 layout(location = 0) in vec4 inPlane;
 layout(location = 1) flat in vec4 inAlbedo;
 layout(location = 2) flat in vec4 inSpecular;
-layout(location = 3) flat in vec4 inCamera;
+layout(location = 3) flat in vec4 inCamera; // w: the normal map's strength
 layout(location = 4) flat in vec4 inLights[HW_VARYING_LIGHT_VECS];
 
 layout(location = 0) out vec4 outDisplay; // what the display attachment stores (docs/shading.md)
@@ -38,9 +40,19 @@ struct ViewState {
 
 void viewLight(inout ViewState state, int i, vec3 N, vec3 V, vec3 toLight, float height) {
     if (view == kViewFinal || height <= 0.0) return;
-    LightCosines c = lightCosines(N, V, toLight, height);
+    LightCosines c = normalMap ? mappedLightCosines(N, V, toLight, height)
+                               : lightCosines(N, V, toLight, height);
     state.cutOff = state.cutOff || phongCutOff(c);
     if (i == 0) state.cosine = view == kViewNDotH ? c.nh : c.vr;
+}
+
+// One light's factors with the quad's normal, or with the normal map's.
+LightFactors shadeLight(vec3 N, vec3 V, vec3 toLight, float height) {
+    if (normalMap)
+        return mappedLightFactors(specularModel, attenuation, N, V, toLight, height, inSpecular.w,
+                                  exponent, minDistance2, invMinDistance);
+    return lightFactors(specularModel, attenuation, N, V, toLight, height, inSpecular.w, exponent,
+                        minDistance2, invMinDistance);
 }
 
 void main() {
@@ -49,10 +61,13 @@ void main() {
         vec3 texel = texture(albedoTexture, inPlane.zw).rgb;
         albedo *= decodeTexel(textureMode, texel);
     }
-    const vec3 N = vec3(0.0, 0.0, 1.0);
+    // The quad's own normal, or its normal map's in the quad's frame (= tangent space).
+    vec3 N = vec3(0.0, 0.0, 1.0);
+    if (normalMap) N = mappedNormal(texture(normalMapTexture, inPlane.zw).rgb, inCamera.w);
     vec3 toCamera = vec3(inCamera.xy - inPlane.xy, inCamera.z);
     vec3 V = toCamera * inversesqrt(dot(toCamera, toCamera));
     vec3 specularColor = specularAlbedo ? albedo : inSpecular.rgb;
+    if (specularMap) specularColor *= texture(specularMapTexture, inPlane.zw).rgb;
     ViewState state = ViewState(false, 0.0);
 
     // The light loops are unrolled in SPIR-V once the light count is specialized ([[unroll]]:
@@ -67,8 +82,7 @@ void main() {
                                 : vec3(lightFloat(6 * i + 3), lightFloat(6 * i + 4),
                                        lightFloat(6 * i + 5));
         vec3 toLight = vec3(light - inPlane.xy, height);
-        LightFactors f = lightFactors(specularModel, attenuation, N, V, toLight, height,
-                                      inSpecular.w, exponent, minDistance2, invMinDistance);
+        LightFactors f = shadeLight(N, V, toLight, height);
         diffuseSum += color * f.diffuse;
         specularSum += color * f.specular;
         viewLight(state, i, N, V, toLight, height);
@@ -77,8 +91,7 @@ void main() {
         vec3 light = object.lights[i].xyz;
         vec3 color = greyLights ? frame.lightColors[i].rrr : frame.lightColors[i].rgb;
         vec3 toLight = vec3(light.xy - inPlane.xy, light.z);
-        LightFactors f = lightFactors(specularModel, attenuation, N, V, toLight, light.z,
-                                      inSpecular.w, exponent, minDistance2, invMinDistance);
+        LightFactors f = shadeLight(N, V, toLight, light.z);
         diffuseSum += color * f.diffuse;
         specularSum += color * f.specular;
         viewLight(state, i, N, V, toLight, light.z);

@@ -15,7 +15,8 @@ layout(set = HW_SET_FRAME, binding = HW_BINDING_OBJECTS, std430) readonly buffer
 layout(location = 0) out vec4 outPlane;          // xy: P in the quad's frame, zw: uv
 layout(location = 1) flat out vec4 outAlbedo;    // rgb, w: ambient
 layout(location = 2) flat out vec4 outSpecular;  // rgb, w: shininess
-layout(location = 3) flat out vec4 outCamera;    // xyz: camera in the quad's frame
+layout(location = 3) flat out vec4 outCamera;    // xyz: camera in the quad's frame, w: normal
+                                                 // map strength
 layout(location = 4) flat out vec4 outLights[HW_VARYING_LIGHT_VECS]; // six floats a light
 
 void main() {
@@ -25,7 +26,7 @@ void main() {
     outPlane = objects[k].polygonPlane[gl_VertexIndex];
     outAlbedo = objects[k].albedo;
     outSpecular = objects[k].specular;
-    outCamera = vec4(objects[k].camera.xyz, 0.0);
+    outCamera = objects[k].camera;
     [[unroll]] for (int i = 0; i < min(kLightCount, HW_VARYING_LIGHTS); ++i) {
         vec3 light = objects[k].lights[i].xyz;
         vec3 color = frame.lightColors[i].rgb;

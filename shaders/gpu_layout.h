@@ -32,7 +32,7 @@ struct GpuFrame {
 struct GpuObject {
     vec4 albedo;   // rgb: albedo, w: ambient
     vec4 specular; // rgb: specular colour, w: shininess
-    vec4 camera;   // xyz: the camera in the quad's frame (z its height, > 0), w: unused
+    vec4 camera;   // xyz: the camera in the quad's frame (z its height, > 0), w: normal_strength
     vec4 lights[HW_MAX_LIGHTS]; // xy: light i in the quad's frame, z: its height over the plane
     // The quad clipped to the view frustum in double on the CPU (a huge quad seen from a tiny
     // near distance would otherwise reach the rasterizer's clipper in float and lose pixels):

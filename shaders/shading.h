@@ -44,7 +44,9 @@ using glm::sqrt;
     X(10, float, invMinDistance, 100.0) /* 1 / min_light_distance */                            \
     X(11, float, gammaValue, 2.2)     /* the power transfer's G */                              \
     X(12, bool, greyLights, false)    /* every light has r = g = b: one varying its colour */   \
-    X(13, int, view, 0)               /* kView*: what the frame shows */
+    X(13, int, view, 0)               /* kView*: what the frame shows */                        \
+    X(14, bool, normalMap, false)     /* the normal comes from the material's normal map */     \
+    X(15, bool, specularMap, false)   /* the specular colour is scaled by its specular map */
 // The constants other modules share with forward.frag (forward.vert, uber.frag).
 #define HW_SPEC_LIGHT_COUNT 1
 #define HW_SPEC_WRITE_LINEAR 6
@@ -73,7 +75,9 @@ using glm::sqrt;
 #define HW_BINDING_FRAME 0   // uniform GpuFrame
 #define HW_BINDING_OBJECTS 1 // readonly buffer GpuObject[]
 #define HW_SET_TEXTURE 1
-#define HW_BINDING_TEXTURE 0 // sampler2D of a textured object
+#define HW_BINDING_TEXTURE 0      // sampler2D of a textured object
+#define HW_BINDING_NORMAL_MAP 1   // sampler2D: the material's normal map
+#define HW_BINDING_SPECULAR_MAP 2 // sampler2D: the material's specular map
 #define HW_SET_OBJECT 2
 #define HW_BINDING_OBJECT 0 // uniform GpuObject at the draw's dynamic offset (lights past
                              // HW_VARYING_LIGHTS)
@@ -180,6 +184,14 @@ HW_FN LightGeometry lightGeometry(vec3 toLight, real height) {
     return g;
 }
 
+// The same for a normal N of a normal map, in the quad's frame: N·L = N·(light − P)/d, signed
+// (the reflection R takes the sign; the diffuse term clamps it). For N = (0, 0, 1) it is h/d.
+HW_FN LightGeometry mappedGeometry(vec3 N, vec3 toLight, real height) {
+    LightGeometry g = lightGeometry(toLight, height);
+    g.nl = clamp(dot(N, toLight) * g.invD, real(-1), real(1));
+    return g;
+}
+
 // Phong's V·R with R = 2(N·L)N − L, as 2(N·L)(N·V) − L·V: no reflected vector is formed.
 HW_FN real phongCosine(vec3 N, vec3 V, vec3 toLight, LightGeometry g) {
     return real(2) * g.nl * dot(N, V) - g.invD * dot(toLight, V);
@@ -225,8 +237,7 @@ struct LightCosines {
     real nh;
 };
 
-HW_FN LightCosines lightCosines(vec3 N, vec3 V, vec3 toLight, real height) {
-    LightGeometry g = lightGeometry(toLight, height);
+HW_FN LightCosines cosinesOf(vec3 N, vec3 V, vec3 toLight, LightGeometry g) {
     vec3 h = toLight * g.invD + V;
     real len2 = dot(h, h);
     LightCosines c;
@@ -234,6 +245,15 @@ HW_FN LightCosines lightCosines(vec3 N, vec3 V, vec3 toLight, real height) {
     c.vr = phongCosine(N, V, toLight, g);
     c.nh = len2 > real(1e-12) ? dot(N, h) * inversesqrt(len2) : real(0);
     return c;
+}
+
+HW_FN LightCosines lightCosines(vec3 N, vec3 V, vec3 toLight, real height) {
+    return cosinesOf(N, V, toLight, lightGeometry(toLight, height));
+}
+
+// The cosines for a normal N of a normal map (mappedGeometry's N·L).
+HW_FN LightCosines mappedLightCosines(vec3 N, vec3 V, vec3 toLight, real height) {
+    return cosinesOf(N, V, toLight, mappedGeometry(N, toLight, height));
 }
 
 // Where Phong's term is cut off and Blinn-Phong's is not: the light reaches the surface
@@ -261,6 +281,15 @@ struct LightFactors {
     real specular;
 };
 
+// att(d) of docs/shading.md under an attenuation mode (kAttenuation*), with d from `g`.
+HW_FN real attenuationFactor(int attenuationMode, LightGeometry g, real minDistance2,
+                             real invMinDistance) {
+    real invClamped = g.d2 >= minDistance2 ? g.invD : invMinDistance; // 1/max(d, minDistance)
+    return attenuationMode == kAttenuationInverse         ? invClamped
+           : attenuationMode == kAttenuationInverseSquare ? invClamped * invClamped
+                                                          : real(1);
+}
+
 HW_FN LightFactors lightFactors(int model, int attenuationMode, vec3 N, vec3 V, vec3 toLight,
                                 real height, real shininess, int integerExponent,
                                 real minDistance2, real invMinDistance) {
@@ -269,13 +298,40 @@ HW_FN LightFactors lightFactors(int model, int attenuationMode, vec3 N, vec3 V, 
     f.specular = real(0);
     if (height <= real(0)) return f;
     LightGeometry g = lightGeometry(toLight, height);
-    real invClamped = g.d2 >= minDistance2 ? g.invD : invMinDistance; // 1/max(d, minDistance)
-    real att = attenuationMode == kAttenuationInverse         ? invClamped
-               : attenuationMode == kAttenuationInverseSquare ? invClamped * invClamped
-                                                              : real(1);
+    real att = attenuationFactor(attenuationMode, g, minDistance2, invMinDistance);
     f.diffuse = att * g.nl;
     f.specular = att * specularFactor(model, N, V, toLight, g, shininess, integerExponent);
     return f;
+}
+
+// lightFactors for a normal N of a normal map, in the quad's frame (mappedNormal): the light
+// must still be over the plane (height > 0), N·L is mappedGeometry's, clamped at 0 for the
+// diffuse term; the specular term is the model's with N, as in LearnOpenGL's normal mapping.
+HW_FN LightFactors mappedLightFactors(int model, int attenuationMode, vec3 N, vec3 V,
+                                      vec3 toLight, real height, real shininess,
+                                      int integerExponent, real minDistance2,
+                                      real invMinDistance) {
+    LightFactors f;
+    f.diffuse = real(0);
+    f.specular = real(0);
+    if (height <= real(0)) return f;
+    LightGeometry g = mappedGeometry(N, toLight, height);
+    real att = attenuationFactor(attenuationMode, g, minDistance2, invMinDistance);
+    f.diffuse = att * max(g.nl, real(0));
+    f.specular = att * specularFactor(model, N, V, toLight, g, shininess, integerExponent);
+    return f;
+}
+
+// The unit normal of a normal map's filtered texel, in the quad's frame (x along its tangent,
+// y along normal × tangent, z along the normal): m = 2·texel − 1 (a float map is uploaded as
+// (n + 1)/2, so one form serves both), x and y scaled by `strength`, renormalized. A texel that
+// gives a zero vector (or one too short to normalize in float) gives the surface normal.
+HW_FN vec3 mappedNormal(vec3 texel, real strength) {
+    vec3 m = real(2) * texel - vec3(real(1));
+    m = vec3(m.x * strength, m.y * strength, m.z);
+    real len2 = dot(m, m);
+    if (!(len2 > real(1e-12))) return vec3(real(0), real(0), real(1));
+    return m * inversesqrt(len2);
 }
 
 // The radiance at a surface point: ambient·albedo plus the albedo times Σ colour·diffuse and the

@@ -71,6 +71,8 @@ target_link_libraries(halfway_device_fixture PUBLIC halfway_comparison nlohmann_
 target_compile_definitions(halfway_device_fixture PUBLIC HALFWAY_TEST_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
   HALFWAY_TEST_BINARY_DIR="${CMAKE_BINARY_DIR}")
 halfway_add_gtest(render_test SOURCES render_test.cpp LIBS halfway_device_fixture)
+# Specular and normal maps: the built-in wood maps, the reference, the device against it.
+halfway_add_gtest(maps_test SOURCES maps_test.cpp LIBS halfway_device_fixture)
 # The settings' tables, the lecture's two mistakes and the views, against the reference.
 halfway_add_gtest(settings_test SOURCES settings_test.cpp LIBS halfway_device_fixture)
 halfway_add_gtest(live_test SOURCES live_test.cpp LIBS halfway_device_fixture)

@@ -110,7 +110,9 @@ json fullScene() {
         "objects": [{"type": "quad", "center": [0, 0, 0], "normal": [0, 1, 0],
                      "tangent": [1, 0, 0], "size": [1, 1],
                      "material": {"specular": {"model": "phong"},
-                                  "texture": {"builtin": "checker"}}}]})");
+                                  "texture": {"builtin": "checker"},
+                                  "specular_map": {"builtin": "wood-specular"},
+                                  "normal_map": {"builtin": "wood-normal"}}}]})");
 }
 
 // The loader's message for `scene`, which must be refused.
@@ -159,12 +161,18 @@ const char* const kNamedValues[] = {
     "/output/transfer",
     "/output/texture_decode",
     "/output/intermediate",
+    "/output/map_decode",
+    "/output/maps",
     "/objects/0/type",
     "/objects/0/material/specular/model",
     "/objects/0/material/specular/color",
     "/objects/0/material/texture/builtin",
     "/objects/0/material/texture/encoding",
     "/objects/0/material/texture/filter",
+    "/objects/0/material/specular_map/builtin",
+    "/objects/0/material/specular_map/encoding",
+    "/objects/0/material/normal_map/builtin",
+    "/objects/0/material/normal_map/filter",
 };
 
 // What the loader accepts at each named value, from its own refusal of a name it lacks.
@@ -221,6 +229,8 @@ std::vector<EnumKey> enumKeys() {
             {"output.transfer", "--transfer", enumNames<Transfer>()},
             {"output.texture_decode", "--texture-decode", enumNames<TextureDecode>()},
             {"output.intermediate", "--intermediate", enumNames<Intermediate>()},
+            {"output.map_decode", "--map-decode", enumNames<MapDecode>()},
+            {"output.maps", "--maps", enumNames<Maps>()},
             {"objects[].material.specular.model", "--specular", enumNames<SpecularModel>()}};
 }
 
@@ -244,7 +254,9 @@ TEST(DocsTest, SceneFormatHasARowForEveryKey) {
                                     "/objects/0",
                                     "/objects/0/material",
                                     "/objects/0/material/specular",
-                                    "/objects/0/material/texture"};
+                                    "/objects/0/material/texture",
+                                    "/objects/0/material/specular_map",
+                                    "/objects/0/material/normal_map"};
     int levels = 0;
     for (const char* pointer : kObjects) {
         json scene = fullScene();
@@ -261,7 +273,7 @@ TEST(DocsTest, SceneFormatHasARowForEveryKey) {
         }
         ++levels;
     }
-    EXPECT_EQ(levels, 8);
+    EXPECT_EQ(levels, 10);
 }
 
 // docs/cli.md names each value of each enumerated render option in the option's row:

@@ -50,6 +50,8 @@ TEST(SettingsTest, EveryTableParsesItsNamesAndCyclesItsExactValues) {
     expectTableIsConsistent<scene::Intermediate>();
     expectTableIsConsistent<scene::View>();
     expectTableIsConsistent<scene::ShaderKind>();
+    expectTableIsConsistent<scene::MapDecode>();
+    expectTableIsConsistent<scene::Maps>();
 }
 
 // A value the table has no row for (one past the last, or below the first) is refused, not read
@@ -72,6 +74,8 @@ TEST(SettingsTest, NameOfAValuePastTheTableThrows) {
     expectValuesPastTheTableAreRefused<scene::Intermediate>();
     expectValuesPastTheTableAreRefused<scene::View>();
     expectValuesPastTheTableAreRefused<scene::ShaderKind>();
+    expectValuesPastTheTableAreRefused<scene::MapDecode>();
+    expectValuesPastTheTableAreRefused<scene::Maps>();
 }
 
 TEST(SettingsTest, TheSceneFileAndTheResolvedOutputTakeTheNewValues) {
@@ -84,6 +88,29 @@ TEST(SettingsTest, TheSceneFileAndTheResolvedOutputTakeTheNewValues) {
     EXPECT_EQ(out.view, scene::View::Cutoff);
     EXPECT_EQ(scene::resolveOutput(s.output, {.view = scene::View::VDotR}).view,
               scene::View::VDotR);
+}
+
+// A map's own encoding holds unless the scene's or the command line's map_decode says otherwise
+// (the command line first); maps are on unless one says off.
+TEST(SettingsTest, MapDecodeOverridesEachMapsEncoding) {
+    nlohmann::json json = baseScene();
+    json["objects"][0]["material"]["normal_map"] = {{"builtin", "wood-normal"}};
+    json["objects"][0]["material"]["specular_map"] = {{"builtin", "wood-specular"},
+                                                      {"encoding", "srgb"}};
+    scene::Scene s = sceneFrom(json);
+    const auto& m = s.objects[0].material;
+    EXPECT_EQ(m.normalMap->encoding, scene::TextureEncoding::Linear);
+    scene::ResolvedOutput out = scene::resolveOutput(s.output, {});
+    EXPECT_EQ(out.maps, scene::Maps::On);
+    EXPECT_FALSE(scene::decodesAsSrgb(*m.normalMap, out));
+    EXPECT_TRUE(scene::decodesAsSrgb(*m.specularMap, out));
+    json["output"] = {{"map_decode", "srgb"}, {"maps", "off"}};
+    s = sceneFrom(json);
+    out = scene::resolveOutput(s.output, {});
+    EXPECT_EQ(out.maps, scene::Maps::Off);
+    EXPECT_TRUE(scene::decodesAsSrgb(*s.objects[0].material.normalMap, out));
+    out = scene::resolveOutput(s.output, {.mapDecode = scene::MapDecode::Linear});
+    EXPECT_FALSE(scene::decodesAsSrgb(*s.objects[0].material.specularMap, out));
 }
 
 // Encoded twice: the shader's curve, then the sRGB attachment's, so every code is brighter than

@@ -128,7 +128,7 @@ TEST_F(ValidateTest, GlslSourceIsCompiledAndChecked) {
     EXPECT_NE(run.err.find(file.string() + ":13: uniform `frame` is not a name halfway feeds"),
               std::string::npos)
         << run.err;
-    EXPECT_NE(run.err.find(file.string() + ":18: input `inPlane` is not a name halfway feeds"),
+    EXPECT_NE(run.err.find(file.string() + ":20: input `inPlane` is not a name halfway feeds"),
               std::string::npos)
         << run.err;
 }
@@ -182,6 +182,8 @@ layout(constant_id = 10) const float invMinDistance = 100.0;
 layout(constant_id = 11) const float gammaValue = 2.2;
 layout(constant_id = 12) const bool greyLights = false;
 layout(constant_id = 13) const int view = 0;
+layout(constant_id = 14) const bool normalMap = false;
+layout(constant_id = 15) const bool specularMap = false;
 )";
 const std::string kForwardDeclaration = "HW_FORWARD_CONSTANTS(HW_DECLARE_SPEC_CONSTANT)";
 
@@ -736,6 +738,8 @@ TEST_F(ValidateTest, VariantsCoverEveryTripleAndCoupledCombination) {
     EXPECT_EQ(frag["texture"], nlohmann::json({0, 1, 2, 3}));
     EXPECT_EQ(frag["write linear"], nlohmann::json({0, 1}));
     EXPECT_EQ(frag["light count"], nlohmann::json({0, 1, 2, 4, 16, 64}));
+    EXPECT_EQ(frag["normal map"], nlohmann::json({0, 1}));
+    EXPECT_EQ(frag["specular map"], nlohmann::json({0, 1}));
     const std::vector<std::string> perLight = {"specular model", "integer exponent", "attenuation",
                                                "light count", "view"};
     ASSERT_EQ(report["coupled"]["forward.frag"].size(), 1u) << report["coupled"];

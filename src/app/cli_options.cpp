@@ -24,6 +24,9 @@ void addRenderOptions(CLI::App& command, RenderOptions& o) {
     addSetting(command, o.textureDecode, "sRGB texture decode [hardware; none with --gamma off]");
     addSetting(command, o.intermediate, "Linear image the compute encoding reads [rgba16f]");
     addSetting(command, o.view, "What the frame shows [final]");
+    addSetting(command, o.mapDecode,
+               "Decode of every specular and normal map [each map's encoding, linear by default]");
+    addSetting(command, o.maps, "Draw the materials' specular and normal maps [on]");
     addSetting(command, o.shader,
                "Fragment shading: a pipeline per variant, or one runtime-switched module "
                "(the baseline) [specialized]");
@@ -82,7 +85,9 @@ Prepared prepare(const std::string& sceneFile, const RenderOptions& o) {
                                    .gammaValue = o.gammaValue,
                                    .textureDecode = o.textureDecode,
                                    .intermediate = o.intermediate,
-                                   .view = o.view};
+                                   .view = o.view,
+                                   .mapDecode = o.mapDecode,
+                                   .maps = o.maps};
     Prepared p{.scene = scene::loadScene(sceneFile)};
     for (auto& object : p.scene.objects) {
         if (o.specular) object.material.specular.model = *o.specular;
@@ -96,6 +101,12 @@ Prepared prepare(const std::string& sceneFile, const RenderOptions& o) {
     if (p.shader == scene::ShaderKind::Uber && p.output.view != scene::View::Final)
         throwInput("--view " + std::string(scene::name(p.output.view)) +
                    ": --shader uber draws the final view only (use --shader specialized)");
+    if (p.shader == scene::ShaderKind::Uber && p.output.maps == scene::Maps::On)
+        for (std::size_t k = 0; k < p.scene.objects.size(); ++k)
+            if (const auto& m = p.scene.objects[k].material; m.normalMap || m.specularMap)
+                throwInput("objects[" + std::to_string(k) +
+                           "].material: --shader uber draws no specular or normal maps (use "
+                           "--maps off or --shader specialized)");
     if (o.fragment) p.files.fragment = *o.fragment;
     if (o.vertex) p.files.vertex = *o.vertex;
     if (!p.files.empty()) {

@@ -25,6 +25,8 @@ struct RenderOptions {
     std::optional<scene::Intermediate> intermediate;
     std::optional<scene::View> view;
     std::optional<scene::ShaderKind> shader;
+    std::optional<scene::MapDecode> mapDecode;
+    std::optional<scene::Maps> maps;
     std::optional<double> shininess, gammaValue;
     std::string device;
     bool verbose = false;

@@ -10,10 +10,14 @@ namespace halfway::app {
 namespace {
 
 bool decodesSrgbTextures(const scene::Scene& scene, const scene::ResolvedOutput& output) {
-    if (!scene::implies(output.textureDecode).srgbView) return false; // the sampler decodes
-    return std::any_of(scene.objects.begin(), scene.objects.end(), [](const scene::Quad& q) {
-        const auto& texture = q.material.texture;
-        return texture && texture->encoding == scene::TextureEncoding::Srgb;
+    const bool albedo = scene::implies(output.textureDecode).srgbView; // the sampler decodes
+    const bool maps = output.maps == scene::Maps::On;
+    return std::any_of(scene.objects.begin(), scene.objects.end(), [&](const scene::Quad& q) {
+        const scene::Material& m = q.material;
+        const bool map = (m.normalMap && scene::decodesAsSrgb(*m.normalMap, output)) ||
+                         (m.specularMap && scene::decodesAsSrgb(*m.specularMap, output));
+        return (albedo && m.texture && m.texture->encoding == scene::TextureEncoding::Srgb) ||
+               (maps && map);
     });
 }
 
@@ -22,7 +26,9 @@ bool decodesSrgbTextures(const scene::Scene& scene, const scene::ResolvedOutput&
 ReferenceImage renderReference(const vk::Context& context, scene::Scene scene,
                                const scene::ResolvedOutput& output, int width, int height) {
     for (auto& object : scene.objects)
-        if (object.material.texture) object.material.texture->mipmaps = false;
+        for (auto* texture :
+             {&object.material.texture, &object.material.normalMap, &object.material.specularMap})
+            if (*texture) (*texture)->mipmaps = false;
     ReferenceImage r{.scene = std::move(scene)};
     const int subTexelBits = int(context.properties.limits.subTexelPrecisionBits);
     r.options = {.width = width,

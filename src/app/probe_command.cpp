@@ -137,6 +137,12 @@ nlohmann::json probeJson(const reference::PixelProbe& probe,
         {"lights", lights},
         {"radiance", vec(probe.radiance)},
         {"code", probe.code}};
+    // The maps, where the hit object has them: the normal before and after its normal map.
+    if (probe.normalMapTexel)
+        json["normal_map"] = {{"texel", vec(*probe.normalMapTexel)},
+                              {"normal_before", optionalVec(probe.surfaceNormal)},
+                              {"normal_after", optionalVec(probe.normal)}};
+    if (probe.specularMap) json["specular_map"] = vec(*probe.specularMap);
     if (device)
         json["device"] = {{"code", device->code},
                           {"radiance", finiteOrNull(device->radiance)},
@@ -172,6 +178,12 @@ void printTable(const reference::PixelProbe& probe, const DevicePixel& device) {
     row("", "object", probe.object ? std::to_string(*probe.object) : "none (background)");
     if (probe.position) row("", "position", format(*probe.position));
     if (probe.normal) row("", "normal", format(*probe.normal));
+    if (probe.normalMapTexel) {
+        row("", "normal map", format(*probe.normalMapTexel));
+        row("  ", "N before", format(*probe.surfaceNormal));
+        row("  ", "N after", format(*probe.normal));
+    }
+    if (probe.specularMap) row("", "specular map", format(*probe.specularMap));
     row("", "view", format(probe.view));
     for (const reference::LightProbe& l : probe.lights) {
         row("", ("light " + std::to_string(l.index)).c_str(), l.enabled ? "on" : "off");

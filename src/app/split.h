@@ -11,9 +11,9 @@
 namespace halfway::app {
 
 // The per-image render options a side of --split may set, by their names without dashes.
-inline constexpr std::array<const char*, 10> kSplitOptions = {
-    "specular",    "shininess",      "attenuation",  "gamma",  "transfer",
-    "gamma-value", "texture-decode", "intermediate", "shader", "view"};
+inline constexpr std::array<const char*, 12> kSplitOptions = {
+    "specular",       "shininess",    "attenuation", "gamma", "transfer",   "gamma-value",
+    "texture-decode", "intermediate", "shader",      "view",  "map-decode", "maps"};
 
 // One side of --split, "NAME=VALUE,NAME=VALUE" (e.g. "specular=blinn-phong,shininess=4"): the
 // command line's render options with the side's given over them, parsed by the same CLI11

@@ -35,10 +35,14 @@ inline constexpr int kMaxTextureSize = 16384;
 // before the pixels are allocated. Messages name the file.
 TextureData loadTexture(const std::filesystem::path& file);
 
-// The built-in procedural textures, generated deterministically, sRGB-encoded 8-bit:
-// "wood" (1024², planks with grain) and "checker" (256², 8×8 squares of codes 40 and 215).
-// Throws BadInput for any other name.
+// The built-in procedural textures, generated deterministically, 8-bit: "wood" (1024², planks
+// with grain, sRGB), its maps "wood-normal" and "wood-specular" (linear, tiling with it) and
+// "checker" (256², 8×8 squares of codes 40 and 215, sRGB). Throws BadInput for any other name.
 TextureData builtinTexture(std::string_view name);
+// A float normal map's texels as halfway stores them: (n + 1)/2 per channel, so that the shading
+// reads float and 8-bit normal maps alike (shaders/shading.h's mappedNormal). 8-bit data is
+// returned as it is.
+TextureData storedNormalMap(TextureData data);
 bool isBuiltinTexture(std::string_view name);
 
 // Writes atomically: a temporary file in the same folder, then rename; on failure nothing is

@@ -1,4 +1,5 @@
-// The built-in procedural textures ("wood" planks, a grey "checker"), generated deterministically.
+// The built-in procedural textures ("wood" planks with their "wood-normal" and "wood-specular"
+// maps, a grey "checker"), generated deterministically.
 #include "image/image.h"
 
 #include "base/error.h"
@@ -7,6 +8,7 @@
 #include <cmath>
 #include <cstdint>
 #include <string>
+#include <vector>
 
 namespace halfway::image {
 namespace {
@@ -85,6 +87,41 @@ int wrappedDistance(int x, int at) {
     return std::min(d, kWoodSize - d);
 }
 
+// What the planks are at one texel of `wood`: the albedo and both maps are made from it, so
+// that they line up and tile together.
+struct WoodTexel {
+    std::uint32_t board; // two boards per plank row
+    float grain;         // 0 in early wood, rising to 0.75 in late wood, within each ring
+    float fibre;         // fine streaks along the plank, [0, 1)
+    int edge;            // texels to the nearest gap (0: in the gap, 1: its bevel)
+};
+
+WoodTexel woodAt(int x, int y) {
+    const int plank = y / kPlankWidth;
+    const int across = y % kPlankWidth;
+    // Each plank row holds two boards; their end joints are staggered from row to row.
+    const int joint0 = int(hash(plank, 0, 1) % kWoodSize);
+    const int joint1 = (joint0 + 384 + int(hash(plank, 0, 2) % 256)) % kWoodSize;
+    const bool firstBoard =
+        (x - joint0 + kWoodSize) % kWoodSize < (joint1 - joint0 + kWoodSize) % kWoodSize;
+    const std::uint32_t board = std::uint32_t(plank * 2 + (firstBoard ? 0 : 1));
+
+    // Growth rings run along the plank, bent by low-frequency noise; within a ring the wood
+    // darkens gradually, then starts light again (early wood to late wood).
+    const float phase = unitHash(board, 0, 3) * float(kPlankWidth);
+    const float warp = 3.0f * (textureNoise(x, y, 4, 8, board) - 0.5f) +
+                       0.6f * (textureNoise(x, y, 16, 64, 7) - 0.5f);
+    const float rings = (float(across) + phase) * kRingsPerPlank / kPlankWidth + warp;
+    const float ring = rings - std::floor(rings);
+    // Dark gaps with a bevel between planks and at the board ends.
+    const int edge = std::min(
+        {across, kPlankWidth - 1 - across, wrappedDistance(x, joint0), wrappedDistance(x, joint1)});
+    return {.board = board,
+            .grain = 0.75f * std::pow(ring, 2.5f),
+            .fibre = textureNoise(x, y, 32, 512, 11),
+            .edge = edge};
+}
+
 TextureData wood() {
     // Warm browns, chosen as sRGB codes and mixed in linear space.
     const Rgb earlyWood{srgbToLinear(176), srgbToLinear(116), srgbToLinear(68)};
@@ -94,48 +131,90 @@ TextureData wood() {
     texture.width = texture.height = kWoodSize;
     texture.rgba8.resize(std::size_t(kWoodSize) * kWoodSize * 4);
     for (int y = 0; y < kWoodSize; ++y) {
-        const int plank = y / kPlankWidth;
-        const int across = y % kPlankWidth;
-        // Each plank row holds two boards; their end joints are staggered from row to row.
-        const int joint0 = int(hash(plank, 0, 1) % kWoodSize);
-        const int joint1 = (joint0 + 384 + int(hash(plank, 0, 2) % 256)) % kWoodSize;
         for (int x = 0; x < kWoodSize; ++x) {
-            const bool firstBoard =
-                (x - joint0 + kWoodSize) % kWoodSize < (joint1 - joint0 + kWoodSize) % kWoodSize;
-            const std::uint32_t board = std::uint32_t(plank * 2 + (firstBoard ? 0 : 1));
-
-            // Growth rings run along the plank, bent by low-frequency noise; within a ring the
-            // wood darkens gradually, then starts light again (early wood to late wood).
-            const float phase = unitHash(board, 0, 3) * float(kPlankWidth);
-            const float warp = 3.0f * (textureNoise(x, y, 4, 8, board) - 0.5f) +
-                               0.6f * (textureNoise(x, y, 16, 64, 7) - 0.5f);
-            const float rings = (float(across) + phase) * kRingsPerPlank / kPlankWidth + warp;
-            const float ring = rings - std::floor(rings);
-            const float grain = 0.75f * std::pow(ring, 2.5f);
-            // Fine fibres: streaks stretched along the plank.
-            const float fibre = textureNoise(x, y, 32, 512, 11);
-
-            const float brightness = (0.82f + 0.3f * unitHash(board, 0, 4)) *
-                                     (0.9f + 0.2f * fibre) *
-                                     (0.85f + 0.3f * textureNoise(x, y, 8, 32, board + 100));
-            const float warmth = 0.08f * (unitHash(board, 0, 5) - 0.5f); // slight per-board tint
+            const WoodTexel w = woodAt(x, y);
+            const float brightness = (0.82f + 0.3f * unitHash(w.board, 0, 4)) *
+                                     (0.9f + 0.2f * w.fibre) *
+                                     (0.85f + 0.3f * textureNoise(x, y, 8, 32, w.board + 100));
+            const float warmth = 0.08f * (unitHash(w.board, 0, 5) - 0.5f); // slight per-board tint
             float shade = 1.0f;
-            // Dark gaps with a bevel between planks and at the board ends.
-            const int edge = std::min({across, kPlankWidth - 1 - across, wrappedDistance(x, joint0),
-                                       wrappedDistance(x, joint1)});
-            if (edge == 0)
+            if (w.edge == 0)
                 shade = 0.25f;
-            else if (edge == 1)
+            else if (w.edge == 1)
                 shade = 0.6f;
 
             const float k = brightness * shade;
-            const Rgb c{mix(earlyWood.r, lateWood.r, grain) * k * (1.0f + warmth),
-                        mix(earlyWood.g, lateWood.g, grain) * k,
-                        mix(earlyWood.b, lateWood.b, grain) * k * (1.0f - warmth)};
+            const Rgb c{mix(earlyWood.r, lateWood.r, w.grain) * k * (1.0f + warmth),
+                        mix(earlyWood.g, lateWood.g, w.grain) * k,
+                        mix(earlyWood.b, lateWood.b, w.grain) * k * (1.0f - warmth)};
             std::uint8_t* texel = &texture.rgba8[(std::size_t(y) * kWoodSize + x) * 4];
             texel[0] = linearToSrgbCode(c.r);
             texel[1] = linearToSrgbCode(c.g);
             texel[2] = linearToSrgbCode(c.b);
+            texel[3] = 255;
+        }
+    }
+    return texture;
+}
+
+// The planks' relief, in texels of height: the gaps as grooves with a bevel, the late wood of
+// each ring a little raised, the fibres a trace.
+float woodHeight(const WoodTexel& w) {
+    const float groove = w.edge == 0 ? -3.0f : w.edge == 1 ? -1.2f : 0.0f;
+    return groove + 0.6f * w.grain + 0.1f * w.fibre;
+}
+
+// wood's normal map: the height field's slopes by central differences (wrapping, so it tiles),
+// each unit normal stored as round(255·(n + 1)/2). x runs along the texture's columns (the
+// tangent), y down its rows (normal × tangent).
+TextureData woodNormal() {
+    std::vector<float> height(std::size_t(kWoodSize) * kWoodSize);
+    for (int y = 0; y < kWoodSize; ++y)
+        for (int x = 0; x < kWoodSize; ++x)
+            height[std::size_t(y) * kWoodSize + x] = woodHeight(woodAt(x, y));
+    const auto at = [&](int x, int y) {
+        return height[std::size_t((y + kWoodSize) % kWoodSize) * kWoodSize +
+                      std::size_t((x + kWoodSize) % kWoodSize)];
+    };
+    const auto code = [](double n) {
+        return std::uint8_t(std::lround(255.0 * std::clamp((n + 1.0) / 2.0, 0.0, 1.0)));
+    };
+    TextureData texture;
+    texture.width = texture.height = kWoodSize;
+    texture.rgba8.resize(std::size_t(kWoodSize) * kWoodSize * 4);
+    for (int y = 0; y < kWoodSize; ++y) {
+        for (int x = 0; x < kWoodSize; ++x) {
+            const double dx = 0.5 * (at(x + 1, y) - at(x - 1, y));
+            const double dy = 0.5 * (at(x, y + 1) - at(x, y - 1));
+            const double length = std::sqrt(dx * dx + dy * dy + 1.0);
+            std::uint8_t* texel = &texture.rgba8[(std::size_t(y) * kWoodSize + x) * 4];
+            texel[0] = code(-dx / length);
+            texel[1] = code(-dy / length);
+            texel[2] = code(1.0 / length);
+            texel[3] = 255;
+        }
+    }
+    return texture;
+}
+
+// wood's specular map, grey and linear: boards glossy (a little less in late wood and from
+// board to board), the bevels duller, the gaps rough.
+TextureData woodSpecular() {
+    TextureData texture;
+    texture.width = texture.height = kWoodSize;
+    texture.rgba8.resize(std::size_t(kWoodSize) * kWoodSize * 4);
+    for (int y = 0; y < kWoodSize; ++y) {
+        for (int x = 0; x < kWoodSize; ++x) {
+            const WoodTexel w = woodAt(x, y);
+            float gloss = (0.75f + 0.2f * unitHash(w.board, 0, 6)) * (1.0f - 0.5f * w.grain) *
+                          (0.9f + 0.1f * w.fibre);
+            if (w.edge == 0)
+                gloss = 0.04f;
+            else if (w.edge == 1)
+                gloss *= 0.35f;
+            const auto code = std::uint8_t(std::lround(255.0 * std::clamp(gloss, 0.0f, 1.0f)));
+            std::uint8_t* texel = &texture.rgba8[(std::size_t(y) * kWoodSize + x) * 4];
+            texel[0] = texel[1] = texel[2] = code;
             texel[3] = 255;
         }
     }
@@ -162,14 +241,23 @@ TextureData checker() {
 
 } // namespace
 
+TextureData storedNormalMap(TextureData data) {
+    for (float& v : data.rgbaF)
+        v = 0.5f * (v + 1.0f);
+    return data;
+}
+
 bool isBuiltinTexture(std::string_view name) {
-    return name == "wood" || name == "checker";
+    return name == "wood" || name == "checker" || name == "wood-normal" || name == "wood-specular";
 }
 
 TextureData builtinTexture(std::string_view name) {
     if (name == "wood") return wood();
     if (name == "checker") return checker();
-    throwInput("unknown builtin texture \"" + std::string(name) + "\" (expected wood or checker)");
+    if (name == "wood-normal") return woodNormal();
+    if (name == "wood-specular") return woodSpecular();
+    throwInput("unknown builtin texture \"" + std::string(name) +
+               "\" (expected wood, checker, wood-normal or wood-specular)");
 }
 
 } // namespace halfway::image

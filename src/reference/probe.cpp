@@ -20,34 +20,25 @@ using glm::dvec3;
 
 // A hit surface as the shading sees it.
 struct Surface {
-    dvec3 normal, view;
+    dvec3 normal, view; // the normal map's normal where the quad has one
     double shininess;
+    bool mapped = false; // the normal is a normal map's (mappedLightFactors)
 };
 
 // One light's terms at the surface, from toLight = light − P and the light's height over the
-// plane as the reference forms them. The distance terms, V·R and both factors come from
-// shading.h's functions, so that they are the numbers the radiance (and the GPU) use; the
-// attenuation, which lightFactors keeps inside, is its formula restated. None is NaN (see
-// LightProbe's degenerate cases).
+// plane as the reference forms them. The distance terms, the attenuation, V·R and both factors
+// come from shading.h's functions, so that they are the numbers the radiance (and the GPU) use.
+// None is NaN (see LightProbe's degenerate cases).
 LightProbe probeLight(const scene::Scene& scene, const Surface& s, dvec3 toLight, double height) {
-    const shading::LightGeometry g = shading::lightGeometry(toLight, height);
+    const shading::LightGeometry g = s.mapped ? shading::mappedGeometry(s.normal, toLight, height)
+                                              : shading::lightGeometry(toLight, height);
     const double minDistance2 = scene.minLightDistance * scene.minLightDistance;
     const double invMinDistance = 1.0 / scene.minLightDistance;
     LightProbe p;
     p.toLight = toLight * g.invD;
     p.distance = std::sqrt(glm::dot(toLight, toLight));
-    // lightFactors' att(d): 1/max(d, min_light_distance) to the mode's power.
-    const double invClamped = g.d2 >= minDistance2 ? g.invD : invMinDistance;
-    switch (shading::attenuationConstant(scene.attenuation)) {
-    case shading::kAttenuationInverse:
-        p.attenuation = invClamped;
-        break;
-    case shading::kAttenuationInverseSquare:
-        p.attenuation = invClamped * invClamped;
-        break;
-    default:
-        p.attenuation = 1;
-    }
+    p.attenuation = shading::attenuationFactor(shading::attenuationConstant(scene.attenuation), g,
+                                               minDistance2, invMinDistance);
     p.nDotL = g.nl;
     p.reflect = 2 * g.nl * s.normal - p.toLight;
     p.vDotR = shading::phongCosine(s.normal, s.view, toLight, g);
@@ -60,9 +51,9 @@ LightProbe probeLight(const scene::Scene& scene, const Surface& s, dvec3 toLight
     // Each model's factor alone: lightFactors without attenuation gives spec as docs/shading.md
     // defines it (0 for a light in or under the plane).
     auto factor = [&](int model) {
-        return shading::lightFactors(model, shading::kAttenuationNone, s.normal, s.view, toLight,
-                                     height, s.shininess, /*integerExponent=*/0, minDistance2,
-                                     invMinDistance)
+        const auto factors = s.mapped ? shading::mappedLightFactors : shading::lightFactors;
+        return factors(model, shading::kAttenuationNone, s.normal, s.view, toLight, height,
+                       s.shininess, /*integerExponent=*/0, minDistance2, invMinDistance)
             .specular;
     };
     p.phong = factor(shading::kSpecularPhong);
@@ -72,10 +63,12 @@ LightProbe probeLight(const scene::Scene& scene, const Surface& s, dvec3 toLight
     return p;
 }
 
-Surface surfaceAt(const scene::Scene& scene, const SurfaceHit& hit) {
+Surface surfaceAt(const scene::Scene& scene, const PixelTracer& tracer, const SurfaceHit& hit) {
     const scene::Quad& quad = scene.objects.at(hit.object);
+    const SurfaceMaps maps = tracer.maps(hit);
     // V as the reference's radiance forms it.
-    return {quad.normal, glm::normalize(-hit.point), quad.material.specular.shininess};
+    return {maps.normal, glm::normalize(-hit.point), quad.material.specular.shininess,
+            maps.normalTexel.has_value()};
 }
 
 } // namespace
@@ -105,10 +98,14 @@ PixelProbe PixelProber::probe(int x, int y) const {
     PixelProbe probe{.x = x, .y = y};
     probe.view = -glm::normalize(hit.ray);
     if (hit.object >= 0) {
-        const Surface surface = surfaceAt(scene_, hit);
+        const Surface surface = surfaceAt(scene_, *tracer_, hit);
+        const SurfaceMaps maps = tracer_->maps(hit);
         probe.object = hit.object;
         probe.position = hit.point + scene_.camera.position;
         probe.normal = surface.normal;
+        probe.surfaceNormal = scene_.objects.at(hit.object).normal;
+        probe.normalMapTexel = maps.normalTexel;
+        probe.specularMap = maps.specularFactor;
         probe.view = surface.view;
         for (std::size_t i = 0; i < scene_.lights.size(); ++i) {
             LightProbe light =
@@ -138,7 +135,7 @@ std::vector<std::uint8_t> cutOffMask(const scene::Scene& scene, const Options& o
         for (int x = 0; x < w; ++x) {
             const SurfaceHit hit = tracer.trace(x, y);
             if (hit.object < 0) continue;
-            const Surface surface = surfaceAt(scene, hit);
+            const Surface surface = surfaceAt(scene, tracer, hit);
             for (std::size_t i = 0; i < scene.lights.size(); ++i) {
                 if (probeLight(scene, surface, tracer.toLight(hit, i), tracer.lightHeight(hit, i))
                         .cutOff) {

@@ -22,7 +22,7 @@ struct LightProbe {
     glm::dvec3 toLight{0};  // L, unit; (0, 0, 0) for a light at P, which has no direction
     double distance = 0;    // d = |light − P|
     double attenuation = 0; // att(d) of the scene's attenuation, d kept from min_light_distance
-    double nDotL = 0;       // h/d (signed; at most 1)
+    double nDotL = 0;       // h/d, or N·L with a normal map's N (signed; at most 1)
     glm::dvec3 reflect{0};  // R = 2(N·L)N − L
     double vDotR = 0;       // V·R as Phong's term forms it
     // H = normalize(L + V); (0, 0, 0) where L + V is (nearly) zero, that is L = −V: no halfway
@@ -39,9 +39,14 @@ struct LightProbe {
 struct PixelProbe {
     int x = 0, y = 0;
     std::optional<int> object; // index in scene.objects; none on the background
-    // With an object: P in world coordinates and N. `view` is V = normalize(camera − P), unit,
-    // towards the camera; on the background, the reversed ray through the pixel's centre.
+    // With an object: P in world coordinates and N, the normal the shading uses (its normal
+    // map's where it has one). `view` is V = normalize(camera − P), unit, towards the camera; on
+    // the background, the reversed ray through the pixel's centre.
     std::optional<glm::dvec3> position, normal;
+    // With an object: the quad's own normal (N before the normal map), the normal map's filtered
+    // texel (none without one, or with --maps off) and the specular map's factor of the
+    // specular colour (likewise).
+    std::optional<glm::dvec3> surfaceNormal, normalMapTexel, specularMap;
     glm::dvec3 view{0};
     std::vector<LightProbe> lights; // scene order; empty on the background
     glm::dvec3 radiance{0};         // the reference's (render()'s) linear radiance

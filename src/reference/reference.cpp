@@ -83,14 +83,17 @@ dvec3 sample(const Sampler& sampler, dvec2 uv, double widen = 0) {
 // Textures loaded once per render; map nodes keep their address, so samplers may point in.
 class TextureCache {
   public:
-    const image::TextureData& get(const scene::Texture& texture) {
+    // A normal map's float texels are kept as the device stores them (image::storedNormalMap).
+    const image::TextureData& get(const scene::Texture& texture, bool normalMap = false) {
         const bool builtin = !texture.builtin.empty();
         const std::string key =
-            builtin ? "builtin:" + texture.builtin : "file:" + texture.file.string();
+            (builtin ? "builtin:" + texture.builtin : "file:" + texture.file.string()) +
+            (normalMap ? " as normal map" : "");
         auto it = textures_.find(key);
         if (it == textures_.end()) {
             image::TextureData data =
                 builtin ? image::builtinTexture(texture.builtin) : image::loadTexture(texture.file);
+            if (normalMap) data = image::storedNormalMap(std::move(data));
             it = textures_.emplace(key, std::move(data)).first;
         }
         return it->second;
@@ -119,6 +122,23 @@ Sampler makeSampler(const scene::Texture& texture, const image::TextureData& dat
     return sampler;
 }
 
+// A specular or normal map as the device's sampler sees it: through an sRGB view (the device's
+// decode table) where it is decoded as sRGB, else as stored, with the UNORM filtering slack
+// where it is filtered.
+Sampler makeMapSampler(const scene::Texture& map, const image::TextureData& data,
+                       const Options& options) {
+    Sampler sampler{.data = &data,
+                    .nearest = map.filter == scene::TextureFilter::Nearest,
+                    .subTexelSteps =
+                        options.subTexelBits > 0 ? std::ldexp(1.0, options.subTexelBits) : 0.0};
+    if (!data.isFloat() && scene::decodesAsSrgb(map, options.output))
+        sampler.decodeTable = &options.srgbDecode;
+    // A nearest sample is a texel as stored; only a filtered one may be a code off.
+    if (!data.isFloat() && !sampler.decodeTable && !sampler.nearest)
+        sampler.filteredQuantum = options.filteredUnormSlack;
+    return sampler;
+}
+
 struct Light {
     dvec3 position; // camera-relative
     dvec3 color;
@@ -132,6 +152,15 @@ struct Object {
     bool cutOff = false;              // Phong with shininess < 1: V·R's sign is an edge
     std::vector<double> lightHeights; // n·(light − centre) per light
     std::optional<Sampler> sampler;
+    std::optional<Sampler> normalMap, specularMap; // with --maps on only
+    bool mapped() const { return normalMap || specularMap; }
+};
+
+// The shading normal of a hit and whether it is a normal map's (lightFactors or
+// mappedLightFactors).
+struct Normal {
+    dvec3 n;
+    bool mapped = false;
 };
 
 // Bits of the per-pixel V·R sign mask, one per light.
@@ -143,12 +172,6 @@ struct Hit {
     dvec3 point; // camera-relative
     double a = 0, b = 0;
 };
-
-// The sign of Phong's V·R, formed as lightFactors forms it; for the cut-off mask only.
-bool reflectsTowardViewer(dvec3 n, dvec3 v, dvec3 toLight, double height) {
-    if (height <= 0) return false;
-    return shading::phongCosine(n, v, toLight, shading::lightGeometry(toLight, height)) > 0;
-}
 
 class Tracer {
   public:
@@ -177,7 +200,53 @@ class Tracer {
                 const scene::Texture& texture = *quad.material.texture;
                 o.sampler = makeSampler(texture, textures_.get(texture), options);
             }
+            if (options.output.maps == scene::Maps::On) {
+                if (const auto& map = quad.material.normalMap)
+                    o.normalMap = makeMapSampler(*map, textures_.get(*map, true), options);
+                if (const auto& map = quad.material.specularMap)
+                    o.specularMap = makeMapSampler(*map, textures_.get(*map), options);
+            }
         }
+    }
+
+    // The texture coordinate of a hit (docs/scene-format.md, "Quads").
+    dvec2 uvOf(const Hit& hit) const {
+        const scene::Quad& quad = *objects_[hit.object].quad;
+        const dvec2 size = quad.size, repeat = quad.uvRepeat;
+        return {(hit.a / size.x + 0.5) * repeat.x, (hit.b / size.y + 0.5) * repeat.y};
+    }
+
+    // The world normal of a normal map's filtered texel: shading.h's mappedNormal in the quad's
+    // frame (tangent, normal × tangent, normal), turned into world axes.
+    Normal mappedNormalOf(const Object& o, dvec3 texel) const {
+        const dvec3 m = shading::mappedNormal(texel, o.quad->material.normalStrength);
+        return {m.x * o.tangent + m.y * o.bitangent + m.z * o.normal, true};
+    }
+
+    // The shading normal at texture coordinate uv: the quad's, or its normal map's.
+    Normal normalAt(const Object& o, dvec2 uv) const {
+        if (!o.normalMap) return {o.normal, false};
+        return mappedNormalOf(o, sample(*o.normalMap, uv));
+    }
+
+    // What the maps give at a hit: the normal map's filtered texel and the normal it makes, and
+    // the specular map's factor (each absent without its map).
+    struct MapValues {
+        std::optional<dvec3> normalTexel;
+        dvec3 normal{0};
+        std::optional<dvec3> specularFactor;
+    };
+    MapValues mapValues(const Hit& hit) const {
+        const Object& o = objects_[hit.object];
+        const dvec2 uv = uvOf(hit);
+        MapValues values;
+        values.normal = o.normal;
+        if (o.normalMap) {
+            values.normalTexel = sample(*o.normalMap, uv);
+            values.normal = mappedNormalOf(o, *values.normalTexel).n;
+        }
+        if (o.specularMap) values.specularFactor = sample(*o.specularMap, uv);
+        return values;
     }
 
     // The nearest front-facing hit with view depth in [near, far]; ties keep the lower index.
@@ -212,6 +281,7 @@ class Tracer {
     Shaded shade(const Hit& hit, double slackTexels) const {
         const Object& o = objects_[hit.object];
         const dvec3 base = o.quad->material.albedo;
+        if (o.mapped()) return shadeMapped(hit, slackTexels);
         if (!o.sampler) {
             const dvec3 r = radiance(hit, base);
             return {r, r, r};
@@ -239,40 +309,115 @@ class Tracer {
         return {r, radiance(hit, low), radiance(hit, high)};
     }
 
-    // The radiance at a hit for a given albedo.
+    // A hit of an object with maps: its radiance and, with slack, its range over the sample
+    // positions offset by {−s, 0, +s}² texels (of each texture) and over the filtered values of
+    // 8-bit UNORM texels ± their quantum. The radiance is not monotone in the normal, so every
+    // position is shaded with each corner of its normal's box; it is monotone in the albedo and
+    // the specular factor (non-negative multipliers), whose extremes serve every normal.
+    Shaded shadeMapped(const Hit& hit, double slackTexels) const {
+        const Object& o = objects_[hit.object];
+        const dvec3 base = o.quad->material.albedo;
+        const dvec2 uv = uvOf(hit);
+        auto albedoAt = [&](dvec2 at, double widen) {
+            return o.sampler ? base * sample(*o.sampler, at, widen) : base;
+        };
+        auto specularAt = [&](dvec2 at, double widen) {
+            return o.specularMap ? sample(*o.specularMap, at, widen) : dvec3(1);
+        };
+        const dvec3 r = radiance(hit, albedoAt(uv, 0), specularAt(uv, 0), normalAt(o, uv));
+        if (!(slackTexels > 0)) return {r, r, r};
+        auto step = [&](const std::optional<Sampler>& s) {
+            return s ? slackTexels / dvec2(s->data->width, s->data->height) : dvec2(0);
+        };
+        const dvec2 albedoStep = step(o.sampler), normalStep = step(o.normalMap),
+                    specularStep = step(o.specularMap);
+        const double qa = o.sampler ? o.sampler->filteredQuantum : 0;
+        const double qs = o.specularMap ? o.specularMap->filteredQuantum : 0;
+        const double qn = o.normalMap ? o.normalMap->filteredQuantum : 0;
+        dvec3 low = r, high = r;
+        for (int j = -1; j <= 1; ++j) {
+            for (int i = -1; i <= 1; ++i) {
+                const dvec2 offset(i, j);
+                const dvec3 albedoLow = albedoAt(uv + offset * albedoStep, -qa);
+                const dvec3 albedoHigh = albedoAt(uv + offset * albedoStep, qa);
+                const dvec3 specularLow = specularAt(uv + offset * specularStep, -qs);
+                const dvec3 specularHigh = specularAt(uv + offset * specularStep, qs);
+                std::vector<Normal> normals;
+                if (!o.normalMap) {
+                    normals.push_back({o.normal, false});
+                } else {
+                    const dvec3 texel = sample(*o.normalMap, uv + offset * normalStep);
+                    for (int corner = 0; corner < (qn > 0 ? 8 : 1); ++corner) {
+                        dvec3 t = texel;
+                        for (int c = 0; c < 3; ++c)
+                            if (qn > 0) t[c] += (corner >> c & 1) ? qn : -qn;
+                        normals.push_back(mappedNormalOf(o, glm::clamp(t, 0.0, 1.0)));
+                    }
+                }
+                for (const Normal& n : normals) {
+                    for (const dvec3 value : {radiance(hit, albedoLow, specularLow, n),
+                                              radiance(hit, albedoHigh, specularHigh, n)}) {
+                        low = glm::min(low, value);
+                        high = glm::max(high, value);
+                    }
+                }
+            }
+        }
+        return {r, low, high};
+    }
+
+    // The radiance at a hit for a given albedo, with the quad's own normal.
     dvec3 radiance(const Hit& hit, dvec3 albedo) const {
+        return radiance(hit, albedo, dvec3(1), {objects_[hit.object].normal, false});
+    }
+
+    // The radiance at a hit for a given albedo, specular map factor and shading normal.
+    dvec3 radiance(const Hit& hit, dvec3 albedo, dvec3 specularScale, Normal n) const {
         const Object& o = objects_[hit.object];
         const scene::Material& material = o.quad->material;
         const scene::Specular& specular = material.specular;
-        const dvec3 specularColor = specular.fromAlbedo ? albedo : specular.color;
+        const dvec3 specularColor = (specular.fromAlbedo ? albedo : specular.color) * specularScale;
         const dvec3 v = glm::normalize(-hit.point);
         const int model = shading::specularConstant(specular.model);
         const int attenuation = shading::attenuationConstant(scene_.attenuation);
         dvec3 diffuseSum{0}, specularSum{0};
         for (std::size_t i = 0; i < lights_.size(); ++i) {
-            const shading::LightFactors f = shading::lightFactors(
-                model, attenuation, o.normal, v, lights_[i].position - hit.point, o.lightHeights[i],
-                specular.shininess, /*integerExponent=*/0,
-                scene_.minLightDistance * scene_.minLightDistance, 1.0 / scene_.minLightDistance);
+            const dvec3 toLight = lights_[i].position - hit.point;
+            const double minDistance2 = scene_.minLightDistance * scene_.minLightDistance;
+            const shading::LightFactors f =
+                n.mapped ? shading::mappedLightFactors(model, attenuation, n.n, v, toLight,
+                                                       o.lightHeights[i], specular.shininess, 0,
+                                                       minDistance2, 1.0 / scene_.minLightDistance)
+                         : shading::lightFactors(model, attenuation, n.n, v, toLight,
+                                                 o.lightHeights[i], specular.shininess,
+                                                 /*integerExponent=*/0, minDistance2,
+                                                 1.0 / scene_.minLightDistance);
             diffuseSum += lights_[i].color * f.diffuse;
             specularSum += lights_[i].color * f.specular;
         }
-        return viewed(hit, v,
+        return viewed(hit, v, n,
                       shading::surfaceRadiance(material.ambient, albedo, specularColor, diffuseSum,
                                                specularSum));
     }
 
+    // The cosines of light i at a hit with shading normal n.
+    shading::LightCosines cosines(const Hit& hit, dvec3 v, Normal n, std::size_t i) const {
+        const Object& o = objects_[hit.object];
+        const dvec3 toLight = lights_[i].position - hit.point;
+        return n.mapped ? shading::mappedLightCosines(n.n, v, toLight, o.lightHeights[i])
+                        : shading::lightCosines(n.n, v, toLight, o.lightHeights[i]);
+    }
+
     // What the view shows at a hit instead of the radiance (forward.frag's viewLight): the
     // cut-off mask, or the first light's N·H or V·R as a ramp.
-    dvec3 viewed(const Hit& hit, dvec3 v, dvec3 radiance) const {
+    dvec3 viewed(const Hit& hit, dvec3 v, Normal n, dvec3 radiance) const {
         if (view_ == shading::kViewFinal) return radiance;
         const Object& o = objects_[hit.object];
         bool cutOff = false;
         double cosine = 0;
         for (std::size_t i = 0; i < lights_.size(); ++i) {
             if (o.lightHeights[i] <= 0) continue;
-            const shading::LightCosines c = shading::lightCosines(
-                o.normal, v, lights_[i].position - hit.point, o.lightHeights[i]);
+            const shading::LightCosines c = cosines(hit, v, n, i);
             cutOff = cutOff || shading::phongCutOff(c);
             if (i == 0) cosine = view_ == shading::kViewNDotH ? c.nh : c.vr;
         }
@@ -287,13 +432,12 @@ class Tracer {
         std::uint64_t signs = 0;
         if (!o.cutOff) return signs;
         const dvec3 v = glm::normalize(-hit.point);
+        const Normal n = normalAt(o, uvOf(hit));
         for (std::size_t i = 0; i < lights_.size() && i < kSignBits; ++i) {
-            const dvec3 toLight = lights_[i].position - hit.point;
             const bool bit =
-                view_ == shading::kViewCutoff
-                    ? o.lightHeights[i] > 0 && shading::phongCutOff(shading::lightCosines(
-                                                   o.normal, v, toLight, o.lightHeights[i]))
-                    : reflectsTowardViewer(o.normal, v, toLight, o.lightHeights[i]);
+                o.lightHeights[i] > 0 &&
+                (view_ == shading::kViewCutoff ? shading::phongCutOff(cosines(hit, v, n, i))
+                                               : cosines(hit, v, n, i).vr > 0);
             if (bit) signs |= std::uint64_t{1} << i;
         }
         return signs;
@@ -479,6 +623,14 @@ glm::dvec3 PixelTracer::radiance(const SurfaceHit& hit) const {
     if (hit.object < 0) return impl_->scene.background;
     // Slack 0: the exact sample position, whose radiance render() keeps whatever its envelope.
     return impl_->tracer.shade({hit.object, hit.point, hit.plane.x, hit.plane.y}, 0).radiance;
+}
+
+SurfaceMaps PixelTracer::maps(const SurfaceHit& hit) const {
+    if (hit.object < 0) return {};
+    const auto values = impl_->tracer.mapValues({hit.object, hit.point, hit.plane.x, hit.plane.y});
+    return {.normalTexel = values.normalTexel,
+            .normal = values.normal,
+            .specularFactor = values.specularFactor};
 }
 
 glm::dvec3 PixelTracer::toLight(const SurfaceHit& hit, std::size_t light) const {

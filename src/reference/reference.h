@@ -5,6 +5,7 @@
 #include <array>
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <vector>
 
 #include "image/image.h"
@@ -62,6 +63,14 @@ struct SurfaceHit {
     glm::dvec2 plane{0}; // P − the quad's centre along its tangent and bitangent
 };
 
+// What a hit's maps give (reference::render()'s numbers): the normal map's filtered texel and
+// the world normal it makes (the quad's own without one), the specular map's factor.
+struct SurfaceMaps {
+    std::optional<glm::dvec3> normalTexel;
+    glm::dvec3 normal{0};
+    std::optional<glm::dvec3> specularFactor;
+};
+
 // render()'s tracing and shading of single pixels, for those who ask about one pixel at a time
 // (reference/probe.h): the same code render() runs, so its answers are render()'s. Textures are
 // loaded once, by the constructor; `scene` must outlive the tracer.
@@ -80,6 +89,8 @@ class PixelTracer {
     // shading forms them (a hit only).
     glm::dvec3 toLight(const SurfaceHit& hit, std::size_t light) const;
     double lightHeight(const SurfaceHit& hit, std::size_t light) const;
+    // The maps at a hit, as its radiance reads them (with --maps off, none).
+    SurfaceMaps maps(const SurfaceHit& hit) const;
 
   private:
     struct Impl;

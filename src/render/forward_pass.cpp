@@ -179,7 +179,9 @@ ForwardVariant variantOf(const scene::Scene& scene, int object, int textureMode,
             .invMinDistance = float(1.0 / options.minLightDistance),
             .gammaValue = float(options.gammaValue),
             .greyLights = greyLights(scene) ? VK_TRUE : VK_FALSE,
-            .view = options.view};
+            .view = options.view,
+            .normalMap = options.maps.on && material.normalMap ? VK_TRUE : VK_FALSE,
+            .specularMap = options.maps.on && material.specularMap ? VK_TRUE : VK_FALSE};
 }
 
 namespace {
@@ -227,7 +229,7 @@ ForwardPass::ForwardPass(SceneResources& resources, const scene::Scene& scene,
         textureModes_[std::size_t(k)] = textureMode;
         objects_[std::size_t(k)] = {
             .pipeline = &pipeline,
-            .textureSet = resources.textureSet(decode, *shading_, k),
+            .textureSet = resources.textureSet(decode, options.maps, *shading_, k),
         };
     }
 }

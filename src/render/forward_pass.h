@@ -63,6 +63,8 @@ struct ForwardOptions {
     // Every object's exponent read at run time (HW_SPEC_EXPONENT 0: pow of the material's
     // shininess), not baked in: one pipeline serves a shininess that keeps changing.
     bool runtimeExponent = false;
+    // Whether the materials' maps are drawn, and how they are decoded.
+    MapReading maps;
 };
 
 // The forward pipeline's descriptor set layouts (HW_SET_FRAME, HW_SET_TEXTURE and, where the

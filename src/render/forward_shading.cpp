@@ -92,6 +92,7 @@ class SpecializedShading final : public ForwardShading {
                (v.view != shading::kViewFinal
                     ? " view=" + std::string(scene::name(fromConstant<scene::View>(v.view)))
                     : "") +
+               (v.normalMap ? " +normal-map" : "") + (v.specularMap ? " +specular-map" : "") +
                (v.writeLinear ? " +linear" : "");
     }
     std::string describeKey(const ForwardVariant& variant,

@@ -59,7 +59,8 @@ ForwardOptions forwardOptions(const scene::Scene& scene, const scene::ResolvedOu
             .view = shading::viewConstant(output.view),
             .minLightDistance = scene.minLightDistance,
             .gammaValue = output.gammaValue,
-            .shading = &shading};
+            .shading = &shading,
+            .maps = mapReading(output)};
 }
 
 TargetSpec targetSpec(const scene::ResolvedOutput& output, ::vk::Extent2D extent,

@@ -109,7 +109,8 @@ GpuScene buildGpuScene(const scene::Scene& scene, int width, int height) {
         auto inFrame = [&](const glm::dvec3& p) {
             return glm::dvec2(glm::dot(p - origin, t), glm::dot(p - origin, b));
         };
-        object.camera = glm::vec4(glm::dvec4(inFrame(glm::dvec3(0)), cameraHeight, 0.0));
+        object.camera =
+            glm::vec4(glm::dvec4(inFrame(glm::dvec3(0)), cameraHeight, material.normalStrength));
         for (std::size_t i = 0; i < scene.lights.size(); ++i) {
             // Light i's height over the plane, in double: N·L = h/d stays exact on the plane.
             const glm::dvec3 light = scene.lights[i].position - eye;

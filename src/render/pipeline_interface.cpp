@@ -24,7 +24,7 @@ std::vector<Located> forwardVaryings() {
         {0, Scalar::Float, 4}, // xy: P in the quad's frame, zw: uv
         {1, Scalar::Float, 4}, // albedo, ambient (flat)
         {2, Scalar::Float, 4}, // specular colour, shininess (flat)
-        {3, Scalar::Float, 4}, // camera in the quad's frame, object index (flat)
+        {3, Scalar::Float, 4}, // camera in the quad's frame, normal map strength (flat)
     };
     for (std::uint32_t i = 0; i < HW_VARYING_LIGHT_VECS; ++i) // packed light data (flat)
         varyings.push_back({4 + i, Scalar::Float, 4});
@@ -75,6 +75,10 @@ std::vector<ModuleSlot> makeSlots() {
     const Binding frame{HW_SET_FRAME, HW_BINDING_FRAME, DescriptorType::UniformBuffer};
     const Binding objects{HW_SET_FRAME, HW_BINDING_OBJECTS, DescriptorType::StorageBuffer};
     const Binding texture{HW_SET_TEXTURE, HW_BINDING_TEXTURE, DescriptorType::CombinedImageSampler};
+    const Binding normalMap{HW_SET_TEXTURE, HW_BINDING_NORMAL_MAP,
+                            DescriptorType::CombinedImageSampler};
+    const Binding specularMap{HW_SET_TEXTURE, HW_BINDING_SPECULAR_MAP,
+                              DescriptorType::CombinedImageSampler};
     const Binding object{HW_SET_OBJECT, HW_BINDING_OBJECT, DescriptorType::UniformBuffer};
     const std::vector<std::uint32_t> kTransfers = settingValues<scene::Transfer>();
     std::vector<std::uint32_t> textureModes = {std::uint32_t(shading::kTextureNone)};
@@ -89,7 +93,7 @@ std::vector<ModuleSlot> makeSlots() {
          .choices = {{HW_SPEC_LIGHT_COUNT, "light count", range(0, HW_MAX_LIGHTS)}}},
         {.name = "forward.frag",
          .expected = {.entryPoints = {{"main", Stage::Fragment}},
-                      .bindings = {frame, texture, object},
+                      .bindings = {frame, texture, normalMap, specularMap, object},
                       .specConstants = kForwardConstants,
                       .inputs = kForwardVaryings,
                       .outputs = {{0, Scalar::Float, 4}, {1, Scalar::Float, 4}}},
@@ -111,7 +115,9 @@ std::vector<ModuleSlot> makeSlots() {
                      // validation layer, by every test render of a grey-lit scene (the
                      // lecture's scenes, and 64 grey lights among the hard cases).
                      {12, "grey lights", {0}},
-                     {13, "view", settingValues<scene::View>()}}},
+                     {13, "view", settingValues<scene::View>()},
+                     {14, "normal map", {0, 1}},
+                     {15, "specular map", {0, 1}}}},
         {.name = "uber.vert",
          .expected = {.entryPoints = {{"main", Stage::Vertex}},
                       .bindings = {frame, objects},

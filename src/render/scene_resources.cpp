@@ -46,18 +46,18 @@ std::string describeKey(const PipelineKey& key) {
 } // namespace
 
 std::string resourcesKey(const scene::Scene& scene) {
+    const auto describe = [](const scene::Texture& texture) {
+        return (texture.builtin.empty() ? "file " + texture.file.string()
+                                        : "builtin " + texture.builtin) +
+               " encoding " + std::to_string(int(texture.encoding)) + " filter " +
+               std::to_string(int(texture.filter)) + (texture.mipmaps ? " mipmaps" : "");
+    };
     std::string key = std::to_string(scene.objects.size()) + " objects";
     for (const auto& object : scene.objects) {
-        const auto& texture = object.material.texture;
-        if (!texture) {
-            key += "; untextured";
-            continue;
-        }
-        key += "; " +
-               (texture->builtin.empty() ? "file " + texture->file.string()
-                                         : "builtin " + texture->builtin) +
-               " encoding " + std::to_string(int(texture->encoding)) + " filter " +
-               std::to_string(int(texture->filter)) + (texture->mipmaps ? " mipmaps" : "");
+        const scene::Material& m = object.material;
+        key += m.texture ? "; " + describe(*m.texture) : "; untextured";
+        if (m.normalMap) key += ", normal map " + describe(*m.normalMap);
+        if (m.specularMap) key += ", specular map " + describe(*m.specularMap);
     }
     return key;
 }
@@ -66,8 +66,8 @@ ModuleSource builtinModules() {
     return [](const std::string& name) { return vk::loadModule(name); };
 }
 
-// The texture sets of one decode and shading: a set per textured drawable object, or per
-// drawable object where the shading textures every object.
+// The texture sets of one decode, map reading and shading: a set per drawable object with a
+// texture or (maps on) a map, or per drawable object where the shading textures every object.
 struct SceneResources::TextureSets {
     ::vk::raii::DescriptorPool pool{nullptr};
     std::vector<::vk::raii::DescriptorSet> sets;
@@ -106,6 +106,23 @@ const TextureSet& SceneResources::textures(scene::TextureDecode decode) {
     return found->second;
 }
 
+const TextureSet& SceneResources::maps(MaterialTexture map,
+                                       std::optional<scene::MapDecode> decode) {
+    const auto key = std::pair(map, decode);
+    auto found = maps_.find(key);
+    if (found == maps_.end()) {
+        found = maps_.emplace(key, TextureSet(context_, scene_, drawable_, map, decode, &decoded_))
+                    .first;
+        for (const auto& texture : found->second.textures()) {
+            ++uploads_;
+            if (log_)
+                log_(std::string(map == MaterialTexture::NormalMap ? "normal" : "specular") +
+                     " map uploaded: " + texture.label);
+        }
+    }
+    return found->second;
+}
+
 int SceneResources::textureMode(scene::TextureDecode decode, int object) {
     // From the texels alone, so that asking uploads nothing (a decode a key press away).
     const auto& texture = scene_.objects[std::size_t(object)].material.texture;
@@ -124,23 +141,43 @@ const ForwardLayouts& SceneResources::layouts(const ForwardShading& shading) {
     return found->second;
 }
 
-const ::vk::raii::DescriptorSet*
-SceneResources::textureSet(scene::TextureDecode decode, const ForwardShading& shading, int object) {
+const ::vk::raii::DescriptorSet* SceneResources::textureSet(scene::TextureDecode decode,
+                                                            const MapReading& maps,
+                                                            const ForwardShading& shading,
+                                                            int object) {
     decode = uploadDecode(decode); // as textures()
-    auto& entry = textureSets_[{decode, &shading}];
+    auto& entry = textureSets_[{decode, maps, &shading}];
     if (!entry) {
-        const TextureSet& textures = this->textures(decode);
+        // What each binding the shading's texture set has samples: the albedo texture and,
+        // with the maps on, the normal and specular maps.
+        struct Source {
+            std::uint32_t binding;
+            const TextureSet* textures;
+        };
+        std::vector<Source> sources;
         const ForwardLayouts& layouts = this->layouts(shading);
+        for (const auto& b : shading.setBindings(HW_SET_TEXTURE)) {
+            const TextureSet* set = nullptr;
+            if (b.binding == HW_BINDING_TEXTURE)
+                set = &this->textures(decode);
+            else if (maps.on && b.binding == HW_BINDING_NORMAL_MAP)
+                set = &this->maps(MaterialTexture::NormalMap, maps.decode);
+            else if (maps.on && b.binding == HW_BINDING_SPECULAR_MAP)
+                set = &this->maps(MaterialTexture::SpecularMap, maps.decode);
+            sources.push_back({b.binding, set});
+        }
         entry = std::make_unique<TextureSets>();
         entry->setOf.assign(objectCount_, -1);
         std::vector<int> textured;
-        const bool samples = !shading.setBindings(HW_SET_TEXTURE).empty();
         for (int k : drawable_)
-            if (samples && (shading.texturesEveryObject() || textures.textureOf(k) >= 0))
+            if (shading.texturesEveryObject() ||
+                std::any_of(sources.begin(), sources.end(), [&](const Source& source) {
+                    return source.textures && source.textures->textureOf(k) >= 0;
+                }))
                 textured.push_back(k);
-        if (!textured.empty()) {
+        if (!textured.empty() && !sources.empty()) {
             const ::vk::DescriptorPoolSize size{::vk::DescriptorType::eCombinedImageSampler,
-                                                std::uint32_t(textured.size())};
+                                                std::uint32_t(textured.size() * sources.size())};
             entry->pool = context_.device.createDescriptorPool(
                 {.flags = ::vk::DescriptorPoolCreateFlagBits::eFreeDescriptorSet,
                  .maxSets = std::uint32_t(textured.size()),
@@ -154,17 +191,23 @@ SceneResources::textureSet(scene::TextureDecode decode, const ForwardShading& sh
             for (std::size_t i = 0; i < textured.size(); ++i) {
                 const int k = textured[i];
                 entry->setOf[std::size_t(k)] = int(i);
-                const int texture = textures.textureOf(k);
-                if (texture < 0 && !blank_) {
-                    blank_ = blankTexture(context_);
-                    blankSampler_ = context_.device.createSampler({});
+                vk::DescriptorWriter writer;
+                for (const Source& source : sources) {
+                    // A binding the object has nothing for gets the blank texture: a variant
+                    // without it does not read it, but lavapipe reads every descriptor of a set
+                    // it binds.
+                    const int texture = source.textures ? source.textures->textureOf(k) : -1;
+                    if (texture < 0 && !blank_) {
+                        blank_ = blankTexture(context_);
+                        blankSampler_ = context_.device.createSampler({});
+                    }
+                    writer.writeImage(
+                        source.binding, ::vk::DescriptorType::eCombinedImageSampler,
+                        texture >= 0 ? *source.textures->samplerOf(k) : *blankSampler_,
+                        texture >= 0 ? *source.textures->textures()[texture].image.view
+                                     : *blank_->view);
                 }
-                vk::DescriptorWriter()
-                    .writeImage(HW_BINDING_TEXTURE, ::vk::DescriptorType::eCombinedImageSampler,
-                                texture >= 0 ? *textures.samplerOf(k) : *blankSampler_,
-                                texture >= 0 ? *textures.textures()[texture].image.view
-                                             : *blank_->view)
-                    .update(context_.device, *entry->sets[i]);
+                writer.update(context_.device, *entry->sets[i]);
             }
         }
     }

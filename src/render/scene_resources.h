@@ -15,6 +15,7 @@
 #include <set>
 #include <string>
 #include <thread>
+#include <tuple>
 #include <variant>
 #include <vector>
 
@@ -66,11 +67,15 @@ class SceneResources {
 
     // The drawable objects' textures stored for `decode`, uploaded at the first request.
     const TextureSet& textures(scene::TextureDecode decode);
+    // The drawable objects' normal or specular maps stored for `decode` (none: each map's own
+    // encoding), uploaded at the first request.
+    const TextureSet& maps(MaterialTexture map, std::optional<scene::MapDecode> decode);
     // How object k's texture is read under `decode` (shading::kTexture*).
     int textureMode(scene::TextureDecode decode, int object);
     const ForwardLayouts& layouts(const ForwardShading& shading);
-    // Object k's texture set (HW_SET_TEXTURE) for `decode`; null when it samples nothing.
-    const ::vk::raii::DescriptorSet* textureSet(scene::TextureDecode decode,
+    // Object k's texture set (HW_SET_TEXTURE) for `decode` and, where `maps` are on, its maps;
+    // null when it samples nothing.
+    const ::vk::raii::DescriptorSet* textureSet(scene::TextureDecode decode, const MapReading& maps,
                                                 const ForwardShading& shading, int object);
     // The pipeline of `key`, compiled at the first request and kept. One the worker is
     // compiling is waited for; one only queued is taken off the queue and compiled here; one
@@ -112,7 +117,7 @@ class SceneResources {
     int texturesUploaded() const { return uploads_; }
 
   private:
-    struct TextureSets; // the descriptor sets of one (decode, shading)
+    struct TextureSets; // the descriptor sets of one (decode, maps, shading)
     const vk::Context& context_;
     scene::Scene scene_; // its objects' textures, read at the first request of a decode
     std::string key_;    // resourcesKey(scene_)
@@ -123,11 +128,13 @@ class SceneResources {
     int uploads_ = 0;
     // Members in creation order; destruction runs bottom-up.
     std::map<scene::TextureDecode, TextureSet> textures_;
+    std::map<std::pair<MaterialTexture, std::optional<scene::MapDecode>>, TextureSet> maps_;
     std::map<const ForwardShading*, ForwardLayouts> layouts_;
     // What an untextured object samples under a shading that textures every object.
     std::optional<vk::Image> blank_;
     ::vk::raii::Sampler blankSampler_{nullptr};
-    std::map<std::pair<scene::TextureDecode, const ForwardShading*>, std::unique_ptr<TextureSets>>
+    std::map<std::tuple<scene::TextureDecode, MapReading, const ForwardShading*>,
+             std::unique_ptr<TextureSets>>
         textureSets_;
     // Each texture source decoded once, whatever decodes it is uploaded for.
     std::map<std::string, image::TextureData> decoded_;

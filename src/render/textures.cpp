@@ -25,6 +25,29 @@ TextureBinding textureBinding(const scene::Texture& texture, bool isFloat,
     return {scene::constant(decode), ::vk::Format::eR8G8B8A8Unorm};
 }
 
+const std::optional<scene::Texture>& materialTexture(const scene::Material& material,
+                                                     MaterialTexture which) {
+    switch (which) {
+    case MaterialTexture::NormalMap:
+        return material.normalMap;
+    case MaterialTexture::SpecularMap:
+        return material.specularMap;
+    case MaterialTexture::Albedo:
+        break;
+    }
+    return material.texture;
+}
+
+MapReading mapReading(const scene::ResolvedOutput& output) {
+    return {.on = output.maps == scene::Maps::On, .decode = output.mapDecode};
+}
+
+TextureBinding mapBinding(bool isFloat, bool srgb) {
+    if (isFloat) return {shading::kTextureSample, ::vk::Format::eR32G32B32A32Sfloat};
+    return {shading::kTextureSample,
+            srgb ? ::vk::Format::eR8G8B8A8Srgb : ::vk::Format::eR8G8B8A8Unorm};
+}
+
 scene::TextureDecode uploadDecode(scene::TextureDecode decode) {
     for (const auto& row : scene::setting<scene::TextureDecode>().choices)
         if (row.implies.srgbImage == scene::implies(decode).srgbImage &&
@@ -132,7 +155,30 @@ image::TextureData loadTextureData(const scene::Texture& texture) {
 
 TextureSet::TextureSet(const vk::Context& context, const scene::Scene& scene,
                        const std::vector<int>& visible, scene::TextureDecode decode,
-                       std::map<std::string, image::TextureData>* kept) {
+                       std::map<std::string, image::TextureData>* kept)
+    : TextureSet(
+          context, scene, visible, MaterialTexture::Albedo,
+          [decode](const scene::Texture& texture, bool isFloat) {
+              return textureBinding(texture, isFloat, decode);
+          },
+          kept) {}
+
+TextureSet::TextureSet(const vk::Context& context, const scene::Scene& scene,
+                       const std::vector<int>& visible, MaterialTexture map,
+                       std::optional<scene::MapDecode> decode,
+                       std::map<std::string, image::TextureData>* kept)
+    : TextureSet(
+          context, scene, visible, map,
+          [decode](const scene::Texture& texture, bool isFloat) {
+              return mapBinding(isFloat, scene::decodesAsSrgb(texture, {.mapDecode = decode}));
+          },
+          kept) {}
+
+TextureSet::TextureSet(
+    const vk::Context& context, const scene::Scene& scene, const std::vector<int>& visible,
+    MaterialTexture which,
+    const std::function<TextureBinding(const scene::Texture&, bool isFloat)>& bindingOf,
+    std::map<std::string, image::TextureData>* kept) {
     std::size_t count = scene.objects.size();
     objectMode_.assign(count, shading::kTextureNone);
     objectTexture_.assign(count, -1);
@@ -143,7 +189,7 @@ TextureSet::TextureSet(const vk::Context& context, const scene::Scene& scene,
     std::map<std::string, image::TextureData>& decoded = kept ? *kept : own;
     std::map<std::tuple<std::string, ::vk::Format, ::vk::Format, bool>, int> uploaded;
     for (int k : visible) {
-        const auto& texture = scene.objects[k].material.texture;
+        const auto& texture = materialTexture(scene.objects[k].material, which);
         if (!texture) continue;
         const std::string source = textureSource(*texture);
         auto data = decoded.find(source);
@@ -151,7 +197,8 @@ TextureSet::TextureSet(const vk::Context& context, const scene::Scene& scene,
         if (std::find(decodedSources_.begin(), decodedSources_.end(), source) ==
             decodedSources_.end())
             decodedSources_.push_back(source);
-        TextureBinding binding = textureBinding(*texture, data->second.isFloat(), decode);
+        const bool isFloat = data->second.isFloat();
+        TextureBinding binding = bindingOf(*texture, isFloat);
         auto key = std::make_tuple(source, binding.format, binding.viewFormat, texture->mipmaps);
         auto found = uploaded.find(key);
         if (found == uploaded.end()) {
@@ -161,8 +208,11 @@ TextureSet::TextureSet(const vk::Context& context, const scene::Scene& scene,
                 requireSamplingFeatures(context, *texture, binding.viewFormat, source);
                 label += " viewed as " + ::vk::to_string(binding.viewFormat);
             }
+            const bool stored = which == MaterialTexture::NormalMap && isFloat;
             textures_.push_back(
-                {upload(context, data->second, binding, texture->mipmaps), std::move(label)});
+                {upload(context, stored ? image::storedNormalMap(data->second) : data->second,
+                        binding, texture->mipmaps),
+                 std::move(label)});
             found = uploaded.emplace(key, int(textures_.size()) - 1).first;
         }
         objectMode_[k] = binding.shaderMode;

@@ -2,7 +2,9 @@
 // filter/mipmap combination in use. Nothing is created for a scene without textures.
 #pragma once
 
+#include <functional>
 #include <map>
+#include <optional>
 #include <string>
 #include <tuple>
 #include <vector>
@@ -19,6 +21,25 @@ struct TextureBinding {
     ::vk::Format format = ::vk::Format::eUndefined;
     ::vk::Format viewFormat = ::vk::Format::eUndefined; // what the shader samples, when not format
 };
+
+// Which of a material's textures a TextureSet holds.
+enum class MaterialTexture { Albedo, NormalMap, SpecularMap };
+const std::optional<scene::Texture>& materialTexture(const scene::Material& material,
+                                                     MaterialTexture which);
+
+// How the materials' maps are read (--maps, --map-decode): whether they are drawn, and the decode
+// both take (none: each map's own encoding).
+struct MapReading {
+    bool on = true;
+    std::optional<scene::MapDecode> decode;
+    auto operator<=>(const MapReading&) const = default;
+};
+MapReading mapReading(const scene::ResolvedOutput& output);
+
+// How a map is stored and read: a float map as it is (a normal map as (n + 1)/2, see
+// shading.h's mappedNormal), an 8-bit one UNORM, or sRGB where it is decoded as sRGB (the image
+// is sRGB and the sampler decodes each texel, as albedo's hardware decode does).
+TextureBinding mapBinding(bool isFloat, bool srgb);
 
 // The decode whose upload `decode` shares: decodes that store the same image and view (none
 // and shader: UNORM; twice and hardware: sRGB) differ only in the shader's reading.
@@ -37,6 +58,12 @@ class TextureSet {
     TextureSet(const vk::Context& context, const scene::Scene& scene,
                const std::vector<int>& visible, scene::TextureDecode decode,
                std::map<std::string, image::TextureData>* decoded = nullptr);
+    // The same for one of the materials' maps, each decoded as `decode` says or as its own
+    // encoding does.
+    TextureSet(const vk::Context& context, const scene::Scene& scene,
+               const std::vector<int>& visible, MaterialTexture map,
+               std::optional<scene::MapDecode> decode,
+               std::map<std::string, image::TextureData>* decoded = nullptr);
 
     // The shader mode of object k (kTextureNone without a texture).
     int shaderMode(int object) const { return objectMode_[object]; }
@@ -50,6 +77,10 @@ class TextureSet {
     std::size_t samplerCount() const { return samplers_.size(); }
 
   private:
+    TextureSet(const vk::Context& context, const scene::Scene& scene,
+               const std::vector<int>& visible, MaterialTexture which,
+               const std::function<TextureBinding(const scene::Texture&, bool isFloat)>& binding,
+               std::map<std::string, image::TextureData>* decoded);
     // Members in creation order; destruction runs bottom-up.
     std::vector<std::string> decodedSources_;
     std::vector<DeviceTexture> textures_;

@@ -20,7 +20,8 @@ namespace {
 // the settings' names are in settings.h's tables.
 constexpr std::string_view kTextureEncodingNames[] = {"srgb", "linear"};
 constexpr std::string_view kTextureFilterNames[] = {"linear", "nearest"};
-constexpr std::string_view kBuiltinTextureNames[] = {"wood", "checker"};
+constexpr std::string_view kBuiltinTextureNames[] = {"wood", "checker", "wood-normal",
+                                                     "wood-specular"};
 constexpr std::string_view kObjectTypeNames[] = {"quad"};
 
 // The limits of the contract (so that every valid scene renders finite in float32).
@@ -83,7 +84,8 @@ Light readLight(const Value& value) {
 }
 
 OutputOptions readOutput(const Value& value) {
-    value.object({"gamma", "transfer", "gamma_value", "texture_decode", "intermediate", "view"});
+    value.object({"gamma", "transfer", "gamma_value", "texture_decode", "intermediate", "view",
+                  "map_decode", "maps"});
     OutputOptions output;
     if (auto v = value.get("gamma")) output.gamma = readSetting<GammaMode>(*v);
     if (auto v = value.get("transfer")) output.transfer = readSetting<Transfer>(*v);
@@ -91,17 +93,21 @@ OutputOptions readOutput(const Value& value) {
     if (auto v = value.get("texture_decode")) output.textureDecode = readSetting<TextureDecode>(*v);
     if (auto v = value.get("intermediate")) output.intermediate = readSetting<Intermediate>(*v);
     if (auto v = value.get("view")) output.view = readSetting<View>(*v);
+    if (auto v = value.get("map_decode")) output.mapDecode = readSetting<MapDecode>(*v);
+    if (auto v = value.get("maps")) output.maps = readSetting<Maps>(*v);
     return output;
 }
 
-Texture readTexture(const Value& value, const std::filesystem::path& folder) {
+// A texture or a map; `encoding` is the default of its kind (maps are linear).
+Texture readTexture(const Value& value, const std::filesystem::path& folder,
+                    TextureEncoding encoding) {
     value.object({"file", "builtin", "encoding", "filter", "mipmaps"});
     const auto file = value.get("file");
     const auto builtin = value.get("builtin");
     if (file.has_value() == builtin.has_value()) {
         value.fail("expected exactly one of file and builtin");
     }
-    Texture texture;
+    Texture texture{.encoding = encoding};
     if (builtin) {
         texture.builtin = kBuiltinTextureNames[builtin->choice<std::size_t>(kBuiltinTextureNames)];
     } else {
@@ -148,12 +154,19 @@ Specular readSpecular(const Value& value) {
 }
 
 Material readMaterial(const Value& value, const std::filesystem::path& folder) {
-    value.object({"albedo", "texture", "ambient", "specular"});
+    value.object({"albedo", "texture", "ambient", "specular", "specular_map", "normal_map",
+                  "normal_strength"});
     Material material;
     if (auto v = value.get("albedo")) material.albedo = v->vec3(kMagnitude);
-    if (auto v = value.get("texture")) material.texture = readTexture(*v, folder);
+    if (auto v = value.get("texture"))
+        material.texture = readTexture(*v, folder, TextureEncoding::Srgb);
     if (auto v = value.get("ambient")) material.ambient = v->number(kMagnitude);
     if (auto v = value.get("specular")) material.specular = readSpecular(*v);
+    if (auto v = value.get("specular_map"))
+        material.specularMap = readTexture(*v, folder, TextureEncoding::Linear);
+    if (auto v = value.get("normal_map"))
+        material.normalMap = readTexture(*v, folder, TextureEncoding::Linear);
+    if (auto v = value.get("normal_strength")) material.normalStrength = v->number(kMagnitude);
     return material;
 }
 
@@ -250,7 +263,9 @@ std::vector<std::filesystem::path> inputFiles(const Scene& scene) {
     };
     add(scene.file);
     for (const Quad& object : scene.objects)
-        if (object.material.texture) add(object.material.texture->file);
+        for (const auto* texture :
+             {&object.material.texture, &object.material.specularMap, &object.material.normalMap})
+            if (*texture) add((*texture)->file);
     return files;
 }
 
@@ -274,7 +289,14 @@ ResolvedOutput resolveOutput(const OutputOptions& scene, const OutputOptions& co
     out.intermediate =
         commandLine.intermediate.value_or(scene.intermediate.value_or(defaults.intermediate));
     out.view = commandLine.view.value_or(scene.view.value_or(defaults.view));
+    out.maps = commandLine.maps.value_or(scene.maps.value_or(defaults.maps));
+    out.mapDecode = commandLine.mapDecode ? commandLine.mapDecode : scene.mapDecode;
     return out;
+}
+
+bool decodesAsSrgb(const Texture& map, const ResolvedOutput& output) {
+    if (output.mapDecode) return implies(*output.mapDecode).srgbView;
+    return map.encoding == TextureEncoding::Srgb;
 }
 
 CameraFrame cameraFrame(const Camera& camera) {

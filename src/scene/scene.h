@@ -31,10 +31,12 @@ struct Light {
     glm::dvec3 color{1};
 };
 
+// A material's texture or map.
 struct Texture {
     std::filesystem::path file; // absolute, resolved against the scene's folder; empty for builtin
-    std::string builtin;        // "wood" or "checker"; empty for file
-    TextureEncoding encoding = TextureEncoding::Srgb;
+    std::string builtin;        // "wood", "wood-normal", ...; empty for file
+    TextureEncoding encoding = TextureEncoding::Srgb; // a map's is Linear unless the scene says
+
     TextureFilter filter = TextureFilter::Linear;
     bool mipmaps = true;
 };
@@ -51,6 +53,11 @@ struct Material {
     std::optional<Texture> texture;
     double ambient = 0;
     Specular specular;
+    // Multiplies the specular colour (docs/shading.md, "Specular and normal maps").
+    std::optional<Texture> specularMap;
+    // Tangent space: x along the quad's tangent, y along normal × tangent, z along the normal.
+    std::optional<Texture> normalMap;
+    double normalStrength = 1; // scales the map's x and y
 };
 
 struct Quad {
@@ -70,6 +77,8 @@ struct OutputOptions {
     std::optional<TextureDecode> textureDecode;
     std::optional<Intermediate> intermediate;
     std::optional<View> view;
+    std::optional<MapDecode> mapDecode;
+    std::optional<Maps> maps;
 };
 
 struct Scene {
@@ -92,8 +101,8 @@ inline constexpr int kMaxObjects = 256;
 Scene parseScene(std::string_view json, const std::filesystem::path& origin);
 // Reads the file (exit-2 error when it cannot be read) and parses it.
 Scene loadScene(const std::filesystem::path& file);
-// Every file the scene was made from: its own file (when it has one) and each texture file
-// its objects reference, once each, in order.
+// Every file the scene was made from: its own file (when it has one) and each texture and map
+// file its objects reference, once each, in order.
 std::vector<std::filesystem::path> inputFiles(const Scene& scene);
 
 // The indices of all the scene's objects, 0 to objects.size() - 1.
@@ -108,7 +117,13 @@ struct ResolvedOutput {
     TextureDecode textureDecode = TextureDecode::Hardware; // `none` by default when gamma is off
     Intermediate intermediate = Intermediate::Rgba16f;
     View view = View::Final;
+    Maps maps = Maps::On;
+    // Both maps' decode; none: each map's own encoding says.
+    std::optional<MapDecode> mapDecode;
 };
+
+// Whether an 8-bit map is decoded as sRGB under `output` (a float map never is).
+bool decodesAsSrgb(const Texture& map, const ResolvedOutput& output);
 ResolvedOutput resolveOutput(const OutputOptions& scene, const OutputOptions& commandLine);
 
 // The same scene moved by `offset`: camera, target, lights and objects alike (the image must

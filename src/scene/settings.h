@@ -26,6 +26,10 @@ enum class Intermediate { Rgba16f, Rgba32f, Rgba8 };
 enum class View { Final, Cutoff, NDotH, VDotR };
 // --shader: a specialized pipeline per variant, or the runtime-switched uber baseline.
 enum class ShaderKind { Specialized, Uber };
+// How the specular and normal maps are read: as stored (right), or run through the sRGB curve.
+enum class MapDecode { Linear, Srgb };
+// Whether the materials' specular and normal maps are drawn.
+enum class Maps { On, Off };
 
 // What a gamma mode builds: who encodes, and into which attachment.
 struct GammaImplies {
@@ -40,11 +44,18 @@ struct DecodeImplies {
     bool srgbView = false;  // ... and sampled through an sRGB view: the sampler decodes
 };
 
+// How an 8-bit map is read: through an sRGB view (the sampler decodes, as for albedo's hardware
+// decode) or a UNORM one.
+struct MapDecodeImplies {
+    bool srgbView = false;
+};
+
 struct NoImplies {};
 
 template <typename E> struct ImpliesOf { using type = NoImplies; };
 template <> struct ImpliesOf<GammaMode> { using type = GammaImplies; };
 template <> struct ImpliesOf<TextureDecode> { using type = DecodeImplies; };
+template <> struct ImpliesOf<MapDecode> { using type = MapDecodeImplies; };
 
 // One value of a setting.
 template <typename E> struct Choice {
@@ -173,6 +184,25 @@ inline constexpr Choice<ShaderKind> kShaderKinds[] = {
     {ShaderKind::Uber, "uber", "uber", "one runtime-switched module, the baseline"},
 };
 
+// The maps' shading constants are whether the variant samples them (HW_FORWARD_CONSTANTS'
+// normalMap and specularMap); the decode is the image view's, so it selects none.
+inline constexpr Choice<MapDecode> kMapDecodes[] = {
+    {MapDecode::Linear, "linear", "maps linear",
+     "specular and normal maps read as stored (right: they hold data, not colour)"},
+    {MapDecode::Srgb,
+     "srgb",
+     "maps srgb",
+     "specular and normal maps decoded as sRGB (the mistake: highlights dim, bumps flatten)",
+     -1,
+     std::nullopt,
+     {.srgbView = true}},
+};
+
+inline constexpr Choice<Maps> kMaps[] = {
+    {Maps::On, "on", "maps on", "the materials' specular and normal maps are drawn"},
+    {Maps::Off, "off", "maps off", "every material drawn without its maps"},
+};
+
 template <typename E> constexpr Setting<E> setting();
 template <> constexpr Setting<SpecularModel> setting() {
     return {"specular", kSpecularModels};
@@ -198,6 +228,12 @@ template <> constexpr Setting<View> setting() {
 template <> constexpr Setting<ShaderKind> setting() {
     return {"shader", kShaderKinds};
 }
+template <> constexpr Setting<MapDecode> setting() {
+    return {"map-decode", kMapDecodes};
+}
+template <> constexpr Setting<Maps> setting() {
+    return {"maps", kMaps};
+}
 
 // Each table lists its enumeration's values in order, so a value's row is at its index.
 template <typename E> constexpr bool inOrder() {
@@ -208,7 +244,7 @@ template <typename E> constexpr bool inOrder() {
 }
 static_assert(inOrder<SpecularModel>() && inOrder<Attenuation>() && inOrder<GammaMode>() &&
               inOrder<Transfer>() && inOrder<TextureDecode>() && inOrder<Intermediate>() &&
-              inOrder<View>() && inOrder<ShaderKind>());
+              inOrder<View>() && inOrder<ShaderKind>() && inOrder<MapDecode>() && inOrder<Maps>());
 
 // A value's row. An enumeration can hold a value its table has no row for (a cast, a count past
 // the last value): that is refused here, for every lookup below, rather than read past the table.
