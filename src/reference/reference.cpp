@@ -103,12 +103,18 @@ class TextureCache {
     std::map<std::string, image::TextureData> textures_;
 };
 
+// A texture's filter and the device's sub-texel rounding, before any decode.
+Sampler filterOf(const scene::Texture& texture, const image::TextureData& data,
+                 const Options& options) {
+    return {.data = &data,
+            .nearest = texture.filter == scene::TextureFilter::Nearest,
+            .subTexelSteps =
+                options.subTexelBits > 0 ? std::ldexp(1.0, options.subTexelBits) : 0.0};
+}
+
 Sampler makeSampler(const scene::Texture& texture, const image::TextureData& data,
                     const Options& options) {
-    Sampler sampler{.data = &data,
-                    .nearest = texture.filter == scene::TextureFilter::Nearest,
-                    .subTexelSteps =
-                        options.subTexelBits > 0 ? std::ldexp(1.0, options.subTexelBits) : 0.0};
+    Sampler sampler = filterOf(texture, data, options);
     const bool srgb8 = !data.isFloat() && texture.encoding == scene::TextureEncoding::Srgb;
     // An approximate decode is judged against what it approximates (after-filter: hardware).
     const scene::TextureDecode decode = shading::targetTextureDecode(options.output.textureDecode);
@@ -127,10 +133,7 @@ Sampler makeSampler(const scene::Texture& texture, const image::TextureData& dat
 // where it is filtered.
 Sampler makeMapSampler(const scene::Texture& map, const image::TextureData& data,
                        const Options& options) {
-    Sampler sampler{.data = &data,
-                    .nearest = map.filter == scene::TextureFilter::Nearest,
-                    .subTexelSteps =
-                        options.subTexelBits > 0 ? std::ldexp(1.0, options.subTexelBits) : 0.0};
+    Sampler sampler = filterOf(map, data, options);
     if (!data.isFloat() && scene::decodesAsSrgb(map, options.output))
         sampler.decodeTable = &options.srgbDecode;
     // A nearest sample is a texel as stored; only a filtered one may be a code off.
