@@ -128,6 +128,15 @@ Grader::Grader(const vk::Context& context, const Exercise& exercise, GradeOption
     }
     mistakes_.assign(exercise.mistakes.size(),
                      std::vector<std::optional<image::Image8>>(exercise.cases.size()));
+    if (options_.cache.empty()) return;
+    std::ostringstream key;
+    key << versionText() << '\n'
+        << context.properties.deviceName.data() << ' ' << context.properties.driverVersion << '\n'
+        << exercise.name << " v" << exercise.version << ' ' << options_.width << 'x'
+        << options_.height;
+    cacheFolder_ = options_.cache / "exercises" / exercise.name / hex(hashText(key.str()));
+    for (const Mistake& mistake : exercise.mistakes)
+        sourceHashes_.push_back(hashText(fileText(mistakeFile(exercise, mistake))));
 }
 
 image::Image8 Grader::render(const std::shared_ptr<const render::ForwardShading>& shading,
@@ -150,17 +159,12 @@ image::Image8 Grader::render(const std::shared_ptr<const render::ForwardShading>
 // The cache's folder is keyed by what decides the images besides the mistake's file and the case:
 // halfway's build, the device and driver, the exercise's version and the size; a file's name
 // hashes the mistake's source and the case.
+// Both are worked out once, in the constructor (cacheFolder_, sourceHashes_).
 fs::path Grader::cacheFile(const Mistake& mistake, std::size_t c) const {
-    if (options_.cache.empty()) return {};
-    std::ostringstream key;
-    key << versionText() << '\n'
-        << context_.properties.deviceName.data() << ' ' << context_.properties.driverVersion << '\n'
-        << exercise_.name << " v" << exercise_.version << ' ' << options_.width << 'x'
-        << options_.height;
-    const std::uint64_t file =
-        hashText(caseKey(exercise_.cases[c]), hashText(fileText(mistakeFile(exercise_, mistake))));
-    return options_.cache / "exercises" / exercise_.name / hex(hashText(key.str())) /
-           (mistake.id + "-" + exercise_.cases[c].name + "-" + hex(file) + ".png");
+    if (cacheFolder_.empty()) return {};
+    const std::size_t m = std::size_t(&mistake - exercise_.mistakes.data());
+    const std::uint64_t file = hashText(caseKey(exercise_.cases[c]), sourceHashes_[m]);
+    return cacheFolder_ / (mistake.id + "-" + exercise_.cases[c].name + "-" + hex(file) + ".png");
 }
 
 const image::Image8& Grader::mistakeImage(const Mistake& mistake, std::size_t c) {

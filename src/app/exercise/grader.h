@@ -5,6 +5,7 @@
 #pragma once
 
 #include <array>
+#include <cstdint>
 #include <filesystem>
 #include <memory>
 #include <optional>
@@ -93,6 +94,10 @@ class Grader {
     std::vector<CaseData> cases_;
     // The mistakes' images, by mistake then case; loaded or rendered when first needed.
     std::vector<std::vector<std::optional<image::Image8>>> mistakes_;
+    // The cache's folder for this build, device, exercise version and size (empty: no cache),
+    // and each mistake's source hashed.
+    std::filesystem::path cacheFolder_;
+    std::vector<std::uint64_t> sourceHashes_;
 };
 
 // The exercise's scene with the case applied, and its output settings, under the exercise's
