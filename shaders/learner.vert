@@ -13,6 +13,7 @@ layout(location = 1) out vec3 Normal;
 layout(location = 2) out vec2 TexCoords;
 layout(location = 3) out vec3 Tangent;
 layout(location = 4) out vec3 Bitangent;
+layout(location = 5) out mat3 TBN; // tangent space → world
 
 layout(set = 2, binding = 0, std140) uniform HalfwayVertex {
     mat4 projection;
@@ -25,5 +26,6 @@ void main() {
     TexCoords = aTexCoords;
     Tangent = aTangent;
     Bitangent = aBitangent;
+    TBN = mat3(aTangent, aBitangent, aNormal);
     gl_Position = projection * view * vec4(aPos, 1.0);
 }

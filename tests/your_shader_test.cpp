@@ -6,7 +6,11 @@
 #include <chrono>
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <ostream>
+#include <regex>
+#include <sstream>
 #include <string>
 
 #include <gtest/gtest.h>
@@ -96,8 +100,42 @@ INSTANTIATE_TEST_SUITE_P(
         Case{"ConstantPhong", "advanced_lighting", "--fragment " + shader("blinn_constant.fs"),
              "--specular phong --shininess 4"},
         Case{"ConstantBlinn", "advanced_lighting", "--fragment " + shader("blinn_constant.fs"),
-             "--specular blinn-phong --shininess 16"}),
+             "--specular blinn-phong --shininess 16"},
+        // The maps by their names, the tangent frame as halfway's TBN or the learner's own.
+        Case{"NormalMapping", "linear_maps", "--fragment " + shader("normal_mapping.fs"), ""},
+        Case{"NormalMappingPhong", "linear_maps", "--fragment " + shader("normal_mapping.fs"),
+             "--specular phong --shininess 8"},
+        Case{"NormalMappingDecodedAsSrgb", "linear_maps",
+             "--vertex " + shader("normal_mapping.vs") + " --fragment " +
+                 shader("normal_mapping.fs"),
+             "--map-decode srgb"},
+        Case{"NormalMappingMapsOff", "linear_maps", "--fragment " + shader("normal_mapping.fs"),
+             "--maps off"},
+        Case{"NormalMappingWithoutMaps", "gamma_correction",
+             "--fragment " + shader("normal_mapping.fs"), ""}),
     [](const ::testing::TestParamInfo<Case>& info) { return info.param.name; });
+
+// Every name `halfway shader-names` prints has its row in docs/your-shader.md's table.
+TEST(ShaderNamesTest, EveryNameIsDocumented) {
+    const Outcome o = runHalfway("shader-names");
+    ASSERT_EQ(o.code, 0) << o.err;
+    std::ifstream in(std::string(HALFWAY_SOURCE) + "/docs/your-shader.md");
+    const std::string doc((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    std::istringstream lines(o.out);
+    int names = 0;
+    for (std::string line; std::getline(lines, line);) {
+        // A row: two spaces, the type, the name ("  vec3 viewPos   the camera's ...").
+        std::istringstream row(line);
+        std::string type, name;
+        if (line.rfind("  ", 0) != 0 || !(row >> type >> name) || name.front() == '(' ||
+            type == "vec4")
+            continue;
+        ++names;
+        const std::regex documented("\\|[^|\\n]*`" + name + "(\\[N\\])?`[^|\\n]*\\|");
+        EXPECT_TRUE(std::regex_search(doc, documented)) << name << " is not in the table";
+    }
+    EXPECT_GE(names, 30);
+}
 
 class BadShaderTest : public halfway::test::ScratchTest {
   protected:
@@ -166,6 +204,18 @@ TEST_F(BadShaderTest, TwoSamplersAndAWrongOutput) {
     EXPECT_EQ(o.code, 2);
     EXPECT_NE(o.err.find(at(5) + "a second sampler `b`"), std::string::npos) << o.err;
     EXPECT_NE(o.err.find(at(2) + "output `color` is vec3"), std::string::npos) << o.err;
+}
+
+TEST_F(BadShaderTest, TwoSamplersForOneMap) {
+    const Outcome o =
+        renderWith("#version 330 core\nout vec4 FragColor;\nin vec2 TexCoords;\n"
+                   "uniform sampler2D normalMap;\nuniform sampler2D texture_normal1;\n"
+                   "void main() { FragColor = texture(normalMap, TexCoords) + "
+                   "texture(texture_normal1, TexCoords); }\n");
+    EXPECT_EQ(o.code, 2);
+    EXPECT_NE(o.err.find(at(5) + "a second sampler `texture_normal1` for the map `normalMap`"),
+              std::string::npos)
+        << o.err;
 }
 
 TEST_F(BadShaderTest, AnInputHalfwayDoesNotWrite) {

@@ -73,9 +73,9 @@ std::string fileName(const fs::path& path) {
     return path.string();
 }
 
-// The relocation of one module: blocks at HW_SET_OBJECT by `blockBindings`, the sampler at
-// HW_SET_TEXTURE, varyings and attributes at the names table's locations (the learner's own
-// varyings after them, by `ownLocations`).
+// The relocation of one module: blocks at HW_SET_OBJECT by `blockBindings`, samplers at
+// HW_SET_TEXTURE by name (the maps' names, else the object's texture), varyings and attributes at
+// the names table's locations (the learner's own varyings after them, by `ownLocations`).
 shader::Relocation relocation(const NamedInterface& names,
                               const std::map<std::string, std::uint32_t>& blockBindings,
                               const std::map<std::string, std::uint32_t>& ownLocations) {
@@ -83,7 +83,7 @@ shader::Relocation relocation(const NamedInterface& names,
     for (const shader::NamedBlock& b : names.uniformBlocks)
         r.descriptors[b.variable] = {HW_SET_OBJECT, blockBindings.at(b.typeName)};
     for (const shader::NamedResource& s : names.resources)
-        if (s.sampler2D) r.descriptors[s.variable] = {HW_SET_TEXTURE, HW_BINDING_TEXTURE};
+        if (s.sampler2D) r.descriptors[s.variable] = {HW_SET_TEXTURE, samplerBinding(s.name)};
     const bool vertex = names.stage == shader::Stage::Vertex;
     auto locate = [&](const std::vector<shader::NamedVarying>& list, NameKind kind) {
         for (const shader::NamedVarying& v : list) {
@@ -227,7 +227,8 @@ FileProgram compileFiles(const ShaderFiles& files, const ShaderLibrary& library)
     std::map<std::string, std::uint32_t> own;
     std::uint32_t next = 0;
     for (const ShaderName& row : shaderNames())
-        if (row.kind == NameKind::Varying) next = std::max(next, std::uint32_t(row.id) + 1);
+        if (row.kind == NameKind::Varying)
+            next = std::max(next, std::uint32_t(row.id) + row.type.columns);
     for (const shader::NamedVarying& v : vertexNames.outputs)
         if (!findName(v.name, NameKind::Varying) && !own.count(v.name)) {
             own[v.name] = next;
@@ -240,10 +241,9 @@ FileProgram compileFiles(const ShaderFiles& files, const ShaderLibrary& library)
         shader::relocate(fragmentLinear, relocation(linearNames, fragmentBindings, own));
     program.vertexConstants = fedConstants(vertexNames);
     program.fragmentConstants = fedConstants(fragmentNames);
-    program.sampler = std::any_of(fragmentNames.resources.begin(), fragmentNames.resources.end(),
-                                  [](const auto& r) { return r.sampler2D; }) ||
-                      std::any_of(vertexNames.resources.begin(), vertexNames.resources.end(),
-                                  [](const auto& r) { return r.sampler2D; });
+    for (const NamedInterface* stage : {&vertexNames, &fragmentNames})
+        for (const shader::NamedResource& r : stage->resources)
+            if (r.sampler2D) program.samplers.insert(samplerBinding(r.name));
     for (const shader::NamedVarying& a : vertexNames.inputs)
         program.attributes.push_back(findName(a.name, NameKind::Attribute)->id);
     return program;
@@ -355,6 +355,9 @@ std::vector<double> valueOf(UniformId id, const FeedContext& f) {
     case UniformId::SpecularFromAlbedo:
         v.push_back(m.specular.fromAlbedo ? 1 : 0);
         break;
+    case UniformId::NormalStrength:
+        v.push_back(m.normalStrength);
+        break;
     case UniformId::Model:
         pushMat4(v, glm::dmat4(1.0));
         break;
@@ -431,17 +434,18 @@ class FileShading final : public ForwardShading {
     bool objectSet() const override { return true; }
     std::uint32_t pushConstantSize() const override { return 0; }
     bool needsDepth(std::size_t visible) const override { return visible > 1; }
-    bool texturesEveryObject() const override { return program_.sampler; }
+    bool texturesEveryObject() const override { return !program_.samplers.empty(); }
 
     std::vector<::vk::DescriptorSetLayoutBinding> setBindings(std::uint32_t set) const override {
         const auto stages =
             ::vk::ShaderStageFlagBits::eVertex | ::vk::ShaderStageFlagBits::eFragment;
         std::vector<::vk::DescriptorSetLayoutBinding> out;
-        if (set == HW_SET_TEXTURE && program_.sampler)
-            out.push_back({.binding = HW_BINDING_TEXTURE,
-                           .descriptorType = ::vk::DescriptorType::eCombinedImageSampler,
-                           .descriptorCount = 1,
-                           .stageFlags = stages});
+        if (set == HW_SET_TEXTURE)
+            for (std::uint32_t binding : program_.samplers)
+                out.push_back({.binding = binding,
+                               .descriptorType = ::vk::DescriptorType::eCombinedImageSampler,
+                               .descriptorCount = 1,
+                               .stageFlags = stages});
         if (set == HW_SET_OBJECT)
             for (const FedBlock& b : program_.blocks)
                 out.push_back({.binding = b.binding,

@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <memory>
 #include <optional>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -53,11 +54,11 @@ struct FileProgram {
     shader::Words fragmentLinear; // the fragment stage also writing location 1 (--exr)
     std::vector<FedConstant> vertexConstants, fragmentConstants;
     std::vector<FedBlock> blocks;
-    std::uint32_t blockStride = 0; // one object's copy of every block, aligned
-    bool sampler = false;
-    std::vector<int> attributes; // the attribute locations the vertex stage reads
-    double glslangMs = 0;        // glslang's compile of the fragment stage
-    double vertexGlslangMs = 0;  // ... and of the learner's vertex stage (0: halfway's)
+    std::uint32_t blockStride = 0;    // one object's copy of every block, aligned
+    std::set<std::uint32_t> samplers; // the HW_SET_TEXTURE bindings the stages sample
+    std::vector<int> attributes;      // the attribute locations the vertex stage reads
+    double glslangMs = 0;             // glslang's compile of the fragment stage
+    double vertexGlslangMs = 0;       // ... and of the learner's vertex stage (0: halfway's)
 };
 
 // Where halfway.glsl, shading.h and halfway.frag are (installed: share/halfway/shaders).

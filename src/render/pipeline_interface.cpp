@@ -144,7 +144,8 @@ std::vector<ModuleSlot> makeSlots() {
                                   {1, Scalar::Float, 3},
                                   {2, Scalar::Float, 2},
                                   {3, Scalar::Float, 3},
-                                  {4, Scalar::Float, 3}}}},
+                                  {4, Scalar::Float, 3},
+                                  {5, Scalar::Other, 1}}}}, // TBN: a mat3 is not a vector
         {.name = "decode_table.comp",
          .expected = {.entryPoints = {{"main", Stage::Compute}},
                       .bindings = {{0, 0, DescriptorType::CombinedImageSampler},

@@ -7,6 +7,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <sstream>
 
@@ -19,9 +20,11 @@
 namespace halfway::render {
 namespace {
 
-// A 1×1 white RGBA8 texture, ready to sample.
-vk::Image blankTexture(const vk::Context& context) {
-    vk::Image image = vk::createImage(context, {.format = ::vk::Format::eR8G8B8A8Unorm,
+// A 1×1 texture of `value`, ready to sample: white for a texture or a specular map, (0.5, 0.5, 1)
+// for a normal map, which 2·texel − 1 makes the surface's own normal. Half floats hold 0.5
+// exactly, where an 8-bit 128 would tilt the normal by 0.3°.
+vk::Image blankTexture(const vk::Context& context, std::array<float, 4> value) {
+    vk::Image image = vk::createImage(context, {.format = ::vk::Format::eR16G16B16A16Sfloat,
                                                 .extent = {1, 1},
                                                 .usage = ::vk::ImageUsageFlagBits::eSampled |
                                                          ::vk::ImageUsageFlagBits::eTransferDst});
@@ -29,7 +32,7 @@ vk::Image blankTexture(const vk::Context& context) {
         vk::imageBarrier(cmd, *image.image, vk::ImageState::Undefined, vk::ImageState::TransferDst);
         cmd.clearColorImage(
             *image.image, ::vk::ImageLayout::eTransferDstOptimal,
-            ::vk::ClearColorValue{.float32 = std::array<float, 4>{1, 1, 1, 1}},
+            ::vk::ClearColorValue{.float32 = value},
             ::vk::ImageSubresourceRange{
                 .aspectMask = ::vk::ImageAspectFlagBits::eColor, .levelCount = 1, .layerCount = 1});
         vk::imageBarrier(cmd, *image.image, vk::ImageState::TransferDst,
@@ -193,19 +196,15 @@ const ::vk::raii::DescriptorSet* SceneResources::textureSet(scene::TextureDecode
                 entry->setOf[std::size_t(k)] = int(i);
                 vk::DescriptorWriter writer;
                 for (const Source& source : sources) {
-                    // A binding the object has nothing for gets the blank texture: a variant
+                    // A binding the object has nothing for gets a blank texture: a variant
                     // without it does not read it, but lavapipe reads every descriptor of a set
-                    // it binds.
+                    // it binds, and a learner's shader reads what it declares.
                     const int texture = source.textures ? source.textures->textureOf(k) : -1;
-                    if (texture < 0 && !blank_) {
-                        blank_ = blankTexture(context_);
-                        blankSampler_ = context_.device.createSampler({});
-                    }
                     writer.writeImage(
                         source.binding, ::vk::DescriptorType::eCombinedImageSampler,
-                        texture >= 0 ? *source.textures->samplerOf(k) : *blankSampler_,
+                        texture >= 0 ? *source.textures->samplerOf(k) : blankSampler(),
                         texture >= 0 ? *source.textures->textures()[texture].image.view
-                                     : *blank_->view);
+                                     : blank(source.binding == HW_BINDING_NORMAL_MAP));
                 }
                 writer.update(context_.device, *entry->sets[i]);
             }
@@ -213,6 +212,19 @@ const ::vk::raii::DescriptorSet* SceneResources::textureSet(scene::TextureDecode
     }
     const int index = entry->setOf[std::size_t(object)];
     return index < 0 ? nullptr : &entry->sets[std::size_t(index)];
+}
+
+::vk::Sampler SceneResources::blankSampler() {
+    if (!*blankSampler_) blankSampler_ = context_.device.createSampler({});
+    return *blankSampler_;
+}
+
+::vk::ImageView SceneResources::blank(bool flatNormal) {
+    std::optional<vk::Image>& image = flatNormal ? flatNormal_ : blank_;
+    if (!image)
+        image = blankTexture(context_, flatNormal ? std::array<float, 4>{0.5f, 0.5f, 1, 1}
+                                                  : std::array<float, 4>{1, 1, 1, 1});
+    return *image->view;
 }
 
 ::vk::raii::Pipeline SceneResources::compile(const PipelineKey& key, const ForwardLayouts& layouts,

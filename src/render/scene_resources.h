@@ -118,6 +118,9 @@ class SceneResources {
 
   private:
     struct TextureSets; // the descriptor sets of one (decode, maps, shading)
+    // What a binding the object has no texture for samples (blankTexture), and with what.
+    ::vk::ImageView blank(bool flatNormal);
+    ::vk::Sampler blankSampler();
     const vk::Context& context_;
     scene::Scene scene_; // its objects' textures, read at the first request of a decode
     std::string key_;    // resourcesKey(scene_)
@@ -130,8 +133,8 @@ class SceneResources {
     std::map<scene::TextureDecode, TextureSet> textures_;
     std::map<std::pair<MaterialTexture, std::optional<scene::MapDecode>>, TextureSet> maps_;
     std::map<const ForwardShading*, ForwardLayouts> layouts_;
-    // What an untextured object samples under a shading that textures every object.
-    std::optional<vk::Image> blank_;
+    // What an object samples for a texture or map it has not, made at first use (blank()).
+    std::optional<vk::Image> blank_, flatNormal_;
     ::vk::raii::Sampler blankSampler_{nullptr};
     std::map<std::tuple<scene::TextureDecode, MapReading, const ForwardShading*>,
              std::unique_ptr<TextureSets>>

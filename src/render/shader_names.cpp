@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <array>
+#include <map>
 #include <regex>
 #include <set>
 #include <sstream>
@@ -22,7 +23,9 @@ constexpr NamedType kBool{Scalar::Bool, 1};
 constexpr NamedType kVec2{Scalar::Float, 2};
 constexpr NamedType kVec3{Scalar::Float, 3};
 constexpr NamedType kVec3Array{Scalar::Float, 3, 1, 1};
+constexpr NamedType kMat3{Scalar::Float, 3, 3};
 constexpr NamedType kMat4{Scalar::Float, 4, 4};
+constexpr NamedType kSampler{}; // a sampler2D: reflection's NamedResource::sampler2D says so
 
 constexpr int id(UniformId u) {
     return int(u);
@@ -43,6 +46,9 @@ const std::array kNames = {
     ShaderName{"Tangent", NameKind::Varying, kVec3, "world tangent (halfway's vertex stage)", 3},
     ShaderName{"Bitangent", NameKind::Varying, kVec3, "normal × tangent (halfway's vertex stage)",
                4},
+    ShaderName{"TBN", NameKind::Varying, kMat3,
+               "mat3(Tangent, Bitangent, Normal): tangent space → world (halfway's vertex stage)",
+               5},
     ShaderName{"viewPos", NameKind::Uniform, kVec3, "the camera's world position (camera.position)",
                id(UniformId::ViewPos)},
     ShaderName{"lightPos", NameKind::Uniform, kVec3, "light 0's position (lights[0].position)",
@@ -93,6 +99,9 @@ const std::array kNames = {
     ShaderName{"specularFromAlbedo", NameKind::Uniform, kBool,
                "true when specular.color is \"albedo\": the texture tints the highlight",
                id(UniformId::SpecularFromAlbedo)},
+    ShaderName{"normalStrength", NameKind::Uniform, kFloat,
+               "what the normal map's x and y are scaled by (material.normal_strength)",
+               id(UniformId::NormalStrength)},
     ShaderName{"model", NameKind::Uniform, kMat4, "the identity: aPos is already in world space",
                id(UniformId::Model)},
     ShaderName{"view", NameKind::Uniform, kMat4, "world → view: glm::lookAt of the camera",
@@ -100,6 +109,18 @@ const std::array kNames = {
     ShaderName{"projection", NameKind::Uniform, kMat4,
                "view → Vulkan clip space (y down, reversed depth 0..1) for the image's aspect",
                id(UniformId::Projection)},
+    ShaderName{"normalMap", NameKind::Sampler, kSampler,
+               "the material's normal map (material.normal_map), read as --map-decode says; "
+               "without one (or --maps off) it reads (0.5, 0.5, 1), the surface's own normal",
+               HW_BINDING_NORMAL_MAP},
+    ShaderName{"texture_normal1", NameKind::Sampler, kSampler, "the same as normalMap",
+               HW_BINDING_NORMAL_MAP},
+    ShaderName{"specularMap", NameKind::Sampler, kSampler,
+               "the material's specular map (material.specular_map), read as --map-decode says; "
+               "white without one (or --maps off)",
+               HW_BINDING_SPECULAR_MAP},
+    ShaderName{"texture_specular1", NameKind::Sampler, kSampler, "the same as specularMap",
+               HW_BINDING_SPECULAR_MAP},
 };
 
 } // namespace
@@ -127,7 +148,13 @@ bool fits(const ShaderName& row, const shader::NamedType& actual) {
            actual.arraySize >= 1 && actual.arraySize <= HW_MAX_LIGHTS;
 }
 
+std::uint32_t samplerBinding(std::string_view name) {
+    const ShaderName* row = findName(name, NameKind::Sampler);
+    return row ? std::uint32_t(row->id) : HW_BINDING_TEXTURE;
+}
+
 std::string declaredType(const ShaderName& row) {
+    if (row.kind == NameKind::Sampler) return "sampler2D";
     shader::NamedType element = row.type;
     element.arraySize = 0;
     return shader::toString(element) + (row.type.arraySize ? "[N]" : "");
@@ -156,8 +183,10 @@ std::string namesTable() {
     section("vertex attributes (a vertex shader's inputs, any location):", NameKind::Attribute);
     section("varyings (fragment inputs, loose or in any block, any order):", NameKind::Varying);
     section("uniforms (loose, or members of any uniform block):", NameKind::Uniform);
-    text += "sampler\n  sampler2D (any name, at most one) the object's texture, stored as "
-            "--texture-decode says; an untextured object samples white\n";
+    section("samplers (sampler2D, at most one for each of the material's textures):",
+            NameKind::Sampler);
+    text += "  sampler2D (any other name)  the object's texture, stored as --texture-decode "
+            "says; an untextured object samples white\n";
     text += "output\n  vec4 at location 0 (any name)   the display attachment's value (--gamma)\n";
     text +=
         "constants (layout(constant_id = any) const ...): " + knownNames(NameKind::Uniform, true) +
@@ -240,15 +269,25 @@ std::vector<std::string> checkStage(const shader::NamedInterface& names, const s
     for (const shader::NamedBlock& block : names.uniformBlocks)
         for (const shader::NamedMember& m : block.members)
             checkRow(c, m.name, m.type, NameKind::Uniform, "uniform");
-    int samplers = 0;
+    // One sampler for each of the material's textures: the named maps, and any other name for
+    // the object's texture.
+    std::map<std::uint32_t, std::string> samplers;
     for (const shader::NamedResource& r : names.resources) {
         if (r.sampler2D) {
-            if (++samplers == 2)
-                c.problem(r.name, "a second sampler `" + r.name +
-                                      "`: halfway feeds one sampler2D, the object's texture");
+            const std::uint32_t binding = samplerBinding(r.name);
+            const auto [first, added] = samplers.emplace(binding, r.name);
+            if (!added)
+                c.problem(r.name, "a second sampler `" + r.name + "` for " +
+                                      (binding == HW_BINDING_TEXTURE
+                                           ? "the object's texture (`" + first->second +
+                                                 "` is the first): the maps are " +
+                                                 knownNames(NameKind::Sampler) +
+                                                 "; any other name"
+                                                 " is the texture"
+                                           : "the map `" + first->second + "` reads"));
         } else {
             c.problem(r.name, "`" + r.name + "` is a " + shader::toString(r.type) +
-                                  "; halfway feeds uniforms and one sampler2D only");
+                                  "; halfway feeds uniforms and sampler2Ds only");
         }
     }
     if (names.pushConstantSize)

@@ -20,6 +20,7 @@ enum class NameKind {
     Attribute, // a vertex shader input
     Varying,   // a vertex shader output and fragment shader input
     Uniform,   // a member of any uniform block (LearnOpenGL's loose uniforms included)
+    Sampler,   // a sampler2D named for one of the material's maps (any other is its texture)
 };
 
 // Each uniform's value, as FileShading writes it (file_shading.cpp).
@@ -43,6 +44,7 @@ enum class UniformId {
     Ambient,
     SpecularColor,
     SpecularFromAlbedo,
+    NormalStrength,
     Model,
     View,
     Projection,
@@ -53,11 +55,11 @@ struct ShaderName {
     NameKind kind;
     shader::NamedType type; // arraySize 1 for an array of any length up to HW_MAX_LIGHTS
     std::string_view what;  // what halfway puts there, and from which setting
-    int id = 0;             // a UniformId, or a varying's or attribute's location
-    bool constant = false;  // may also be a specialization constant (layout(constant_id = ...))
+    int id = 0; // a UniformId, a varying's or attribute's location, or a sampler's binding
+    bool constant = false; // may also be a specialization constant (layout(constant_id = ...))
 };
 
-// Every name, attributes first, then varyings, then uniforms.
+// Every name, attributes first, then varyings, then uniforms, then samplers.
 std::span<const ShaderName> shaderNames();
 
 // The row of `name` of `kind`, or null.
@@ -67,7 +69,11 @@ const ShaderName* findName(std::string_view name, NameKind kind);
 // 1 to HW_MAX_LIGHTS elements.
 bool fits(const ShaderName& row, const shader::NamedType& actual);
 
-// The row's type as a learner declares it: "vec3", "vec3[N]", "bool".
+// The binding (HW_SET_TEXTURE's) of a sampler2D named `name`: a map's by its row, the object's
+// texture (HW_BINDING_TEXTURE) for any other name.
+std::uint32_t samplerBinding(std::string_view name);
+
+// The row's type as a learner declares it: "vec3", "vec3[N]", "bool", "sampler2D".
 std::string declaredType(const ShaderName& row);
 
 // The names of one kind, comma-separated, for messages: "aPos, aNormal, aTexCoords, ...".
