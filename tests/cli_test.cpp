@@ -395,6 +395,7 @@ TEST_F(CliTest, GalleryRefusesAnOutThatIsAFileOrHoldsItsInputs) {
     // sheet's index: the gallery would write over it.
     write("index.md", "texture");
     write("gamma_correction.json", kValidScene);
+    write("linear_maps.json", kValidScene);
     texturedScene("advanced_lighting.json", "index.md");
     expectRefused(halfway("gallery --scenes " + dir_.string() + " --out " + dir_.string()),
                   {"--out", "index.md", "a texture of advanced_lighting.json"},

@@ -49,11 +49,12 @@ const Expected kSheets[] = {{"phong_vs_blinn_cutoff.png", 1280, 1080},
                             {"texture_decode.png", 1280, 720},
                             {"encode_twice.png", 1280, 360},
                             {"display_curves.png", 1280, 720},
-                            {"banding.png", 1280, 800}};
+                            {"banding.png", 1280, 800},
+                            {"linear_maps.png", 1280, 720}};
 
 void expectProgress(const Run& run) {
-    for (int i = 1; i <= 7; ++i)
-        EXPECT_NE(run.err.find("halfway: gallery: " + std::to_string(i) + "/7 "), std::string::npos)
+    for (int i = 1; i <= 8; ++i)
+        EXPECT_NE(run.err.find("halfway: gallery: " + std::to_string(i) + "/8 "), std::string::npos)
             << run.err;
     EXPECT_EQ(run.err.find("validation"), std::string::npos) << run.err;
 }
@@ -104,6 +105,21 @@ void expectRatios(const Run& run) {
     EXPECT_EQ(count, 10) << run.out;
 }
 
+// A normal map decoded as sRGB leans every normal away from the right one (its 2c - 1 pulled
+// towards -1), and a decoded specular map is darker: both measured over the map's texels.
+void expectLinearMaps(const Run& run) {
+    std::smatch m;
+    ASSERT_TRUE(std::regex_search(
+        run.out, m,
+        std::regex(
+            R"(linear_maps: normals tilted ([\d.]+) degrees on average, specular map ([\d.]+)% lower)")))
+        << run.out;
+    std::printf("%s\n", m.str().c_str());
+    EXPECT_GT(std::stod(m[1]), 5.0);
+    EXPECT_GT(std::stod(m[2]), 10.0);
+    EXPECT_LT(std::stod(m[2]), 100.0);
+}
+
 // Linear 8-bit storage leaves the darkest tenth about 26 codes; an encode from half floats
 // gives it several times more.
 void expectBanding(const Run& run) {
@@ -124,18 +140,24 @@ void expectBanding(const Run& run) {
 
 // Every tile of a scene renders over one set of scene resources: the gallery's scenes hold two
 // textures (the wood floor, the banding ramp), each uploaded once per decode it is rendered
-// with (hardware, and shader, which `none` shares), four uploads in all however many tiles use
-// them; and no pipeline variant is compiled twice.
+// with (hardware, and shader, which `none` shares), and linear_maps' two maps, once per map
+// decode; eight uploads however many tiles use them. The wood at hardware decode is uploaded
+// once by each scene that holds it (gamma_correction and linear_maps: the resources are a
+// scene's). No pipeline variant is compiled twice.
 void expectResourcesBuiltOnce(const Run& run) {
     std::map<std::string, int> uploads, compiles;
     std::istringstream lines(run.err);
     for (std::string line; std::getline(lines, line);) {
-        if (line.find("texture uploaded: ") != std::string::npos) ++uploads[line];
+        if (line.find(" uploaded: ") != std::string::npos) ++uploads[line];
         if (line.find("pipeline compiled: ") != std::string::npos) ++compiles[line];
     }
-    EXPECT_EQ(uploads.size(), 4u) << run.err;
+    EXPECT_EQ(uploads.size(), 8u) << run.err;
     for (const auto& [line, count] : uploads)
-        EXPECT_EQ(count, 1) << line;
+        EXPECT_EQ(count,
+                  line.find("builtin wood as R8G8B8A8Srgb for decode hardware") != std::string::npos
+                      ? 2
+                      : 1)
+            << line;
     EXPECT_GT(compiles.size(), 10u) << run.err;
     for (const auto& [line, count] : compiles)
         EXPECT_EQ(count, 1) << line;
@@ -155,6 +177,7 @@ TEST(GalleryTest, RendersTheLecturesComparisons) {
     expectIndex(run);
     expectRatios(run);
     expectBanding(run);
+    expectLinearMaps(run);
     expectResourcesBuiltOnce(run);
     fs::remove_all(dir);
 }

@@ -21,6 +21,8 @@
 #include "base/error.h"
 #include "image/image.h"
 #include "render/renderer.h"
+#include "render/textures.h"
+#include "shading.h"
 
 namespace halfway::app {
 namespace {
@@ -40,6 +42,7 @@ constexpr double kDark = 0.1; // "darkest 10%": linear radiance below this
 // The scenes of the --scenes folder that the sheets render.
 constexpr const char* kAdvancedLighting = "advanced_lighting.json";
 constexpr const char* kGammaCorrection = "gamma_correction.json";
+constexpr const char* kLinearMaps = "linear_maps.json";
 
 struct GalleryArgs {
     std::string out = "gallery";
@@ -380,6 +383,107 @@ Sheet displaySheet(const Gallery& g) {
             "framebuffer does the same for you."};
 }
 
+// What decoding a map as sRGB does to it, over its texels: the mean angle between each normal
+// read as stored and the same texel decoded first, and the share of the specular map's mean
+// that the decode takes away. A float map is not decoded (docs/scene-format.md).
+struct MapDecodeEffect {
+    double meanTiltDegrees = 0;
+    double specularLost = 0;
+};
+
+MapDecodeEffect mapDecodeEffect(const scene::Material& material) {
+    auto texels = [](const scene::Texture& texture, auto&& visit) {
+        const image::TextureData data = render::loadTextureData(texture);
+        const std::size_t n = std::size_t(data.width) * data.height;
+        for (std::size_t i = 0; i < n; ++i) {
+            glm::dvec3 stored(0), decoded(0);
+            for (int c = 0; c < 3; ++c) {
+                stored[c] = data.isFloat() ? data.rgbaF[4 * i + c] : data.rgba8[4 * i + c] / 255.0;
+                decoded[c] = data.isFloat() ? stored[c] : shading::srgbDecode(stored[c]);
+            }
+            visit(stored, decoded);
+        }
+        return n;
+    };
+    MapDecodeEffect effect;
+    if (material.normalMap) {
+        double sum = 0;
+        const std::size_t n = texels(*material.normalMap, [&](glm::dvec3 a, glm::dvec3 b) {
+            const double c = glm::dot(shading::mappedNormal(a, material.normalStrength),
+                                      shading::mappedNormal(b, material.normalStrength));
+            sum += std::acos(std::clamp(c, -1.0, 1.0));
+        });
+        effect.meanTiltDegrees = sum / double(std::max<std::size_t>(n, 1)) * 180 / std::numbers::pi;
+    }
+    if (material.specularMap) {
+        double stored = 0, decoded = 0;
+        texels(*material.specularMap, [&](glm::dvec3 a, glm::dvec3 b) {
+            stored += a.x + a.y + a.z;
+            decoded += b.x + b.y + b.z;
+        });
+        effect.specularLost = stored > 0 ? 1 - decoded / stored : 0;
+    }
+    return effect;
+}
+
+// The mean code difference of two images of one size, over the colour channels.
+double meanCodeDifference(const image::Image8& a, const image::Image8& b) {
+    double sum = 0;
+    for (std::size_t i = 0; i < a.rgba.size(); ++i)
+        if (i % 4 != 3) sum += std::abs(int(a.rgba[i]) - int(b.rgba[i]));
+    return sum / (double(a.rgba.size()) * 3 / 4);
+}
+
+Sheet linearMapsSheet(const Gallery& g) {
+    using scene::MapDecode, scene::SpecularModel;
+    struct Column {
+        SpecularModel model;
+        double shininess;
+    };
+    // Phong at a quarter of Blinn-Phong's exponent: the lecture's 4x rule, seen from above.
+    const Column columns[] = {{SpecularModel::Phong, 16}, {SpecularModel::BlinnPhong, 64}};
+    std::vector<TileSpec> specs;
+    for (MapDecode decode : {MapDecode::Linear, MapDecode::Srgb})
+        for (const Column& c : columns) {
+            RenderOptions o = specular(c.model, c.shininess);
+            o.mapDecode = decode;
+            specs.push_back({std::string(scene::label(c.model)) + " " + fixed(c.shininess, 0) +
+                                 ", maps " + std::string(scene::name(decode)) +
+                                 (decode == MapDecode::Linear ? " (right)" : " (wrong)"),
+                             o});
+        }
+    std::vector<Tile> tiles = renderTiles(g, kLinearMaps, specs);
+    const MapDecodeEffect effect =
+        mapDecodeEffect(scene::loadScene(g.scenes / kLinearMaps).objects.at(0).material);
+    std::string list;
+    for (std::size_t c = 0; c < 2; ++c) {
+        const double d = meanCodeDifference(tiles[c].image, tiles[c + 2].image);
+        list += "- " + std::string(scene::label(columns[c].model)) +
+                ": the sRGB-decoded tile differs from the linear one by " + fixed(d, 2) +
+                " codes on average\n";
+    }
+    std::cout << "linear_maps: normals tilted " << fixed(effect.meanTiltDegrees, 2)
+              << " degrees on average, specular map " << fixed(100 * effect.specularLost, 1)
+              << "% lower" << std::endl;
+    return {composeSheet(tiles, 2), "Linear maps: normal and specular maps decoded as sRGB",
+            "The gamma_correction floor with the wood's normal map (the planks' gaps as grooves, "
+            "the growth rings as a faint relief) and specular map (gaps and knots rough, boards "
+            "glossier), Phong 16 on the left and Blinn-Phong 64 on the right, an sRGB "
+            "framebuffer and the diffuse texture decoded by the hardware. The top row reads "
+            "both maps as stored (--map-decode linear), the bottom row runs them through the "
+            "sRGB curve first (--map-decode srgb), as an sRGB image format would. The lecture's "
+            "last rule of its sRGB part: the texture that colours a surface is authored in "
+            "sRGB, but the textures that light it hold data, not colour, and must not be "
+            "decoded. Decoded, the normal map's 2c - 1 is pulled towards -1: every normal "
+            "leans towards -x and -y and the bumps flatten and tilt (on average " +
+                fixed(effect.meanTiltDegrees, 1) +
+                " degrees from the right normal, over the map's texels), and the specular map's "
+                "mid-greys darken (" +
+                fixed(100 * effect.specularLost, 0) +
+                "% less specular on average), so the highlights dim and shift. Measured:\n\n" +
+                list};
+}
+
 // A linear 0 -> 1 ramp seen head-on on an unlit quad with ambient 1 and nearest filtering, so
 // every pixel's radiance is a ramp texel exactly: whatever banding shows is the encoding's.
 fs::path writeRampScene(const Gallery& g) {
@@ -463,16 +567,17 @@ int runGallery(const GalleryArgs& args) {
         const char* name;
         Sheet (*make)(const Gallery&);
     };
-    const std::array<Entry, 7> entries = {{{"phong_vs_blinn_cutoff", cutoffSheet},
+    const std::array<Entry, 8> entries = {{{"phong_vs_blinn_cutoff", cutoffSheet},
                                            {"exponent_match", exponentSheet},
                                            {"attenuation_gamma", attenuationSheet},
                                            {"texture_decode", textureSheet},
                                            {"encode_twice", encodeTwiceSheet},
                                            {"display_curves", displaySheet},
-                                           {"banding", bandingSheet}}};
+                                           {"banding", bandingSheet},
+                                           {"linear_maps", linearMapsSheet}}};
     checkOutputFolder("--out", out);
     std::vector<NamedFile> inputs, outputs;
-    for (const char* name : {kAdvancedLighting, kGammaCorrection})
+    for (const char* name : {kAdvancedLighting, kGammaCorrection, kLinearMaps})
         for (NamedFile& file : sceneInputs(scene::loadScene(fs::path(args.scenes) / name)))
             inputs.push_back(std::move(file));
     for (const Entry& entry : entries)
