@@ -24,7 +24,8 @@ bool decodesSrgbTextures(const scene::Scene& scene, const scene::ResolvedOutput&
 } // namespace
 
 ReferenceImage renderReference(const vk::Context& context, scene::Scene scene,
-                               const scene::ResolvedOutput& output, int width, int height) {
+                               const scene::ResolvedOutput& output, int width, int height,
+                               bool envelope) {
     for (auto& object : scene.objects)
         for (auto* texture :
              {&object.material.texture, &object.material.normalMap, &object.material.specularMap})
@@ -42,7 +43,9 @@ ReferenceImage renderReference(const vk::Context& context, scene::Scene scene,
         r.options.srgbDecode = render::readSrgbDecodeTable(context);
         r.decode = reference::decodeError(r.options.srgbDecode);
     }
-    r.result = reference::render(r.scene, r.options);
+    reference::Options options = r.options;
+    if (!envelope) options.uvSlackTexels = 0;
+    r.result = reference::render(r.scene, options);
     r.display = reference::encodeDisplay(r.result, output);
     return r;
 }

@@ -30,8 +30,11 @@ struct ReferenceImage {
 // a comparison with the device: mipmaps off (the reference filters level 0 only), texels decoded
 // through the device's own sRGB decode, the filtering slack of its subTexelPrecisionBits. Render
 // the device's side from `.scene`.
+// `envelope` false leaves the envelope out of the result (options keep its slack, for
+// reference::addEnvelope where it is needed).
 ReferenceImage renderReference(const vk::Context& context, scene::Scene scene,
-                               const scene::ResolvedOutput& output, int width, int height);
+                               const scene::ResolvedOutput& output, int width, int height,
+                               bool envelope = true);
 
 struct Comparison {
     reference::ErrorFigures figures;

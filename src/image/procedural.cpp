@@ -7,6 +7,8 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <map>
+#include <mutex>
 #include <string>
 #include <vector>
 
@@ -252,12 +254,22 @@ bool isBuiltinTexture(std::string_view name) {
 }
 
 TextureData builtinTexture(std::string_view name) {
-    if (name == "wood") return wood();
-    if (name == "checker") return checker();
-    if (name == "wood-normal") return woodNormal();
-    if (name == "wood-specular") return woodSpecular();
-    throwInput("unknown builtin texture \"" + std::string(name) +
-               "\" (expected wood, checker, wood-normal or wood-specular)");
+    TextureData (*generate)() = name == "wood"            ? wood
+                                : name == "checker"       ? checker
+                                : name == "wood-normal"   ? woodNormal
+                                : name == "wood-specular" ? woodSpecular
+                                                          : nullptr;
+    if (!generate)
+        throwInput("unknown builtin texture \"" + std::string(name) +
+                   "\" (expected wood, checker, wood-normal or wood-specular)");
+    // Each is generated once a process: a 1024² one takes ~0.3 s, and a check or a gallery
+    // renders the same scene's textures, device and reference, many times over.
+    static std::mutex mutex;
+    static std::map<std::string, TextureData, std::less<>> generated;
+    const std::lock_guard lock(mutex);
+    auto found = generated.find(name);
+    if (found == generated.end()) found = generated.emplace(std::string(name), generate()).first;
+    return found->second;
 }
 
 } // namespace halfway::image

@@ -292,7 +292,9 @@ class Tracer {
         const dvec2 size = o.quad->size, repeat = o.quad->uvRepeat;
         const dvec2 uv{(hit.a / size.x + 0.5) * repeat.x, (hit.b / size.y + 0.5) * repeat.y};
         const dvec3 albedo = base * sample(*o.sampler, uv);
-        const dvec3 r = radiance(hit, albedo);
+        const Normal n{o.normal, false};
+        const LightSums sums = lightSums(hit, n); // the same for every albedo below
+        const dvec3 r = radiance(hit, albedo, dvec3(1), n, sums);
         if (!(slackTexels > 0)) return {r, r, r};
         const dvec2 step =
             slackTexels / dvec2(o.sampler->data->width, o.sampler->data->height); // in uv
@@ -309,7 +311,7 @@ class Tracer {
         // N·L, attenuation, the specular factor and the light colours are all non-negative,
         // and a specular colour "albedo" only adds such a term. So the extreme albedos give
         // the extreme radiances, and shading those two is the envelope over all nine.
-        return {r, radiance(hit, low), radiance(hit, high)};
+        return {r, radiance(hit, low, dvec3(1), n, sums), radiance(hit, high, dvec3(1), n, sums)};
     }
 
     // A hit of an object with maps: its radiance and, with slack, its range over the sample
@@ -358,8 +360,10 @@ class Tracer {
                     }
                 }
                 for (const Normal& n : normals) {
-                    for (const dvec3 value : {radiance(hit, albedoLow, specularLow, n),
-                                              radiance(hit, albedoHigh, specularHigh, n)}) {
+                    // The lights' sums depend on the normal alone: once for both extremes.
+                    const LightSums sums = lightSums(hit, n);
+                    for (const dvec3 value : {radiance(hit, albedoLow, specularLow, n, sums),
+                                              radiance(hit, albedoHigh, specularHigh, n, sums)}) {
                         low = glm::min(low, value);
                         high = glm::max(high, value);
                     }
@@ -376,14 +380,20 @@ class Tracer {
 
     // The radiance at a hit for a given albedo, specular map factor and shading normal.
     dvec3 radiance(const Hit& hit, dvec3 albedo, dvec3 specularScale, Normal n) const {
+        return radiance(hit, albedo, specularScale, n, lightSums(hit, n));
+    }
+
+    // Σ colour·diffuse and Σ colour·specular over the lights at a hit with shading normal n.
+    struct LightSums {
+        dvec3 diffuse{0}, specular{0};
+    };
+    LightSums lightSums(const Hit& hit, Normal n) const {
         const Object& o = objects_[hit.object];
-        const scene::Material& material = o.quad->material;
-        const scene::Specular& specular = material.specular;
-        const dvec3 specularColor = (specular.fromAlbedo ? albedo : specular.color) * specularScale;
+        const scene::Specular& specular = o.quad->material.specular;
         const dvec3 v = glm::normalize(-hit.point);
         const int model = shading::specularConstant(specular.model);
         const int attenuation = shading::attenuationConstant(scene_.attenuation);
-        dvec3 diffuseSum{0}, specularSum{0};
+        LightSums sums;
         for (std::size_t i = 0; i < lights_.size(); ++i) {
             const dvec3 toLight = lights_[i].position - hit.point;
             const double minDistance2 = scene_.minLightDistance * scene_.minLightDistance;
@@ -395,12 +405,20 @@ class Tracer {
                                                  o.lightHeights[i], specular.shininess,
                                                  /*integerExponent=*/0, minDistance2,
                                                  1.0 / scene_.minLightDistance);
-            diffuseSum += lights_[i].color * f.diffuse;
-            specularSum += lights_[i].color * f.specular;
+            sums.diffuse += lights_[i].color * f.diffuse;
+            sums.specular += lights_[i].color * f.specular;
         }
-        return viewed(hit, v, n,
-                      shading::surfaceRadiance(material.ambient, albedo, specularColor, diffuseSum,
-                                               specularSum));
+        return sums;
+    }
+
+    dvec3 radiance(const Hit& hit, dvec3 albedo, dvec3 specularScale, Normal n,
+                   const LightSums& sums) const {
+        const scene::Material& material = objects_[hit.object].quad->material;
+        const dvec3 specularColor =
+            (material.specular.fromAlbedo ? albedo : material.specular.color) * specularScale;
+        return viewed(hit, glm::normalize(-hit.point), n,
+                      shading::surfaceRadiance(material.ambient, albedo, specularColor,
+                                               sums.diffuse, sums.specular));
     }
 
     // The cosines of light i at a hit with shading normal n.
@@ -594,6 +612,46 @@ Result render(const scene::Scene& scene, const Options& options) {
     }
     markEdges(result, cutOffSigns, uncertain);
     return result;
+}
+
+void addEnvelope(const scene::Scene& scene, const Options& options, Result& result,
+                 const std::vector<std::uint8_t>& where) {
+    checkOptions(options);
+    const int w = options.width, h = options.height;
+    const std::size_t pixels = static_cast<std::size_t>(w) * h;
+    if (result.width != w || result.height != h || result.radiance.size() != 3 * pixels ||
+        where.size() != pixels || !(options.uvSlackTexels > 0))
+        throw Error(ExitCode::Internal, "reference: an envelope for another image or no slack");
+    result.radianceLow = result.radiance;
+    result.radianceHigh = result.radiance;
+    std::vector<int> marked;
+    for (std::size_t p = 0; p < pixels; ++p)
+        if (where[p] && result.hit[p] >= 0) marked.push_back(int(p));
+    if (marked.empty()) return;
+    const Tracer tracer(scene, options);
+    const PixelRays rays(scene.camera, w, h);
+    // Pixels handed out in runs: the workers touch disjoint pixels only.
+    constexpr int kRun = 64;
+    std::atomic<std::size_t> next{0};
+    auto worker = [&] {
+        for (std::size_t first = next.fetch_add(kRun); first < marked.size();
+             first = next.fetch_add(kRun))
+            for (std::size_t k = first; k < std::min(first + kRun, marked.size()); ++k) {
+                const int p = marked[k];
+                const Hit hit = tracer.trace(rays.ray(p % w, p / w));
+                if (hit.object < 0) continue;
+                const Tracer::Shaded shaded = tracer.shade(hit, options.uvSlackTexels);
+                for (int c = 0; c < 3; ++c) {
+                    result.radianceLow[3 * std::size_t(p) + c] = shaded.low[c];
+                    result.radianceHigh[3 * std::size_t(p) + c] = shaded.high[c];
+                }
+            }
+    };
+    const unsigned count = std::clamp(std::thread::hardware_concurrency(), 1u, 64u);
+    std::vector<std::jthread> workers;
+    for (unsigned k = 1; k < count && k * kRun < marked.size(); ++k)
+        workers.emplace_back(worker);
+    worker();
 }
 
 struct PixelTracer::Impl {

@@ -53,6 +53,13 @@ struct Result {
 // (docs/shading.md), with the options' sub-texel rounding and envelope.
 Result render(const scene::Scene& scene, const Options& options);
 
+// Adds render()'s envelope (options.uvSlackTexels > 0) to a `result` rendered without one, at
+// the pixels `where` marks (one byte a pixel, row 0 at the top); elsewhere low = high = the
+// radiance. A comparison of display codes needs it only where the device's code differs from
+// the reference's: the envelope holds the radiance, so an equal code is within it anyway.
+void addEnvelope(const scene::Scene& scene, const Options& options, Result& result,
+                 const std::vector<std::uint8_t>& where);
+
 // One pixel as render() traces it: the ray through the pixel's centre and what it hits.
 // Positions are camera-relative, as render() forms them (the world position is point +
 // camera.position).

@@ -104,6 +104,19 @@ fs::path defaultCacheDirectory() {
     return {};
 }
 
+// The reference of `ref` (rendered without its envelope) with the envelope where `display`'s
+// codes differ from the reference's: the comparison of codes needs it nowhere else, and on a
+// floor with maps it is most of the reference's cost (docs/exercises.md).
+reference::Result withEnvelope(const ReferenceImage& ref, const image::Image8& display) {
+    reference::Result result = ref.result;
+    std::vector<std::uint8_t> differs(std::size_t(result.width) * result.height, 0);
+    for (std::size_t p = 0; p < differs.size(); ++p)
+        for (int c = 0; c < 3; ++c)
+            differs[p] |= display.rgba[4 * p + c] != ref.display.rgba[4 * p + c];
+    reference::addEnvelope(ref.scene, ref.options, result, differs);
+    return result;
+}
+
 Prepared prepareCase(const Exercise& exercise, const Case& c) {
     Prepared p = prepare((sceneDirectory() / exercise.scene).string(), exercise.settings);
     if (c.camera) p.scene.camera = *c.camera;
@@ -122,8 +135,9 @@ Grader::Grader(const vk::Context& context, const Exercise& exercise, GradeOption
         Prepared p = prepareCase(exercise, c);
         scene::ResolvedOutput device = p.output;
         device.view = scene::View::Final; // a learner's shader draws what it draws
+        // The envelope is added per check, where the learner's codes differ (grade()).
         cases_.push_back({renderReference(context, std::move(p.scene), p.output, options_.width,
-                                          options_.height),
+                                          options_.height, false),
                           device});
     }
     mistakes_.assign(exercise.mistakes.size(),
@@ -214,10 +228,11 @@ Verdict Grader::grade(const std::shared_ptr<const render::ForwardShading>& shadi
         CaseResult r{.spec = &exercise_.cases[c]};
         image::ImageF linear;
         r.display = render(shading, c, &linear);
-        r.figures = reference::compareImages(ref.result, ref.display, linear, r.display,
-                                             tolerances_, &ref.options.output, true);
+        const reference::Result result = withEnvelope(ref, r.display);
+        r.figures = reference::compareImages(result, ref.display, linear, r.display, tolerances_,
+                                             &ref.options.output, true);
         r.pass = r.figures.within(tolerances_);
-        r.heatMap = reference::errorMap(ref.result, ref.display, r.display, &ref.options.output);
+        r.heatMap = reference::errorMap(result, ref.display, r.display, &ref.options.output);
         if (r.figures.codeMax > 0 && r.figures.worstX >= 0) {
             r.worst =
                 reference::probePixel(ref.scene, ref.options, r.figures.worstX, r.figures.worstY);
