@@ -24,8 +24,8 @@ namespace fs = std::filesystem;
 using halfway::test::Outcome;
 using halfway::test::runHalfway;
 
-const std::vector<std::string> kExercises = {"blinn-phong", "cutoff", "encode",
-                                             "encode-once", "decode", "attenuation"};
+const std::vector<std::string> kExercises = {
+    "blinn-phong", "cutoff", "encode", "encode-once", "decode", "attenuation", "linear-maps"};
 
 fs::path library(const std::string& exercise) {
     return fs::path(HALFWAY_SOURCE) / "exercises" / exercise;

@@ -13,6 +13,8 @@ namespace {
 
 using scene::Attenuation;
 using scene::GammaMode;
+using scene::MapDecode;
+using scene::Maps;
 using scene::SpecularModel;
 using scene::TextureDecode;
 using scene::Transfer;
@@ -164,6 +166,28 @@ std::vector<Exercise> makeExercises() {
                      {"none", "no attenuation", "the light falls off as 1.0 / (d * d)"},
                      {"not-encoded", "1/d^2 not encoded",
                       "the framebuffer is UNORM: keep the shader's pow(color, 1/2.2)"}},
+    });
+    all.push_back({
+        .name = "linear-maps",
+        .task = "the normal and specular maps are decoded as if sRGB: read them as stored",
+        .lesson = "diffuse textures are sRGB; specular and normal maps hold data and are linear",
+        .scene = "linear_maps.json",
+        .settings = {.gamma = GammaMode::Srgb,
+                     .textureDecode = TextureDecode::Hardware,
+                     .mapDecode = MapDecode::Linear,
+                     .maps = Maps::On},
+        .cases = fourLightCases(),
+        .mistakes = {{"starter", "both maps decoded",
+                      "a normal map holds directions and a specular map factors: read both "
+                      "as stored, with no pow(texel, vec3(2.2))"},
+                     {"normal-decoded", "the normal map decoded",
+                      "the normal map is linear: 2 * texel - 1 of the texel as stored"},
+                     {"specular-decoded", "the specular map decoded",
+                      "the specular map is linear: its texel as stored scales the highlight"},
+                     {"not-expanded", "the normal map's texel used as the normal",
+                      "a normal map stores (n + 1) / 2: the normal is 2 * texel - 1"},
+                     {"tangent-space", "the normal not turned into world space",
+                      "the map's normal is in tangent space: TBN * n is the world's"}},
     });
     return all;
 }
