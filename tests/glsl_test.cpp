@@ -239,8 +239,9 @@ TEST_F(GlslTest, SyntaxErrorNamesTheFileAndLine) {
     expectOnlyMessages(message);
 }
 
-// One error in each stage: two lines, each with its file and line.
-TEST_F(GlslTest, TwoErrorsGiveTwoLines) {
+// One error in each stage: a line each, with its file and line, in the stages' order (and
+// after the fragment stage's the errors glslang's cascading mode finds follow from it).
+TEST_F(GlslTest, AnErrorInEachStageGivesALineEach) {
     const std::string vs = "#version 330 core\n"
                            "layout (location = 0) in vec3 aPos;\n"
                            "void main()\n"
@@ -257,7 +258,7 @@ TEST_F(GlslTest, TwoErrorsGiveTwoLines) {
                            "}\n";
     const std::string message = compileError({vertex(vs), fragment(fs)});
     const std::vector<std::string> lines = linesOf(message);
-    ASSERT_EQ(lines.size(), 2u) << message;
+    ASSERT_GE(lines.size(), 2u) << message;
     EXPECT_EQ(lines[0].rfind("blinn.vs:5: ", 0), 0u) << message;
     EXPECT_NE(lines[0].find("undeclaredOne"), std::string::npos) << message;
     EXPECT_EQ(lines[1].rfind("blinn.fs:7: ", 0), 0u) << message;
@@ -265,9 +266,9 @@ TEST_F(GlslTest, TwoErrorsGiveTwoLines) {
     expectOnlyMessages(message);
 }
 
-// glslang ends a stage at its first error (its mode that goes on crashes glslang 12, see
-// RedeclaredUniformIsAnErrorNotACrash); its "compilation terminated" is not passed on.
-TEST_F(GlslTest, AStageStopsAtItsFirstError) {
+// glslang ends a stage at its first error; its cascading mode, run in a child process, reports
+// every one. glslang's "compilation terminated" is not passed on.
+TEST_F(GlslTest, EveryErrorOfAStage) {
     const std::string text = "#version 330 core\n"
                              "out vec4 FragColor;\n"
                              "void main()\n"
@@ -276,10 +277,27 @@ TEST_F(GlslTest, AStageStopsAtItsFirstError) {
                              "    float c = undeclaredTwo;\n"
                              "    FragColor = vec4(a, c, 1.0, 1.0);\n";
     const std::string message = compileError({fragment(text)});
-    ASSERT_EQ(linesOf(message).size(), 1u) << message;
-    EXPECT_EQ(message.rfind("blinn.fs:5: 'undeclaredOne' : undeclared identifier", 0), 0u)
+    const std::vector<std::string> lines = linesOf(message);
+    ASSERT_GE(lines.size(), 2u) << message;
+    EXPECT_EQ(lines[0].rfind("blinn.fs:5: 'undeclaredOne' : undeclared identifier", 0), 0u)
+        << message;
+    EXPECT_EQ(lines[1].rfind("blinn.fs:6: 'undeclaredTwo' : undeclared identifier", 0), 0u)
         << message;
     EXPECT_EQ(message.find("terminated"), std::string::npos) << message;
+}
+
+// glslang 12's cascading mode crashes on a name used before its uniform declares it (a null
+// dereference in its error recovery): the child that runs it dies, and the stage's first error
+// is reported as glslang's own mode gives it.
+TEST_F(GlslTest, ACrashInTheCascadingModeLeavesTheFirstError) {
+    const std::string text = "#version 330 core\n"
+                             "out vec4 FragColor;\n"
+                             "float g = lightPos;\n"
+                             "uniform vec3 lightPos;\n"
+                             "void main() { FragColor = vec4(g); }\n";
+    const std::string message = compileError({fragment(text)});
+    ASSERT_EQ(linesOf(message).size(), 1u) << message;
+    EXPECT_EQ(message.rfind("blinn.fs:3: 'lightPos' : undeclared identifier", 0), 0u) << message;
 }
 
 // Errors of both stages, errors before warnings.

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cctype>
+#include <cerrno>
 #include <chrono>
 #include <climits>
 #include <cstring>
@@ -16,6 +17,13 @@
 #include <sstream>
 #include <string_view>
 #include <utility>
+
+#include <fcntl.h>
+#include <poll.h>
+#include <signal.h>
+#include <sys/resource.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
 #include <glslang/MachineIndependent/iomapper.h>
 #include <glslang/Public/ResourceLimits.h>
@@ -34,9 +42,12 @@ using Clock = std::chrono::steady_clock;
 // Without a #version line glslang assumes ES 100, as glslangValidator does.
 constexpr int kDefaultVersion = 100;
 // Vulkan's rules (with the relaxed ones set on each shader). glslang stops a stage at its first
-// error: its cascading mode (EShMsgCascadingErrors) would report more, but with the relaxed
-// rules glslang 12 crashes in it on a uniform declared after a use of its name.
+// error; its cascading mode (EShMsgCascadingErrors) goes on and reports the rest, but glslang 12
+// can crash in it (with the relaxed rules, on a uniform declared after a use of its name), so it
+// runs only in a child process (everyErrorLog).
 constexpr EShMessages kMessages = EShMessages(EShMsgSpvRules | EShMsgVulkanRules);
+// How long the child that looks for the rest of a stage's errors may take.
+constexpr int kEveryErrorMilliseconds = 2000;
 // The learner's file need not enable #include itself. The preamble is a string of its own before
 // theirs, and glslang counts lines per string, so their line numbers are unchanged.
 constexpr const char* kPreamble = "#extension GL_GOOGLE_include_directive : require\n";
@@ -187,8 +198,11 @@ class Report {
             open = false;
             bool placed = false;
             std::string line = place(body, names, files, placed);
-            if (error && placed && firstErrorOnly) {
-                if (placedError) return;
+            if (error && placed) {
+                // After an error glslang may add "compilation terminated", which says nothing.
+                if (placedError &&
+                    (firstErrorOnly || line.find("compilation terminated") != std::string::npos))
+                    return;
                 placedError = true;
             }
             add(error, std::move(line));
@@ -628,6 +642,61 @@ std::optional<std::string> redeclaredUniform(const GlslSource& source, StageInpu
     return GlobalScope(preprocessedTokens(text, input.name, preambleLines)).redeclaredUniform();
 }
 
+// The log of a stage that failed, parsed again in glslang's cascading mode, which reports every
+// error rather than the first. It runs in a child process (fork) that writes the log down a pipe
+// and ends: a crash or a hang of glslang there costs the learner the extra messages, nothing
+// else. None when the child does not end well within kEveryErrorMilliseconds.
+std::optional<std::string> everyErrorLog(GlslStage stage, StageInput& input, Includer& includer) {
+    int fds[2];
+    if (::pipe2(fds, O_CLOEXEC) != 0) return std::nullopt;
+    const pid_t child = ::fork();
+    if (child < 0) {
+        ::close(fds[0]);
+        ::close(fds[1]);
+        return std::nullopt;
+    }
+    if (child == 0) {
+        ::close(fds[0]);
+        const rlimit noCore{0, 0}; // a crash here is expected now and then: no core file
+        ::setrlimit(RLIMIT_CORE, &noCore);
+        auto shader = newShader(stage, input);
+        shader->parse(GetDefaultResources(), kDefaultVersion, false,
+                      EShMessages(kMessages | EShMsgCascadingErrors), includer);
+        const std::string log = shader->getInfoLog();
+        for (std::size_t done = 0; done < log.size();) {
+            const ssize_t n = ::write(fds[1], log.data() + done, log.size() - done);
+            if (n <= 0) ::_exit(1);
+            done += std::size_t(n);
+        }
+        ::_exit(0);
+    }
+    ::close(fds[1]);
+    std::string log;
+    bool ended = false;
+    const Clock::time_point deadline =
+        Clock::now() + std::chrono::milliseconds(kEveryErrorMilliseconds);
+    for (;;) {
+        const auto left =
+            std::chrono::duration_cast<std::chrono::milliseconds>(deadline - Clock::now()).count();
+        pollfd in{.fd = fds[0], .events = POLLIN, .revents = 0};
+        if (left <= 0 || ::poll(&in, 1, int(left)) <= 0) break;
+        char buffer[4096];
+        const ssize_t n = ::read(fds[0], buffer, sizeof buffer);
+        if (n <= 0) {
+            ended = n == 0;
+            break;
+        }
+        log.append(buffer, std::size_t(n));
+    }
+    ::close(fds[0]);
+    if (!ended) ::kill(child, SIGKILL);
+    int status = 0;
+    while (::waitpid(child, &status, 0) < 0 && errno == EINTR) {
+    }
+    if (!ended || !WIFEXITED(status) || WEXITSTATUS(status) != 0) return std::nullopt;
+    return log;
+}
+
 void checkStages(std::span<const GlslSource> stages) {
     if (stages.empty()) throwIo("compileGlsl: no stages given");
     std::vector<std::string> problems;
@@ -737,7 +806,13 @@ std::vector<GlslModule> compileGlsl(std::span<const GlslSource> stages, const Gl
         std::vector<std::string> names = includer.names();
         names.push_back(inputs[i].name);
         const std::size_t errorsBefore = report.errorCount();
-        report.addLog(shader->getInfoLog(), names, {inputs[i].name}, !parsed, true);
+        std::optional<std::string> everyError;
+        if (!parsed && options.everyError)
+            everyError = everyErrorLog(stages[i].stage, inputs[i], includer);
+        // glslang's own log ends its first error with "compilation terminated"; the cascading
+        // one's errors are all the learner's.
+        report.addLog(everyError ? *everyError : std::string(shader->getInfoLog()), names,
+                      {inputs[i].name}, !parsed, !everyError);
         if (!parsed && report.errorCount() == errorsBefore)
             report.add(true, inputs[i].name + ": does not compile (glslang said no more)");
         shaders.push_back(std::move(shader));

@@ -33,6 +33,9 @@ struct GlslOptions {
     // Where `#include <name>` looks (halfway.glsl's folder); `#include "name"` looks beside the
     // including file first, then here.
     std::vector<std::filesystem::path> systemIncludes;
+    // A stage that fails is parsed again for the rest of its errors (glslang stops at the first),
+    // in a child process: see glsl.cpp's everyErrorLog.
+    bool everyError = true;
 };
 
 // One compiled stage.

@@ -35,7 +35,9 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
         stages.push_back({GlslStage::Fragment, "fuzz.frag", std::string(input)});
     }
     try {
-        for (const GlslModule& module : compileGlsl(stages)) {
+        // Without the child that looks for the rest of a failed stage's errors: a fork per
+        // input would slow the fuzzer down, and its crashes stay in the child anyway.
+        for (const GlslModule& module : compileGlsl(stages, {.everyError = false})) {
             reflect(module.words, "fuzz.spv");
             // The names check, and the module relocated as halfway relocates a learner's: every
             // block, sampler and varying moved; what is still valid must reflect again.
