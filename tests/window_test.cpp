@@ -682,6 +682,29 @@ TEST_F(WindowTest, VSplitsYourShaderAgainstTheBuiltIn) {
     EXPECT_GT(difference(a, b, 1).pixelsOver, 1000) << "the starter must differ from the built-in";
 }
 
+// A frame of the learner's shader past --timeout (every pixel loops as long as lavapipe lets
+// it, about a second a frame at 160×90) is waited for, not the end of the window: the window
+// goes back to halfway's own shader, says so, and its last frame is the built-in render.
+TEST_F(WindowTest, AShaderPastTheTimeoutIsLeftForHalfwaysOwn) {
+    const fs::path loop = dir_ / "loop.frag";
+    std::ofstream(loop) << "#version 330 core\nout vec4 FragColor;\nin vec2 TexCoords;\n"
+                           "uniform float shininess;\nvoid main() {\n    float x = TexCoords.x;\n"
+                           "    while (x > -1.0) x = sin(x * shininess + 0.5);\n"
+                           "    FragColor = vec4(x);\n}\n";
+    const std::string settings = scene("advanced_lighting.json") + " --width 160 --height 90";
+    ASSERT_EQ(halfway("render " + settings + " --png " + file("builtin.png")).code, 0);
+    const Outcome w = window(settings + " --fragment " + loop.string() +
+                             " --timeout 0.3 --ui off --frames 12 --screenshot " + file("w.png"));
+    ASSERT_EQ(w.code, 0) << w.err;
+    EXPECT_NE(w.err.find(loop.string() + " did not finish a frame within 0.3 s"), std::string::npos)
+        << w.err;
+    EXPECT_NE(w.err.find("halfway's own shader draws"), std::string::npos) << w.err;
+    EXPECT_EQ(difference(halfway::image::readPng(file("w.png")),
+                         halfway::image::readPng(file("builtin.png")), 0)
+                  .pixelsOver,
+              0);
+}
+
 // `window --exercise`: the starter is checked and its mistake named; a save that does not
 // compile leaves the last good shader drawing and says why with the line; the next save is
 // drawn (--verbose's reload line) and passes, and the last frame is its render.

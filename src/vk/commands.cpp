@@ -72,7 +72,12 @@ Usage usageOf(MemoryState state) {
 void waitFrame(const Context& context, const ::vk::raii::Fence& fence) {
     const double seconds = context.frameTimeoutSeconds;
     const std::uint64_t ns = seconds > 0 ? std::uint64_t(std::min(seconds, 1e9) * 1e9) : UINT64_MAX;
-    const ::vk::Result result = context.device.waitForFences(*fence, true, ns);
+    ::vk::Result result = context.device.waitForFences(*fence, true, ns);
+    if (result == ::vk::Result::eTimeout && context.frameOverdue) {
+        context.frameOverdue();
+        result =
+            context.device.waitForFences(*fence, true, std::uint64_t(kFrameOverdueSeconds * 1e9));
+    }
     if (result == ::vk::Result::eSuccess) return;
     if (result != ::vk::Result::eTimeout)
         throw ::vk::SystemError(::vk::make_error_code(result), "vkWaitForFences");

@@ -12,7 +12,9 @@ namespace halfway::vk {
 // to never end (a shader stuck in a loop): the process says so on stderr and exits with
 // ExitCode::Timeout at once, without unwinding, since every destructor from here up would wait
 // for the device that will not finish (and on a GPU may be lost).
+// With context.frameOverdue, the frame is first waited for up to kFrameOverdueSeconds more.
 void waitFrame(const Context& context, const ::vk::raii::Fence& fence);
+inline constexpr double kFrameOverdueSeconds = 60;
 
 void submitAndWait(const Context& context,
                    const std::function<void(const ::vk::raii::CommandBuffer&)>& record);

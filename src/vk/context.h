@@ -3,6 +3,7 @@
 #pragma once
 
 #include <atomic>
+#include <functional>
 #include <memory>
 #include <optional>
 #include <string>
@@ -55,6 +56,11 @@ struct Context {
     // up (a learner's shader: "the shader my.frag").
     double frameTimeoutSeconds = 0;
     std::string frameTimeoutCause;
+    // Set by a window or a check that can go on without the frame's shader: a frame past
+    // frameTimeoutSeconds calls it (on the waiting thread) and is waited for up to
+    // kFrameOverdueSeconds more, since a CPU device ends any shader (llvmpipe stops its loops);
+    // only past that does waitFrame give up as without it.
+    std::function<void()> frameOverdue;
 
     int validationMessages() const { return validationLog->messages.load(); }
 };

@@ -228,6 +228,8 @@ Verdict Grader::grade(const std::shared_ptr<const render::ForwardShading>& shadi
         CaseResult r{.spec = &exercise_.cases[c]};
         image::ImageF linear;
         r.display = render(shading, c, &linear);
+        if (options_.abandon && options_.abandon())
+            throw Error(ExitCode::Timeout, "a frame of the shader ran past --timeout");
         const reference::Result result = withEnvelope(ref, r.display);
         r.figures = reference::compareImages(result, ref.display, linear, r.display, tolerances_,
                                              &ref.options.output, true);

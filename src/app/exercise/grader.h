@@ -7,6 +7,7 @@
 #include <array>
 #include <cstdint>
 #include <filesystem>
+#include <functional>
 #include <memory>
 #include <optional>
 #include <string>
@@ -28,6 +29,9 @@ struct GradeOptions {
     // Where the mistakes' images are kept between runs; empty: rendered at every check.
     std::filesystem::path cache;
     bool verbose = false; // on stderr: the cache's hits and what was rendered
+    // Asked after each case is rendered: true ends the grade with Error(Timeout) (a frame of the
+    // learner's shader ran past --timeout, and a window's check gives up on it).
+    std::function<bool()> abandon;
 };
 
 // HALFWAY_CACHE_DIR, else $XDG_CACHE_HOME/halfway, else ~/.cache/halfway; empty without HOME.

@@ -1,7 +1,9 @@
 // The live check's thread: its own device and Grader, one grade at a time, the newest shading.
 #include "app/exercise/live_check.h"
 
+#include <atomic>
 #include <chrono>
+#include <cstdio>
 
 #include "app/cli_options.h"
 #include "app/exercise/grader.h"
@@ -50,6 +52,7 @@ int LiveCheck::validationMessages() const {
 }
 
 void LiveCheck::run() {
+    std::atomic<bool> overdue{false};
     std::optional<vk::Context> context;
     std::optional<Grader> grader;
     std::string failed; // why the check cannot run at all
@@ -57,7 +60,12 @@ void LiveCheck::run() {
         context.emplace(openDevice(deviceName_, {}));
         context->frameTimeoutSeconds = timeout_;
         context->frameTimeoutCause = "the shader " + file_;
-        grader.emplace(*context, exercise_, GradeOptions{.cache = defaultCacheDirectory()});
+        // A frame past the timeout is waited for (a CPU device ends it), and the grade then
+        // gives up on the shader: the window goes on.
+        context->frameOverdue = [&overdue] { overdue = true; };
+        grader.emplace(*context, exercise_,
+                       GradeOptions{.cache = defaultCacheDirectory(),
+                                    .abandon = [&overdue] { return overdue.load(); }});
     } catch (const std::exception& e) {
         failed = e.what();
     }
@@ -87,6 +95,14 @@ void LiveCheck::run() {
                 }
             } catch (const std::exception& e) {
                 v.error = e.what();
+            }
+            if (overdue.exchange(false)) {
+                char line[200];
+                std::snprintf(line, sizeof line,
+                              "%s did not finish a frame within %g s (--timeout): it may loop for "
+                              "ever; the check gave up on it",
+                              file_.c_str(), timeout_);
+                v.error = line;
             }
         }
         v.ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)

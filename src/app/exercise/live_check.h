@@ -31,7 +31,8 @@ class LiveCheck {
   public:
     // Starts the thread, which opens its device (the first whose name contains `deviceName`)
     // and renders the references of the exercise's cases. A frame of the shader that runs past
-    // `timeout` seconds ends the process, as the window's own frames do (exit 6).
+    // `timeout` seconds is waited for (vk::Context::frameOverdue), and the grade gives up on the
+    // shader with a verdict that says so.
     LiveCheck(const Exercise& exercise, std::string deviceName, std::string file, double timeout);
     ~LiveCheck();
     LiveCheck(const LiveCheck&) = delete;

@@ -93,6 +93,8 @@ WindowLoop::WindowLoop(const LoopOptions& options, const RenderOptions& render, 
     const render::ShaderFiles& files = controls_.files();
     if (files.empty()) return;
     shadings_.push_back(controls_.shading().file);
+    timeout_ = render.timeout;
+    context_.frameOverdue = [this] { frameOverdue(); };
     reloader_ = std::make_unique<ShaderReloader>(files, shaderLibrary());
     shaderReport_.files = files.describe();
     shaderReport_.state = "drawn; a save of the file draws it again";
@@ -148,6 +150,45 @@ void WindowLoop::takeReload() {
     reloadFrames_ = {reload->serial, -1};
     reloading_ = std::move(reload);
     reloadTaken_ = Clock::now();
+}
+
+void WindowLoop::frameOverdue() {
+    // The frames in flight with a shader already given up on run long too.
+    const auto& file = controls_.shading().file;
+    if (overdue_ || !file || givenUp(file)) return;
+    overdue_ = Clock::now();
+    char line[320];
+    std::snprintf(line, sizeof line,
+                  "halfway: %s did not finish a frame within %g s (--timeout): it may loop for "
+                  "ever; waiting for the device to end it",
+                  shaderReport_.files.c_str(), timeout_);
+    glfwSetWindowTitle(window_.get(), line);
+    std::fprintf(stderr, "%s\n", line);
+}
+
+bool WindowLoop::givenUp(const std::shared_ptr<const render::ForwardShading>& shading) const {
+    return std::find(overdueShadings_.begin(), overdueShadings_.end(), shading) !=
+           overdueShadings_.end();
+}
+
+void WindowLoop::leaveOverdueShader() {
+    const double seconds = std::chrono::duration<double>(Clock::now() - *overdue_).count();
+    overdue_.reset();
+    overdueShadings_.push_back(controls_.shading().file);
+    // The newest shading drawn before that is not given up on; none: halfway's own.
+    std::shared_ptr<const render::ForwardShading> good;
+    for (auto it = shadings_.rbegin(); it != shadings_.rend() && !good; ++it)
+        if (!givenUp(*it)) good = *it;
+    controls_.setFile(good);
+    reloading_.reset();
+    char line[320];
+    std::snprintf(line, sizeof line,
+                  "does not finish a frame within %g s (--timeout; it ended %.1f s later): it may "
+                  "loop for ever; %s draws, a save draws yours again",
+                  timeout_, seconds, good ? "the last good shader" : "halfway's own shader");
+    shaderReport_.state = line;
+    panel_.log(frame_, shaderReport_.files + " " + line);
+    std::fprintf(stderr, "halfway: %s %s\n", shaderReport_.files.c_str(), line);
 }
 
 void WindowLoop::reloadDrawn(const ShaderReload& reload) {
@@ -283,6 +324,7 @@ void WindowLoop::swapViews() {
 }
 
 std::optional<WindowLoop::FramePlan> WindowLoop::update(const FrameInput& in) {
+    if (overdue_) leaveOverdueShader();
     int fbWidth = 0, fbHeight = 0;
     glfwGetFramebufferSize(window_.get(), &fbWidth, &fbHeight);
     if (fbWidth == 0 || fbHeight == 0) {

@@ -131,6 +131,12 @@ class WindowLoop {
     // exercise check's verdicts taken.
     void takeReload();
     void reloadDrawn(const ShaderReload& reload);
+    // A frame of the learner's shader ran past --timeout (vk::Context::frameOverdue, on the
+    // waiting thread): the title says so while the device ends it. The next update() goes back
+    // to the last good shader, or halfway's own, and the panel says why.
+    void frameOverdue();
+    void leaveOverdueShader();
+    bool givenUp(const std::shared_ptr<const render::ForwardShading>& shading) const;
 
     LoopOptions options_;
     bool verbose_;
@@ -164,6 +170,10 @@ class WindowLoop {
     std::unique_ptr<exercise::LiveCheck> check_; // with --exercise
     std::optional<ShaderReload> reloading_;      // compiled, its pipelines not yet drawn
     Clock::time_point reloadTaken_;              // when reloading_ was taken
+    double timeout_ = 0;                         // --timeout
+    std::optional<Clock::time_point> overdue_;   // when a frame ran past it
+    // Shadings given up on for a frame past --timeout: never gone back to.
+    std::vector<std::shared_ptr<const render::ForwardShading>> overdueShadings_;
     // --verbose: the save whose frames are timed and the frame that first drew it (-1: not
     // yet), and the slowest of them so far.
     std::optional<std::pair<int, int>> reloadFrames_;
