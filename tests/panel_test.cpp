@@ -197,6 +197,31 @@ TEST_F(PanelTest, SplitViewHasThePanel) {
     expectPanelDrawn(png("plain.png"), png("ui.png"));
 }
 
+// The panel's text as the last frame drew it (--test-panel-text: ImGui's log of its windows).
+std::string panelText(const std::string& file) {
+    std::ifstream in(file);
+    return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+// The maps' widgets are in the panel of a scene with maps only, showing the settings by their
+// tables' names: the maps' own encoding before M, srgb after it; a scene without maps shows
+// the other settings and no maps' widgets.
+TEST_F(PanelTest, TheMapsWidgetsShowTheirSettings) {
+    const std::string common = kSize + std::string(" --frames 4 --no-vsync --test-panel-text ");
+    const std::string maps = std::string(HALFWAY_TEST_SOURCE_DIR) + "/tests/data/wood_maps.json";
+    runClean(maps + common + file("own.txt"));
+    runClean(maps + common + file("m.txt") + " --keys m:1");
+    runClean(scene("gamma_correction.json") + common + file("none.txt"));
+    const std::string own = panelText(file("own.txt")), m = panelText(file("m.txt")),
+                      none = panelText(file("none.txt"));
+    EXPECT_NE(own.find("\n{ on } maps\n"), std::string::npos) << own;
+    EXPECT_NE(own.find("\n{ each map's encoding } map decode\n"), std::string::npos) << own;
+    EXPECT_NE(m.find("\n{ srgb } map decode\n"), std::string::npos) << m;
+    EXPECT_NE(none.find("\n{ final } view\n"), std::string::npos) << none;
+    EXPECT_EQ(none.find(" maps\n"), std::string::npos) << none;
+    EXPECT_EQ(none.find("map decode"), std::string::npos) << none;
+}
+
 TEST_F(PanelTest, BadUiValueIsUsageError) {
     const Outcome w = window("--ui maybe --frames 1");
     EXPECT_EQ(w.code, 2) << w.err;

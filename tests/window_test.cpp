@@ -280,6 +280,36 @@ TEST_F(WindowTest, ScreenshotAfterKeysEqualsTheirHeadlessRender) {
     EXPECT_LE(difference(shot, render, 1).max, 1);
 }
 
+// M steps the map decode. In a scene whose maps are read as stored (their own encoding), one
+// press decodes both as sRGB: the image `render --map-decode srgb` draws, measurably another
+// than the maps' own. The maps M reaches were uploaded at start-up with the first ones, so the
+// press uploads none (and M back to linear finds the start's). In a scene without maps M
+// changes nothing: no settings are applied at its frame.
+TEST_F(WindowTest, MDecodesTheMapsAsSrgb) {
+    const std::string maps =
+        std::string(HALFWAY_TEST_SOURCE_DIR) + "/tests/data/wood_maps.json" + kSize;
+    Outcome w = window(maps + " --keys m:5 --frames 10 --no-vsync --verbose --screenshot " +
+                       file("window.png"));
+    ASSERT_EQ(w.code, 0) << w.err;
+    EXPECT_EQ(w.err.find("validation"), std::string::npos) << w.err;
+    ASSERT_EQ(halfway("render " + maps + " --map-decode srgb --png " + file("srgb.png")).code, 0);
+    ASSERT_EQ(halfway("render " + maps + " --png " + file("own.png")).code, 0);
+    const auto shot = halfway::image::readPng(file("window.png"));
+    const auto srgb = halfway::image::readPng(file("srgb.png"));
+    const auto own = halfway::image::readPng(file("own.png"));
+    ASSERT_EQ(shot.width, srgb.width);
+    EXPECT_LE(difference(shot, srgb, 1).max, 1);
+    EXPECT_GT(difference(own, srgb, 4).pixelsOver, 1000) << "the maps' decode changes nothing";
+    const std::map<int, int> uploads = {{0, 4}, {5, 0}}; // a normal and a specular map each
+    EXPECT_EQ(countPerChange(w.err, "map uploaded"), uploads) << w.err;
+
+    Outcome none = window(scene("gamma_correction.json") + kSize +
+                          " --keys m:5 --frames 8 --no-vsync --verbose");
+    ASSERT_EQ(none.code, 0) << none.err;
+    EXPECT_EQ(none.err.find("settings applied at frame 5"), std::string::npos) << none.err;
+    EXPECT_EQ(none.err.find("map uploaded"), std::string::npos) << none.err;
+}
+
 class WindowPresenterTest : public WindowTest, public ::testing::WithParamInterface<const char*> {};
 INSTANTIATE_TEST_SUITE_P(Presenters, WindowPresenterTest, ::testing::ValuesIn(kPresenters));
 

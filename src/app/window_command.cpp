@@ -33,6 +33,8 @@ struct WindowArgs {
     std::string probe; // --probe X,Y: the pixel the probe pins from the start
     // --test-faults, hidden: the faults the window's tests inject (docs/testing.md).
     std::string testFaults;
+    // --test-panel-text, hidden: where the last frame's panel is written as text, for tests.
+    std::string testPanelText;
 };
 
 // --exercise: the exercise's scene and settings, the learner's file (--fragment, else NAME.fs
@@ -79,6 +81,7 @@ int runWindow(WindowArgs args) {
                      .orbit = args.orbit,
                      .vsync = !args.noVsync};
     loop.faults = parseTestFaults(args.testFaults);
+    loop.panelText = args.testPanelText;
     loop.exercise = ex;
     const auto presentPath = parsePresentPath(args.present);
     if (!presentPath)
@@ -172,6 +175,7 @@ void addWindowCommand(CLI::App& app, Action& action) {
                         "at exit");
     // In no group: hidden from --help.
     command->add_option("--test-faults", args->testFaults, "")->group("");
+    command->add_option("--test-panel-text", args->testPanelText, "")->group("");
     command->callback([args, &action] { action = [args] { return runWindow(*args); }; });
 }
 

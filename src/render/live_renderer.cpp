@@ -206,7 +206,7 @@ bool LiveRenderer::configure(const scene::Scene& scene, const LiveSettings& sett
     resources_->dropAhead();
     // Textures are uploaded here: an upload is device work on the one queue, which a frame
     // would wait behind wherever it was submitted (prefetch() uploads them ahead of the key).
-    resources_->textures(settings.output.textureDecode);
+    resources_->upload(settings.output.textureDecode, mapReading(settings.output));
     Settings wanted{.scene = scene, .live = settings};
     // The frames before can go on only where their targets fit the caller's images.
     const bool fits = fitsTargets(settings);
@@ -262,7 +262,7 @@ void LiveRenderer::prepare(const scene::Scene& scene, const scene::ResolvedOutpu
 void LiveRenderer::prefetch(const scene::Scene& scene, const scene::ResolvedOutput& output) {
     if (!pass_) return;
     constexpr auto Ahead = SceneResources::Urgency::Ahead;
-    resources_->textures(output.textureDecode);
+    resources_->upload(output.textureDecode, mapReading(output));
     const Settings& from = wanted_ ? wanted_->settings : drawn_;
     const Settings next = oneAway(scene, output);
     if (sameUnderRuntime(next, from))

@@ -81,12 +81,12 @@ class LiveRenderer {
     // The materials, lights and output of the frames recorded from now on. With `wait` false
     // and targets that still fit the caller's images (same extent and format), settings whose
     // pipelines are not compiled yet are drawn once they are (see the class comment); else the
-    // missing pipelines are compiled here. Textures of a new decode mode are uploaded here.
+    // missing pipelines are compiled here. Textures and maps of a new decode are uploaded here.
     // Waits for the device only when the targets must be rebuilt; returns whether they were.
     bool configure(const scene::Scene& scene, const LiveSettings& settings, bool wait = true);
     // Queues for the worker the pipelines `scene` under `output` would need in this
     // renderer's images (a format of the same kind, sRGB or UNORM, as the output asks), and
-    // uploads the textures of its decode mode; a shininess alone changed queues the current
+    // uploads the textures and maps of its decodes; a shininess alone changed queues the current
     // settings' runtime-exponent variant instead of a variant per value.
     void prefetch(const scene::Scene& scene, const scene::ResolvedOutput& output);
     // Builds now, on this thread, the targets `scene` under `output` draws into when they are
@@ -95,10 +95,11 @@ class LiveRenderer {
     // 1280x720 that would otherwise fall in the first frame of the new mode. They are kept
     // beside the current targets until the settings switch to them.
     void prepare(const scene::Scene& scene, const scene::ResolvedOutput& output);
-    // Uploads the textures `output`'s decode mode reads, as prefetch() would: an upload is
-    // device work on the one queue, so a caller that queues compiles later uploads now.
+    // Uploads the textures `output`'s decode mode reads and the maps of its map decode, as
+    // prefetch() would: an upload is device work on the one queue, so a caller that queues
+    // compiles later uploads now.
     void prefetchTextures(const scene::ResolvedOutput& output) {
-        resources_->textures(output.textureDecode);
+        resources_->upload(output.textureDecode, mapReading(output));
     }
     // Queues for the worker what `scene` under `settings` draws with, as frames waiting for it
     // would, and returns whether all of it is compiled; failureFor() says when a compile of it

@@ -106,8 +106,26 @@ const TextureSet& SceneResources::textures(scene::TextureDecode decode) {
     return found->second;
 }
 
+// Left to each map's own encoding, maps that all have one encoding are stored as that decode
+// stores them: the two keys share one upload (a window's M from the scene's maps and back).
+std::optional<scene::MapDecode>
+SceneResources::mapUploadDecode(MaterialTexture map, std::optional<scene::MapDecode> decode) const {
+    if (decode) return decode;
+    std::optional<scene::TextureEncoding> shared;
+    for (int k : drawable_) {
+        const auto& texture = materialTexture(scene_.objects[std::size_t(k)].material, map);
+        if (!texture) continue;
+        if (shared && *shared != texture->encoding) return std::nullopt;
+        shared = texture->encoding;
+    }
+    if (!shared) return std::nullopt;
+    return *shared == scene::TextureEncoding::Srgb ? scene::MapDecode::Srgb
+                                                   : scene::MapDecode::Linear;
+}
+
 const TextureSet& SceneResources::maps(MaterialTexture map,
                                        std::optional<scene::MapDecode> decode) {
+    decode = mapUploadDecode(map, decode);
     const auto key = std::pair(map, decode);
     auto found = maps_.find(key);
     if (found == maps_.end()) {
@@ -121,6 +139,13 @@ const TextureSet& SceneResources::maps(MaterialTexture map,
         }
     }
     return found->second;
+}
+
+void SceneResources::upload(scene::TextureDecode decode, const MapReading& reading) {
+    textures(decode);
+    if (!reading.on) return;
+    maps(MaterialTexture::NormalMap, reading.decode);
+    maps(MaterialTexture::SpecularMap, reading.decode);
 }
 
 int SceneResources::textureMode(scene::TextureDecode decode, int object) {

@@ -70,6 +70,9 @@ class SceneResources {
     // The drawable objects' normal or specular maps stored for `decode` (none: each map's own
     // encoding), uploaded at the first request.
     const TextureSet& maps(MaterialTexture map, std::optional<scene::MapDecode> decode);
+    // The textures of `decode` and, where `maps` are on, the maps they read, uploaded now if
+    // they are not yet (ahead of the settings that draw them).
+    void upload(scene::TextureDecode decode, const MapReading& maps);
     // How object k's texture is read under `decode` (shading::kTexture*).
     int textureMode(scene::TextureDecode decode, int object);
     const ForwardLayouts& layouts(const ForwardShading& shading);
@@ -118,6 +121,8 @@ class SceneResources {
 
   private:
     struct TextureSets; // the descriptor sets of one (decode, maps, shading)
+    std::optional<scene::MapDecode> mapUploadDecode(MaterialTexture map,
+                                                    std::optional<scene::MapDecode> decode) const;
     const vk::Context& context_;
     scene::Scene scene_; // its objects' textures, read at the first request of a decode
     std::string key_;    // resourcesKey(scene_)

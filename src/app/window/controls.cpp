@@ -12,7 +12,10 @@ namespace halfway::app {
 
 Controls::Controls(Prepared prepared)
     : initial_(std::move(prepared)), current_(initial_),
-      lightOn_(initial_.scene.lights.size(), true) {
+      lightOn_(initial_.scene.lights.size(), true),
+      hasMaps_(std::any_of(
+          initial_.scene.objects.begin(), initial_.scene.objects.end(),
+          [](const scene::Quad& o) { return o.material.normalMap || o.material.specularMap; })) {
     resetCamera();
 }
 
@@ -37,6 +40,8 @@ Reaction Controls::apply(const KeyPress& press) {
         return setAttenuation(scene::next(current_.scene.attenuation));
     case KeyAction::NextView:
         return setView(scene::next(out.view));
+    case KeyAction::NextMapDecode:
+        return setMapDecode(scene::next(mapDecodeDrawn()));
     case KeyAction::ScaleShininess:
         return scaleShininess(press.index == 0 ? 0.5 : 2.0);
     case KeyAction::ToggleLight:
@@ -100,6 +105,30 @@ Reaction Controls::setView(scene::View view) {
     Reaction r{.rebuild = current_.output.view != view};
     current_.output.view = view;
     return r;
+}
+
+Reaction Controls::setMaps(scene::Maps maps) {
+    if (!hasMaps_) return {};
+    Reaction r{.rebuild = current_.output.maps != maps};
+    current_.output.maps = maps;
+    return r;
+}
+
+Reaction Controls::setMapDecode(scene::MapDecode decode) {
+    if (!hasMaps_) return {};
+    Reaction r{.rebuild = current_.output.mapDecode != decode};
+    current_.output.mapDecode = decode;
+    return r;
+}
+
+scene::MapDecode Controls::mapDecodeDrawn() const {
+    if (current_.output.mapDecode) return *current_.output.mapDecode;
+    for (const scene::Quad& o : current_.scene.objects)
+        for (const auto* map : {&o.material.normalMap, &o.material.specularMap})
+            if (*map)
+                return scene::decodesAsSrgb(**map, current_.output) ? scene::MapDecode::Srgb
+                                                                    : scene::MapDecode::Linear;
+    return scene::MapDecode::Linear;
 }
 
 Reaction Controls::setTransfer(scene::Transfer transfer) {
@@ -174,8 +203,9 @@ std::vector<Controls::Neighbour> Controls::neighbours() const {
                 : (row.action == KeyAction::ScaleShininess ? row.keys.size() : 1);
         for (std::size_t index = 0; index < presses; ++index) {
             Controls next = *this;
-            next.apply({row.action, index});
-            out.push_back({next.scene(), next.output()});
+            // A press that changes nothing (M in a scene without maps) needs nothing ahead.
+            if (next.apply({row.action, index}).rebuild)
+                out.push_back({next.scene(), next.output()});
         }
     }
     return out;
@@ -256,6 +286,11 @@ std::string Controls::describe() const {
       << scene::label(current_.scene.attenuation);
     if (current_.output.view != scene::View::Final)
         t << " | " << scene::label(current_.output.view);
+    // The maps' settings where there are maps; left to each map's encoding, the scene's own.
+    if (hasMaps_ && current_.output.maps == scene::Maps::Off)
+        t << " | " << scene::label(current_.output.maps);
+    else if (hasMaps_ && current_.output.mapDecode)
+        t << " | " << scene::label(*current_.output.mapDecode);
     t << " | lights ";
     for (std::size_t i = 0; i < lightOn_.size(); ++i)
         t << (lightOn_[i] ? char('1' + std::min<std::size_t>(i, 8)) : '-');

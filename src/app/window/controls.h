@@ -42,6 +42,10 @@ class Controls {
     Reaction setAttenuation(scene::Attenuation attenuation);
     Reaction setIntermediate(scene::Intermediate intermediate);
     Reaction setView(scene::View view);
+    // The materials' maps (a scene without any changes nothing): drawn or not, and how both are
+    // decoded (--maps, --map-decode).
+    Reaction setMaps(scene::Maps maps);
+    Reaction setMapDecode(scene::MapDecode decode);
     // The uber baseline or the specialized variants: the window draws with another renderer.
     Reaction setShader(scene::ShaderKind shader);
     // A learner's shading recompiled after a save: drawn from now on (R keeps it).
@@ -70,6 +74,9 @@ class Controls {
     scene::SpecularModel specularModel() const;
     double shininess() const;
     scene::Attenuation attenuation() const { return current_.scene.attenuation; }
+    // Whether an object of the scene has a normal or a specular map: the maps' settings change
+    // nothing without one.
+    bool hasMaps() const { return hasMaps_; }
     const std::vector<scene::Light>& lights() const { return current_.scene.lights; } // all
     std::size_t lightCount() const { return lightOn_.size(); }
     // The scene with every light, those switched off included, and which are on (the probe).
@@ -96,8 +103,11 @@ class Controls {
 
   private:
     void resetCamera();
+    // The decode M steps from: the output's, else the one the scene's first map has of its own.
+    scene::MapDecode mapDecodeDrawn() const;
     Prepared initial_, current_;
     std::vector<bool> lightOn_;
+    bool hasMaps_ = false;
     double yaw_ = 0, pitch_ = 0, speed_ = 1; // degrees; the LearnOpenGL camera's angles
 };
 

@@ -49,6 +49,13 @@ const std::vector<KeyBinding>& keyBindings() {
              "view: " + scene::cycleNames<scene::View>(),
              A::NextView,
              true},
+            {{GLFW_KEY_M},
+             {"m"},
+             "M",
+             "map decode: " + scene::cycleNames<scene::MapDecode>() +
+                 " (the specular and normal maps; nothing in a scene without maps)",
+             A::NextMapDecode,
+             true},
             {{GLFW_KEY_LEFT_BRACKET, GLFW_KEY_RIGHT_BRACKET},
              {"[", "]"},
              "[, ]",

@@ -18,6 +18,7 @@ enum class KeyAction {
     NextTextureDecode,
     NextAttenuation,
     NextView,
+    NextMapDecode,
     ScaleShininess, // [ halves, ] doubles
     ToggleLight,    // the light of the key's place in its row
     Reset,

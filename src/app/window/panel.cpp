@@ -10,9 +10,12 @@
 #include <optional>
 #include <stdexcept>
 #include <string_view>
+#include <type_traits>
+#include <utility>
 
 #include <backends/imgui_impl_glfw.h>
 #include <imgui.h>
+#include <imgui_internal.h>
 
 #include "app/window/window_view.h"
 
@@ -44,15 +47,19 @@ template <typename E> const Choices<E>& choicesOf() {
 }
 
 // A combo box over a setting's choices; true with `chosen` set when the user picked another.
-template <typename E> bool combo(const char* label, E current, E& chosen) {
+// A setting that may be left unset (the map decode: each map's own) shows `unset` then.
+template <typename E>
+bool combo(const char* label, std::type_identity_t<std::optional<E>> current, E& chosen,
+           const char* unset = "?") {
     const Choices<E>& c = choicesOf<E>();
-    const auto at = std::find(c.values.begin(), c.values.end(), current);
+    const auto at =
+        current ? std::find(c.values.begin(), c.values.end(), *current) : c.values.end();
     const char* shown =
-        at == c.values.end() ? "?" : c.labels[std::size_t(at - c.values.begin())].c_str();
+        at == c.values.end() ? unset : c.labels[std::size_t(at - c.values.begin())].c_str();
     bool changed = false;
     if (ImGui::BeginCombo(label, shown)) {
         for (std::size_t i = 0; i < c.values.size(); ++i) {
-            const bool selected = c.values[i] == current;
+            const bool selected = current == c.values[i];
             if (ImGui::Selectable(c.labels[i].c_str(), selected) && !selected) {
                 chosen = c.values[i];
                 changed = true;
@@ -192,6 +199,8 @@ Reaction Panel::build(Controls& controls, WindowView& view, int width, int heigh
     ImGui::Begin("halfway", nullptr,
                  ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize | ImGuiWindowFlags_NoCollapse |
                      ImGuiWindowFlags_NoSavedSettings);
+    capturing_ = std::exchange(capture_, false);
+    logWindow();
     ImGui::TextDisabled("F1 hides this panel, H prints the keys");
     ImGui::PushItemWidth(-ImGui::GetFontSize() * 7);
 
@@ -218,10 +227,22 @@ Reaction Panel::build(Controls& controls, WindowView& view, int width, int heigh
     if (ImGui::CollapsingHeader("Built", ImGuiTreeNodeFlags_DefaultOpen)) logLines();
     if (probe.rows.empty()) ImGui::TextDisabled("Probe: point at the scene, a click pins it");
     ImGui::PopItemWidth();
+    keepWindowLog();
     ImGui::End();
     if (!probe.rows.empty()) probeColumn(probe, panelWidth);
+    capturing_ = false;
     ImGui::Render();
     return r;
+}
+
+// ImGui logs a window's text from its Begin to its End, which ends the log: each window's is
+// kept before its End.
+void Panel::logWindow() {
+    if (capturing_) ImGui::LogToBuffer();
+}
+
+void Panel::keepWindowLog() {
+    if (capturing_) text_ += std::string(GImGui->LogBuffer.c_str()) + "\n";
 }
 
 // The probe in a column of its own at the right edge, as tall as its rows and plot: at
@@ -233,6 +254,7 @@ void Panel::probeColumn(const ProbeReport& probe, float width) {
     ImGui::Begin("Probe", nullptr,
                  ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize | ImGuiWindowFlags_NoCollapse |
                      ImGuiWindowFlags_NoSavedSettings | ImGuiWindowFlags_AlwaysAutoResize);
+    logWindow();
     ImGui::TextUnformatted(probe.pixel.c_str());
     if (ImGui::BeginTable("probe", 2, ImGuiTableFlags_SizingStretchProp)) {
         for (const auto& [name, value] : probe.rows) {
@@ -245,6 +267,7 @@ void Panel::probeColumn(const ProbeReport& probe, float width) {
         ImGui::EndTable();
     }
     if (probe.lobe) lobePlot(*probe.lobe);
+    keepWindowLog();
     ImGui::End();
 }
 
@@ -286,6 +309,14 @@ void Panel::settings(int sideIndex, Reaction& r, Controls& controls, WindowView&
         change([intermediate](Controls& c) { return c.setIntermediate(intermediate); });
     scene::View view = out.view;
     if (combo("view", view, view)) change([view](Controls& c) { return c.setView(view); });
+    // The maps' settings would change nothing in a scene without maps: not shown there.
+    if (side.hasMaps()) {
+        scene::Maps maps = out.maps;
+        if (combo("maps", maps, maps)) change([maps](Controls& c) { return c.setMaps(maps); });
+        scene::MapDecode mapDecode = scene::MapDecode::Linear;
+        if (combo("map decode", out.mapDecode, mapDecode, "each map's encoding"))
+            change([mapDecode](Controls& c) { return c.setMapDecode(mapDecode); });
+    }
     // A view of several sides keeps the shaders its sides were made with.
     ImGui::BeginDisabled(shown.sides() > 1);
     scene::ShaderKind shader = side.shader();

@@ -75,10 +75,19 @@ class Panel {
     // must do about it. Nothing while hidden.
     Reaction build(Controls& controls, WindowView& view, int width, int height,
                    const ProbeReport& probe, const ShaderReport* shader = nullptr);
+    // The next build() keeps the panel's text as ImGui logs it (the widgets' labels and
+    // values, a line per row), for text(): what a test reads of the panel (--test-panel-text).
+    void captureText() {
+        capture_ = true;
+        text_.clear();
+    }
+    const std::string& text() const { return text_; }
 
   private:
     void settings(int side, Reaction& r, Controls& controls, WindowView& shown);
     void probeColumn(const ProbeReport& probe, float width);
+    void logWindow();     // after a window's Begin, while capturing
+    void keepWindowLog(); // before its End
     void frameGraph();
     void gpuGraph();
     void logLines();
@@ -108,6 +117,8 @@ class Panel {
     char gpuShownText_[96] = "";
     std::deque<std::string> log_;
     bool logGrew_ = false;
+    bool capture_ = false, capturing_ = false; // asked for the next build(), in this one
+    std::string text_;
 };
 
 } // namespace halfway::app

@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <fstream>
 
 #include "app/frame_stats.h"
 #include "app/output_paths.h"
@@ -41,6 +42,13 @@ std::vector<ScriptedResize> parseResize(const std::string& text) {
         from = comma + 1;
     }
     return resizes;
+}
+
+// A small text file, written at once (the panel's text, for tests).
+void writeText(const std::filesystem::path& file, const std::string& text) {
+    std::ofstream out(file, std::ios::binary);
+    out << text;
+    if (!out) throwIo(file.string() + ": cannot be written");
 }
 
 ShotFiles shotFiles(const std::filesystem::path& file, bool exr) {
@@ -307,16 +315,19 @@ std::optional<WindowLoop::FramePlan> WindowLoop::update(const FrameInput& in) {
     // A scripted run's last frame shows the check of the shader it draws (--screenshot-ui).
     if (check_ && options_.frames != 0 && frame_ == options_.frames - 1) check_->waitIdle();
     takeReload();
+    const bool lastFrame = options_.frames != 0 && frame_ == options_.frames - 1;
+    if (lastFrame && !options_.panelText.empty()) panel_.captureText();
     r |= panel_.build(controls_, *view_, fbWidth, fbHeight,
                       oneSetting ? probe_.report() : ProbeReport{},
                       reloader_ ? &shaderReport_ : nullptr);
+    if (lastFrame && !options_.panelText.empty()) writeText(options_.panelText, panel_.text());
     if (r.rebuild) {
         ++revision_;
         settledSince_ = frame_;
     }
 
     FramePlan plan{.dt = in.dt};
-    plan.lastFrame = options_.frames != 0 && frame_ == options_.frames - 1;
+    plan.lastFrame = lastFrame;
     const bool lastShot = plan.lastFrame && !options_.screenshot.empty();
     plan.uiShot = plan.lastFrame && !options_.screenshotUi.empty();
     plan.shot = pendingShot_ || lastShot || plan.uiShot;

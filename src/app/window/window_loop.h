@@ -54,6 +54,8 @@ struct LoopOptions {
     PresentPath present = PresentPath::Auto;
     bool vsync = true;
     present::TestFaults faults; // --test-faults (docs/testing.md)
+    // --test-panel-text: the last frame's panel as ImGui logs its text (docs/testing.md).
+    std::filesystem::path panelText;
     // --exercise: the learner's shader is checked after every save (the panel shows the verdict).
     const exercise::Exercise* exercise = nullptr;
 };
