@@ -277,6 +277,62 @@ TEST_F(PanelTest, TheWindowsProbeIsTheCommandsProbe) {
     EXPECT_NE(outside.err.find("--probe"), std::string::npos) << outside.err;
 }
 
+// The code each frame drew at the pinned pixel, read without a screenshot: a learner's shader
+// that leaves the encoding out (the encode exercise's starter) draws codes far below the
+// reference's there, the panel names them as the learner's beside the reference's, and they
+// are `halfway probe --fragment`'s device codes. (The floor's texture is mipmapped on the device
+// and not in the reference, which alone moves that pixel by about 10 codes.)
+TEST_F(PanelTest, TheProbeShowsYourShadersCodeBesideTheReferences) {
+    const std::string settings = scene("gamma_correction.json") +
+                                 " --width 480 --height 270 --gamma shader --transfer power "
+                                 "--gamma-value 2.2 --fragment " +
+                                 std::string(HALFWAY_TEST_SOURCE_DIR) +
+                                 "/exercises/encode/starter.fs";
+    const Outcome w = window(
+        settings + " --probe 240,200 --frames 4 --no-vsync --test-panel-text " + file("panel.txt"));
+    ASSERT_EQ(w.code, 0) << w.err;
+    EXPECT_EQ(w.err.find("validation"), std::string::npos) << w.err;
+    const nlohmann::json probe = lastJson(w.out)["probe"];
+    ASSERT_TRUE(probe.contains("device")) << w.out;
+    const Outcome cli = halfway("probe " + settings + " --pixel 240,200 --json");
+    ASSERT_EQ(cli.code, 0) << cli.err;
+    const nlohmann::json fromCli = nlohmann::json::parse(cli.out);
+    int worst = 0;
+    for (int c = 0; c < 3; ++c) {
+        const int drawn = probe["device"]["code"][c], reference = probe["code"][c];
+        EXPECT_LE(std::abs(drawn - fromCli["device"]["code"][c].get<int>()), 1) << c;
+        EXPECT_EQ(probe["device"]["code_difference"][c].get<int>(), drawn - reference) << c;
+        worst = std::max(worst, std::abs(drawn - reference));
+    }
+    EXPECT_GE(worst, 50) << probe.dump();
+    const std::string text = panelText(file("panel.txt"));
+    const auto code = probe["device"]["code"];
+    const std::string row = "| your shader's code | " + std::to_string(code[0].get<int>()) + " " +
+                            std::to_string(code[1].get<int>()) + " " +
+                            std::to_string(code[2].get<int>()) + " |";
+    EXPECT_NE(text.find(row), std::string::npos) << row << "\n" << text;
+    EXPECT_NE(text.find("| code difference | "), std::string::npos) << text;
+}
+
+// With halfway's own shading of an untextured floor, the code drawn at the pinned pixel is the
+// reference's within 1, and the panel names it as halfway's.
+TEST_F(PanelTest, TheProbeShowsHalfwaysCodeWithinOneOfTheReferences) {
+    const Outcome w = window(scene("hard/floor.json") +
+                             " --width 480 --height 270 --probe 240,200 --frames 4 --no-vsync "
+                             "--test-panel-text " +
+                             file("panel.txt"));
+    ASSERT_EQ(w.code, 0) << w.err;
+    EXPECT_EQ(w.err.find("validation"), std::string::npos) << w.err;
+    const nlohmann::json probe = lastJson(w.out)["probe"];
+    ASSERT_TRUE(probe.contains("device")) << w.out;
+    EXPECT_GT(probe["code"][0].get<int>(), 100) << "the pixel is lit";
+    for (int c = 0; c < 3; ++c)
+        EXPECT_LE(std::abs(probe["device"]["code_difference"][c].get<int>()), 1) << probe.dump();
+    const std::string text = panelText(file("panel.txt"));
+    EXPECT_NE(text.find("| halfway's code | "), std::string::npos) << text;
+    EXPECT_EQ(text.find("your shader's code"), std::string::npos) << text;
+}
+
 namespace {
 
 // At the window's default size the probe is seen whole without scrolling: its column ends with

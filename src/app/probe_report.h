@@ -14,6 +14,7 @@ namespace halfway::app {
 
 struct Pixel {
     long long x = 0, y = 0;
+    bool operator==(const Pixel&) const = default;
 };
 // "X,Y" as two integers; a usage error naming `option` otherwise.
 Pixel parsePixel(const std::string& text, const std::string& option);

@@ -18,15 +18,11 @@ void checkResult(VkResult result) {
     if (result < 0) throwIo("ImGui's Vulkan backend: " + ::vk::to_string(::vk::Result(result)));
 }
 
-bool isBgra(::vk::Format format) {
-    return format == ::vk::Format::eB8G8R8A8Unorm || format == ::vk::Format::eB8G8R8A8Srgb;
-}
-
 // The panel's image stores ImGui's colours as the codes they are, in the target's channel
 // order: its windows are copied into an sRGB or a UNORM target bit for bit, so a target that
 // changes encoding (the G key) keeps the backend, its pipeline and the image.
 ::vk::Format panelFormat(::vk::Format target) {
-    return isBgra(target) ? ::vk::Format::eB8G8R8A8Unorm : ::vk::Format::eR8G8B8A8Unorm;
+    return vk::isBgra(target) ? ::vk::Format::eB8G8R8A8Unorm : ::vk::Format::eR8G8B8A8Unorm;
 }
 
 } // namespace
@@ -296,7 +292,7 @@ image::Image8 Overlay::copied() const {
     const int w = int(copied_.extent.width), h = int(copied_.extent.height);
     image::Image8 codes{w, h, std::vector<std::uint8_t>(std::size_t(w) * h * 4)};
     const auto* bytes = static_cast<const std::uint8_t*>(copy_->mapped);
-    const bool bgra = isBgra(copied_.format);
+    const bool bgra = vk::isBgra(copied_.format);
     for (std::size_t p = 0; p < std::size_t(w) * h; ++p)
         for (int c = 0; c < 4; ++c)
             codes.rgba[p * 4 + c] = bytes[p * 4 + (bgra && c < 3 ? 2 - c : c)];

@@ -8,10 +8,6 @@
 
 namespace halfway::present {
 
-bool isBgra(::vk::Format format) {
-    return format == ::vk::Format::eB8G8R8A8Srgb || format == ::vk::Format::eB8G8R8A8Unorm;
-}
-
 Swapchain createSwapchain(const vk::Context& context, const ::vk::raii::SurfaceKHR& surface,
                           const SwapchainRequest& request, Swapchain* old) {
     const auto& gpu = context.physicalDevice;

@@ -29,7 +29,4 @@ struct SwapchainRequest {
 Swapchain createSwapchain(const vk::Context& context, const ::vk::raii::SurfaceKHR& surface,
                           const SwapchainRequest& request, Swapchain* old);
 
-// Whether a swapchain format stores B, G, R, A bytes (screenshots swap them back).
-bool isBgra(::vk::Format format);
-
 } // namespace halfway::present

@@ -142,7 +142,7 @@ image::Image8 SwapchainPresenter::screenshot() {
     const int w = int(swapchain_.extent.width), h = int(swapchain_.extent.height);
     image::Image8 codes{w, h, std::vector<std::uint8_t>(std::size_t(w) * h * 4)};
     const auto* bytes = static_cast<const std::uint8_t*>(shotBuffer_->mapped);
-    const bool bgra = isBgra(swapchain_.format);
+    const bool bgra = vk::isBgra(swapchain_.format);
     for (std::size_t p = 0; p < std::size_t(w) * h; ++p)
         for (int c = 0; c < 4; ++c)
             codes.rgba[p * 4 + c] = bytes[p * 4 + (bgra && c < 3 ? 2 - c : c)];

@@ -124,4 +124,8 @@ std::uint32_t bytesPerTexel(::vk::Format format) {
     }
 }
 
+bool isBgra(::vk::Format format) {
+    return format == ::vk::Format::eB8G8R8A8Unorm || format == ::vk::Format::eB8G8R8A8Srgb;
+}
+
 } // namespace halfway::vk

@@ -54,5 +54,8 @@ void requireFormatFeatures(const std::string& device, ::vk::Format format,
 
 // Bytes per texel of the few formats halfway reads back or uploads.
 std::uint32_t bytesPerTexel(::vk::Format format);
+// Whether a 4-byte colour format stores its bytes B, G, R, A (a swapchain's): what is read back
+// of it is swapped into R, G, B, A.
+bool isBgra(::vk::Format format);
 
 } // namespace halfway::vk

@@ -2,7 +2,10 @@
 #include "app/window/probe_view.h"
 
 #include <cstdio>
+#include <cstring>
 #include <limits>
+#include <utility>
+#include <vector>
 
 namespace halfway::app {
 namespace {
@@ -39,15 +42,14 @@ ProbeReport probeReport(const reference::PixelProbe& p, bool pinned, double shin
     if (p.object && !p.lights.empty())
         report.lobe = SpecularLobe{.vDotR = p.lights.front().vDotR, .shininess = shininess};
     report.rows.push_back({"radiance", vec(p.radiance)});
-    report.rows.push_back({"reference code", std::to_string(p.code[0]) + " " +
-                                                 std::to_string(p.code[1]) + " " +
-                                                 std::to_string(p.code[2])});
     return report;
 }
 
 } // namespace
 
-ProbeView::ProbeView(const std::string& pin, int width, int height) {
+ProbeView::ProbeView(const vk::Context& context, int slots, const std::string& pin, int width,
+                     int height)
+    : readback_(context, slots), slots_(std::size_t(slots)) {
     if (pin.empty()) return;
     pinned_ = parsePixel(pin, "--probe");
     checkPixel(*pinned_, "--probe", pin, width, height);
@@ -62,6 +64,11 @@ void ProbeView::update(const Controls& controls, std::optional<Pixel> hovered, i
     std::snprintf(camera, sizeof camera, "%d,%d %dx%d %.9g,%.9g,%.9g %.9g,%.9g,%.9g %.9g",
                   int(at->x), int(at->y), width, height, c.position.x, c.position.y, c.position.z,
                   c.target.x, c.target.y, c.target.z, c.fovY);
+    // The title's description and what it leaves out that changes the reference's code.
+    const scene::ResolvedOutput& out = controls.output();
+    std::snprintf(camera + std::strlen(camera), sizeof camera - std::strlen(camera), " %s %.9g %s",
+                  std::string(scene::name(out.transfer)).c_str(), out.gammaValue,
+                  std::string(scene::name(out.intermediate)).c_str());
     const std::string key = std::string(camera) + controls.describe();
     const bool due = pinned_ || Clock::now() - lastTime_ > std::chrono::milliseconds(250);
     if (key == probedKey_ || !due) return;
@@ -71,27 +78,80 @@ void ProbeView::update(const Controls& controls, std::optional<Pixel> hovered, i
                                     int(at->x), int(at->y), controls.lightsOn());
     probedKey_ = key;
     lastTime_ = Clock::now();
-    report_ = probeReport(
+    reference_ = probeReport(
         *probed_, pinned_.has_value(),
         probed_->object ? scene.objects[std::size_t(*probed_->object)].material.specular.shininess
                         : 1.0);
+    rebuildReport();
 }
 
-void ProbeView::readDevice(const image::Image8& codes, const image::ImageF* linear) {
-    if (!pinned_ || !probed_) return;
-    const std::size_t p = 4 * (std::size_t(probed_->y) * codes.width + probed_->x);
-    DevicePixel d;
-    for (int c = 0; c < 3; ++c) {
-        d.code[c] = codes.rgba.at(p + c);
-        d.radiance[c] = linear ? double(linear->rgba.at(p + c))
-                               : std::numeric_limits<double>::quiet_NaN(); // not read back
+// The codes first, where a column too long for the window still shows them: the reference's
+// and, once a frame drawn at the pinned pixel has been read back, the drawn one and their
+// difference; then the reference's numbers.
+void ProbeView::rebuildReport() {
+    report_ = reference_;
+    if (!probed_) return;
+    auto codes = [](const std::array<int, 3>& c, bool sign) {
+        char text[48];
+        std::snprintf(text, sizeof text, sign ? "%+d %+d %+d" : "%d %d %d", c[0], c[1], c[2]);
+        return std::string(text);
+    };
+    std::vector<std::pair<std::string, std::string>> rows = {
+        {"reference code", codes(probed_->code, false)}};
+    if (pinned_ && drawn_ && drawn_->pixel == Pixel{probed_->x, probed_->y}) {
+        std::array<int, 3> difference{};
+        for (int c = 0; c < 3; ++c)
+            difference[c] = drawn_->code[c] - probed_->code[c];
+        rows.push_back({drawn_->learner ? "your shader's code" : "halfway's code",
+                        codes(drawn_->code, false)});
+        rows.push_back({"code difference", codes(difference, true)});
     }
-    device_ = d;
+    report_.rows.insert(report_.rows.begin(), rows.begin(), rows.end());
+}
+
+std::optional<Pixel> ProbeView::drawnPixel(::vk::Extent2D extent) const {
+    if (!pinned_ || pinned_->x >= extent.width || pinned_->y >= extent.height) return std::nullopt;
+    return pinned_;
+}
+
+void ProbeView::recordDrawn(const ::vk::raii::CommandBuffer& cmd, int slot, Pixel pixel,
+                            ::vk::Image image, ::vk::Format format, vk::ImageState before,
+                            vk::ImageState after, bool learner, int frame) {
+    readback_.record(cmd, slot, image, format, int(pixel.x), int(pixel.y), before, after);
+    slots_.at(std::size_t(slot)) = Drawn{.pixel = pixel, .learner = learner, .frame = frame};
+}
+
+void ProbeView::takeDrawn(int slot) {
+    std::optional<Drawn>& copied = slots_.at(std::size_t(slot));
+    const auto code = readback_.read(slot);
+    if (!copied || !code) return;
+    for (int c = 0; c < 3; ++c)
+        copied->code[c] = (*code)[std::size_t(c)];
+    drawn_ = std::exchange(copied, std::nullopt);
+    rebuildReport();
+}
+
+void ProbeView::readRadiance(const image::ImageF& linear, int frame) {
+    if (!pinned_ || pinned_->x >= linear.width || pinned_->y >= linear.height) return;
+    const std::size_t p = 4 * (std::size_t(pinned_->y) * linear.width + pinned_->x);
+    radiance_ = Radiance{.pixel = *pinned_, .frame = frame};
+    for (int c = 0; c < 3; ++c)
+        radiance_->value[std::size_t(c)] = linear.rgba.at(p + c);
 }
 
 std::string ProbeView::exitField() const {
     if (!pinned_ || !probed_) return "";
-    return ",\"probe\":" + probeJson(*probed_, device_).dump();
+    std::optional<DevicePixel> device;
+    if (drawn_ && drawn_->pixel == Pixel{probed_->x, probed_->y}) {
+        device = DevicePixel{.code = drawn_->code};
+        // The radiance of the same frame, where it was a screenshot's with an EXR.
+        const bool same =
+            radiance_ && radiance_->frame == drawn_->frame && radiance_->pixel == drawn_->pixel;
+        for (int c = 0; c < 3; ++c)
+            device->radiance[std::size_t(c)] =
+                same ? radiance_->value[std::size_t(c)] : std::numeric_limits<double>::quiet_NaN();
+    }
+    return ",\"probe\":" + probeJson(*probed_, device).dump();
 }
 
 } // namespace halfway::app

@@ -81,7 +81,7 @@ WindowLoop::WindowLoop(const LoopOptions& options, const RenderOptions& render, 
       controls_(std::move(left)), input_(window_.get()),
       // A scripted run ignores the pointer.
       panel_(window_.get(), options.ui, options.frames > 0),
-      probe_(options.probe, controls_.width(), controls_.height()),
+      probe_(context_, kFramesInFlight, options.probe, controls_.width(), controls_.height()),
       presenter_(createPresenter(context_, window_.get(),
                                  {.path = options.present,
                                   .framesInFlight = kFramesInFlight,
@@ -194,6 +194,7 @@ void WindowLoop::run() {
         deliver(*plan, *f);
     }
     context_.device.waitIdle();
+    if (lastSlot_) probe_.takeDrawn(*lastSlot_); // the last frame's code, for the exit line
     shots_.finish(); // the last frame's files exist before the exit line
 }
 
@@ -368,13 +369,26 @@ std::optional<WindowLoop::FramePlan> WindowLoop::update(const FrameInput& in) {
 std::optional<present::Frame> WindowLoop::record(const FramePlan& plan) {
     std::optional<present::Frame> f = presenter_->begin(frame_, plan.shot);
     if (!f) return f;
-    // begin() waited for the slot's last frame: its pass times can be read.
+    // begin() waited for the slot's last frame: its pass times, and the code it drew at the
+    // probed pixel, can be read.
     gpuTimes_ = view_->gpuTimes(f->slot);
+    probe_.takeDrawn(f->slot);
     view_->setTiming(panel_.visible()); // only the panel shows the GPU times
-    // With the panel, the frame stays a colour attachment for the overlay, which leaves the
-    // image where the presenter wants it.
-    const vk::ImageState drawn = panel_.visible() ? vk::ImageState::ColorAttachment : f->after;
+    // The probe's copy of its pixel comes between the frame and the panel: the frame is left in
+    // TransferSrc for it. Otherwise, with the panel, the frame stays a colour attachment for the
+    // overlay, which leaves the image where the presenter wants it.
+    const std::optional<Pixel> probed =
+        view_->oneSetting() ? probe_.drawnPixel(presenter_->extent()) : std::nullopt;
+    const vk::ImageState drawn = probed             ? vk::ImageState::TransferSrc
+                                 : panel_.visible() ? vk::ImageState::ColorAttachment
+                                                    : f->after;
     view_->record(f->cmd, f->target, drawn, f->slot, controls_);
+    if (probed)
+        probe_.recordDrawn(f->cmd, f->slot, *probed, f->target.image, presenter_->format(), drawn,
+                           panel_.visible() ? drawn : f->after, single_->drawing().file != nullptr,
+                           frame_);
+    overlayFrom_ = panel_.visible() ? drawn : f->after;
+    lastSlot_ = f->slot;
     return f;
 }
 
@@ -383,7 +397,7 @@ void WindowLoop::overlay(const FramePlan& plan, const present::Frame& f) {
     // A screenshot's frame is copied before the panel is drawn over it: the presenter's copy of
     // the presented image is then the frame with the panel (--screenshot-ui).
     overlay_.record(f.cmd, {f.target.image, presenter_->extent(), presenter_->format()},
-                    vk::ImageState::ColorAttachment, f.after, plan.shot);
+                    overlayFrom_, f.after, plan.shot);
 }
 
 void WindowLoop::deliver(const FramePlan& plan, const present::Frame& f) {
@@ -395,9 +409,8 @@ void WindowLoop::deliver(const FramePlan& plan, const present::Frame& f) {
         const image::Image8& frame = panel_.visible() ? overlay_.copied() : presented;
         std::optional<image::ImageF> linear;
         if (plan.linear) linear = view_->linear();
-        // What the device drew at the probed pixel, before the panel.
-        if (view_->oneSetting())
-            probe_.readDevice(frame, probe_.pinned() && linear ? &*linear : nullptr);
+        // The radiance at the probed pixel, beside the code the frame drew there.
+        if (linear) probe_.readRadiance(*linear, frame_);
         // The files are written on their own thread: the frames go on meanwhile.
         if (!plan.files.png.empty())
             shots_.write(plan.files.png, frame, plan.files.exr, std::move(linear));

@@ -180,6 +180,8 @@ class WindowLoop {
     bool pendingShot_ = false;                  // P or F12 pressed, not yet saved
     std::vector<double> timedFrames_;           // frame times of frames 2..N, for the exit line
     std::optional<render::PassTimes> gpuTimes_; // the recorded slot's last frame's, for the panel
+    vk::ImageState overlayFrom_ = vk::ImageState::ColorAttachment; // where record() left the frame
+    std::optional<int> lastSlot_;                                  // the slot it recorded
 };
 
 } // namespace halfway::app
