@@ -197,6 +197,31 @@ TEST_F(PanelTest, SplitViewHasThePanel) {
     expectPanelDrawn(png("plain.png"), png("ui.png"));
 }
 
+// The panel's text as the last frame drew it (--test-panel-text: ImGui's log of its windows).
+std::string panelText(const std::string& file) {
+    std::ifstream in(file);
+    return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+// The maps' widgets are in the panel of a scene with maps only, showing the settings by their
+// tables' names: the maps' own encoding before M, srgb after it; a scene without maps shows
+// the other settings and no maps' widgets.
+TEST_F(PanelTest, TheMapsWidgetsShowTheirSettings) {
+    const std::string common = kSize + std::string(" --frames 4 --no-vsync --test-panel-text ");
+    const std::string maps = std::string(HALFWAY_TEST_SOURCE_DIR) + "/tests/data/wood_maps.json";
+    runClean(maps + common + file("own.txt"));
+    runClean(maps + common + file("m.txt") + " --keys m:1");
+    runClean(scene("gamma_correction.json") + common + file("none.txt"));
+    const std::string own = panelText(file("own.txt")), m = panelText(file("m.txt")),
+                      none = panelText(file("none.txt"));
+    EXPECT_NE(own.find("\n{ on } maps\n"), std::string::npos) << own;
+    EXPECT_NE(own.find("\n{ each map's encoding } map decode\n"), std::string::npos) << own;
+    EXPECT_NE(m.find("\n{ srgb } map decode\n"), std::string::npos) << m;
+    EXPECT_NE(none.find("\n{ final } view\n"), std::string::npos) << none;
+    EXPECT_EQ(none.find(" maps\n"), std::string::npos) << none;
+    EXPECT_EQ(none.find("map decode"), std::string::npos) << none;
+}
+
 TEST_F(PanelTest, BadUiValueIsUsageError) {
     const Outcome w = window("--ui maybe --frames 1");
     EXPECT_EQ(w.code, 2) << w.err;
@@ -250,6 +275,62 @@ TEST_F(PanelTest, TheWindowsProbeIsTheCommandsProbe) {
     const Outcome outside = window(settings + " --probe 960,0 --frames 1");
     EXPECT_EQ(outside.code, 2);
     EXPECT_NE(outside.err.find("--probe"), std::string::npos) << outside.err;
+}
+
+// The code each frame drew at the pinned pixel, read without a screenshot: a learner's shader
+// that leaves the encoding out (the encode exercise's starter) draws codes far below the
+// reference's there, the panel names them as the learner's beside the reference's, and they
+// are `halfway probe --fragment`'s device codes. (The floor's texture is mipmapped on the device
+// and not in the reference, which alone moves that pixel by about 10 codes.)
+TEST_F(PanelTest, TheProbeShowsYourShadersCodeBesideTheReferences) {
+    const std::string settings = scene("gamma_correction.json") +
+                                 " --width 480 --height 270 --gamma shader --transfer power "
+                                 "--gamma-value 2.2 --fragment " +
+                                 std::string(HALFWAY_TEST_SOURCE_DIR) +
+                                 "/exercises/encode/starter.fs";
+    const Outcome w = window(
+        settings + " --probe 240,200 --frames 4 --no-vsync --test-panel-text " + file("panel.txt"));
+    ASSERT_EQ(w.code, 0) << w.err;
+    EXPECT_EQ(w.err.find("validation"), std::string::npos) << w.err;
+    const nlohmann::json probe = lastJson(w.out)["probe"];
+    ASSERT_TRUE(probe.contains("device")) << w.out;
+    const Outcome cli = halfway("probe " + settings + " --pixel 240,200 --json");
+    ASSERT_EQ(cli.code, 0) << cli.err;
+    const nlohmann::json fromCli = nlohmann::json::parse(cli.out);
+    int worst = 0;
+    for (int c = 0; c < 3; ++c) {
+        const int drawn = probe["device"]["code"][c], reference = probe["code"][c];
+        EXPECT_LE(std::abs(drawn - fromCli["device"]["code"][c].get<int>()), 1) << c;
+        EXPECT_EQ(probe["device"]["code_difference"][c].get<int>(), drawn - reference) << c;
+        worst = std::max(worst, std::abs(drawn - reference));
+    }
+    EXPECT_GE(worst, 50) << probe.dump();
+    const std::string text = panelText(file("panel.txt"));
+    const auto code = probe["device"]["code"];
+    const std::string row = "| your shader's code | " + std::to_string(code[0].get<int>()) + " " +
+                            std::to_string(code[1].get<int>()) + " " +
+                            std::to_string(code[2].get<int>()) + " |";
+    EXPECT_NE(text.find(row), std::string::npos) << row << "\n" << text;
+    EXPECT_NE(text.find("| code difference | "), std::string::npos) << text;
+}
+
+// With halfway's own shading of an untextured floor, the code drawn at the pinned pixel is the
+// reference's within 1, and the panel names it as halfway's.
+TEST_F(PanelTest, TheProbeShowsHalfwaysCodeWithinOneOfTheReferences) {
+    const Outcome w = window(scene("hard/floor.json") +
+                             " --width 480 --height 270 --probe 240,200 --frames 4 --no-vsync "
+                             "--test-panel-text " +
+                             file("panel.txt"));
+    ASSERT_EQ(w.code, 0) << w.err;
+    EXPECT_EQ(w.err.find("validation"), std::string::npos) << w.err;
+    const nlohmann::json probe = lastJson(w.out)["probe"];
+    ASSERT_TRUE(probe.contains("device")) << w.out;
+    EXPECT_GT(probe["code"][0].get<int>(), 100) << "the pixel is lit";
+    for (int c = 0; c < 3; ++c)
+        EXPECT_LE(std::abs(probe["device"]["code_difference"][c].get<int>()), 1) << probe.dump();
+    const std::string text = panelText(file("panel.txt"));
+    EXPECT_NE(text.find("| halfway's code | "), std::string::npos) << text;
+    EXPECT_EQ(text.find("your shader's code"), std::string::npos) << text;
 }
 
 namespace {

@@ -54,6 +54,8 @@ struct LoopOptions {
     PresentPath present = PresentPath::Auto;
     bool vsync = true;
     present::TestFaults faults; // --test-faults (docs/testing.md)
+    // --test-panel-text: the last frame's panel as ImGui logs its text (docs/testing.md).
+    std::filesystem::path panelText;
     // --exercise: the learner's shader is checked after every save (the panel shows the verdict).
     const exercise::Exercise* exercise = nullptr;
 };
@@ -188,6 +190,8 @@ class WindowLoop {
     bool pendingShot_ = false;                  // P or F12 pressed, not yet saved
     std::vector<double> timedFrames_;           // frame times of frames 2..N, for the exit line
     std::optional<render::PassTimes> gpuTimes_; // the recorded slot's last frame's, for the panel
+    vk::ImageState overlayFrom_ = vk::ImageState::ColorAttachment; // where record() left the frame
+    std::optional<int> lastSlot_;                                  // the slot it recorded
 };
 
 } // namespace halfway::app
