@@ -6,6 +6,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 #include <string>
 
 #include <gtest/gtest.h>
@@ -220,6 +221,31 @@ TEST_F(PanelTest, TheMapsWidgetsShowTheirSettings) {
     EXPECT_NE(none.find("\n{ final } view\n"), std::string::npos) << none;
     EXPECT_EQ(none.find(" maps\n"), std::string::npos) << none;
     EXPECT_EQ(none.find("map decode"), std::string::npos) << none;
+}
+
+// With --exercise, the case the window shows is marked: the lecture's at the start, the
+// exponent-8 one once [ has halved blinn-phong's 32 twice.
+TEST_F(PanelTest, TheExerciseMarksTheCaseOnScreen) {
+    const std::string solution =
+        std::string(HALFWAY_TEST_SOURCE_DIR) + "/tests/data/exercises/blinn-phong.fs";
+    const std::string common = kSize + std::string(" --exercise blinn-phong --fragment ") +
+                               solution + " --frames 6 --no-vsync --test-panel-text ";
+    runClean(common + file("start.txt"));
+    runClean(common + file("halved.txt") + " --keys [:1,[:2");
+    const std::string start = panelText(file("start.txt")), halved = panelText(file("halved.txt"));
+    // The one line marked.
+    const auto marked = [](const std::string& text) {
+        std::istringstream lines(text);
+        std::vector<std::string> found;
+        for (std::string line; std::getline(lines, line);)
+            if (line.find("(on screen)") != std::string::npos) found.push_back(line);
+        return found;
+    };
+    EXPECT_NE(start.find("exercise blinn-phong: PASS"), std::string::npos) << start;
+    ASSERT_EQ(marked(start).size(), 1u) << start;
+    EXPECT_EQ(marked(start)[0].rfind("lecture: pass", 0), 0u) << start;
+    ASSERT_EQ(marked(halved).size(), 1u) << halved;
+    EXPECT_EQ(marked(halved)[0].rfind("exponent-8: pass", 0), 0u) << halved;
 }
 
 TEST_F(PanelTest, BadUiValueIsUsageError) {

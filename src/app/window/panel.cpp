@@ -452,9 +452,17 @@ void Panel::shaderSection(const ShaderReport& shader) {
                                    : ImVec4(1.0f, 0.5f, 0.4f, 1.0f),
                        "exercise %s: %s%s", shader.exercise.c_str(), shader.pass ? "PASS" : "FAIL",
                        shader.grading ? " (checking the new save...)" : "");
-    for (const std::string& line : shader.cases) {
+    for (std::size_t i = 0; i < shader.cases.size(); ++i) {
         ImGui::Bullet();
-        ImGui::TextWrapped("%s", line.c_str());
+        // The case the window shows stands out; the others are greyed, as a reminder that the
+        // grade covers views the learner may not be looking at.
+        if (int(i) == shader.caseOnScreen) {
+            ImGui::TextWrapped("%s (on screen)", shader.cases[i].c_str());
+        } else {
+            ImGui::PushStyleColor(ImGuiCol_Text, ImGui::GetStyleColorVec4(ImGuiCol_TextDisabled));
+            ImGui::TextWrapped("%s", shader.cases[i].c_str());
+            ImGui::PopStyleColor();
+        }
     }
     ImGui::TextWrapped("%s", shader.verdict.c_str());
 }

@@ -44,6 +44,7 @@ struct ShaderReport {
     std::string verdict;
     bool pass = false, grading = false;
     std::vector<std::string> cases;
+    int caseOnScreen = -1; // the case whose camera, lights and exponent the window shows
 };
 
 class Panel {

@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <fstream>
 
+#include "app/exercise/grader.h"
 #include "app/frame_stats.h"
 #include "app/output_paths.h"
 #include "app/window/split_view.h"
@@ -111,6 +112,8 @@ WindowLoop::WindowLoop(const LoopOptions& options, const RenderOptions& render, 
     check_ = std::make_unique<exercise::LiveCheck>(*options.exercise, render.device,
                                                    files.fragment->string(), render.timeout);
     check_->submit(controls_.shading().file, 0);
+    for (const exercise::Case& c : options.exercise->cases)
+        caseScenes_.push_back(exercise::prepareCase(*options.exercise, c).scene);
     shaderReport_.exercise = options.exercise->name;
     shaderReport_.grading = true;
 }
@@ -158,6 +161,24 @@ void WindowLoop::takeReload() {
     reloadFrames_ = {reload->serial, -1};
     reloading_ = std::move(reload);
     reloadTaken_ = Clock::now();
+}
+
+int WindowLoop::caseOnScreen() const {
+    const scene::Scene& shown = controls_.sceneWithEveryLight();
+    for (std::size_t i = 0; i < caseScenes_.size(); ++i) {
+        const scene::Scene& c = caseScenes_[i];
+        const scene::Camera &a = shown.camera, &b = c.camera;
+        bool same = a.position == b.position && a.target == b.target && a.up == b.up &&
+                    a.fovY == b.fovY && shown.lights.size() == c.lights.size() &&
+                    shown.objects.size() == c.objects.size();
+        for (std::size_t k = 0; same && k < c.lights.size(); ++k)
+            same = shown.lights[k].position == c.lights[k].position;
+        for (std::size_t k = 0; same && k < c.objects.size(); ++k)
+            same = shown.objects[k].material.specular.shininess ==
+                   c.objects[k].material.specular.shininess;
+        if (same) return int(i);
+    }
+    return -1;
 }
 
 void WindowLoop::frameOverdue() {
@@ -358,6 +379,7 @@ std::optional<WindowLoop::FramePlan> WindowLoop::update(const FrameInput& in) {
     // A scripted run's last frame shows the check of the shader it draws (--screenshot-ui).
     if (check_ && options_.frames != 0 && frame_ == options_.frames - 1) check_->waitIdle();
     takeReload();
+    if (check_) shaderReport_.caseOnScreen = caseOnScreen();
     const bool lastFrame = options_.frames != 0 && frame_ == options_.frames - 1;
     if (lastFrame && !options_.panelText.empty()) panel_.captureText();
     r |= panel_.build(controls_, *view_, fbWidth, fbHeight,

@@ -170,10 +170,13 @@ class WindowLoop {
     ShotWriter shots_; // destroyed first: it writes what was queued, which holds no Vulkan object
     std::unique_ptr<ShaderReloader> reloader_;   // with --fragment or --vertex
     std::unique_ptr<exercise::LiveCheck> check_; // with --exercise
-    std::optional<ShaderReload> reloading_;      // compiled, its pipelines not yet drawn
-    Clock::time_point reloadTaken_;              // when reloading_ was taken
-    double timeout_ = 0;                         // --timeout
-    std::optional<Clock::time_point> overdue_;   // when a frame ran past it
+    std::vector<scene::Scene> caseScenes_;       // its cases' scenes, as the grader sets them
+    // The case whose camera, lights and exponent the window shows now; -1: none.
+    int caseOnScreen() const;
+    std::optional<ShaderReload> reloading_;    // compiled, its pipelines not yet drawn
+    Clock::time_point reloadTaken_;            // when reloading_ was taken
+    double timeout_ = 0;                       // --timeout
+    std::optional<Clock::time_point> overdue_; // when a frame ran past it
     // Shadings given up on for a frame past --timeout: never gone back to.
     std::vector<std::shared_ptr<const render::ForwardShading>> overdueShadings_;
     // --verbose: the save whose frames are timed and the frame that first drew it (-1: not
