@@ -2,8 +2,8 @@
 // leave the frames drawing the previous settings until the worker is done, then exactly the new
 // ones; a shininess that moves is drawn with the runtime exponent, within a code of the variant
 // with the exponent baked in; a switch forgets the compiles queued for the settings before;
-// a compile that fails is kept as failed; prepared compute targets; the pass times of a slot's last
-// frame, across a wrap of the queue's timestamp counter too.
+// a compile that fails is kept as failed; prepared compute targets and a screenshot's; the pass
+// times of a slot's last frame, across a wrap of the queue's timestamp counter too.
 #include <algorithm>
 #include <condition_variable>
 #include <cstring>
@@ -229,6 +229,74 @@ TEST_F(LiveTest, PreparedComputeTargetsAreTakenAtTheSwitch) {
     render::LiveRenderer alone(context(), scene_, scene::ShaderKind::Specialized, 1);
     alone.configure(scene_, compute);
     EXPECT_EQ(switched, drawInto(alone));
+}
+
+// prepareShot() builds a screenshot's targets (the radiance's attachment and readback beside the
+// frame's) and has its pipelines compiled ahead: the screenshot's frame and the one after it
+// build no targets and compile nothing, and its radiance is what a renderer that built everything
+// for it reads. A handle to that radiance keeps it through another screenshot's frame (which
+// writes a readback of its own). Built again for other settings, the screenshot's targets take
+// the radiance's images over, and read that frame's radiance.
+TEST_F(LiveTest, ShotTargetsAreBuiltAhead) {
+    render::LiveRenderer renderer(context(), scene_, scene::ShaderKind::Specialized, 1);
+    renderer.configure(scene_, live(scene_));
+    draw(renderer, scene_);
+    // The frames after write the new radiance's memory, a band each.
+    auto prepared = [&](const scene::Scene& s) {
+        int frames = 0;
+        for (; !renderer.prepareShot() && frames < 20; ++frames) {
+            renderer.sharedResources()->waitIdle();
+            draw(renderer, s);
+        }
+        EXPECT_LT(frames, 20) << "the screenshot's targets are never ready";
+        return frames;
+    };
+    EXPECT_GT(prepared(scene_), 1) << "the radiance's memory is written a band a frame";
+    const int built = renderer.targetSetsBuilt();
+    EXPECT_EQ(built, 2) << "the frame's targets, then the screenshot's";
+    const int compiled = renderer.resources().pipelinesCompiled();
+    render::LiveSettings shot = live(scene_);
+    shot.readLinear = true;
+    renderer.configure(scene_, shot); // waits, as a screenshot's frame does
+    draw(renderer, scene_);
+    const render::LinearReadback held = renderer.linear();
+    renderer.configure(scene_, live(scene_));
+    draw(renderer, scene_);
+    EXPECT_EQ(renderer.targetSetsBuilt(), built) << "the screenshot or the frame after built";
+    EXPECT_EQ(renderer.resources().pipelinesCompiled(), compiled) << "the screenshot compiled";
+
+    auto radiance = [&](const scene::Scene& s, const render::LiveSettings& settings) {
+        render::LiveRenderer alone(context(), scene_, scene::ShaderKind::Specialized, 1);
+        alone.configure(s, settings);
+        draw(alone, s);
+        return alone.linear().read().rgba;
+    };
+    const std::vector<float> expected = radiance(scene_, shot);
+    EXPECT_EQ(held.read().rgba, expected);
+    scene::Scene turned = scene_;
+    turned.camera.position.x += 0.5;
+    renderer.configure(scene_, shot);
+    draw(renderer, turned);
+    EXPECT_NE(renderer.linear().read().rgba, expected) << "the camera did not move";
+    EXPECT_EQ(held.read().rgba, expected) << "another screenshot wrote the held radiance";
+    renderer.configure(scene_, live(scene_));
+    draw(renderer, scene_);
+
+    // Another gamma value is another set of targets (the radiance differs by the attenuation).
+    scene::Scene flat = scene_;
+    flat.attenuation = scene::Attenuation::None;
+    render::LiveSettings other = live(flat);
+    other.output.gammaValue = 1.8;
+    renderer.configure(flat, other);
+    draw(renderer, flat);
+    // Ready once its pipelines are compiled: the radiance taken over is written already.
+    EXPECT_LE(prepared(flat), 1);
+    EXPECT_EQ(renderer.targetSetsBuilt(), built + 2) << "the frame's targets, the screenshot's";
+    other.readLinear = true;
+    renderer.configure(flat, other);
+    draw(renderer, flat);
+    EXPECT_EQ(renderer.linear().read().rgba, radiance(flat, other));
+    EXPECT_EQ(renderer.targetSetsBuilt(), built + 2);
 }
 
 // A compile the new settings need that fails in the worker is kept as failed, not retried: it is

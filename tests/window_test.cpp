@@ -426,23 +426,37 @@ TEST_F(WindowTest, BadPresentIsUsageError) {
     EXPECT_NE(w.err.find("--present"), std::string::npos) << w.err;
 }
 
-// The screenshot's EXR is the linear radiance of the same frame: the headless EXR.
+// The screenshot's EXR is the linear radiance of the same frame: the headless EXR. So is P's, at
+// a frame after the screenshot's targets were built ahead (read on the files' thread), and its
+// PNG is the headless image.
 TEST_F(WindowTest, ScreenshotExrIsTheLinearRadiance) {
     Outcome w = window(scene("gamma_correction.json") + kSize + " --frames 3 --screenshot " +
                        file("shot.exr"));
     ASSERT_EQ(w.code, 0) << w.err;
     ASSERT_TRUE(fs::exists(file("shot.png")));
-    ASSERT_EQ(
-        halfway("render " + scene("gamma_correction.json") + kSize + " --exr " + file("render.exr"))
-            .code,
-        0);
-    auto a = halfway::image::readExr(file("shot.exr"));
-    auto b = halfway::image::readExr(file("render.exr"));
-    ASSERT_EQ(a.rgba.size(), b.rgba.size());
-    double worst = 0;
-    for (std::size_t i = 0; i < a.rgba.size(); ++i)
-        worst = std::max(worst, double(std::abs(a.rgba[i] - b.rgba[i])));
-    EXPECT_LE(worst, 1e-6);
+    Outcome p = halfway("window " + scene("gamma_correction.json") + kSize +
+                            " --keys p:40 --frames 45 --no-vsync",
+                        "cd " + dir_.string() + " && DISPLAY=" + xvfb_->display());
+    ASSERT_EQ(p.code, 0) << p.err;
+    EXPECT_EQ(p.err.find("validation"), std::string::npos) << p.err;
+    ASSERT_EQ(halfway("render " + scene("gamma_correction.json") + kSize + " --exr " +
+                      file("render.exr") + " --png " + file("render.png"))
+                  .code,
+              0);
+    const auto b = halfway::image::readExr(file("render.exr"));
+    for (const char* shot : {"shot.exr", "halfway-window-0.exr"}) {
+        SCOPED_TRACE(shot);
+        const auto a = halfway::image::readExr(file(shot));
+        ASSERT_EQ(a.rgba.size(), b.rgba.size());
+        double worst = 0;
+        for (std::size_t i = 0; i < a.rgba.size(); ++i)
+            worst = std::max(worst, double(std::abs(a.rgba[i] - b.rgba[i])));
+        EXPECT_LE(worst, 1e-6);
+    }
+    EXPECT_LE(difference(halfway::image::readPng(file("halfway-window-0.png")),
+                         halfway::image::readPng(file("render.png")), 1)
+                  .max,
+              1);
 }
 
 // --split: each half of the split window's screenshot is, code for code, the same columns of a

@@ -33,6 +33,13 @@ using shading::transferConstant;
                          float(scene.background.b), 1.0f}}};
 }
 
+// The radiance's readback buffer of targets of `extent`.
+vk::Buffer createLinearReadback(const vk::Context& context, ::vk::Extent2D extent) {
+    return vk::createBuffer(
+        context, std::size_t(extent.width) * extent.height * vk::bytesPerTexel(kLinearFormat),
+        ::vk::BufferUsageFlagBits::eTransferDst, vk::MemoryUse::Readback);
+}
+
 } // namespace
 
 ::vk::Format displayFormat(const scene::ResolvedOutput& output) {
@@ -85,19 +92,40 @@ std::optional<GammaVariant> gammaVariantOf(const vk::Context& context, const Tar
         spec.formats.display, spec.extent.width);
 }
 
-image::ImageF readLinear(const FrameTargets& t) {
-    const int w = int(t.spec.extent.width), h = int(t.spec.extent.height);
-    const std::size_t floats = std::size_t(w) * h * 4;
-    image::ImageF out{w, h,
-                      allocating("a " + pixelsText(w, h) + " float image (read back)", floats * 4,
-                                 [&] { return std::vector<float>(floats); })};
-    if (t.linearReadback)
-        std::memcpy(out.rgba.data(), t.linearReadback->mapped, out.rgba.size() * sizeof(float));
+image::ImageF LinearReadback::read() const {
+    const std::size_t floats = std::size_t(width) * height * 4;
+    image::ImageF out{width, height,
+                      allocating("a " + pixelsText(width, height) + " float image (read back)",
+                                 floats * 4, [&] { return std::vector<float>(floats); })};
+    if (buffer) std::memcpy(out.rgba.data(), buffer->mapped, out.rgba.size() * sizeof(float));
     return out;
 }
 
+std::array<float, 3> LinearReadback::at(int x, int y) const {
+    std::array<float, 4> texel{};
+    if (buffer)
+        std::memcpy(texel.data(),
+                    static_cast<const float*>(buffer->mapped) + (std::size_t(y) * width + x) * 4,
+                    sizeof texel);
+    return {texel[0], texel[1], texel[2]};
+}
+
+LinearReadback linearReadback(const FrameTargets& t) {
+    return {t.linearReadback, int(t.spec.extent.width), int(t.spec.extent.height)};
+}
+
+image::ImageF readLinear(const FrameTargets& t) {
+    return linearReadback(t).read();
+}
+
+void FrameTargets::renewLinearReadback(const vk::Context& context) {
+    if (linearReadback && linearReadback.use_count() > 1)
+        linearReadback = std::make_shared<vk::Buffer>(createLinearReadback(context, spec.extent));
+}
+
 FrameTargets::FrameTargets(const vk::Context& context, SceneResources& resources,
-                           const scene::Scene& scene, const TargetSpec& spec)
+                           const scene::Scene& scene, const TargetSpec& spec,
+                           FrameTargets* radiance)
     : spec(spec),
       displayClear(displayClearValue(scene, spec.gamma, spec.transfer, spec.gammaValue)),
       linearClear(linearClearValue(scene)) {
@@ -120,10 +148,19 @@ FrameTargets::FrameTargets(const vk::Context& context, SceneResources& resources
                       : readDisplay ? vk::ImageState::TransferSrc
                                     : vk::ImageState::ColorAttachment;
     }
-    if (formats.linear)
+    if (formats.linear && radiance && radiance->linear && radiance->spec.extent == spec.extent) {
+        linear = std::move(radiance->linear);
+        linearReadback = std::move(radiance->linearReadback);
+        radiance->linear.reset();
+        // A screenshot may still read the readback taken over: then it is a new one.
+        const bool held = linearReadback.use_count() > 1;
+        renewLinearReadback(context);
+        linearRowsWritten = held ? 0 : radiance->linearRowsWritten;
+    } else if (formats.linear) {
         linear = vk::createImage(context, {.format = kLinearFormat,
                                            .extent = spec.extent,
                                            .usage = Usage::eColorAttachment | Usage::eTransferSrc});
+    }
     if (formats.depth)
         depth = vk::createImage(context, {.format = kDepthFormat,
                                           .extent = spec.extent,
@@ -146,10 +183,8 @@ FrameTargets::FrameTargets(const vk::Context& context, SceneResources& resources
             vk::createBuffer(context, pixels * vk::bytesPerTexel(formats.display),
                              ::vk::BufferUsageFlagBits::eTransferDst, vk::MemoryUse::Readback);
     }
-    if (formats.linear)
-        linearReadback =
-            vk::createBuffer(context, pixels * vk::bytesPerTexel(kLinearFormat),
-                             ::vk::BufferUsageFlagBits::eTransferDst, vk::MemoryUse::Readback);
+    if (formats.linear && !linearReadback)
+        linearReadback = std::make_shared<vk::Buffer>(createLinearReadback(context, spec.extent));
 
     // Every owned image starts where a frame leaves it, so that each frame's first barrier
     // orders it after the previous frame's use, whichever frame that was.

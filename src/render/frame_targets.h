@@ -4,7 +4,9 @@
 // pass's options.
 #pragma once
 
+#include <array>
 #include <cstdint>
+#include <memory>
 #include <optional>
 #include <variant>
 
@@ -61,8 +63,11 @@ struct TargetSpec {
 
 // The attachments, compute's intermediate and pass, and the readback buffers of one spec.
 struct FrameTargets {
+    // `radiance`: targets of the same extent whose radiance attachment and readback these take
+    // over rather than make anew (a window's screenshot targets, built again for new settings:
+    // their pages are written already); it is left without them.
     FrameTargets(const vk::Context& context, SceneResources& resources, const scene::Scene& scene,
-                 const TargetSpec& spec);
+                 const TargetSpec& spec, FrameTargets* radiance = nullptr);
     // The clear values of `scene`'s background under the spec's encoding.
     void clearTo(const scene::Scene& scene);
     TargetSpec spec;
@@ -77,8 +82,29 @@ struct FrameTargets {
     std::optional<vk::Image> depth;
     std::optional<vk::Buffer> codes; // compute's codes, written by the gamma pass
     std::optional<vk::Buffer> displayReadback;
-    std::optional<vk::Buffer> linearReadback;
+    // Shared with the LinearReadback handles of the frames it holds (a screenshot's EXR, read
+    // on another thread); renewLinearReadback() before a frame writes it again.
+    std::shared_ptr<vk::Buffer> linearReadback;
+    // The rows of the radiance attachment and readback whose memory a frame has written (a live
+    // renderer writes a spare's ahead of its first frame).
+    std::uint32_t linearRowsWritten = 0;
     std::optional<GammaPass> gamma;
+
+    // Gives the targets a readback of their own where a handle still holds theirs: a frame
+    // writing into it would change what that handle reads.
+    void renewLinearReadback(const vk::Context& context);
+};
+
+// The radiance one frame read back, kept for as long as the handle lives (the targets it came
+// from may be rebuilt or destroyed meanwhile): read() copies it into an image, on any thread,
+// once that frame is done.
+struct LinearReadback {
+    std::shared_ptr<const vk::Buffer> buffer; // null: none kept
+    int width = 0, height = 0;
+    explicit operator bool() const { return bool(buffer); }
+    image::ImageF read() const;
+    // The radiance at one pixel: reads 16 bytes.
+    std::array<float, 3> at(int x, int y) const;
 };
 
 // The format of the display attachment of a gamma mode (compute: the intermediate's).
@@ -92,7 +118,9 @@ TargetSpec targetSpec(const scene::ResolvedOutput& output, ::vk::Extent2D extent
                       const ForwardTargets& formats, const Destination& destination);
 // The gamma pass's variant for targets of `spec`; none without a compute pass.
 std::optional<GammaVariant> gammaVariantOf(const vk::Context& context, const TargetSpec& spec);
-// The radiance the last frame read back into `t` (zeros where it keeps none).
+// The radiance the last frame read back into `t`, as a handle (empty where it keeps none).
+LinearReadback linearReadback(const FrameTargets& t);
+// ... and copied into an image (zeros where it keeps none).
 image::ImageF readLinear(const FrameTargets& t);
 
 } // namespace halfway::render

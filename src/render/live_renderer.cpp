@@ -68,6 +68,34 @@ ForwardTargets liveFormats(const LiveSettings& settings, const ForwardShading& s
     }
 }
 
+// Writes the pages of rows [y0, y0 + rows) of `t`'s radiance attachment (cleared as a frame
+// clears it) and of its readback (a copy of them), leaving both as a frame does.
+void touchRadiance(const ::vk::raii::CommandBuffer& cmd, const FrameTargets& t, std::uint32_t y0,
+                   std::uint32_t rows) {
+    const ::vk::Image image = *t.linear->image;
+    const std::uint32_t width = t.spec.extent.width;
+    vk::imageBarrier(cmd, image, vk::ImageState::TransferSrc, vk::ImageState::ColorAttachment);
+    const ::vk::RenderingAttachmentInfo clear{.imageView = *t.linear->view,
+                                              .imageLayout =
+                                                  ::vk::ImageLayout::eColorAttachmentOptimal,
+                                              .loadOp = ::vk::AttachmentLoadOp::eClear,
+                                              .storeOp = ::vk::AttachmentStoreOp::eStore,
+                                              .clearValue = {.color = t.linearClear}};
+    cmd.beginRendering({.renderArea = {.offset = {0, std::int32_t(y0)}, .extent = {width, rows}},
+                        .layerCount = 1,
+                        .colorAttachmentCount = 1,
+                        .pColorAttachments = &clear});
+    cmd.endRendering();
+    vk::imageBarrier(cmd, image, vk::ImageState::ColorAttachment, vk::ImageState::TransferSrc);
+    cmd.copyImageToBuffer(
+        image, ::vk::ImageLayout::eTransferSrcOptimal, *t.linearReadback->buffer,
+        ::vk::BufferImageCopy{
+            .bufferOffset = ::vk::DeviceSize(y0) * width * vk::bytesPerTexel(kLinearFormat),
+            .imageSubresource = {.aspectMask = ::vk::ImageAspectFlagBits::eColor, .layerCount = 1},
+            .imageOffset = {0, std::int32_t(y0), 0},
+            .imageExtent = {width, rows, 1}});
+}
+
 } // namespace
 
 std::vector<PipelineKey> LiveRenderer::keysOf(const Settings& settings) {
@@ -155,39 +183,46 @@ bool LiveRenderer::apply(const Settings& settings) {
     return true;
 }
 
-// The targets of the settings prefetch() or prepare() last found one key press away with others,
-// built once their gamma program (if any) is compiled, and their gamma pass dispatched once:
-// llvmpipe builds a compute shader's code at its first dispatch, which would otherwise fall in
-// the first frame after the key. Spares of another extent are dropped; at most kSpares are kept,
-// the oldest going first.
-void LiveRenderer::buildSpare() {
-    const TargetSpec spec = specOf(*spareFor_);
+// The targets of `settings` (one key press away with others, found by prefetch() or
+// prepare(), or a screenshot's), built once their gamma program (if any) is compiled, and their
+// gamma pass dispatched once: llvmpipe builds a compute shader's code at its first dispatch,
+// which would otherwise fall in the first frame after the key. (A screenshot's radiance is
+// written by the frames after, touchRadianceAhead().) Spares of another extent are dropped; at
+// most kSpares are kept, the oldest going first. False while the gamma program is still
+// compiling.
+bool LiveRenderer::buildSpare(const Settings& settings) {
+    const TargetSpec spec = specOf(settings);
     const bool built = (targets_ && targets_->spec == spec) ||
                        std::ranges::any_of(spares_, [&](const auto& t) { return t->spec == spec; });
-    if (built) {
-        spareFor_.reset();
-        return;
-    }
-    if (const auto gamma = gammaVariantOf(context_, spec); gamma && !resources_->ready(*gamma)) {
-        // The worker compiles it first; one whose compile failed is never built.
-        if (resources_->failure(*gamma)) spareFor_.reset();
-        return;
-    }
+    if (built) return true;
+    if (const auto gamma = gammaVariantOf(context_, spec); gamma && !resources_->ready(*gamma))
+        return bool(resources_->failure(*gamma)); // one whose compile failed is never built
     const auto stale = [&](const std::unique_ptr<FrameTargets>& t) {
         return t->spec.extent != spec.extent;
     };
-    const bool dropping = std::ranges::any_of(spares_, stale) || spares_.size() >= kSpares;
+    // A screenshot's targets take over the radiance of the spare screenshot targets of other
+    // settings, which go: one such spare at a time, its pages written once.
+    const auto radiance =
+        spec.formats.linear
+            ? std::ranges::find_if(spares_, [&](const auto& t) { return t->linear && !stale(t); })
+            : spares_.end();
+    const bool dropping = std::ranges::any_of(spares_, stale) || spares_.size() >= kSpares ||
+                          radiance != spares_.end();
     // Frames in flight may still use a spare: the targets before the last switch.
     if (dropping) context_.device.waitIdle();
+    const bool fresh = radiance == spares_.end();
+    auto spareBuilt = std::make_unique<FrameTargets>(context_, *resources_, settings.scene, spec,
+                                                     fresh ? nullptr : radiance->get());
+    if (!fresh) spares_.erase(radiance);
     std::erase_if(spares_, stale);
     if (spares_.size() >= kSpares) spares_.erase(spares_.begin());
-    spares_.push_back(
-        std::make_unique<FrameTargets>(context_, *resources_, spareFor_->scene, spec));
+    spares_.push_back(std::move(spareBuilt));
     ++targetSetsBuilt_;
-    if (const FrameTargets& spare = *spares_.back(); spare.gamma)
+    const FrameTargets& spare = *spares_.back();
+    if (spare.gamma)
         vk::submitAndWait(context_,
                           [&](const ::vk::raii::CommandBuffer& cmd) { spare.gamma->record(cmd); });
-    spareFor_.reset();
+    return true;
 }
 
 bool LiveRenderer::configure(const scene::Scene& scene, const LiveSettings& settings, bool wait) {
@@ -253,10 +288,34 @@ LiveRenderer::Settings LiveRenderer::oneAway(const scene::Scene& scene,
 
 void LiveRenderer::prepare(const scene::Scene& scene, const scene::ResolvedOutput& output) {
     if (!pass_) return;
-    spareFor_ = oneAway(scene, output);
-    if (const auto gamma = gammaVariantOf(context_, specOf(*spareFor_)))
+    const Settings next = oneAway(scene, output);
+    if (const auto gamma = gammaVariantOf(context_, specOf(next)))
         resources_->gammaProgram(*gamma); // compiled here, not in the worker
-    buildSpare();
+    buildSpare(next);
+}
+
+LiveRenderer::Settings LiveRenderer::shotOf() const {
+    Settings shot = wanted_ ? wanted_->settings : drawn_;
+    shot.runtime = false;
+    shot.live.readLinear = true;
+    return shot;
+}
+
+bool LiveRenderer::prefetchShot() {
+    if (!pass_) return false;
+    const Settings shot = shotOf();
+    // One that failed to compile is the screenshot's to report.
+    return readyFor(shot, SceneResources::Urgency::Ahead) || failureOf(shot);
+}
+
+bool LiveRenderer::prepareShot() {
+    const bool compiled = prefetchShot();
+    if (!pass_ || !buildSpare(shotOf())) return false;
+    const TargetSpec spec = specOf(shotOf());
+    const auto written = [&](const std::unique_ptr<FrameTargets>& t) {
+        return t->spec == spec && t->linearRowsWritten >= spec.extent.height;
+    };
+    return compiled && ((targets_ && written(targets_)) || std::ranges::any_of(spares_, written));
 }
 
 void LiveRenderer::prefetch(const scene::Scene& scene, const scene::ResolvedOutput& output) {
@@ -294,7 +353,7 @@ void LiveRenderer::finish() {
 // the runtime exponent's while a shininess settles.
 void LiveRenderer::advance() {
     resources_->collect();
-    if (spareFor_) buildSpare();
+    if (spareFor_ && buildSpare(*spareFor_)) spareFor_.reset();
     if (!wanted_) return;
     Wanted& w = *wanted_;
     ++w.frames;
@@ -345,6 +404,10 @@ void LiveRenderer::record(const ::vk::raii::CommandBuffer& cmd, const scene::Sce
         wanted_->settings.live.targetFormat != drawn_.live.targetFormat)
         into.view = target.siblingView;
     const bool stamps = timing_ && bool(*timestamps_);
+    // A screenshot's radiance read after this frame is not overwritten by it.
+    targets_->renewLinearReadback(context_);
+    if (targets_->linear) targets_->linearRowsWritten = extent.height;
+    touchRadianceAhead(cmd);
     recordFrame(cmd, *targets_, *pass_, inputs_, slot, CallerFrame{into, after},
                 {.pool = stamps ? &timestamps_ : nullptr,
                  .first = std::uint32_t(slot) * kStampCount,
@@ -365,8 +428,24 @@ std::optional<PassTimes> LiveRenderer::gpuTimes(int slot) const {
     return times;
 }
 
-image::ImageF LiveRenderer::linear() const {
-    return targets_ ? readLinear(*targets_) : image::ImageF{};
+// A spare's radiance attachment and readback are new memory: in a virtual machine each page's
+// first write faults, tens of milliseconds for both at 1280x720 (docs/performance.md), which
+// would otherwise fall in the screenshot's frame. Each frame writes a band of their rows, before
+// its own passes, until every page is written.
+void LiveRenderer::touchRadianceAhead(const ::vk::raii::CommandBuffer& cmd) {
+    for (const std::unique_ptr<FrameTargets>& t : spares_) {
+        const std::uint32_t height = t->spec.extent.height;
+        if (!t->linear || t->linearRowsWritten >= height) continue;
+        const std::uint32_t rows =
+            std::min((height + kRadianceBands - 1) / kRadianceBands, height - t->linearRowsWritten);
+        touchRadiance(cmd, *t, t->linearRowsWritten, rows);
+        t->linearRowsWritten += rows;
+        return;
+    }
+}
+
+LinearReadback LiveRenderer::linear() const {
+    return targets_ ? linearReadback(*targets_) : LinearReadback{};
 }
 
 } // namespace halfway::render

@@ -95,6 +95,16 @@ class LiveRenderer {
     // 1280x720 that would otherwise fall in the first frame of the new mode. They are kept
     // beside the current targets until the settings switch to them.
     void prepare(const scene::Scene& scene, const scene::ResolvedOutput& output);
+    // Queues for the worker, as prefetch() does, the pipelines a screenshot of the settings last
+    // configured draws with (they also write the radiance), in the order asked among what a
+    // key press away needs; returns whether they are compiled.
+    bool prefetchShot();
+    // The same, and builds now, on this thread, the targets it draws into: those that also keep
+    // the radiance (its attachment and readback, their pages written once per size), kept
+    // beside the current ones. A screenshot's frame then swaps targets and compiles nothing.
+    // Returns whether all of it is ready; a caller asks again until it is (another renderer's
+    // configure() over the same resources forgets what was queued ahead).
+    bool prepareShot();
     // Uploads the textures `output`'s decode mode reads and the maps of its map decode, as
     // prefetch() would: an upload is device work on the one queue, so a caller that queues
     // compiles later uploads now.
@@ -129,8 +139,10 @@ class LiveRenderer {
     // whose pipelines became ready.
     void record(const ::vk::raii::CommandBuffer& cmd, const scene::Scene& scene, int slot,
                 const ColorTarget& target, vk::ImageState after);
-    // The radiance of the last finished frame (readLinear only); the caller waits for it.
-    image::ImageF linear() const;
+    // The radiance of the last finished frame (readLinear only), as a handle the frames after
+    // it do not write into: it may be read later, on another thread. The caller waits for the
+    // frame.
+    LinearReadback linear() const;
     // The pass times of the last frame recorded into slot `slot`, read once the caller knows
     // the device is done with it (the slot's fence signalled); never waits. None before the
     // slot's first frame, or where the queue writes none (timestampValidBits 0). The frame
@@ -162,6 +174,7 @@ class LiveRenderer {
         bool runtimeDrawn = false; // drawn with the runtime exponent, waiting to settle
     };
     Settings oneAway(const scene::Scene& scene, const scene::ResolvedOutput& output) const;
+    Settings shotOf() const; // the last configured settings, keeping their radiance
     std::vector<PipelineKey> keysOf(const Settings& settings);
     // `settings` drawn with the runtime exponent.
     static Settings withRuntime(Settings settings);
@@ -173,7 +186,9 @@ class LiveRenderer {
     TargetSpec specOf(const Settings& settings) const;
     bool fitsTargets(const LiveSettings& settings) const;
     bool apply(const Settings& settings);
-    void buildSpare();
+    bool buildSpare(const Settings& settings);
+    void touchRadianceAhead(const ::vk::raii::CommandBuffer& cmd);
+    static constexpr std::uint32_t kRadianceBands = 8; // frames that write a new spare's radiance
     void advance();
 
     const vk::Context& context_;

@@ -131,12 +131,12 @@ void ProbeView::takeDrawn(int slot) {
     rebuildReport();
 }
 
-void ProbeView::readRadiance(const image::ImageF& linear, int frame) {
+void ProbeView::readRadiance(const render::LinearReadback& linear, int frame) {
     if (!pinned_ || pinned_->x >= linear.width || pinned_->y >= linear.height) return;
-    const std::size_t p = 4 * (std::size_t(pinned_->y) * linear.width + pinned_->x);
+    const std::array<float, 3> value = linear.at(int(pinned_->x), int(pinned_->y));
     radiance_ = Radiance{.pixel = *pinned_, .frame = frame};
     for (int c = 0; c < 3; ++c)
-        radiance_->value[std::size_t(c)] = linear.rgba.at(p + c);
+        radiance_->value[std::size_t(c)] = value[std::size_t(c)];
 }
 
 std::string ProbeView::exitField() const {

@@ -14,6 +14,7 @@
 #include "app/window/panel.h"
 #include "image/image.h"
 #include "reference/probe.h"
+#include "render/frame_targets.h"
 #include "render/pixel_readback.h"
 #include "vk/context.h"
 
@@ -48,7 +49,7 @@ class ProbeView {
     // Slot `slot`'s frame is done (its fence waited for): the code it copied is the one shown.
     void takeDrawn(int slot);
     // The radiance of frame `frame` (a screenshot's EXR) at the pinned pixel, for the exit line.
-    void readRadiance(const image::ImageF& linear, int frame);
+    void readRadiance(const render::LinearReadback& linear, int frame);
     // `,"probe":{...}` for the exit line (the pinned pixel's, as `halfway probe --json` prints
     // it, its device entry the last code drawn there), or empty without one.
     std::string exitField() const;

@@ -2,6 +2,7 @@
 #include "app/window/shot_writer.h"
 
 #include <cstdio>
+#include <utility>
 
 namespace halfway::app {
 
@@ -17,7 +18,7 @@ ShotWriter::~ShotWriter() {
 }
 
 void ShotWriter::write(std::filesystem::path png, image::Image8 codes, std::filesystem::path exr,
-                       std::optional<image::ImageF> linear) {
+                       render::LinearReadback linear) {
     {
         std::lock_guard lock(mutex_);
         queue_.push_back({std::move(png), std::move(exr), std::move(codes), std::move(linear)});
@@ -49,10 +50,14 @@ void ShotWriter::run() {
         busy_ = true;
         lock.unlock();
         try {
+            // The radiance first: its buffer is free for the renderer again once read.
+            const bool exr = bool(shot.linear);
+            image::ImageF radiance;
+            if (exr) radiance = std::exchange(shot.linear, {}).read();
             image::writePng(shot.png, shot.codes);
-            if (shot.linear) image::writeExr(shot.exr, *shot.linear);
+            if (exr) image::writeExr(shot.exr, radiance);
             std::fprintf(stderr, "halfway: saved %s%s%s\n", shot.png.string().c_str(),
-                         shot.linear ? " and " : "", shot.linear ? shot.exr.string().c_str() : "");
+                         exr ? " and " : "", exr ? shot.exr.string().c_str() : "");
         } catch (...) {
             lock.lock();
             if (!error_) error_ = std::current_exception();

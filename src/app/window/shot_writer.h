@@ -1,5 +1,6 @@
 // The window's screenshots written on a thread of their own: a PNG and an EXR of 1280x720 take
-// ~430 ms to encode, which the frame that asked for them must not wait for.
+// ~430 ms to encode, and the radiance's read into an image 12-23 ms, which the frame that asked
+// for them must not wait for.
 #pragma once
 
 #include <condition_variable>
@@ -11,6 +12,7 @@
 #include <thread>
 
 #include "image/image.h"
+#include "render/frame_targets.h"
 
 namespace halfway::app {
 
@@ -22,11 +24,11 @@ class ShotWriter {
     ShotWriter(const ShotWriter&) = delete;
     ShotWriter& operator=(const ShotWriter&) = delete;
 
-    // Queues `codes` as a PNG at `png` and, when given, `linear` as an EXR at `exr`; each file
-    // is announced on stderr ("halfway: saved ...") once written. Throws the error of a write
-    // that failed since the last call.
+    // Queues `codes` as a PNG at `png` and, when given, the radiance `linear` holds (read here,
+    // on the thread) as an EXR at `exr`; each file is announced on stderr ("halfway: saved
+    // ...") once written. Throws the error of a write that failed since the last call.
     void write(std::filesystem::path png, image::Image8 codes, std::filesystem::path exr = {},
-               std::optional<image::ImageF> linear = std::nullopt);
+               render::LinearReadback linear = {});
     // Waits until every file queued is written; throws the first write's error.
     void finish();
 
@@ -34,7 +36,7 @@ class ShotWriter {
     struct Shot {
         std::filesystem::path png, exr;
         image::Image8 codes;
-        std::optional<image::ImageF> linear;
+        render::LinearReadback linear;
     };
     void run();
     void rethrow();

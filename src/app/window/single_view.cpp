@@ -26,6 +26,7 @@ void SingleView::prepare(const Controls& controls, const ViewFrame& frame) {
         frame.format != configuredFormat_ || frame.extent != configuredExtent_)
         configure(controls, frame);
     prefetchNeighbours(controls, frame.number);
+    prepareShot(frame.number);
     // A screenshot shows the settings asked for, compiled now if they are not yet; a script's
     // last frame without one draws what is ready, as every frame does.
     if (frame.shot) renderer_->finish();
@@ -101,6 +102,7 @@ void SingleView::configure(const Controls& controls, const ViewFrame& frame) {
     for (const auto& next : controls.neighbours())
         renderer_->prefetchTextures(next.output);
     prefetchFrom_ = frame.number + 2;
+    shotFrom_ = frame.number + kShotAheadFrames;
 }
 
 void SingleView::prepareCompute(const Controls& controls) {
@@ -120,9 +122,22 @@ void SingleView::prepareCompute(const Controls& controls) {
 void SingleView::prefetchNeighbours(const Controls& controls, int frame) {
     if (!prefetchFrom_ || frame < *prefetchFrom_ || !renderer_->current()) return;
     if (std::exchange(switched_, false)) prepareCompute(controls);
+    // P's first: a screenshot waits for what it draws, where the other keys' frames draw the
+    // settings before until theirs are compiled.
+    renderer_->prefetchShot();
     for (const auto& next : controls.neighbours())
         renderer_->prefetch(next.scene, next.output);
     prefetchFrom_.reset();
+}
+
+void SingleView::prepareShot(int frame) {
+    if (!shotFrom_ || frame < *shotFrom_ || prefetchFrom_ || !renderer_->current()) return;
+    try {
+        if (renderer_->prepareShot()) shotFrom_.reset();
+    } catch (const Error& e) { // a device that cannot says so at P, not before
+        shotFrom_.reset();
+        log_.verbose(std::string("the screenshot's targets not prepared: ") + e.what());
+    }
 }
 
 void SingleView::record(const ::vk::raii::CommandBuffer& cmd, const render::ColorTarget& target,

@@ -34,7 +34,8 @@ class SingleView final : public WindowView {
     // Back from another view, whose keys changed the controls without a rebuild of this one.
     void enter(const Controls& /*controls*/) override { configured_ = false; }
     // A new shader's renderer; the settings configured when they changed; the neighbours' compiles
-    // queued two frames after; for a screenshot, the settings asked for compiled now.
+    // queued two frames after, and a screenshot's targets built once they have stayed the same;
+    // for a screenshot, the settings asked for compiled now.
     void prepare(const Controls& controls, const ViewFrame& frame) override;
     void record(const ::vk::raii::CommandBuffer& cmd, const render::ColorTarget& target,
                 vk::ImageState after, int slot, const Controls& controls) override;
@@ -47,7 +48,7 @@ class SingleView final : public WindowView {
         return renderer_->gpuTimes(slot);
     }
     void setTiming(bool on) override { renderer_->setTiming(on); }
-    image::ImageF linear() const override { return renderer_->linear(); }
+    render::LinearReadback linear() const override { return renderer_->linear(); }
 
   private:
     // Another shading (the uber baseline, the specialized variants, a learner's shader saved
@@ -65,6 +66,12 @@ class SingleView final : public WindowView {
     // What one press away needs, queued once the configured settings are drawn and a frame
     // after: the switch's frames do not share the cores with those compiles.
     void prefetchNeighbours(const Controls& controls, int frame);
+    // What a screenshot (P) of the settings draws with: its pipelines queued with the
+    // neighbours' (before them), its targets built once the settings have stayed the same for
+    // kShotAheadFrames (and asked for every frame until all of it is ready): its frame then
+    // swaps targets and compiles nothing.
+    void prepareShot(int frame);
+    static constexpr int kShotAheadFrames = 15;
 
     const vk::Context& context_;
     int framesInFlight_;
@@ -81,7 +88,7 @@ class SingleView final : public WindowView {
     bool configured_ = false, configuredLinear_ = false;
     ::vk::Format configuredFormat_ = ::vk::Format::eUndefined;
     ::vk::Extent2D configuredExtent_{};
-    std::optional<int> prefetchFrom_;
+    std::optional<int> prefetchFrom_, shotFrom_;
     bool computePrepared_ = false;
     bool switched_ = false; // a new shading drawn: compute's targets wait for the neighbours
 };

@@ -405,15 +405,22 @@ void WindowLoop::deliver(const FramePlan& plan, const present::Frame& f) {
     if (plan.reloaded) reloadDrawn(*plan.reloaded);
     if (plan.shot) {
         image::Image8 presented = presenter_->screenshot();
-        // The frame before the panel.
-        const image::Image8& frame = panel_.visible() ? overlay_.copied() : presented;
-        std::optional<image::ImageF> linear;
+        // The frame before the panel, moved rather than copied where it is the one presented.
+        image::Image8 frame;
+        if (panel_.visible())
+            frame = overlay_.copied();
+        else if (plan.uiShot)
+            frame = presented;
+        else
+            frame = std::move(presented);
+        // The radiance is read into an image on the files' thread too.
+        render::LinearReadback linear;
         if (plan.linear) linear = view_->linear();
         // The radiance at the probed pixel, beside the code the frame drew there.
-        if (linear) probe_.readRadiance(*linear, frame_);
+        if (linear) probe_.readRadiance(linear, frame_);
         // The files are written on their own thread: the frames go on meanwhile.
         if (!plan.files.png.empty())
-            shots_.write(plan.files.png, frame, plan.files.exr, std::move(linear));
+            shots_.write(plan.files.png, std::move(frame), plan.files.exr, std::move(linear));
         if (plan.uiShot) shots_.write(options_.screenshotUi, std::move(presented));
         shotCount_ += pendingShot_;
         pendingShot_ = false;

@@ -80,8 +80,9 @@ class WindowView {
     virtual std::optional<render::PassTimes> gpuTimes(int /*slot*/) const { return std::nullopt; }
     // Whether the frames from now on write timestamps (only while the panel shows them).
     virtual void setTiming(bool /*on*/) {}
-    // The radiance of the last frame prepared with `linear` (a oneSetting() view's).
-    virtual image::ImageF linear() const { return {}; }
+    // The radiance of the last frame prepared with `linear` (a oneSetting() view's), as a
+    // handle read later (ShotWriter's thread).
+    virtual render::LinearReadback linear() const { return {}; }
 };
 
 } // namespace halfway::app
