@@ -53,7 +53,7 @@ LightProbe probeLight(const scene::Scene& scene, const Surface& s, dvec3 toLight
     auto factor = [&](int model) {
         const auto factors = s.mapped ? shading::mappedLightFactors : shading::lightFactors;
         return factors(model, shading::kAttenuationNone, s.normal, s.view, toLight, height,
-                       s.shininess, /*integerExponent=*/0, minDistance2, invMinDistance)
+                       s.shininess, referenceExponent(s.shininess), minDistance2, invMinDistance)
             .specular;
     };
     p.phong = factor(shading::kSpecularPhong);

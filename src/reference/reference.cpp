@@ -393,18 +393,19 @@ class Tracer {
         const dvec3 v = glm::normalize(-hit.point);
         const int model = shading::specularConstant(specular.model);
         const int attenuation = shading::attenuationConstant(scene_.attenuation);
+        const int exponent = referenceExponent(specular.shininess);
         LightSums sums;
         for (std::size_t i = 0; i < lights_.size(); ++i) {
             const dvec3 toLight = lights_[i].position - hit.point;
             const double minDistance2 = scene_.minLightDistance * scene_.minLightDistance;
             const shading::LightFactors f =
-                n.mapped ? shading::mappedLightFactors(model, attenuation, n.n, v, toLight,
-                                                       o.lightHeights[i], specular.shininess, 0,
-                                                       minDistance2, 1.0 / scene_.minLightDistance)
-                         : shading::lightFactors(model, attenuation, n.n, v, toLight,
-                                                 o.lightHeights[i], specular.shininess,
-                                                 /*integerExponent=*/0, minDistance2,
-                                                 1.0 / scene_.minLightDistance);
+                n.mapped
+                    ? shading::mappedLightFactors(model, attenuation, n.n, v, toLight,
+                                                  o.lightHeights[i], specular.shininess, exponent,
+                                                  minDistance2, 1.0 / scene_.minLightDistance)
+                    : shading::lightFactors(model, attenuation, n.n, v, toLight, o.lightHeights[i],
+                                            specular.shininess, exponent, minDistance2,
+                                            1.0 / scene_.minLightDistance);
             sums.diffuse += lights_[i].color * f.diffuse;
             sums.specular += lights_[i].color * f.specular;
         }
@@ -546,6 +547,12 @@ std::array<double, 256> Options::exactSrgbDecodeTable() {
     for (int c = 0; c < 256; ++c)
         table[c] = shading::srgbDecode(c / 255.0);
     return table;
+}
+
+int referenceExponent(double shininess) {
+    return shininess >= 1 && shininess <= 2047 && shininess == std::floor(shininess)
+               ? int(shininess)
+               : 0;
 }
 
 Result render(const scene::Scene& scene, const Options& options) {

@@ -104,6 +104,12 @@ class PixelTracer {
     std::unique_ptr<const Impl> impl_;
 };
 
+// The integerExponent the reference shades `shininess` with: the integer itself when it is one
+// that powInteger takes (1 to 2047), by repeated squaring, else 0 (pow). Both are exact to a few
+// units in the last place of a double; squaring costs a third of pow, and a reference's
+// envelope on a floor with maps shades each pixel some seventy times.
+int referenceExponent(double shininess);
+
 // docs/shading.md's exact display encoding of the reference radiance (round to nearest).
 image::Image8 encodeDisplay(const Result& result, const scene::ResolvedOutput& output);
 // The same for one linear value: the exact 8-bit code of mode `gamma` (off: 255·x).
