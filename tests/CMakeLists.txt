@@ -82,6 +82,10 @@ halfway_add_gtest(maps_test SOURCES maps_test.cpp LIBS halfway_device_fixture)
 # The settings' tables, the lecture's two mistakes and the views, against the reference.
 halfway_add_gtest(settings_test SOURCES settings_test.cpp LIBS halfway_device_fixture)
 halfway_add_gtest(live_test SOURCES live_test.cpp LIBS halfway_device_fixture)
+# The window's cache warmer against Mesa's shader cache (its own devices and cache folder).
+halfway_add_gtest(cache_warmer_test SOURCES cache_warmer_test.cpp
+                  ${CMAKE_SOURCE_DIR}/src/app/window/cache_warmer.cpp LIBS halfway_render)
+target_compile_definitions(cache_warmer_test PRIVATE HALFWAY_TEST_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 # The contract's hard cases (scenes/hard/): finite, within the tolerances, validation silent.
 halfway_add_gtest(hard_cases_test SOURCES hard_cases_test.cpp LIBS halfway_device_fixture)
 

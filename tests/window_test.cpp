@@ -426,6 +426,26 @@ TEST_F(WindowTest, BadPresentIsUsageError) {
     EXPECT_NE(w.err.find("--present"), std::string::npos) << w.err;
 }
 
+// On lavapipe the window opens the cache warmer's device beside its own (validation on for
+// both: a message on either exits 1); --cache-warmer off opens none; another value is refused.
+// What the warmer leaves in Mesa's cache is cache_warmer_test's.
+TEST_F(WindowTest, TheCacheWarmerRunsBesideTheWindowAndOffOpensNone) {
+    const std::string env =
+        "DISPLAY=" + xvfb_->display() + " MESA_SHADER_CACHE_DIR=" + file("mesa-cache");
+    const std::string run =
+        "window " + scene("gamma_correction.json") + kSize + " --frames 40 --ui off --verbose";
+    Outcome on = halfway(run, env);
+    ASSERT_EQ(on.code, 0) << on.err;
+    EXPECT_NE(on.err.find("the cache warmer drew "), std::string::npos) << on.err;
+    EXPECT_EQ(on.err.find("the cache warmer: "), std::string::npos) << on.err;
+    Outcome off = halfway(run + " --cache-warmer off", env);
+    ASSERT_EQ(off.code, 0) << off.err;
+    EXPECT_EQ(off.err.find("cache warmer"), std::string::npos) << off.err;
+    Outcome bad = window("--cache-warmer maybe --frames 1");
+    EXPECT_EQ(bad.code, 2) << bad.err;
+    EXPECT_NE(bad.err.find("--cache-warmer"), std::string::npos) << bad.err;
+}
+
 // The screenshot's EXR is the linear radiance of the same frame: the headless EXR. So is P's, at
 // a frame after the screenshot's targets were built ahead (read on the files' thread), and its
 // PNG is the headless image.

@@ -58,7 +58,7 @@ find_package(glfw3 CONFIG REQUIRED)
 target_sources(halfway PRIVATE window_command.cpp window/surface.cpp window/keys.cpp
   window/controls.cpp window/single_view.cpp window/split_view.cpp window/panel.cpp
   window/probe_view.cpp window/shot_writer.cpp window/window_loop.cpp window/test_faults.cpp
-  window/shader_reload.cpp)
+  window/shader_reload.cpp window/cache_warmer.cpp)
 # GLFW after libimgui.a (from halfway_overlay), whose GLFW backend the panel uses.
 target_link_libraries(halfway PRIVATE halfway_present halfway_overlay glfw)
 

@@ -27,6 +27,7 @@ struct WindowArgs {
     int frames = 0; // 0: until closed
     std::string keys, resizeAt, screenshot, screenshotUi, present = "auto";
     std::string ui = "on";          // the panel at start-up (F1 toggles it)
+    std::string cacheWarmer = "on"; // a CPU device's second device (app/window/cache_warmer.h)
     std::vector<std::string> split; // --split LEFT RIGHT
     bool screenshotExr = false, noVsync = false;
     double orbit = 0;  // degrees per frame about the target (--orbit)
@@ -83,6 +84,9 @@ int runWindow(WindowArgs args) {
     loop.faults = parseTestFaults(args.testFaults);
     loop.panelText = args.testPanelText;
     loop.exercise = ex;
+    if (args.cacheWarmer != "on" && args.cacheWarmer != "off")
+        throwInput("--cache-warmer: unknown value \"" + args.cacheWarmer + "\" (expected on, off)");
+    loop.cacheWarmer = args.cacheWarmer == "on";
     const auto presentPath = parsePresentPath(args.present);
     if (!presentPath)
         throwInput("--present: unknown value \"" + args.present +
@@ -117,6 +121,13 @@ int runWindow(WindowArgs args) {
     if (args.frames > 0) {
         std::printf("%s\n", window.exitLine().c_str());
         std::fflush(stdout);
+    }
+    if (int messages = window.warmerValidationMessages(); messages > 0) {
+        std::fprintf(stderr,
+                     "halfway: the validation layer reported %d message%s on the cache "
+                     "warmer's device\n",
+                     messages, messages == 1 ? "" : "s");
+        return int(ExitCode::Internal);
     }
     if (int messages = window.checkValidationMessages(); messages > 0) {
         std::fprintf(stderr,
@@ -160,6 +171,10 @@ void addWindowCommand(CLI::App& app, Action& action) {
                         "Save the last frame of --frames with the panel drawn over it: FILE.png "
                         "(--screenshot never shows the panel)");
     command->add_option("--ui", args->ui, "The panel at start-up, on|off (F1 toggles it) [on]");
+    command->add_option("--cache-warmer", args->cacheWarmer,
+                        "On a CPU device (lavapipe), draw what a key press away needs once on a "
+                        "second device, so that its first frame finds the code in Mesa's shader "
+                        "cache, on|off [on]");
     command->add_flag("--no-vsync", args->noVsync,
                       "Present with IMMEDIATE or MAILBOX, not FIFO (shm: without waiting for "
                       "the server to show each frame)");

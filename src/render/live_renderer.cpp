@@ -263,6 +263,16 @@ bool LiveRenderer::configure(const scene::Scene& scene, const LiveSettings& sett
     return false;
 }
 
+bool LiveRenderer::configure(const Settings& settings) {
+    if (settings.scene.objects.size() != resources_->objectCount())
+        throw std::logic_error("live renderer: the scene's objects changed");
+    resources_->collect();
+    resources_->upload(settings.live.output.textureDecode, mapReading(settings.live.output));
+    wanted_.reset();
+    failure_.reset();
+    return apply(settings);
+}
+
 bool LiveRenderer::fitsTargets(const LiveSettings& settings) const {
     if (!pass_ || !targets_ || targets_->spec.extent != settings.extent ||
         drawn_.live.readLinear != settings.readLinear)
@@ -318,16 +328,20 @@ bool LiveRenderer::prepareShot() {
     return compiled && ((targets_ && written(targets_)) || std::ranges::any_of(spares_, written));
 }
 
+LiveRenderer::Settings LiveRenderer::aheadOf(const scene::Scene& scene,
+                                             const scene::ResolvedOutput& output) {
+    const Settings& from = wanted_ ? wanted_->settings : drawn_;
+    const Settings next = oneAway(scene, output);
+    // One variant for every shininess, not one per value.
+    return sameUnderRuntime(next, from) ? withRuntime(next) : next;
+}
+
 void LiveRenderer::prefetch(const scene::Scene& scene, const scene::ResolvedOutput& output) {
     if (!pass_) return;
     constexpr auto Ahead = SceneResources::Urgency::Ahead;
     resources_->upload(output.textureDecode, mapReading(output));
-    const Settings& from = wanted_ ? wanted_->settings : drawn_;
-    const Settings next = oneAway(scene, output);
-    if (sameUnderRuntime(next, from))
-        readyFor(withRuntime(next), Ahead); // one variant for every shininess, not one per value
-    else
-        readyFor(next, Ahead);
+    const Settings next = aheadOf(scene, output);
+    readyFor(next, Ahead);
     // Other targets (a change of gamma mode): built ahead once their program is compiled.
     const TargetSpec spec = specOf(next);
     if (targets_ && spec.extent == targets_->spec.extent && spec != targets_->spec)

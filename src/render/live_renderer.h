@@ -158,13 +158,21 @@ class LiveRenderer {
     // How many sets of targets were built (current and spare), for tests.
     int targetSetsBuilt() const { return targetSetsBuilt_; }
 
-  private:
     // Settings as configure() takes them; `runtime`: drawn with the runtime exponent.
     struct Settings {
         scene::Scene scene;
         LiveSettings live;
         bool runtime = false;
     };
+    // What prefetch(scene, output) queues, and what prefetchShot() queues: settings that a live
+    // renderer on another device draws with the same pipelines (the window's CacheWarmer).
+    Settings aheadOf(const scene::Scene& scene, const scene::ResolvedOutput& output);
+    Settings shotSettings() const { return shotOf(); }
+    // Draws exactly `settings` (the runtime exponent where they say so) from the next record()
+    // on, compiling here what they need, as configure(..., wait = true) does.
+    bool configure(const Settings& settings);
+
+  private:
     // Settings configured but not drawn yet (or drawn with the runtime exponent).
     struct Wanted {
         Settings settings;

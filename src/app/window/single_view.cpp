@@ -10,8 +10,8 @@
 namespace halfway::app {
 
 SingleView::SingleView(const vk::Context& context, const Controls& controls, int framesInFlight,
-                       ViewLog log)
-    : context_(context), framesInFlight_(framesInFlight), log_(std::move(log)),
+                       CacheWarmer* warmer, ViewLog log)
+    : context_(context), framesInFlight_(framesInFlight), warmer_(warmer), log_(std::move(log)),
       renderer_(std::make_unique<render::LiveRenderer>(
           context, controls.scene(), controls.shading(), framesInFlight, render::ModuleSource{},
           [this](const std::string& line) {
@@ -128,6 +128,21 @@ void SingleView::prefetchNeighbours(const Controls& controls, int frame) {
     for (const auto& next : controls.neighbours())
         renderer_->prefetch(next.scene, next.output);
     prefetchFrom_.reset();
+    // The same settings, drawn once on the warmer's device: a key's first frame then finds
+    // their code in Mesa's cache. The screenshot's last, as the rarer key.
+    if (!warmer_ || renderer_->shadingChoice() != warmer_->shading()) return;
+    std::vector<render::LiveRenderer::Settings> ahead;
+    for (const auto& next : controls.neighbours()) {
+        ahead.push_back(renderer_->aheadOf(next.scene, next.output));
+        // A new shininess is drawn with the runtime exponent, and once it has settled with its
+        // own: that one's first frame too.
+        if (ahead.back().runtime) {
+            ahead.push_back(ahead.back());
+            ahead.back().runtime = false;
+        }
+    }
+    ahead.push_back(renderer_->shotSettings());
+    warmer_->warm(std::move(ahead));
 }
 
 void SingleView::prepareShot(int frame) {

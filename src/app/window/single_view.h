@@ -6,6 +6,7 @@
 #include <optional>
 #include <vector>
 
+#include "app/window/cache_warmer.h"
 #include "app/window/window_view.h"
 #include "render/live_renderer.h"
 #include "vk/context.h"
@@ -15,8 +16,9 @@ namespace halfway::app {
 class SingleView final : public WindowView {
   public:
     // Builds the scene resources (textures, the pipelines' worker) for the controls' scene.
+    // `warmer`, when set, is handed what one press away needs, as it is queued.
     SingleView(const vk::Context& context, const Controls& controls, int framesInFlight,
-               ViewLog log);
+               CacheWarmer* warmer, ViewLog log);
 
     // The scene resources every view draws over: a texture is uploaded and a variant compiled
     // once for all of them.
@@ -75,6 +77,7 @@ class SingleView final : public WindowView {
 
     const vk::Context& context_;
     int framesInFlight_;
+    CacheWarmer* warmer_;
     ViewLog log_;
     std::unique_ptr<render::LiveRenderer> renderer_;
     std::unique_ptr<render::LiveRenderer> next_;  // a new shading's, until its pipelines are ready

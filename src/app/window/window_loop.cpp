@@ -26,6 +26,21 @@ int windowWidth(GLFWwindow* window) {
     return width;
 }
 
+// A CPU device builds a pipeline's code at its first draw (app/window/cache_warmer.h); other
+// devices build it with the pipeline. A learner's shader, which may never finish a frame, is
+// not drawn on a second device.
+std::unique_ptr<CacheWarmer> makeWarmer(const LoopOptions& options, const RenderOptions& render,
+                                        const vk::Context& context, const Controls& controls) {
+    if (!options.cacheWarmer || controls.shading().file ||
+        context.properties.deviceType != ::vk::PhysicalDeviceType::eCpu)
+        return nullptr;
+    // Nice 19: at nice 0, interleaved key runs without vsync showed a median frame 30-40%
+    // longer; at 19 the medians stayed within noise.
+    return std::make_unique<CacheWarmer>(
+        [device = render.device] { return openDevice(device, {}); }, controls.scene(),
+        controls.shading(), 19);
+}
+
 } // namespace
 
 std::vector<ScriptedResize> parseResize(const std::string& text) {
@@ -89,8 +104,9 @@ WindowLoop::WindowLoop(const LoopOptions& options, const RenderOptions& render, 
                                   .vsync = options.vsync,
                                   .faults = options.faults,
                                   .log = [this](const std::string& line) { verbose(line); }})),
+      warmer_(makeWarmer(options, render, context_, controls_)),
       single_(std::make_unique<SingleView>(
-          context_, controls_, kFramesInFlight,
+          context_, controls_, kFramesInFlight, warmer_.get(),
           ViewLog{.verbose = [this](const std::string& line) { verbose(line); },
                   .panel = [this](const std::string& line) { panel_.log(frame_, line); }})),
       other_(std::make_unique<SplitView>(context_, single_->resources(), controls_,
@@ -258,6 +274,10 @@ void WindowLoop::run() {
     context_.device.waitIdle();
     if (lastSlot_) probe_.takeDrawn(*lastSlot_); // the last frame's code, for the exit line
     shots_.finish(); // the last frame's files exist before the exit line
+    if (!warmer_) return;
+    const std::string failure = warmer_->failure();
+    verbose("the cache warmer drew " + std::to_string(warmer_->drawn()) + " settings" +
+            (failure.empty() ? "" : "; " + failure));
 }
 
 std::optional<WindowLoop::FrameInput> WindowLoop::input() {

@@ -14,6 +14,7 @@
 
 #include "app/cli_options.h"
 #include "app/exercise/live_check.h"
+#include "app/window/cache_warmer.h"
 #include "app/window/controls.h"
 #include "app/window/panel.h"
 #include "app/window/probe_view.h"
@@ -58,6 +59,9 @@ struct LoopOptions {
     std::filesystem::path panelText;
     // --exercise: the learner's shader is checked after every save (the panel shows the verdict).
     const exercise::Exercise* exercise = nullptr;
+    // --cache-warmer: on a CPU device, draw what a key press away needs once on a second device
+    // first (app/window/cache_warmer.h).
+    bool cacheWarmer = true;
 };
 
 // What the GLFW callbacks collect between two polls. Installed on construction, before the
@@ -87,6 +91,7 @@ class WindowLoop {
     // The validation layer's messages on the exercise check's device (--exercise), which has its
     // own.
     int checkValidationMessages() const { return check_ ? check_->validationMessages() : 0; }
+    int warmerValidationMessages() const { return warmer_ ? warmer_->validationMessages() : 0; }
 
   private:
     using Clock = std::chrono::steady_clock;
@@ -157,6 +162,7 @@ class WindowLoop {
     int frame_ = 0;
     // The single view builds the scene resources once for the scene file: settings changes and
     // the other view reuse its textures and pipelines.
+    std::unique_ptr<CacheWarmer> warmer_; // before the view that hands it settings
     std::unique_ptr<SingleView> single_;
     // The view V swaps with the single one (the split view), built from the start and kept.
     std::unique_ptr<WindowView> other_;

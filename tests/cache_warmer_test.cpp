@@ -1,0 +1,135 @@
+// The window's cache warmer: what it draws, small and on a device of its own, leaves in Mesa's
+// shader cache all the code that a frame of the same settings at another size, on another
+// device, needs; settings it did not draw still need new code. Each test opens its own devices,
+// with the validation layer on, over a shader cache folder of its own.
+#include <cstdlib>
+#include <filesystem>
+#include <string>
+#include <unistd.h>
+
+#include <gtest/gtest.h>
+
+#include "app/window/cache_warmer.h"
+#include "render/live_renderer.h"
+#include "scene/scene.h"
+#include "vk/commands.h"
+#include "vk/context.h"
+#include "vk/resources.h"
+
+namespace halfway::test {
+namespace {
+
+namespace fs = std::filesystem;
+
+vk::Context openLavapipe() {
+    return vk::createContext({.deviceName = "llvmpipe", .validation = true});
+}
+
+// The cache's entries: its files but the index.
+int cacheEntries(const fs::path& dir) {
+    int n = 0;
+    for (const auto& entry : fs::recursive_directory_iterator(dir))
+        if (entry.is_regular_file() && entry.path().filename() != "index") ++n;
+    return n;
+}
+
+render::LiveRenderer::Settings settingsOf(const scene::Scene& file, scene::SpecularModel model,
+                                          double shininess) {
+    scene::Scene s = file;
+    for (scene::Quad& quad : s.objects) {
+        quad.material.specular.model = model;
+        quad.material.specular.shininess = shininess;
+    }
+    return {.scene = s,
+            .live = {.extent = {1280, 720},
+                     .targetFormat = ::vk::Format::eB8G8R8A8Srgb,
+                     .output = scene::resolveOutput(s.output, {})}};
+}
+
+// One frame of `settings` at 320x180 on a device of its own, closed after it: a device writes
+// its cache entries by the time it is destroyed.
+void drawAlone(render::LiveRenderer::Settings settings) {
+    vk::Context context = openLavapipe();
+    {
+        settings.live.extent = ::vk::Extent2D{320, 180};
+        render::LiveRenderer renderer(context, settings.scene, {}, 1);
+        renderer.configure(settings);
+        const vk::Image image =
+            vk::createImage(context, {.format = settings.live.targetFormat,
+                                      .extent = settings.live.extent,
+                                      .usage = ::vk::ImageUsageFlagBits::eColorAttachment |
+                                               ::vk::ImageUsageFlagBits::eTransferSrc |
+                                               ::vk::ImageUsageFlagBits::eTransferDst});
+        vk::submitAndWait(context, [&](const ::vk::raii::CommandBuffer& cmd) {
+            renderer.record(
+                cmd, settings.scene, 0,
+                {.image = *image.image, .view = *image.view, .before = vk::ImageState::Undefined},
+                vk::ImageState::TransferSrc);
+        });
+    }
+    EXPECT_EQ(context.validationMessages(), 0);
+}
+
+class CacheWarmerTest : public ::testing::Test {
+  protected:
+    void SetUp() override {
+        dir_ =
+            fs::temp_directory_path() / ("halfway-cache-warmer-test-" + std::to_string(::getpid()));
+        fs::remove_all(dir_);
+        fs::create_directories(dir_);
+        // Read when a device is opened: every device of this test uses the folder.
+        ::setenv("MESA_SHADER_CACHE_DIR", dir_.c_str(), 1);
+        scene_ = scene::loadScene(fs::path(HALFWAY_TEST_SOURCE_DIR) / "scenes" /
+                                  "gamma_correction.json");
+    }
+    void TearDown() override {
+        ::unsetenv("MESA_SHADER_CACHE_DIR");
+        fs::remove_all(dir_);
+    }
+    fs::path dir_;
+    scene::Scene scene_;
+};
+
+TEST_F(CacheWarmerTest, WhatItDrewNeedsNoNewCodeAtAnotherSize) {
+    const auto phong = settingsOf(scene_, scene::SpecularModel::Phong, 16);
+    const auto blinn = settingsOf(scene_, scene::SpecularModel::BlinnPhong, 64);
+    {
+        app::CacheWarmer warmer(openLavapipe, scene_, {}, 0);
+        warmer.warm({phong});
+        warmer.waitIdle();
+        EXPECT_EQ(warmer.drawn(), 1);
+        EXPECT_EQ(warmer.failure(), "");
+        EXPECT_EQ(warmer.validationMessages(), 0);
+    }
+    const int warmed = cacheEntries(dir_);
+    if (warmed == 0) GTEST_SKIP() << "Mesa's shader cache is off (MESA_SHADER_CACHE_DISABLE?)";
+    drawAlone(phong);
+    EXPECT_EQ(cacheEntries(dir_), warmed) << "a frame of the warmed settings built new code";
+    drawAlone(blinn);
+    EXPECT_GT(cacheEntries(dir_), warmed) << "settings the warmer did not draw built no code";
+}
+
+TEST_F(CacheWarmerTest, NewSettingsReplaceThoseNotDrawnYet) {
+    app::CacheWarmer warmer(openLavapipe, scene_, {}, 0);
+    std::vector<render::LiveRenderer::Settings> many(
+        6, settingsOf(scene_, scene::SpecularModel::Phong, 16));
+    warmer.warm(many);
+    warmer.warm({settingsOf(scene_, scene::SpecularModel::BlinnPhong, 64)});
+    warmer.waitIdle();
+    // At most the one it had started, and the new one.
+    EXPECT_GE(warmer.drawn(), 1);
+    EXPECT_LE(warmer.drawn(), 2);
+    EXPECT_EQ(warmer.failure(), "");
+}
+
+TEST_F(CacheWarmerTest, ADeviceThatCannotOpenIsSaidAndDrawsNothing) {
+    app::CacheWarmer warmer([]() -> vk::Context { throw std::runtime_error("no such device"); },
+                            scene_, {}, 0);
+    warmer.warm({settingsOf(scene_, scene::SpecularModel::Phong, 16)});
+    warmer.waitIdle();
+    EXPECT_EQ(warmer.drawn(), 0);
+    EXPECT_NE(warmer.failure().find("no such device"), std::string::npos) << warmer.failure();
+}
+
+} // namespace
+} // namespace halfway::test
