@@ -2,6 +2,7 @@
 // the documented exit code with a one-line "halfway: ..." message.
 #include <algorithm>
 #include <cstdio>
+#include <cstdlib>
 #include <exception>
 #include <new>
 #include <string>
@@ -10,9 +11,12 @@
 
 #include "app/commands.h"
 #include "app/version.h"
+#include "app/window/cache_warmer.h"
 #include "base/error.h"
 
-int main(int argc, char** argv) {
+namespace {
+
+int runCommand(int argc, char** argv) {
     using halfway::ExitCode;
     // stdout line by line (stderr is unbuffered): in a log that holds both, a line of one never
     // lands inside a line of the other.
@@ -75,4 +79,18 @@ int main(int argc, char** argv) {
         std::fprintf(stderr, "halfway: internal error: %s\n", e.what());
         return int(ExitCode::Internal);
     }
+}
+
+} // namespace
+
+int main(int argc, char** argv) {
+    const int code = runCommand(argc, argv);
+    // A window's cache warmer still compiling at the lowest priority is not waited for
+    // (app/window/cache_warmer.h): the process ends here, its files written and flushed,
+    // without the static destructors that thread's driver code may still be using.
+    if (halfway::app::CacheWarmer::left() > 0) {
+        std::fflush(nullptr);
+        std::_Exit(code);
+    }
+    return code;
 }

@@ -5,6 +5,8 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <atomic>
+#include <chrono>
 #include <cmath>
 #include <exception>
 #include <map>
@@ -16,76 +18,96 @@
 
 namespace halfway::app {
 
+namespace {
+std::atomic<int> leftRunning{0};
+} // namespace
+
+int CacheWarmer::left() {
+    return leftRunning.load();
+}
+
 CacheWarmer::CacheWarmer(std::function<vk::Context()> open, scene::Scene sceneFile,
                          render::ShadingChoice shading, int niceness)
-    : open_(std::move(open)), sceneFile_(std::move(sceneFile)), shading_(std::move(shading)),
-      niceness_(niceness) {
-    thread_ = std::thread([this] { run(); });
+    : shading_(shading), state_(std::make_shared<State>()) {
+    thread_ = std::thread([state = state_, open = std::move(open), scene = std::move(sceneFile),
+                           shading = std::move(shading),
+                           niceness] { run(state, open, scene, shading, niceness); });
 }
 
 CacheWarmer::~CacheWarmer() {
-    {
-        std::lock_guard lock(mutex_);
-        stop_ = true;
-        queue_.clear();
+    std::unique_lock lock(state_->mutex);
+    state_->stop = true;
+    state_->queue.clear();
+    state_->wake.notify_all();
+    if (state_->idle.wait_for(lock, std::chrono::milliseconds(kStopWaitMs),
+                              [this] { return state_->finished; })) {
+        lock.unlock();
+        thread_.join();
+        return;
     }
-    wake_.notify_all();
-    thread_.join();
+    ++leftRunning; // the thread owns what it uses: State is shared, the rest its own
+    state_->left = true;
+    lock.unlock();
+    thread_.detach();
 }
 
 void CacheWarmer::warm(std::vector<render::LiveRenderer::Settings> settings) {
     {
-        std::lock_guard lock(mutex_);
-        queue_.assign(std::make_move_iterator(settings.begin()),
-                      std::make_move_iterator(settings.end()));
+        std::lock_guard lock(state_->mutex);
+        state_->queue.assign(std::make_move_iterator(settings.begin()),
+                             std::make_move_iterator(settings.end()));
     }
-    wake_.notify_all();
+    state_->wake.notify_all();
 }
 
 void CacheWarmer::waitIdle() {
-    std::unique_lock lock(mutex_);
-    idle_.wait(lock, [this] { return (queue_.empty() && !busy_) || stop_; });
+    std::unique_lock lock(state_->mutex);
+    state_->idle.wait(lock,
+                      [this] { return (state_->queue.empty() && !state_->busy) || state_->stop; });
 }
 
 int CacheWarmer::drawn() const {
-    std::lock_guard lock(mutex_);
-    return drawn_;
+    std::lock_guard lock(state_->mutex);
+    return state_->drawn;
 }
 
 int CacheWarmer::validationMessages() const {
-    std::lock_guard lock(mutex_);
-    return validationMessages_;
+    std::lock_guard lock(state_->mutex);
+    return state_->validationMessages;
 }
 
 std::string CacheWarmer::failure() const {
-    std::lock_guard lock(mutex_);
-    return failure_;
+    std::lock_guard lock(state_->mutex);
+    return state_->failure;
 }
 
-void CacheWarmer::run() {
+void CacheWarmer::run(const std::shared_ptr<State>& state, const std::function<vk::Context()>& open,
+                      const scene::Scene& sceneFile, const render::ShadingChoice& shading,
+                      int niceness) {
     // Before the device: the driver's threads it starts inherit this thread's priority.
-    if (niceness_ > 0) setpriority(PRIO_PROCESS, id_t(gettid()), niceness_);
+    if (niceness > 0) setpriority(PRIO_PROCESS, id_t(gettid()), niceness);
     // Everything of the device lives on this thread, and is destroyed here, device last.
     std::optional<vk::Context> context;
     std::optional<render::LiveRenderer> renderer;
     std::map<::vk::Format, vk::Image> images; // what it draws into, one per format
     std::string failed;
     try {
-        context.emplace(open_());
-        renderer.emplace(*context, sceneFile_, shading_, 1);
+        context.emplace(open());
+        renderer.emplace(*context, sceneFile, shading, 1);
     } catch (const std::exception& e) {
         failed = std::string("the cache warmer's device: ") + e.what();
     }
-    std::unique_lock lock(mutex_);
-    failure_ = failed;
+    State& s = *state;
+    std::unique_lock lock(s.mutex);
+    s.failure = failed;
     for (;;) {
-        idle_.notify_all();
-        wake_.wait(lock, [this] { return !queue_.empty() || stop_; });
-        if (stop_) break;
-        render::LiveRenderer::Settings settings = std::move(queue_.front());
-        queue_.pop_front();
-        if (!failure_.empty()) continue; // it warms nothing, and the window goes on as without it
-        busy_ = true;
+        s.idle.notify_all();
+        s.wake.wait(lock, [&] { return !s.queue.empty() || s.stop; });
+        if (s.stop) break;
+        render::LiveRenderer::Settings settings = std::move(s.queue.front());
+        s.queue.pop_front();
+        if (!s.failure.empty()) continue; // it warms nothing, and the window goes on as without it
+        s.busy = true;
         lock.unlock();
         try {
             // Small, and the same formats and state as the window's: llvmpipe's code for a
@@ -117,17 +139,22 @@ void CacheWarmer::run() {
                 renderer->record(cmd, settings.scene, 0, target, vk::ImageState::TransferSrc);
             });
             lock.lock();
-            ++drawn_;
+            ++s.drawn;
         } catch (const std::exception& e) {
             lock.lock();
-            failure_ = std::string("the cache warmer: ") + e.what();
+            s.failure = std::string("the cache warmer: ") + e.what();
         }
-        busy_ = false;
-        validationMessages_ = context->validationMessages();
+        s.busy = false;
+        s.validationMessages = context->validationMessages();
     }
     lock.unlock();
     renderer.reset();
     images.clear();
+    context.reset();
+    lock.lock();
+    s.finished = true;
+    if (s.left) --leftRunning;
+    s.idle.notify_all();
 }
 
 } // namespace halfway::app

@@ -9,6 +9,7 @@
 #include <condition_variable>
 #include <deque>
 #include <functional>
+#include <memory>
 #include <mutex>
 #include <string>
 #include <thread>
@@ -50,20 +51,31 @@ class CacheWarmer {
     // works. Said once on stderr with --verbose.
     std::string failure() const;
 
-  private:
-    void run();
+    // Warmers whose thread was still drawing when they were destroyed: the process ends
+    // without waiting for it (main: std::_Exit once the command is done), as a thread at nice 19
+    // on a busy machine may take seconds to finish a pipeline's compile. What it leaves undone
+    // is a cache entry not written, and Mesa writes each entry whole or not at all.
+    static int left();
 
-    std::function<vk::Context()> open_;
-    scene::Scene sceneFile_;
+  private:
+    // What the thread shares with the warmer, and keeps alive past it when it is left.
+    struct State {
+        std::mutex mutex;
+        std::condition_variable wake, idle;
+        std::deque<render::LiveRenderer::Settings> queue;
+        bool busy = false, stop = false, finished = false, left = false;
+        int drawn = 0, validationMessages = 0;
+        std::string failure;
+    };
+    static void run(const std::shared_ptr<State>& state, const std::function<vk::Context()>& open,
+                    const scene::Scene& sceneFile, const render::ShadingChoice& shading,
+                    int niceness);
+    // How long the destructor waits for a draw in progress before it leaves the thread.
+    static constexpr int kStopWaitMs = 100;
+
     render::ShadingChoice shading_;
-    int niceness_;
-    mutable std::mutex mutex_;
-    std::condition_variable wake_, idle_;
-    std::deque<render::LiveRenderer::Settings> queue_;
-    bool busy_ = false, stop_ = false;
-    int drawn_ = 0, validationMessages_ = 0;
-    std::string failure_;
-    std::thread thread_; // last: started once everything above exists
+    std::shared_ptr<State> state_;
+    std::thread thread_;
 };
 
 } // namespace halfway::app
