@@ -122,20 +122,16 @@ int runWindow(WindowArgs args) {
         std::printf("%s\n", window.exitLine().c_str());
         std::fflush(stdout);
     }
-    if (int messages = window.warmerValidationMessages(); messages > 0) {
-        std::fprintf(stderr,
-                     "halfway: the validation layer reported %d message%s on the cache "
-                     "warmer's device\n",
-                     messages, messages == 1 ? "" : "s");
-        return int(ExitCode::Internal);
-    }
-    if (int messages = window.checkValidationMessages(); messages > 0) {
-        std::fprintf(stderr,
-                     "halfway: the validation layer reported %d message%s on the "
-                     "exercise check's device\n",
-                     messages, messages == 1 ? "" : "s");
-        return int(ExitCode::Internal);
-    }
+    // The window's other devices: the cache warmer's and the exercise check's.
+    for (const auto& [messages, device] :
+         {std::pair{window.warmerValidationMessages(), "cache warmer's"},
+          std::pair{window.checkValidationMessages(), "exercise check's"}})
+        if (messages > 0) {
+            std::fprintf(stderr,
+                         "halfway: the validation layer reported %d message%s on the %s device\n",
+                         messages, messages == 1 ? "" : "s", device);
+            return int(ExitCode::Internal);
+        }
     return validationExit(window.context());
 }
 
