@@ -217,6 +217,14 @@ TEST_F(LiveTest, PreparedComputeTargetsAreTakenAtTheSwitch) {
     renderer.prefetch(scene_, compute.output);
     renderer.sharedResources()->waitIdle();
     const int compiled = renderer.resources().pipelinesCompiled();
+    // Its intermediate's memory is written by the frames before the switch, a band each: no
+    // page of it is first written in the switch's frame.
+    EXPECT_FALSE(renderer.sparesWritten());
+    int frames = 0;
+    for (; !renderer.sparesWritten() && frames < 20; ++frames)
+        drawInto(renderer);
+    EXPECT_GT(frames, 1) << "written in one frame";
+    EXPECT_LT(frames, 20) << "never written";
     renderer.configure(scene_, compute, /*wait=*/false);
     const std::vector<std::uint8_t> switched = drawInto(renderer);
     EXPECT_TRUE(renderer.current());

@@ -88,6 +88,9 @@ struct FrameTargets {
     // The rows of the radiance attachment and readback whose memory a frame has written (a live
     // renderer writes a spare's ahead of its first frame).
     std::uint32_t linearRowsWritten = 0;
+    // The same for the images of their own that a frame draws into (compute's intermediate, the
+    // depth buffer), always new.
+    std::uint32_t ownRowsWritten = 0;
     std::optional<GammaPass> gamma;
 
     // Gives the targets a readback of their own where a handle still holds theirs: a frame

@@ -96,6 +96,47 @@ void touchRadiance(const ::vk::raii::CommandBuffer& cmd, const FrameTargets& t, 
             .imageExtent = {width, rows, 1}});
 }
 
+// Whether a frame has written every page of `t`'s memory, or the frames before it have.
+bool pagesWritten(const FrameTargets& t) {
+    const std::uint32_t height = t.spec.extent.height;
+    return (!t.linear || t.linearRowsWritten >= height) &&
+           ((!t.display && !t.depth) || t.ownRowsWritten >= height);
+}
+
+// Writes the pages of rows [y0, y0 + rows) of `t`'s own images that a frame draws into (compute's
+// intermediate, the depth buffer), cleared as a frame clears them and left where a frame leaves
+// them.
+void touchOwn(const ::vk::raii::CommandBuffer& cmd, const FrameTargets& t, std::uint32_t y0,
+              std::uint32_t rows) {
+    const std::uint32_t width = t.spec.extent.width;
+    std::vector<::vk::RenderingAttachmentInfo> colors;
+    if (t.display) {
+        vk::imageBarrier(cmd, *t.display->image, t.displayRest, vk::ImageState::ColorAttachment);
+        colors.push_back({.imageView = *t.display->view,
+                          .imageLayout = ::vk::ImageLayout::eColorAttachmentOptimal,
+                          .loadOp = ::vk::AttachmentLoadOp::eClear,
+                          .storeOp = ::vk::AttachmentStoreOp::eStore,
+                          .clearValue = {.color = t.displayClear}});
+    }
+    if (t.depth)
+        vk::imageBarrier(cmd, *t.depth->image, vk::ImageState::DepthAttachment,
+                         vk::ImageState::DepthAttachment, ::vk::ImageAspectFlagBits::eDepth);
+    const ::vk::RenderingAttachmentInfo depth{
+        .imageView = t.depth ? *t.depth->view : ::vk::ImageView{},
+        .imageLayout = ::vk::ImageLayout::eDepthAttachmentOptimal,
+        .loadOp = ::vk::AttachmentLoadOp::eClear,
+        .storeOp = ::vk::AttachmentStoreOp::eStore,
+        .clearValue = ::vk::ClearValue{.depthStencil = {.depth = 0.0f, .stencil = 0}}};
+    cmd.beginRendering({.renderArea = {.offset = {0, std::int32_t(y0)}, .extent = {width, rows}},
+                        .layerCount = 1,
+                        .colorAttachmentCount = std::uint32_t(colors.size()),
+                        .pColorAttachments = colors.data(),
+                        .pDepthAttachment = t.depth ? &depth : nullptr});
+    cmd.endRendering();
+    if (t.display)
+        vk::imageBarrier(cmd, *t.display->image, vk::ImageState::ColorAttachment, t.displayRest);
+}
+
 } // namespace
 
 std::vector<PipelineKey> LiveRenderer::keysOf(const Settings& settings) {
@@ -186,8 +227,10 @@ bool LiveRenderer::apply(const Settings& settings) {
 // The targets of `settings` (one key press away with others, found by prefetch() or
 // prepare(), or a screenshot's), built once their gamma program (if any) is compiled, and their
 // gamma pass dispatched once: llvmpipe builds a compute shader's code at its first dispatch,
-// which would otherwise fall in the first frame after the key. (A screenshot's radiance is
-// written by the frames after, touchRadianceAhead().) Spares of another extent are dropped; at
+// which would otherwise fall in the first frame after the key. (Their memory is written by the
+// frames after, a band each, touchSparesAhead(): each new page's first write faults, and the
+// first frame of compute's intermediate and depth paid ~20 ms of that.) Spares of another
+// extent are dropped; at
 // most kSpares are kept, the oldest going first. False while the gamma program is still
 // compiling.
 bool LiveRenderer::buildSpare(const Settings& settings) {
@@ -323,7 +366,7 @@ bool LiveRenderer::prepareShot() {
     if (!pass_ || !buildSpare(shotOf())) return false;
     const TargetSpec spec = specOf(shotOf());
     const auto written = [&](const std::unique_ptr<FrameTargets>& t) {
-        return t->spec == spec && t->linearRowsWritten >= spec.extent.height;
+        return t->spec == spec && pagesWritten(*t);
     };
     return compiled && ((targets_ && written(targets_)) || std::ranges::any_of(spares_, written));
 }
@@ -421,7 +464,8 @@ void LiveRenderer::record(const ::vk::raii::CommandBuffer& cmd, const scene::Sce
     // A screenshot's radiance read after this frame is not overwritten by it.
     targets_->renewLinearReadback(context_);
     if (targets_->linear) targets_->linearRowsWritten = extent.height;
-    touchRadianceAhead(cmd);
+    targets_->ownRowsWritten = extent.height;
+    touchSparesAhead(cmd);
     recordFrame(cmd, *targets_, *pass_, inputs_, slot, CallerFrame{into, after},
                 {.pool = stamps ? &timestamps_ : nullptr,
                  .first = std::uint32_t(slot) * kStampCount,
@@ -446,15 +490,28 @@ std::optional<PassTimes> LiveRenderer::gpuTimes(int slot) const {
 // first write faults, tens of milliseconds for both at 1280x720 (docs/performance.md), which
 // would otherwise fall in the screenshot's frame. Each frame writes a band of their rows, before
 // its own passes, until every page is written.
-void LiveRenderer::touchRadianceAhead(const ::vk::raii::CommandBuffer& cmd) {
+bool LiveRenderer::sparesWritten() const {
+    return std::ranges::all_of(spares_, [](const auto& t) { return pagesWritten(*t); });
+}
+
+void LiveRenderer::touchSparesAhead(const ::vk::raii::CommandBuffer& cmd) {
+    const auto band = [](std::uint32_t height, std::uint32_t written) {
+        return std::min((height + kBands - 1) / kBands, height - written);
+    };
     for (const std::unique_ptr<FrameTargets>& t : spares_) {
         const std::uint32_t height = t->spec.extent.height;
-        if (!t->linear || t->linearRowsWritten >= height) continue;
-        const std::uint32_t rows =
-            std::min((height + kRadianceBands - 1) / kRadianceBands, height - t->linearRowsWritten);
-        touchRadiance(cmd, *t, t->linearRowsWritten, rows);
-        t->linearRowsWritten += rows;
-        return;
+        if ((t->display || t->depth) && t->ownRowsWritten < height) {
+            const std::uint32_t rows = band(height, t->ownRowsWritten);
+            touchOwn(cmd, *t, t->ownRowsWritten, rows);
+            t->ownRowsWritten += rows;
+            return;
+        }
+        if (t->linear && t->linearRowsWritten < height) {
+            const std::uint32_t rows = band(height, t->linearRowsWritten);
+            touchRadiance(cmd, *t, t->linearRowsWritten, rows);
+            t->linearRowsWritten += rows;
+            return;
+        }
     }
 }
 

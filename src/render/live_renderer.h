@@ -157,6 +157,9 @@ class LiveRenderer {
     const std::shared_ptr<SceneResources>& sharedResources() const { return resources_; }
     // How many sets of targets were built (current and spare), for tests.
     int targetSetsBuilt() const { return targetSetsBuilt_; }
+    // Whether the memory of every spare set of targets has been written (touchSparesAhead), for
+    // tests.
+    bool sparesWritten() const;
 
     // Settings as configure() takes them; `runtime`: drawn with the runtime exponent.
     struct Settings {
@@ -195,8 +198,8 @@ class LiveRenderer {
     bool fitsTargets(const LiveSettings& settings) const;
     bool apply(const Settings& settings);
     bool buildSpare(const Settings& settings);
-    void touchRadianceAhead(const ::vk::raii::CommandBuffer& cmd);
-    static constexpr std::uint32_t kRadianceBands = 8; // frames that write a new spare's radiance
+    void touchSparesAhead(const ::vk::raii::CommandBuffer& cmd);
+    static constexpr std::uint32_t kBands = 8; // frames that write a new spare's pages, per part
     void advance();
 
     const vk::Context& context_;
