@@ -188,6 +188,34 @@ TEST_F(LiveTest, ASwitchForgetsWhatWasQueuedForTheNeighboursBefore) {
     EXPECT_LE(compiled, 2) << "the views queued ahead were compiled after the switch";
 }
 
+// Another renderer over the same resources (a split view's half, built ahead) forgets only what
+// it queued itself: the neighbours the first one queued are still compiled.
+TEST_F(LiveTest, AnotherRendererKeepsWhatTheFirstQueuedAhead) {
+    auto gate = std::make_shared<Gate>();
+    const render::ModuleSource modules = gatedModules(gate);
+    render::LiveRenderer renderer(context(), scene_, scene::ShaderKind::Specialized, 1, modules);
+    renderer.configure(scene_, live(scene_));
+    render::LiveRenderer half(context(), renderer.sharedResources(), scene::ShaderKind::Specialized,
+                              1);
+    half.configure(scene_, live(scene_)); // the same variant: compiles nothing
+    const int before = renderer.resources().pipelinesCompiled();
+
+    gate->set(true);
+    for (scene::View view : {scene::View::Cutoff, scene::View::NDotH, scene::View::VDotR}) {
+        scene::ResolvedOutput output = live(scene_).output;
+        output.view = view;
+        renderer.prefetch(scene_, output);
+    }
+    scene::Scene next = scene_;
+    next.attenuation = next.attenuation == scene::Attenuation::None ? scene::Attenuation::Inverse
+                                                                    : scene::Attenuation::None;
+    half.configure(next, live(next), /*wait=*/false);
+    gate->set(false);
+    renderer.sharedResources()->waitIdle();
+    EXPECT_EQ(renderer.resources().pipelinesCompiled() - before, 4)
+        << "the three views queued ahead and the half's variant";
+}
+
 // prepare() builds compute's targets and gamma pass beside the current ones, so that the switch
 // to compute builds no target and compiles nothing; what it draws is what a renderer that built
 // everything for compute draws.

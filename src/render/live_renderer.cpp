@@ -171,9 +171,9 @@ TargetSpec LiveRenderer::specOf(const Settings& settings) const {
 bool LiveRenderer::readyFor(const Settings& settings, SceneResources::Urgency urgency) {
     bool ready = true;
     for (const PipelineKey& key : keysOf(settings))
-        ready = resources_->request(key, urgency) && ready;
+        ready = resources_->request(key, urgency, this) && ready;
     if (const auto gamma = gammaVariantOf(context_, specOf(settings)))
-        ready = resources_->requestGamma(*gamma, urgency) && ready;
+        ready = resources_->requestGamma(*gamma, urgency, this) && ready;
     return ready;
 }
 
@@ -281,7 +281,7 @@ bool LiveRenderer::configure(const scene::Scene& scene, const LiveSettings& sett
     resources_->collect();
     // What was one key press away from the settings before may be two from these; prefetch()
     // queues their neighbours again.
-    resources_->dropAhead();
+    dropAhead();
     // Textures are uploaded here: an upload is device work on the one queue, which a frame
     // would wait behind wherever it was submitted (prefetch() uploads them ahead of the key).
     resources_->upload(settings.output.textureDecode, mapReading(settings.output));

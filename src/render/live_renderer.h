@@ -153,6 +153,9 @@ class LiveRenderer {
     // it shows the times.
     void setTiming(bool on) { timing_ = on; }
 
+    // Forgets what this renderer queued ahead and the worker has not started (another renderer
+    // over the same resources keeps what it queued).
+    void dropAhead() { resources_->dropAhead(this); }
     const SceneResources& resources() const { return *resources_; }
     const std::shared_ptr<SceneResources>& sharedResources() const { return resources_; }
     // How many sets of targets were built (current and spare), for tests.

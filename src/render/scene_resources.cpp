@@ -340,7 +340,13 @@ void SceneResources::queueLocked(const Job& job) {
     const auto queued = std::find_if(queue_.begin(), queue_.end(),
                                      [&](const Job& other) { return other.key == job.key; });
     if (queued != queue_.end()) {
-        if (job.urgency == Urgency::Ahead || queued->urgency == Urgency::Needed) return;
+        if (queued->urgency == Urgency::Needed) return;
+        if (job.urgency == Urgency::Ahead) {
+            for (const void* owner : job.owners)
+                if (std::ranges::find(queued->owners, owner) == queued->owners.end())
+                    queued->owners.push_back(owner);
+            return;
+        }
         queue_.erase(queued); // needed now: queued again below, before what is only ahead
     }
     // Needed jobs go after the Needed ones already queued, before every Ahead one.
@@ -354,20 +360,20 @@ void SceneResources::queueLocked(const Job& job) {
     wake_.notify_all();
 }
 
-bool SceneResources::request(const PipelineKey& key, Urgency urgency) {
+bool SceneResources::request(const PipelineKey& key, Urgency urgency, const void* owner) {
     const auto layouts = layouts_.find(key.shading);
     if (layouts == layouts_.end())
         throw std::logic_error("scene resources: a request before the layouts were built");
     std::lock_guard lock(mutex_);
     if (compiledLocked(key)) return true;
-    queueLocked({key, &layouts->second, urgency});
+    queueLocked({key, &layouts->second, urgency, {owner}});
     return false;
 }
 
-bool SceneResources::requestGamma(const GammaVariant& variant, Urgency urgency) {
+bool SceneResources::requestGamma(const GammaVariant& variant, Urgency urgency, const void* owner) {
     std::lock_guard lock(mutex_);
     if (compiledLocked(variant)) return true;
-    queueLocked({variant, nullptr, urgency});
+    queueLocked({variant, nullptr, urgency, {owner}});
     return false;
 }
 
@@ -434,9 +440,13 @@ void SceneResources::work(std::stop_token stop) {
     }
 }
 
-void SceneResources::dropAhead() {
+void SceneResources::dropAhead(const void* owner) {
     std::lock_guard lock(mutex_);
-    std::erase_if(queue_, [](const Job& job) { return job.urgency == Urgency::Ahead; });
+    std::erase_if(queue_, [&](Job& job) {
+        if (job.urgency != Urgency::Ahead) return false;
+        std::erase(job.owners, owner);
+        return job.owners.empty();
+    });
 }
 
 void SceneResources::collect() {

@@ -93,21 +93,26 @@ class SceneResources {
     // Whether `key` is compiled; if not, queues it for the worker (once; a Needed request
     // moves an Ahead one forward; never one whose compile failed) and returns false. The
     // layouts of key.shading must exist (layouts()), as after any ForwardPass over them.
-    bool request(const PipelineKey& key, Urgency urgency = Urgency::Needed);
+    // `owner`: who asks ahead (a live renderer), whose dropAhead() forgets its requests only.
+    bool request(const PipelineKey& key, Urgency urgency = Urgency::Needed,
+                 const void* owner = nullptr);
     // gamma.comp compiled for `variant` (a gammaVariantFor() result) with these resources'
     // modules, at the first call and kept; the worker's compile is waited for or taken over,
     // as pipeline() does.
     const GammaProgram& gammaProgram(const GammaVariant& variant);
     // As request(), for the gamma pass's program of `variant`.
-    bool requestGamma(const GammaVariant& variant, Urgency urgency = Urgency::Needed);
+    bool requestGamma(const GammaVariant& variant, Urgency urgency = Urgency::Needed,
+                      const void* owner = nullptr);
     // The error of the worker's compile of `key` where it failed; none otherwise. A compile
     // that failed stays failed: it is logged once (collect()), never queued again, and
     // pipeline() or gammaProgram() throw its error.
     std::optional<Error> failure(const PipelineKey& key) const;
     std::optional<Error> failure(const GammaVariant& variant) const;
-    // Forgets the Ahead requests not started yet: the settings they were one key press away
-    // from have changed, and the frames would wait behind them for what they need now.
-    void dropAhead();
+    // Forgets the Ahead requests of `owner` not started yet: the settings they were one key
+    // press away from have changed, and the frames would wait behind them for what they need
+    // now. What another owner asked for too stays queued for it (a split view's halves and the
+    // single view share these resources).
+    void dropAhead(const void* owner);
     // Logs what the worker finished since the last call ("... compiled in N ms (background)",
     // or the error of a compile that failed) on the calling thread, so that the log hook never
     // runs on the worker.
@@ -157,6 +162,7 @@ class SceneResources {
         JobKey key;
         const ForwardLayouts* layouts; // a forward pipeline's; null for a gamma program
         Urgency urgency;
+        std::vector<const void*> owners; // of an Ahead job: who asked for it
     };
     void work(std::stop_token stop);
     // Under mutex_: whether `key` is compiled, and queueing it (request()'s rules).

@@ -37,7 +37,7 @@ void SingleView::switchShading(const Controls& controls, const ViewFrame& frame)
     if (failed_ == wanted) return; // said once; the frames keep the shading before
     if (!next_ || next_->shadingChoice() != wanted) {
         // What was one key away under the old shading would only delay the new one's compiles.
-        renderer_->sharedResources()->dropAhead();
+        renderer_->dropAhead();
         next_ = std::make_unique<render::LiveRenderer>(context_, renderer_->sharedResources(),
                                                        wanted, framesInFlight_);
     }
