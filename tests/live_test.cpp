@@ -64,6 +64,22 @@ class LiveTest : public DeviceTest {
         readback_.reset();
         DeviceTest::TearDown();
     }
+    // Queues ahead the three views one press of C away, each its own variant.
+    void prefetchViews(render::LiveRenderer& renderer) const {
+        for (scene::View view : {scene::View::Cutoff, scene::View::NDotH, scene::View::VDotR}) {
+            scene::ResolvedOutput output = live(scene_).output;
+            output.view = view;
+            renderer.prefetch(scene_, output);
+        }
+    }
+    // The scene with another attenuation: settings of a variant not compiled yet.
+    scene::Scene otherAttenuation() const {
+        scene::Scene next = scene_;
+        next.attenuation = next.attenuation == scene::Attenuation::None
+                               ? scene::Attenuation::Inverse
+                               : scene::Attenuation::None;
+        return next;
+    }
     render::LiveSettings live(const scene::Scene& s) const {
         return {.extent = {kWidth, kHeight},
                 .targetFormat = kTargetFormat,
@@ -170,15 +186,8 @@ TEST_F(LiveTest, ASwitchForgetsWhatWasQueuedForTheNeighboursBefore) {
     const int before = renderer.resources().pipelinesCompiled();
 
     gate->set(true);
-    // Three views one press of C away, each its own variant.
-    for (scene::View view : {scene::View::Cutoff, scene::View::NDotH, scene::View::VDotR}) {
-        scene::ResolvedOutput output = live(scene_).output;
-        output.view = view;
-        renderer.prefetch(scene_, output);
-    }
-    scene::Scene next = scene_;
-    next.attenuation = next.attenuation == scene::Attenuation::None ? scene::Attenuation::Inverse
-                                                                    : scene::Attenuation::None;
+    prefetchViews(renderer);
+    const scene::Scene next = otherAttenuation();
     renderer.configure(next, live(next), /*wait=*/false);
     gate->set(false);
     renderer.sharedResources()->waitIdle();
@@ -201,14 +210,8 @@ TEST_F(LiveTest, AnotherRendererKeepsWhatTheFirstQueuedAhead) {
     const int before = renderer.resources().pipelinesCompiled();
 
     gate->set(true);
-    for (scene::View view : {scene::View::Cutoff, scene::View::NDotH, scene::View::VDotR}) {
-        scene::ResolvedOutput output = live(scene_).output;
-        output.view = view;
-        renderer.prefetch(scene_, output);
-    }
-    scene::Scene next = scene_;
-    next.attenuation = next.attenuation == scene::Attenuation::None ? scene::Attenuation::Inverse
-                                                                    : scene::Attenuation::None;
+    prefetchViews(renderer);
+    const scene::Scene next = otherAttenuation();
     half.configure(next, live(next), /*wait=*/false);
     gate->set(false);
     renderer.sharedResources()->waitIdle();
