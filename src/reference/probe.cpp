@@ -3,13 +3,12 @@
 #include "reference/probe.h"
 
 #include <algorithm>
-#include <atomic>
 #include <cmath>
 #include <string>
-#include <thread>
 #include <utility>
 
 #include "base/error.h"
+#include "base/parallel.h"
 #include "shading.h"
 #include "shading/shading_constants.h"
 
@@ -146,17 +145,7 @@ std::vector<std::uint8_t> cutOffMask(const scene::Scene& scene, const Options& o
         }
     };
     // Rows handed out one at a time, as reference::render() does: disjoint pixels per worker.
-    std::atomic<int> nextRow{0};
-    auto worker = [&] {
-        for (int y = nextRow++; y < h; y = nextRow++)
-            maskRow(y);
-    };
-    const unsigned count = std::clamp(std::thread::hardware_concurrency(), 1u, 64u);
-    std::vector<std::jthread> workers;
-    for (unsigned k = 1; k < count; ++k)
-        workers.emplace_back(worker);
-    worker();
-    workers.clear(); // joins
+    parallelFor(std::size_t(h), 1, [&](std::size_t y) { maskRow(int(y)); });
     return mask;
 }
 

@@ -2,16 +2,15 @@
 #include "reference/reference.h"
 
 #include <algorithm>
-#include <atomic>
 #include <cmath>
 #include <map>
 #include <optional>
 #include <string>
-#include <thread>
 #include <vector>
 
 #include "base/error.h"
 #include "base/memory.h"
+#include "base/parallel.h"
 #include "reference/visibility_margin.h"
 #include "shading.h"
 #include "shading/shading_constants.h"
@@ -605,18 +604,7 @@ Result render(const scene::Scene& scene, const Options& options) {
         }
     };
     // Rows handed out one at a time: the workers touch disjoint pixels only.
-    std::atomic<int> nextRow{0};
-    auto worker = [&] {
-        for (int y = nextRow++; y < h; y = nextRow++)
-            renderRow(y);
-    };
-    {
-        const unsigned count = std::clamp(std::thread::hardware_concurrency(), 1u, 64u);
-        std::vector<std::jthread> workers;
-        for (unsigned k = 1; k < count; ++k)
-            workers.emplace_back(worker);
-        worker();
-    }
+    parallelFor(std::size_t(h), 1, [&](std::size_t y) { renderRow(int(y)); });
     markEdges(result, cutOffSigns, uncertain);
     return result;
 }
@@ -638,27 +626,16 @@ void addEnvelope(const scene::Scene& scene, const Options& options, Result& resu
     const Tracer tracer(scene, options);
     const PixelRays rays(scene.camera, w, h);
     // Pixels handed out in runs: the workers touch disjoint pixels only.
-    constexpr int kRun = 64;
-    std::atomic<std::size_t> next{0};
-    auto worker = [&] {
-        for (std::size_t first = next.fetch_add(kRun); first < marked.size();
-             first = next.fetch_add(kRun))
-            for (std::size_t k = first; k < std::min(first + kRun, marked.size()); ++k) {
-                const int p = marked[k];
-                const Hit hit = tracer.trace(rays.ray(p % w, p / w));
-                if (hit.object < 0) continue;
-                const Tracer::Shaded shaded = tracer.shade(hit, options.uvSlackTexels);
-                for (int c = 0; c < 3; ++c) {
-                    result.radianceLow[3 * std::size_t(p) + c] = shaded.low[c];
-                    result.radianceHigh[3 * std::size_t(p) + c] = shaded.high[c];
-                }
-            }
-    };
-    const unsigned count = std::clamp(std::thread::hardware_concurrency(), 1u, 64u);
-    std::vector<std::jthread> workers;
-    for (unsigned k = 1; k < count && k * kRun < marked.size(); ++k)
-        workers.emplace_back(worker);
-    worker();
+    parallelFor(marked.size(), 64, [&](std::size_t k) {
+        const int p = marked[k];
+        const Hit hit = tracer.trace(rays.ray(p % w, p / w));
+        if (hit.object < 0) return;
+        const Tracer::Shaded shaded = tracer.shade(hit, options.uvSlackTexels);
+        for (int c = 0; c < 3; ++c) {
+            result.radianceLow[3 * std::size_t(p) + c] = shaded.low[c];
+            result.radianceHigh[3 * std::size_t(p) + c] = shaded.high[c];
+        }
+    });
 }
 
 struct PixelTracer::Impl {
