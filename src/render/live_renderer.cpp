@@ -268,8 +268,9 @@ bool LiveRenderer::buildSpare(const Settings& settings) {
     return true;
 }
 
-bool LiveRenderer::configure(const scene::Scene& scene, const LiveSettings& settings, bool wait) {
-    if (scene.objects.size() != resources_->objectCount())
+void LiveRenderer::take(const Settings& wanted) {
+    const LiveSettings& settings = wanted.live;
+    if (wanted.scene.objects.size() != resources_->objectCount())
         throw std::logic_error("live renderer: the scene's objects changed");
     // An sRGB target where the mode does not ask for one would encode once more, silently:
     // refuse a target of the wrong kind.
@@ -285,12 +286,15 @@ bool LiveRenderer::configure(const scene::Scene& scene, const LiveSettings& sett
     // Textures are uploaded here: an upload is device work on the one queue, which a frame
     // would wait behind wherever it was submitted (prefetch() uploads them ahead of the key).
     resources_->upload(settings.output.textureDecode, mapReading(settings.output));
-    Settings wanted{.scene = scene, .live = settings};
-    // The frames before can go on only where their targets fit the caller's images.
-    const bool fits = fitsTargets(settings);
     wanted_.reset();
     failure_.reset();
-    if (wait || !fits) return apply(wanted);
+}
+
+bool LiveRenderer::configure(const scene::Scene& scene, const LiveSettings& settings, bool wait) {
+    const Settings wanted{.scene = scene, .live = settings};
+    take(wanted);
+    // The frames before can go on only where their targets fit the caller's images.
+    if (wait || !fitsTargets(settings)) return apply(wanted);
     // The shininess alone changed: the runtime exponent draws every value with one variant.
     const Settings runtime = withRuntime(wanted);
     const bool exponentOnly = sameUnderRuntime(wanted, drawn_);
@@ -307,12 +311,7 @@ bool LiveRenderer::configure(const scene::Scene& scene, const LiveSettings& sett
 }
 
 bool LiveRenderer::configure(const Settings& settings) {
-    if (settings.scene.objects.size() != resources_->objectCount())
-        throw std::logic_error("live renderer: the scene's objects changed");
-    resources_->collect();
-    resources_->upload(settings.live.output.textureDecode, mapReading(settings.live.output));
-    wanted_.reset();
-    failure_.reset();
+    take(settings);
     return apply(settings);
 }
 
@@ -486,14 +485,14 @@ std::optional<PassTimes> LiveRenderer::gpuTimes(int slot) const {
     return times;
 }
 
-// A spare's radiance attachment and readback are new memory: in a virtual machine each page's
-// first write faults, tens of milliseconds for both at 1280x720 (docs/performance.md), which
-// would otherwise fall in the screenshot's frame. Each frame writes a band of their rows, before
-// its own passes, until every page is written.
 bool LiveRenderer::sparesWritten() const {
     return std::ranges::all_of(spares_, [](const auto& t) { return pagesWritten(*t); });
 }
 
+// A spare's images and radiance readback are new memory: in a virtual machine each page's first
+// write faults, tens of milliseconds at 1280x720 (docs/performance.md), which would otherwise
+// fall in the frame of the key that swaps the spare in. Each frame writes a band of one spare's
+// rows, before its own passes, until every page is written.
 void LiveRenderer::touchSparesAhead(const ::vk::raii::CommandBuffer& cmd) {
     const auto band = [](std::uint32_t height, std::uint32_t written) {
         return std::min((height + kBands - 1) / kBands, height - written);

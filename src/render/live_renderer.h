@@ -187,6 +187,9 @@ class LiveRenderer {
         bool exponentOnly = false; // only the shininess differs from the settings drawn before
         bool runtimeDrawn = false; // drawn with the runtime exponent, waiting to settle
     };
+    // What every configure() does first: `wanted` checked, what was queued ahead forgotten,
+    // its textures uploaded, nothing waiting to be drawn any more.
+    void take(const Settings& wanted);
     Settings oneAway(const scene::Scene& scene, const scene::ResolvedOutput& output) const;
     Settings shotOf() const; // the last configured settings, keeping their radiance
     std::vector<PipelineKey> keysOf(const Settings& settings);
