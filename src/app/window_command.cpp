@@ -63,6 +63,13 @@ WindowArgs withExercise(WindowArgs args, const exercise::Exercise& e) {
     return args;
 }
 
+// An option that is on or off: anything else is a usage error.
+bool onOrOff(const std::string& option, const std::string& value) {
+    if (value != "on" && value != "off")
+        throwInput(option + ": unknown value \"" + value + "\" (expected on, off)");
+    return value == "on";
+}
+
 int runWindow(WindowArgs args) {
     const exercise::Exercise* ex = nullptr;
     if (!args.exercise.empty()) {
@@ -77,16 +84,14 @@ int runWindow(WindowArgs args) {
                      .screenshot = args.screenshot,
                      .screenshotUi = args.screenshotUi,
                      .screenshotExr = args.screenshotExr,
-                     .ui = args.ui == "on",
+                     .ui = onOrOff("--ui", args.ui),
                      .probe = args.probe,
                      .orbit = args.orbit,
                      .vsync = !args.noVsync};
     loop.faults = parseTestFaults(args.testFaults);
     loop.panelText = args.testPanelText;
     loop.exercise = ex;
-    if (args.cacheWarmer != "on" && args.cacheWarmer != "off")
-        throwInput("--cache-warmer: unknown value \"" + args.cacheWarmer + "\" (expected on, off)");
-    loop.cacheWarmer = args.cacheWarmer == "on";
+    loop.cacheWarmer = onOrOff("--cache-warmer", args.cacheWarmer);
     const auto presentPath = parsePresentPath(args.present);
     if (!presentPath)
         throwInput("--present: unknown value \"" + args.present +
@@ -106,8 +111,6 @@ int runWindow(WindowArgs args) {
         checkExtension("--screenshot-ui", args.screenshotUi, {".png"});
         shotOutputs.push_back({"--screenshot-ui's PNG", args.screenshotUi});
     }
-    if (args.ui != "on" && args.ui != "off")
-        throwInput("--ui: unknown value \"" + args.ui + "\" (expected on, off)");
     // With --split, the window's controls are the left side's; the right side's go to the
     // split view.
     std::optional<SplitSides> sides;
