@@ -2,12 +2,15 @@
 // leave the frames drawing the previous settings until the worker is done, then exactly the new
 // ones; a shininess that moves is drawn with the runtime exponent, within a code of the variant
 // with the exponent baked in; a switch forgets the compiles queued for the settings before;
-// a compile that fails is kept as failed; prepared compute targets and a screenshot's; the pass
-// times of a slot's last frame, across a wrap of the queue's timestamp counter too.
+// compiled settings wait for their code where a callback builds it (the window's cache warmer),
+// and not past the wait; a compile that fails is kept as failed; prepared compute targets and a
+// screenshot's; the pass times of a slot's last frame, across a wrap of the queue's timestamp
+// counter too.
 #include <algorithm>
 #include <condition_variable>
 #include <cstring>
 #include <mutex>
+#include <thread>
 
 #include "base/error.h"
 #include "device_fixture.h"
@@ -147,6 +150,64 @@ TEST_F(LiveTest, SettingsBeforeAreDrawnUntilTheNewPipelinesAreCompiled) {
     EXPECT_GE(renderer.sharedResources()->pipelinesCompiledInBackground(), 1);
     EXPECT_EQ(after.rgba, drawnAlone(next).rgba);
     EXPECT_GT(largestDifference(after, before), 8) << "the attenuation changed nothing";
+}
+
+// With a code-ready callback (the window's cache warmer), compiled settings are drawn once it
+// says their code is built: it is asked only for pipelines this renderer has not drawn, and
+// settings back to ones drawn before switch at once.
+TEST_F(LiveTest, CompiledSettingsWaitUntilTheirCodeIsBuilt) {
+    render::LiveRenderer renderer(context(), scene_, scene::ShaderKind::Specialized, 1);
+    renderer.configure(scene_, live(scene_));
+    const image::Image8 before = draw(renderer, scene_);
+    const scene::Scene next = otherAttenuation();
+    while (!renderer.request(next, live(next)))
+        renderer.sharedResources()->waitIdle();
+
+    bool built = false;
+    std::vector<std::vector<render::PipelineKey>> asked;
+    renderer.setCodeReady([&](const render::LiveRenderer::Settings&,
+                              const std::vector<render::PipelineKey>& pipelines) {
+        asked.push_back(pipelines);
+        return built;
+    });
+    renderer.configure(next, live(next), /*wait=*/false);
+    EXPECT_FALSE(renderer.current()) << "compiled settings were drawn before their code";
+    for (int frame = 0; frame < 2; ++frame)
+        EXPECT_EQ(draw(renderer, next).rgba, before.rgba) << "frame " << frame;
+    ASSERT_FALSE(asked.empty());
+    const auto drawnBefore = renderer.pipelinesOf({.scene = scene_, .live = live(scene_)});
+    for (const render::PipelineKey& key : asked.back())
+        EXPECT_EQ(std::ranges::count(drawnBefore, key), 0) << "asked for a pipeline drawn before";
+
+    built = true;
+    const image::Image8 after = draw(renderer, next);
+    EXPECT_TRUE(renderer.current());
+    EXPECT_EQ(after.rgba, drawnAlone(next).rgba);
+
+    const std::size_t asks = asked.size();
+    renderer.configure(scene_, live(scene_), /*wait=*/false);
+    EXPECT_TRUE(renderer.current()) << "settings drawn before waited for their code";
+    EXPECT_EQ(asked.size(), asks);
+    EXPECT_EQ(draw(renderer, scene_).rgba, before.rgba);
+}
+
+// Code that is never said to be built does not hold the settings back for long: they are drawn
+// kCodeWaitSeconds after their pipelines were compiled.
+TEST_F(LiveTest, SettingsWhoseCodeIsNotBuiltAreDrawnAfterTheWait) {
+    render::LiveRenderer renderer(context(), scene_, scene::ShaderKind::Specialized, 1);
+    renderer.configure(scene_, live(scene_));
+    const image::Image8 before = draw(renderer, scene_);
+    const scene::Scene next = otherAttenuation();
+    while (!renderer.request(next, live(next)))
+        renderer.sharedResources()->waitIdle();
+    renderer.setCodeReady([](const auto&, const auto&) { return false; });
+    renderer.configure(next, live(next), /*wait=*/false);
+    EXPECT_EQ(draw(renderer, next).rgba, before.rgba); // the wait starts here
+    EXPECT_FALSE(renderer.current());
+    std::this_thread::sleep_for(
+        std::chrono::duration<double>(render::LiveRenderer::kCodeWaitSeconds + 0.05));
+    EXPECT_EQ(draw(renderer, next).rgba, drawnAlone(next).rgba);
+    EXPECT_TRUE(renderer.current());
 }
 
 TEST_F(LiveTest, MovingShininessIsDrawnWithTheRuntimeExponent) {

@@ -139,13 +139,26 @@ void touchOwn(const ::vk::raii::CommandBuffer& cmd, const FrameTargets& t, std::
 
 } // namespace
 
-std::vector<PipelineKey> LiveRenderer::keysOf(const Settings& settings) {
+std::vector<PipelineKey> LiveRenderer::pipelinesOf(const Settings& settings) {
     ForwardOptions options = forwardOptions(settings.scene, settings.live.output, shading_);
     options.runtimeExponent = settings.runtime;
     return ForwardPass::pipelineKeys(
         *resources_, settings.scene,
         liveFormats(settings.live, shading_, settings.scene.objects.size()), options,
         settings.live.output.textureDecode);
+}
+
+std::vector<PipelineKey> LiveRenderer::notDrawnHere(const Settings& settings) {
+    std::vector<PipelineKey> missing;
+    for (const PipelineKey& key : pipelinesOf(settings))
+        if (!drawnHere_.contains(key)) missing.push_back(key);
+    return missing;
+}
+
+bool LiveRenderer::codeBuilt(const Settings& settings) {
+    if (!codeReady_) return true;
+    const std::vector<PipelineKey> missing = notDrawnHere(settings);
+    return missing.empty() || codeReady_(settings, missing);
 }
 
 LiveRenderer::Settings LiveRenderer::withRuntime(Settings settings) {
@@ -156,7 +169,7 @@ LiveRenderer::Settings LiveRenderer::withRuntime(Settings settings) {
 // Whether the runtime exponent draws `a` and `b` with the same pipelines: they differ at most in
 // their shininess.
 bool LiveRenderer::sameUnderRuntime(const Settings& a, const Settings& b) {
-    return keysOf(withRuntime(a)) == keysOf(withRuntime(b));
+    return pipelinesOf(withRuntime(a)) == pipelinesOf(withRuntime(b));
 }
 
 TargetSpec LiveRenderer::specOf(const Settings& settings) const {
@@ -170,7 +183,7 @@ TargetSpec LiveRenderer::specOf(const Settings& settings) const {
 // that are not.
 bool LiveRenderer::readyFor(const Settings& settings, SceneResources::Urgency urgency) {
     bool ready = true;
-    for (const PipelineKey& key : keysOf(settings))
+    for (const PipelineKey& key : pipelinesOf(settings))
         ready = resources_->request(key, urgency, this) && ready;
     if (const auto gamma = gammaVariantOf(context_, specOf(settings)))
         ready = resources_->requestGamma(*gamma, urgency, this) && ready;
@@ -180,7 +193,7 @@ bool LiveRenderer::readyFor(const Settings& settings, SceneResources::Urgency ur
 // Whether every pipeline `settings` draws with is compiled (queues nothing).
 bool LiveRenderer::compiledFor(const Settings& settings) {
     const auto gamma = gammaVariantOf(context_, specOf(settings));
-    return std::ranges::all_of(keysOf(settings),
+    return std::ranges::all_of(pipelinesOf(settings),
                                [&](const PipelineKey& key) { return resources_->ready(key); }) &&
            (!gamma || resources_->ready(*gamma));
 }
@@ -188,7 +201,7 @@ bool LiveRenderer::compiledFor(const Settings& settings) {
 // The error of a compile `settings` draws with that failed in the worker; none while each is
 // compiled or may still be.
 std::optional<Error> LiveRenderer::failureOf(const Settings& settings) {
-    for (const PipelineKey& key : keysOf(settings))
+    for (const PipelineKey& key : pipelinesOf(settings))
         if (std::optional<Error> failed = resources_->failure(key)) return failed;
     if (const auto gamma = gammaVariantOf(context_, specOf(settings)))
         return resources_->failure(*gamma);
@@ -206,6 +219,8 @@ bool LiveRenderer::apply(const Settings& settings) {
     // frames in flight keep pointing at the pipelines of the pass before, which stay.
     pass_.emplace(*resources_, settings.scene, formats, options, live.output.textureDecode);
     drawn_ = settings;
+    for (const PipelineKey& key : pipelinesOf(settings))
+        drawnHere_.insert(key);
     if (targets_ && targets_->spec == spec) return false;
     const auto spare = std::ranges::find_if(
         spares_, [&](const std::unique_ptr<FrameTargets>& t) { return t->spec == spec; });
@@ -298,11 +313,14 @@ bool LiveRenderer::configure(const scene::Scene& scene, const LiveSettings& sett
     // The shininess alone changed: the runtime exponent draws every value with one variant.
     const Settings runtime = withRuntime(wanted);
     const bool exponentOnly = sameUnderRuntime(wanted, drawn_);
-    if (compiledFor(wanted)) return apply(wanted);
+    // The code of a shininess that may still be moving is not asked for: its value may be gone
+    // by the next frame.
+    if (compiledFor(wanted) && (exponentOnly ? notDrawnHere(wanted).empty() : codeBuilt(wanted)))
+        return apply(wanted);
     wanted_ = Wanted{.settings = wanted,
                      .since = std::chrono::steady_clock::now(),
                      .exponentOnly = exponentOnly};
-    if (exponentOnly && readyFor(runtime)) {
+    if (exponentOnly && readyFor(runtime) && codeBuilt(runtime)) {
         wanted_->runtimeDrawn = true;
         return apply(runtime);
     }
@@ -419,7 +437,7 @@ void LiveRenderer::advance() {
     // A shininess still moving is not compiled for: its value may be gone by the next frame.
     if (w.exponentOnly && !settled) {
         const Settings runtime = withRuntime(w.settings);
-        if (!w.runtimeDrawn && readyFor(runtime)) {
+        if (!w.runtimeDrawn && readyFor(runtime) && codeBuilt(runtime)) {
             w.runtimeDrawn = true;
             apply(runtime);
             if (log_)
@@ -434,12 +452,19 @@ void LiveRenderer::advance() {
         wanted_.reset();
         return;
     }
+    // Asked for while the compile runs: the code is built on another device meanwhile.
+    const bool code = codeBuilt(w.settings);
     if (!readyFor(w.settings)) return;
+    const auto now = std::chrono::steady_clock::now();
+    if (!w.compiledAt) w.compiledAt = now;
+    if (!code && std::chrono::duration<double>(now - *w.compiledAt).count() < kCodeWaitSeconds)
+        return;
     const int frames = w.frames;
     apply(w.settings);
     wanted_.reset();
     if (log_)
-        log_("new settings drawn after " + std::to_string(frames) + " frames of the ones before");
+        log_("new settings drawn after " + std::to_string(frames) + " frames of the ones before" +
+             (code ? "" : ", their code not built ahead"));
 }
 
 void LiveRenderer::record(const ::vk::raii::CommandBuffer& cmd, const scene::Scene& scene, int slot,

@@ -8,6 +8,7 @@
 #include <functional>
 #include <memory>
 #include <optional>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -61,10 +62,20 @@ struct LiveSettings {
 // waiting for the compile on the render thread: the frame never waits for a compile it can do
 // without. New settings whose compile fails in the worker are never drawn: nothing waits for
 // them any more, the frames keep the settings before, and failure() says why.
+//
+// On a CPU device a compiled pipeline is not yet machine code: llvmpipe builds that at the
+// pipeline's first draw, tens of milliseconds in the frame that draws it, unless Mesa's shader
+// cache has it. With setCodeReady(), settings whose pipelines this renderer has not drawn are
+// switched to once the callback says their code is built (the window's CacheWarmer draws them
+// on a device of its own, which leaves the code in the cache), or kCodeWaitSeconds after
+// their pipelines were compiled, whichever comes first; the frames keep the settings before
+// meanwhile, as they do while a compile runs.
 class LiveRenderer {
   public:
     // How long a shininess stays the same before its baked-in exponent is compiled.
     static constexpr double kSettleSeconds = 0.5;
+    // How long compiled settings wait for setCodeReady()'s callback before they are drawn anyway.
+    static constexpr double kCodeWaitSeconds = 0.5;
 
     // `sceneFile`: the scene as loaded, whose objects every later scene() keeps (the controls
     // change materials, lights, the camera and the output, never the objects' textures).
@@ -177,6 +188,15 @@ class LiveRenderer {
     // Draws exactly `settings` (the runtime exponent where they say so) from the next record()
     // on, compiling here what they need, as configure(..., wait = true) does.
     bool configure(const Settings& settings);
+    // The pipelines `settings` draw with, one per drawable object. Equal keys on two devices
+    // are the same pipeline, with the same machine code.
+    std::vector<PipelineKey> pipelinesOf(const Settings& settings);
+    // Whether the machine code of `pipelines`, which `settings` draw with, is built where this
+    // renderer's device finds it; when it is not, the callee has it built (see the class
+    // comment). Called on the render thread, once a frame while settings wait.
+    using CodeReady =
+        std::function<bool(const Settings& settings, const std::vector<PipelineKey>& pipelines)>;
+    void setCodeReady(CodeReady ready) { codeReady_ = std::move(ready); }
 
   private:
     // Settings configured but not drawn yet (or drawn with the runtime exponent).
@@ -186,13 +206,19 @@ class LiveRenderer {
         int frames = 0;                              // frames recorded since
         bool exponentOnly = false; // only the shininess differs from the settings drawn before
         bool runtimeDrawn = false; // drawn with the runtime exponent, waiting to settle
+        // When their pipelines were first found compiled: the wait for their code starts.
+        std::optional<std::chrono::steady_clock::time_point> compiledAt;
     };
     // What every configure() does first: `wanted` checked, what was queued ahead forgotten,
     // its textures uploaded, nothing waiting to be drawn any more.
     void take(const Settings& wanted);
     Settings oneAway(const scene::Scene& scene, const scene::ResolvedOutput& output) const;
     Settings shotOf() const; // the last configured settings, keeping their radiance
-    std::vector<PipelineKey> keysOf(const Settings& settings);
+    // Whether the code of what `settings` draw with is built: drawn by this renderer before,
+    // or said so by codeReady_ (always, without one).
+    bool codeBuilt(const Settings& settings);
+    // The pipelines of `settings` this renderer has not drawn.
+    std::vector<PipelineKey> notDrawnHere(const Settings& settings);
     // `settings` drawn with the runtime exponent.
     static Settings withRuntime(Settings settings);
     bool sameUnderRuntime(const Settings& a, const Settings& b);
@@ -215,6 +241,8 @@ class LiveRenderer {
     Settings drawn_;
     std::optional<Wanted> wanted_;
     std::optional<Error> failure_; // of the last configure()'s settings (failure())
+    CodeReady codeReady_;
+    std::set<PipelineKey> drawnHere_; // the pipelines of every settings applied
     // Members in creation order; destruction runs bottom-up.
     std::shared_ptr<SceneResources> resources_;
     FrameInputs inputs_;
