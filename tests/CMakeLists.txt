@@ -83,8 +83,10 @@ halfway_add_gtest(maps_test SOURCES maps_test.cpp LIBS halfway_device_fixture)
 halfway_add_gtest(settings_test SOURCES settings_test.cpp LIBS halfway_device_fixture)
 halfway_add_gtest(live_test SOURCES live_test.cpp LIBS halfway_device_fixture)
 # The window's cache warmer against Mesa's shader cache (its own devices and cache folder).
+# Alone under ctest -j: whether the cache held a draw's code is told by the draw's time.
 halfway_add_gtest(cache_warmer_test SOURCES cache_warmer_test.cpp
-                  ${CMAKE_SOURCE_DIR}/src/app/window/cache_warmer.cpp LIBS halfway_render)
+                  ${CMAKE_SOURCE_DIR}/src/app/window/cache_warmer.cpp LIBS halfway_render
+                  PROPERTIES ${HALFWAY_ALL_CORES})
 target_compile_definitions(cache_warmer_test PRIVATE HALFWAY_TEST_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 # The contract's hard cases (scenes/hard/): finite, within the tolerances, validation silent.
 halfway_add_gtest(hard_cases_test SOURCES hard_cases_test.cpp LIBS halfway_device_fixture)

@@ -1,7 +1,8 @@
-// The window's cache warmer: what it draws, small and on a device of its own, leaves in Mesa's
-// shader cache all the code that a frame of the same settings at another size, on another
-// device, needs; settings it did not draw still need new code. Each test opens its own devices,
-// with the validation layer on, over a shader cache folder of its own.
+// The window's cache warmer: what either lane draws, small and on a device of its own, leaves in
+// Mesa's shader cache all the code that a frame of the same settings at another size, on another
+// device, needs; settings it did not draw still need new code; what the window waits for is
+// drawn once; a cache that runs before filled is found, and then nothing waits. Each test opens its
+// own devices, with the validation layer on, over a shader cache folder of its own.
 #include <cstdlib>
 #include <filesystem>
 #include <string>
@@ -94,7 +95,7 @@ TEST_F(CacheWarmerTest, WhatItDrewNeedsNoNewCodeAtAnotherSize) {
     const auto phong = settingsOf(scene_, scene::SpecularModel::Phong, 16);
     const auto blinn = settingsOf(scene_, scene::SpecularModel::BlinnPhong, 64);
     {
-        app::CacheWarmer warmer(openLavapipe, scene_, {}, 0);
+        app::CacheWarmer warmer(openLavapipe, scene_, {}, 0, 0);
         warmer.warm({phong});
         warmer.waitIdle();
         EXPECT_EQ(warmer.drawn(), 1);
@@ -109,26 +110,88 @@ TEST_F(CacheWarmerTest, WhatItDrewNeedsNoNewCodeAtAnotherSize) {
     EXPECT_GT(cacheEntries(dir_), warmed) << "settings the warmer did not draw built no code";
 }
 
+// What the window waits for is drawn by the wanted lane, once: then it is said to be drawn, its
+// code needs no new cache entry on another device, and the ahead lane passes it over.
+TEST_F(CacheWarmerTest, WhatTheWindowWaitsForIsDrawnOnceAndLeftInTheCache) {
+    const auto phong = settingsOf(scene_, scene::SpecularModel::Phong, 16);
+    std::vector<render::PipelineKey> pipelines;
+    {
+        vk::Context context = openLavapipe();
+        render::LiveRenderer renderer(context, scene_, {}, 1);
+        pipelines = renderer.pipelinesOf(phong);
+    }
+    ASSERT_FALSE(pipelines.empty());
+    {
+        app::CacheWarmer warmer(openLavapipe, scene_, {}, 0, 0);
+        EXPECT_FALSE(warmer.drawnOrAsk(phong, pipelines));
+        EXPECT_FALSE(warmer.drawnOrAsk(phong, pipelines)); // asked once: not queued again
+        warmer.waitIdle();
+        EXPECT_TRUE(warmer.drawnOrAsk(phong, pipelines));
+        warmer.warm({phong});
+        warmer.waitIdle();
+        EXPECT_EQ(warmer.drawn(), 1);
+        EXPECT_EQ(warmer.failure(), "");
+        EXPECT_EQ(warmer.validationMessages(), 0);
+    }
+    const int warmed = cacheEntries(dir_);
+    if (warmed == 0) GTEST_SKIP() << "Mesa's shader cache is off (MESA_SHADER_CACHE_DISABLE?)";
+    drawAlone(phong);
+    EXPECT_EQ(cacheEntries(dir_), warmed) << "a frame of the settings waited for built new code";
+}
+
+// The wanted lane's first draw tells whether runs before filled the cache: over an empty
+// cache folder, settings not drawn are waited for; over the folder a warmer before filled, its
+// first draw finds its code there, and settings not drawn are not waited for.
+TEST_F(CacheWarmerTest, AFilledCacheIsFoundByTheFirstDrawAndThenNothingWaits) {
+    const auto phong = settingsOf(scene_, scene::SpecularModel::Phong, 16);
+    const auto blinn = settingsOf(scene_, scene::SpecularModel::BlinnPhong, 64);
+    std::vector<render::PipelineKey> phongPipelines, blinnPipelines;
+    {
+        vk::Context context = openLavapipe();
+        render::LiveRenderer renderer(context, scene_, {}, 1);
+        phongPipelines = renderer.pipelinesOf(phong);
+        blinnPipelines = renderer.pipelinesOf(blinn);
+    }
+    for (const bool filled : {false, true}) {
+        app::CacheWarmer warmer(openLavapipe, scene_, {}, 0, 0);
+        EXPECT_FALSE(warmer.drawnOrAsk(phong, phongPipelines)) << "filled " << filled;
+        warmer.waitIdle();
+        if (!filled && cacheEntries(dir_) == 0)
+            GTEST_SKIP() << "Mesa's shader cache is off (MESA_SHADER_CACHE_DISABLE?)";
+        EXPECT_EQ(warmer.drawnOrAsk(blinn, blinnPipelines), filled) << "filled " << filled;
+        warmer.waitIdle();
+        EXPECT_EQ(warmer.drawn(), filled ? 1 : 2);
+        EXPECT_EQ(warmer.validationMessages(), 0);
+    }
+}
+
 TEST_F(CacheWarmerTest, NewSettingsReplaceThoseNotDrawnYet) {
-    app::CacheWarmer warmer(openLavapipe, scene_, {}, 0);
-    std::vector<render::LiveRenderer::Settings> many(
-        6, settingsOf(scene_, scene::SpecularModel::Phong, 16));
+    app::CacheWarmer warmer(openLavapipe, scene_, {}, 0, 0);
+    // Six exponents, six pipelines: the first warm() also opens the wanted lane, which draws
+    // the last of them.
+    std::vector<render::LiveRenderer::Settings> many;
+    for (int i = 0; i < 6; ++i)
+        many.push_back(settingsOf(scene_, scene::SpecularModel::Phong, 16 + i));
     warmer.warm(many);
     warmer.warm({settingsOf(scene_, scene::SpecularModel::BlinnPhong, 64)});
     warmer.waitIdle();
-    // At most the one it had started, and the new one.
-    EXPECT_GE(warmer.drawn(), 1);
-    EXPECT_LE(warmer.drawn(), 2);
+    // At most the one the ahead lane had started, the wanted lane's, and the new one.
+    EXPECT_GE(warmer.drawn(), 2);
+    EXPECT_LE(warmer.drawn(), 3);
     EXPECT_EQ(warmer.failure(), "");
 }
 
 TEST_F(CacheWarmerTest, ADeviceThatCannotOpenIsSaidAndDrawsNothing) {
     app::CacheWarmer warmer([]() -> vk::Context { throw std::runtime_error("no such device"); },
-                            scene_, {}, 0);
-    warmer.warm({settingsOf(scene_, scene::SpecularModel::Phong, 16)});
+                            scene_, {}, 0, 0);
+    const auto phong = settingsOf(scene_, scene::SpecularModel::Phong, 16);
+    warmer.warm({phong});
     warmer.waitIdle();
     EXPECT_EQ(warmer.drawn(), 0);
     EXPECT_NE(warmer.failure().find("no such device"), std::string::npos) << warmer.failure();
+    // Nothing waits for code it cannot build.
+    const render::PipelineKey key{};
+    EXPECT_TRUE(warmer.drawnOrAsk(phong, {key}));
 }
 
 } // namespace

@@ -1,4 +1,5 @@
-// The cache warmer's thread: its own device and live renderer, one small frame per settings.
+// The cache warmer's lanes: each a thread with its own device and live renderer, one small frame
+// per settings.
 #include "app/window/cache_warmer.h"
 
 #include <sys/resource.h>
@@ -26,64 +27,136 @@ int CacheWarmer::left() {
     return leftRunning.load();
 }
 
+bool CacheWarmer::Drawn::all(const std::vector<render::PipelineKey>& keys) {
+    std::lock_guard lock(mutex);
+    return std::ranges::all_of(keys, [&](const auto& key) { return pipelines.contains(key); });
+}
+
+void CacheWarmer::Drawn::add(const std::vector<render::PipelineKey>& keys) {
+    std::lock_guard lock(mutex);
+    pipelines.insert(keys.begin(), keys.end());
+}
+
 CacheWarmer::CacheWarmer(std::function<vk::Context()> open, scene::Scene sceneFile,
-                         render::ShadingChoice shading, int niceness)
-    : shading_(shading), state_(std::make_shared<State>()) {
-    thread_ = std::thread([state = state_, open = std::move(open), scene = std::move(sceneFile),
-                           shading = std::move(shading),
-                           niceness] { run(state, open, scene, shading, niceness); });
+                         render::ShadingChoice shading, int aheadNiceness, int wantedNiceness)
+    : open_(std::move(open)), sceneFile_(std::move(sceneFile)), shading_(std::move(shading)) {
+    start(ahead_, aheadNiceness, /*wanted=*/false);
+    start(wanted_, wantedNiceness, /*wanted=*/true);
+}
+
+void CacheWarmer::start(Lane& lane, int niceness, bool wanted) {
+    lane.state->open = !wanted;
+    // Each thread keeps its own copies: a lane left running outlives the warmer.
+    lane.thread = std::thread(
+        [state = lane.state, drawn = drawn_, open = open_, scene = sceneFile_, shading = shading_,
+         niceness, wanted] { run(state, drawn, open, scene, shading, niceness, wanted); });
 }
 
 CacheWarmer::~CacheWarmer() {
-    std::unique_lock lock(state_->mutex);
-    state_->stop = true;
-    state_->queue.clear();
-    state_->wake.notify_all();
-    if (state_->idle.wait_for(lock, std::chrono::milliseconds(kStopWaitMs),
-                              [this] { return state_->finished; })) {
+    stop(ahead_);
+    stop(wanted_);
+}
+
+void CacheWarmer::stop(Lane& lane) {
+    State& s = *lane.state;
+    std::unique_lock lock(s.mutex);
+    s.stop = true;
+    s.queue.clear();
+    s.wake.notify_all();
+    if (s.idle.wait_for(lock, std::chrono::milliseconds(kStopWaitMs), [&] { return s.finished; })) {
         lock.unlock();
-        thread_.join();
+        lane.thread.join();
         return;
     }
     ++leftRunning; // the thread owns what it uses: State is shared, the rest its own
-    state_->left = true;
+    s.left = true;
     lock.unlock();
-    thread_.detach();
+    lane.thread.detach();
 }
 
 void CacheWarmer::warm(std::vector<render::LiveRenderer::Settings> settings) {
+    if (settings.empty()) return;
     {
-        std::lock_guard lock(state_->mutex);
-        state_->queue.assign(std::make_move_iterator(settings.begin()),
-                             std::make_move_iterator(settings.end()));
+        // The window has drawn its first frame: the wanted lane opens its device, and draws the
+        // last of these (a screenshot's, near the window's own) once, so that its textures and
+        // the code all settings share are there before the first key waits for it.
+        State& s = *wanted_.state;
+        std::lock_guard lock(s.mutex);
+        if (!s.open) {
+            s.queue.assign(1, std::move(settings.back()));
+            settings.pop_back(); // not the ahead lane's too
+        }
+        s.open = true;
+        s.wake.notify_all();
     }
-    state_->wake.notify_all();
+    State& s = *ahead_.state;
+    std::lock_guard lock(s.mutex);
+    s.queue.assign(std::make_move_iterator(settings.begin()),
+                   std::make_move_iterator(settings.end()));
+    s.wake.notify_all();
+}
+
+bool CacheWarmer::drawnOrAsk(const render::LiveRenderer::Settings& settings,
+                             const std::vector<render::PipelineKey>& pipelines) {
+    if (drawn_->all(pipelines)) return true;
+    {
+        std::lock_guard lock(drawn_->mutex);
+        if (drawn_->cacheWarm == true) return true;
+    }
+    State& s = *wanted_.state;
+    std::lock_guard lock(s.mutex);
+    if (!s.failure.empty()) return true; // it cannot draw them: nothing waits for it
+    if (asked_ == pipelines) return false;
+    asked_ = pipelines;
+    s.queue.assign(1, settings);
+    s.open = true;
+    s.wake.notify_all();
+    return false;
 }
 
 void CacheWarmer::waitIdle() {
-    std::unique_lock lock(state_->mutex);
-    state_->idle.wait(lock,
-                      [this] { return (state_->queue.empty() && !state_->busy) || state_->stop; });
+    for (State* s : {ahead_.state.get(), wanted_.state.get()}) {
+        std::unique_lock lock(s->mutex);
+        s->idle.wait(lock, [&] {
+            return ((!s->open || s->opened) && s->queue.empty() && !s->busy) || s->stop;
+        });
+    }
 }
 
 int CacheWarmer::drawn() const {
-    std::lock_guard lock(state_->mutex);
-    return state_->drawn;
+    int n = 0;
+    for (State* s : {ahead_.state.get(), wanted_.state.get()}) {
+        std::lock_guard lock(s->mutex);
+        n += s->drawn;
+    }
+    return n;
 }
 
 int CacheWarmer::validationMessages() const {
-    std::lock_guard lock(state_->mutex);
-    return state_->validationMessages;
+    int n = 0;
+    for (State* s : {ahead_.state.get(), wanted_.state.get()}) {
+        std::lock_guard lock(s->mutex);
+        n += s->validationMessages;
+    }
+    return n;
 }
 
 std::string CacheWarmer::failure() const {
-    std::lock_guard lock(state_->mutex);
-    return state_->failure;
+    for (State* s : {ahead_.state.get(), wanted_.state.get()}) {
+        std::lock_guard lock(s->mutex);
+        if (!s->failure.empty()) return s->failure;
+    }
+    return {};
 }
 
-void CacheWarmer::run(const std::shared_ptr<State>& state, const std::function<vk::Context()>& open,
-                      const scene::Scene& sceneFile, const render::ShadingChoice& shading,
-                      int niceness) {
+void CacheWarmer::run(const std::shared_ptr<State>& state, const std::shared_ptr<Drawn>& drawn,
+                      const std::function<vk::Context()>& open, const scene::Scene& sceneFile,
+                      const render::ShadingChoice& shading, int niceness, bool probe) {
+    State& s = *state;
+    {
+        std::unique_lock lock(s.mutex);
+        s.wake.wait(lock, [&] { return s.open || s.stop; });
+    }
     // Before the device: the driver's threads it starts inherit this thread's priority.
     if (niceness > 0) setpriority(PRIO_PROCESS, id_t(gettid()), niceness);
     // Everything of the device lives on this thread, and is destroyed here, device last.
@@ -92,14 +165,16 @@ void CacheWarmer::run(const std::shared_ptr<State>& state, const std::function<v
     std::map<::vk::Format, vk::Image> images; // what it draws into, one per format
     std::string failed;
     try {
-        context.emplace(open());
-        renderer.emplace(*context, sceneFile, shading, 1);
+        if (!s.stop) {
+            context.emplace(open());
+            renderer.emplace(*context, sceneFile, shading, 1);
+        }
     } catch (const std::exception& e) {
         failed = std::string("the cache warmer's device: ") + e.what();
     }
-    State& s = *state;
     std::unique_lock lock(s.mutex);
     s.failure = failed;
+    s.opened = true;
     for (;;) {
         s.idle.notify_all();
         s.wake.wait(lock, [&] { return !s.queue.empty() || s.stop; });
@@ -110,36 +185,48 @@ void CacheWarmer::run(const std::shared_ptr<State>& state, const std::function<v
         s.busy = true;
         lock.unlock();
         try {
-            // Small, and the same formats and state as the window's: llvmpipe's code for a
-            // pipeline depends on those, not on the size.
-            const ::vk::Extent2D window = settings.live.extent;
-            const auto width = std::uint32_t(std::max(
-                1.0, std::round(double(kHeight) * window.width / std::max(1u, window.height))));
-            settings.live.extent = ::vk::Extent2D{width, kHeight};
-            settings.live.eitherEncoding = false; // drawn once compiled: no sibling view
-            const ::vk::Format format = settings.live.targetFormat;
-            auto image = images.find(format);
-            if (image == images.end() || image->second.desc.extent != settings.live.extent) {
-                using Usage = ::vk::ImageUsageFlagBits;
-                images.erase(format);
-                image = images
-                            .emplace(format,
-                                     vk::createImage(*context, {.format = format,
-                                                                .extent = settings.live.extent,
-                                                                .usage = Usage::eColorAttachment |
-                                                                         Usage::eTransferDst |
-                                                                         Usage::eTransferSrc}))
-                            .first;
+            const std::vector<render::PipelineKey> pipelines = renderer->pipelinesOf(settings);
+            if (!drawn->all(pipelines)) {
+                // Small, and the same formats and state as the window's: llvmpipe's code for a
+                // pipeline depends on those, not on the size.
+                const ::vk::Extent2D window = settings.live.extent;
+                const auto width = std::uint32_t(std::max(
+                    1.0, std::round(double(kHeight) * window.width / std::max(1u, window.height))));
+                settings.live.extent = ::vk::Extent2D{width, kHeight};
+                settings.live.eitherEncoding = false; // drawn once compiled: no sibling view
+                const ::vk::Format format = settings.live.targetFormat;
+                auto image = images.find(format);
+                if (image == images.end() || image->second.desc.extent != settings.live.extent) {
+                    using Usage = ::vk::ImageUsageFlagBits;
+                    images.erase(format);
+                    image = images
+                                .emplace(format, vk::createImage(*context,
+                                                                 {.format = format,
+                                                                  .extent = settings.live.extent,
+                                                                  .usage = Usage::eColorAttachment |
+                                                                           Usage::eTransferDst |
+                                                                           Usage::eTransferSrc}))
+                                .first;
+                }
+                renderer->configure(settings);
+                const render::ColorTarget target{.image = *image->second.image,
+                                                 .view = *image->second.view,
+                                                 .before = vk::ImageState::Undefined};
+                // llvmpipe builds or reads the code in the draw, not in configure().
+                const auto start = std::chrono::steady_clock::now();
+                vk::submitAndWait(*context, [&](const ::vk::raii::CommandBuffer& cmd) {
+                    renderer->record(cmd, settings.scene, 0, target, vk::ImageState::TransferSrc);
+                });
+                drawn->add(pipelines);
+                if (std::exchange(probe, false)) {
+                    std::lock_guard drawnLock(drawn->mutex);
+                    drawn->cacheWarm = std::chrono::steady_clock::now() - start < kFoundInCache;
+                }
+                lock.lock();
+                ++s.drawn;
+            } else {
+                lock.lock();
             }
-            renderer->configure(settings);
-            const render::ColorTarget target{.image = *image->second.image,
-                                             .view = *image->second.view,
-                                             .before = vk::ImageState::Undefined};
-            vk::submitAndWait(*context, [&](const ::vk::raii::CommandBuffer& cmd) {
-                renderer->record(cmd, settings.scene, 0, target, vk::ImageState::TransferSrc);
-            });
-            lock.lock();
-            ++s.drawn;
         } catch (const std::exception& e) {
             lock.lock();
             s.failure = std::string("the cache warmer: ") + e.what();

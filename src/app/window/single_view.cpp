@@ -17,7 +17,18 @@ SingleView::SingleView(const vk::Context& context, const Controls& controls, int
           [this](const std::string& line) {
               log_.panel(line);
               log_.verbose(line);
-          })) {}
+          })) {
+    waitForCode(*renderer_);
+}
+
+void SingleView::waitForCode(render::LiveRenderer& renderer) {
+    // The warmer draws only its own shading (never a learner's, which may not end).
+    if (!warmer_ || renderer.shadingChoice() != warmer_->shading()) return;
+    renderer.setCodeReady([warmer = warmer_](const render::LiveRenderer::Settings& settings,
+                                             const std::vector<render::PipelineKey>& pipelines) {
+        return warmer->drawnOrAsk(settings, pipelines);
+    });
+}
 
 void SingleView::prepare(const Controls& controls, const ViewFrame& frame) {
     std::erase_if(retired_, [&](const Retired& r) { return frame.number >= r.until; });
@@ -40,6 +51,7 @@ void SingleView::switchShading(const Controls& controls, const ViewFrame& frame)
         renderer_->dropAhead();
         next_ = std::make_unique<render::LiveRenderer>(context_, renderer_->sharedResources(),
                                                        wanted, framesInFlight_);
+        waitForCode(*next_);
     }
     const render::LiveSettings settings{.extent = frame.extent,
                                         .targetFormat = frame.format,

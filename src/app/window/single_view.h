@@ -16,7 +16,8 @@ namespace halfway::app {
 class SingleView final : public WindowView {
   public:
     // Builds the scene resources (textures, the pipelines' worker) for the controls' scene.
-    // `warmer`, when set, is handed what one press away needs, as it is queued.
+    // `warmer`, when set, is handed what one press away needs, as it is queued, and builds the
+    // code of new settings before the frames draw them.
     SingleView(const vk::Context& context, const Controls& controls, int framesInFlight,
                CacheWarmer* warmer, ViewLog log);
 
@@ -59,6 +60,9 @@ class SingleView final : public WindowView {
     // compiled switches to it, and this one is destroyed once the frames in flight are done
     // with it. A screenshot's frame waits for the compiles.
     void switchShading(const Controls& controls, const ViewFrame& frame);
+    // New settings of `renderer` are drawn once the warmer has built their code, when it draws
+    // that renderer's shading (LiveRenderer::setCodeReady).
+    void waitForCode(render::LiveRenderer& renderer);
     // The renderer takes the controls' settings for the presenter's images, without waiting
     // for their pipelines unless the frame is a screenshot's.
     void configure(const Controls& controls, const ViewFrame& frame);

@@ -2,7 +2,9 @@
 #include "app/window/window_loop.h"
 
 #include <algorithm>
+#include <cctype>
 #include <cstdio>
+#include <cstdlib>
 #include <fstream>
 
 #include "app/exercise/grader.h"
@@ -26,19 +28,29 @@ int windowWidth(GLFWwindow* window) {
     return width;
 }
 
+// Whether Mesa keeps a shader cache: MESA_SHADER_CACHE_DISABLE read as Mesa reads a boolean.
+bool mesaCacheOn() {
+    const char* disable = std::getenv("MESA_SHADER_CACHE_DISABLE");
+    if (!disable) return true;
+    std::string value = disable;
+    std::ranges::transform(value, value.begin(), [](unsigned char c) { return std::tolower(c); });
+    return !(value == "1" || value == "true" || value == "y" || value == "yes");
+}
+
 // A CPU device builds a pipeline's code at its first draw (app/window/cache_warmer.h); other
 // devices build it with the pipeline. A learner's shader, which may never finish a frame, is
 // not drawn on a second device.
 std::unique_ptr<CacheWarmer> makeWarmer(const LoopOptions& options, const RenderOptions& render,
                                         const vk::Context& context, const Controls& controls) {
     if (!options.cacheWarmer || controls.shading().file ||
-        context.properties.deviceType != ::vk::PhysicalDeviceType::eCpu)
+        context.properties.deviceType != ::vk::PhysicalDeviceType::eCpu || !mesaCacheOn())
         return nullptr;
-    // Nice 19: at nice 0, interleaved key runs without vsync showed a median frame 30-40%
-    // longer; at 19 the medians stayed within noise.
+    // What is one key away at nice 19: at nice 0, interleaved key runs without vsync showed a
+    // median frame 30-40% longer; at 19 the medians stayed within noise. What a key asked for
+    // at nice 0: the frames wait for it.
     return std::make_unique<CacheWarmer>(
         [device = render.device] { return openDevice(device, {}); }, controls.scene(),
-        controls.shading(), 19);
+        controls.shading(), 19, 0);
 }
 
 } // namespace

@@ -59,8 +59,8 @@ struct LoopOptions {
     std::filesystem::path panelText;
     // --exercise: the learner's shader is checked after every save (the panel shows the verdict).
     const exercise::Exercise* exercise = nullptr;
-    // --cache-warmer: on a CPU device, draw what a key press away needs once on a second device
-    // first (app/window/cache_warmer.h).
+    // --cache-warmer: on a CPU device, draw what a key press away needs, and what a key asked
+    // for, once on devices of their own first (app/window/cache_warmer.h).
     bool cacheWarmer = true;
 };
 
