@@ -87,6 +87,25 @@ class CacheWarmerTest : public ::testing::Test {
         ::unsetenv("MESA_SHADER_CACHE_DIR");
         fs::remove_all(dir_);
     }
+    // The pipelines `settings` draw with (on a device of their own, closed after).
+    std::vector<render::PipelineKey> pipelinesOf(const render::LiveRenderer::Settings& settings) {
+        vk::Context context = openLavapipe();
+        render::LiveRenderer renderer(context, scene_, {}, 1);
+        return renderer.pipelinesOf(settings);
+    }
+    // Once the warmer is idle: it drew `drawn` settings, and nothing went wrong.
+    static void expectDrew(app::CacheWarmer& warmer, int drawn) {
+        warmer.waitIdle();
+        EXPECT_EQ(warmer.drawn(), drawn);
+        EXPECT_EQ(warmer.failure(), "");
+        EXPECT_EQ(warmer.validationMessages(), 0);
+    }
+    // A frame of `settings` at another size, on another device, adds no entry to the cache.
+    void expectCached(const render::LiveRenderer::Settings& settings) {
+        const int entries = cacheEntries(dir_);
+        drawAlone(settings);
+        EXPECT_EQ(cacheEntries(dir_), entries) << "a frame of settings drawn before built new code";
+    }
     fs::path dir_;
     scene::Scene scene_;
 };
@@ -97,15 +116,12 @@ TEST_F(CacheWarmerTest, WhatItDrewNeedsNoNewCodeAtAnotherSize) {
     {
         app::CacheWarmer warmer(openLavapipe, scene_, {}, 0, 0);
         warmer.warm({phong});
-        warmer.waitIdle();
-        EXPECT_EQ(warmer.drawn(), 1);
-        EXPECT_EQ(warmer.failure(), "");
-        EXPECT_EQ(warmer.validationMessages(), 0);
+        expectDrew(warmer, 1);
     }
+    if (cacheEntries(dir_) == 0)
+        GTEST_SKIP() << "Mesa's shader cache is off (MESA_SHADER_CACHE_DISABLE?)";
+    expectCached(phong);
     const int warmed = cacheEntries(dir_);
-    if (warmed == 0) GTEST_SKIP() << "Mesa's shader cache is off (MESA_SHADER_CACHE_DISABLE?)";
-    drawAlone(phong);
-    EXPECT_EQ(cacheEntries(dir_), warmed) << "a frame of the warmed settings built new code";
     drawAlone(blinn);
     EXPECT_GT(cacheEntries(dir_), warmed) << "settings the warmer did not draw built no code";
 }
@@ -114,12 +130,7 @@ TEST_F(CacheWarmerTest, WhatItDrewNeedsNoNewCodeAtAnotherSize) {
 // code needs no new cache entry on another device, and the ahead lane passes it over.
 TEST_F(CacheWarmerTest, WhatTheWindowWaitsForIsDrawnOnceAndLeftInTheCache) {
     const auto phong = settingsOf(scene_, scene::SpecularModel::Phong, 16);
-    std::vector<render::PipelineKey> pipelines;
-    {
-        vk::Context context = openLavapipe();
-        render::LiveRenderer renderer(context, scene_, {}, 1);
-        pipelines = renderer.pipelinesOf(phong);
-    }
+    const std::vector<render::PipelineKey> pipelines = pipelinesOf(phong);
     ASSERT_FALSE(pipelines.empty());
     {
         app::CacheWarmer warmer(openLavapipe, scene_, {}, 0, 0);
@@ -128,15 +139,11 @@ TEST_F(CacheWarmerTest, WhatTheWindowWaitsForIsDrawnOnceAndLeftInTheCache) {
         warmer.waitIdle();
         EXPECT_TRUE(warmer.drawnOrAsk(phong, pipelines));
         warmer.warm({phong});
-        warmer.waitIdle();
-        EXPECT_EQ(warmer.drawn(), 1);
-        EXPECT_EQ(warmer.failure(), "");
-        EXPECT_EQ(warmer.validationMessages(), 0);
+        expectDrew(warmer, 1);
     }
-    const int warmed = cacheEntries(dir_);
-    if (warmed == 0) GTEST_SKIP() << "Mesa's shader cache is off (MESA_SHADER_CACHE_DISABLE?)";
-    drawAlone(phong);
-    EXPECT_EQ(cacheEntries(dir_), warmed) << "a frame of the settings waited for built new code";
+    if (cacheEntries(dir_) == 0)
+        GTEST_SKIP() << "Mesa's shader cache is off (MESA_SHADER_CACHE_DISABLE?)";
+    expectCached(phong);
 }
 
 // The wanted lane's first draw tells whether runs before filled the cache: over an empty
@@ -145,13 +152,8 @@ TEST_F(CacheWarmerTest, WhatTheWindowWaitsForIsDrawnOnceAndLeftInTheCache) {
 TEST_F(CacheWarmerTest, AFilledCacheIsFoundByTheFirstDrawAndThenNothingWaits) {
     const auto phong = settingsOf(scene_, scene::SpecularModel::Phong, 16);
     const auto blinn = settingsOf(scene_, scene::SpecularModel::BlinnPhong, 64);
-    std::vector<render::PipelineKey> phongPipelines, blinnPipelines;
-    {
-        vk::Context context = openLavapipe();
-        render::LiveRenderer renderer(context, scene_, {}, 1);
-        phongPipelines = renderer.pipelinesOf(phong);
-        blinnPipelines = renderer.pipelinesOf(blinn);
-    }
+    const std::vector<render::PipelineKey> phongPipelines = pipelinesOf(phong),
+                                           blinnPipelines = pipelinesOf(blinn);
     for (const bool filled : {false, true}) {
         app::CacheWarmer warmer(openLavapipe, scene_, {}, 0, 0);
         EXPECT_FALSE(warmer.drawnOrAsk(phong, phongPipelines)) << "filled " << filled;

@@ -83,6 +83,14 @@ class LiveTest : public DeviceTest {
                                : scene::Attenuation::None;
         return next;
     }
+    // `renderer`'s frame of the scene, once it has drawn it and compiled (not drawn) `next`.
+    image::Image8 drawnAndCompiled(render::LiveRenderer& renderer, const scene::Scene& next) {
+        renderer.configure(scene_, live(scene_));
+        const image::Image8 before = draw(renderer, scene_);
+        while (!renderer.request(next, live(next)))
+            renderer.sharedResources()->waitIdle();
+        return before;
+    }
     render::LiveSettings live(const scene::Scene& s) const {
         return {.extent = {kWidth, kHeight},
                 .targetFormat = kTargetFormat,
@@ -157,11 +165,8 @@ TEST_F(LiveTest, SettingsBeforeAreDrawnUntilTheNewPipelinesAreCompiled) {
 // settings back to ones drawn before switch at once.
 TEST_F(LiveTest, CompiledSettingsWaitUntilTheirCodeIsBuilt) {
     render::LiveRenderer renderer(context(), scene_, scene::ShaderKind::Specialized, 1);
-    renderer.configure(scene_, live(scene_));
-    const image::Image8 before = draw(renderer, scene_);
     const scene::Scene next = otherAttenuation();
-    while (!renderer.request(next, live(next)))
-        renderer.sharedResources()->waitIdle();
+    const image::Image8 before = drawnAndCompiled(renderer, next);
 
     bool built = false;
     std::vector<std::vector<render::PipelineKey>> asked;
@@ -195,11 +200,8 @@ TEST_F(LiveTest, CompiledSettingsWaitUntilTheirCodeIsBuilt) {
 // kCodeWaitSeconds after their pipelines were compiled.
 TEST_F(LiveTest, SettingsWhoseCodeIsNotBuiltAreDrawnAfterTheWait) {
     render::LiveRenderer renderer(context(), scene_, scene::ShaderKind::Specialized, 1);
-    renderer.configure(scene_, live(scene_));
-    const image::Image8 before = draw(renderer, scene_);
     const scene::Scene next = otherAttenuation();
-    while (!renderer.request(next, live(next)))
-        renderer.sharedResources()->waitIdle();
+    const image::Image8 before = drawnAndCompiled(renderer, next);
     renderer.setCodeReady([](const auto&, const auto&) { return false; });
     renderer.configure(next, live(next), /*wait=*/false);
     EXPECT_EQ(draw(renderer, next).rgba, before.rgba); // the wait starts here
