@@ -184,6 +184,31 @@ TEST_F(ExerciseTest, TheVerdictNamesTheMistakeAndASecondCheckReadsTheCache) {
     EXPECT_EQ(o.out, second.out);
 }
 
+// The reference's envelope is kept in the cache as its codes: a check that reads them says what
+// one without a cache says (which works the envelope out where the codes differ), to the heat
+// map; the first check with the cache writes them, the second reads them.
+TEST_F(ExerciseTest, TheEnvelopeFromTheCacheGradesAsOneWorkedOutInTheCheck) {
+    const std::string starter = (library("linear-maps") / "starter.fs").string();
+    const auto checked = [&](const std::string& name, const std::string& env) {
+        const fs::path diff = dir_ / (name + ".png");
+        const Outcome o = runHalfway(
+            "exercise check linear-maps " + starter + " --verbose --diff " + diff.string(), env);
+        EXPECT_EQ(o.code, 4) << name << o.out << o.err;
+        return std::pair{o, halfway::image::readPng(diff)};
+    };
+    const auto [alone, aloneMap] = checked("alone", "-u HALFWAY_CACHE_DIR -u XDG_CACHE_HOME HOME=");
+    const std::string cache = "HALFWAY_CACHE_DIR=" + (dir_ / "cache").string();
+    const auto [first, firstMap] = checked("first", cache);
+    const auto [second, secondMap] = checked("second", cache);
+    EXPECT_NE(first.err.find("envelope of lecture: worked out"), std::string::npos) << first.err;
+    EXPECT_NE(second.err.find("envelope of lecture: cached in "), std::string::npos) << second.err;
+    EXPECT_EQ(second.err.find("worked out"), std::string::npos) << second.err;
+    EXPECT_EQ(alone.out, first.out);
+    EXPECT_EQ(alone.out, second.out);
+    EXPECT_EQ(aloneMap.rgba, firstMap.rgba);
+    EXPECT_EQ(aloneMap.rgba, secondMap.rgba);
+}
+
 TEST_F(ExerciseTest, BadShadersAreRefusedOrFailWithTheirReason) {
     const fs::path bad = write("bad.fs", "#version 330 core\nout vec4 FragColor;\nvoid main() {\n"
                                          "    FragColor = vec4(undeclared, 1.0);\n}\n");

@@ -112,7 +112,8 @@ void addExerciseCommand(CLI::App& app, Action& action) {
                       "Use the first Vulkan device whose name contains NAME");
     addTimeoutOption(*check, args->timeout);
     check->add_flag("--verbose", args->verbose,
-                    "Say on stderr the compile times and whether the mistakes came from the cache");
+                    "Say on stderr the compile times and whether the mistakes and the envelopes "
+                    "came from the cache");
     check->callback([args, &action] { action = [args] { return runCheck(*args); }; });
 }
 

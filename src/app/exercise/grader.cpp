@@ -3,6 +3,7 @@
 #include "app/exercise/grader.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -107,7 +108,7 @@ fs::path defaultCacheDirectory() {
 // The reference of `ref` (rendered without its envelope) with the envelope where `display`'s
 // codes differ from the reference's: the comparison of codes needs it nowhere else, and on a
 // floor with maps it is most of the reference's cost (docs/exercises.md).
-reference::Result withEnvelope(const ReferenceImage& ref, const image::Image8& display) {
+reference::Result envelopeWhereDiffers(const ReferenceImage& ref, const image::Image8& display) {
     reference::Result result = ref.result;
     std::vector<std::uint8_t> differs(std::size_t(result.width) * result.height, 0);
     for (std::size_t p = 0; p < differs.size(); ++p)
@@ -151,6 +152,80 @@ Grader::Grader(const vk::Context& context, const Exercise& exercise, GradeOption
     cacheFolder_ = options_.cache / "exercises" / exercise.name / hex(hashText(key.str()));
     for (const Mistake& mistake : exercise.mistakes)
         sourceHashes_.push_back(hashText(fileText(mistakeFile(exercise, mistake))));
+    envelopes_.resize(cases_.size());
+}
+
+fs::path Grader::envelopeFile(std::size_t c, const char* side) const {
+    const Case& spec = exercise_.cases[c];
+    return cacheFolder_ /
+           ("envelope-" + spec.name + "-" + hex(hashText(caseKey(spec))) + "-" + side + ".png");
+}
+
+const Grader::EnvelopeCodes& Grader::envelopeCodes(std::size_t c) {
+    std::optional<EnvelopeCodes>& slot = envelopes_[c];
+    if (slot) return *slot;
+    const fs::path lowFile = envelopeFile(c, "low"), highFile = envelopeFile(c, "high");
+    const auto fits = [&](const image::Image8& image) {
+        return image.width == options_.width && image.height == options_.height;
+    };
+    std::error_code ec;
+    if (fs::is_regular_file(lowFile, ec) && fs::is_regular_file(highFile, ec)) {
+        try {
+            EnvelopeCodes codes{image::readPng(lowFile), image::readPng(highFile)};
+            if (fits(codes.low) && fits(codes.high)) {
+                if (options_.verbose)
+                    std::fprintf(stderr, "halfway: envelope of %s: cached in %s\n",
+                                 exercise_.cases[c].name.c_str(), lowFile.c_str());
+                return slot.emplace(std::move(codes));
+            }
+        } catch (const Error&) {
+            // A damaged cache file is worked out again below.
+        }
+    }
+    const ReferenceImage& ref = cases_[c].reference;
+    reference::Result result = ref.result;
+    const std::vector<std::uint8_t> everywhere(std::size_t(result.width) * result.height, 1);
+    reference::addEnvelope(ref.scene, ref.options, result, everywhere);
+    EnvelopeCodes codes{ref.display, ref.display};
+    for (std::size_t p = 0; p < everywhere.size(); ++p)
+        for (std::size_t ch = 0; ch < 3; ++ch) {
+            const std::size_t i = 3 * p + ch;
+            codes.low.rgba[4 * p + ch] =
+                std::uint8_t(reference::encodeCode(result.radianceLow[i], ref.options.output));
+            codes.high.rgba[4 * p + ch] =
+                std::uint8_t(reference::encodeCode(result.radianceHigh[i], ref.options.output));
+        }
+    try {
+        fs::create_directories(cacheFolder_);
+        image::writePng(lowFile, codes.low);
+        image::writePng(highFile, codes.high);
+    } catch (const std::exception& e) {
+        if (options_.verbose)
+            std::fprintf(stderr, "halfway: the envelope's cache is not written: %s\n", e.what());
+    }
+    if (options_.verbose)
+        std::fprintf(stderr, "halfway: envelope of %s: worked out\n",
+                     exercise_.cases[c].name.c_str());
+    return slot.emplace(std::move(codes));
+}
+
+reference::Result Grader::withEnvelope(std::size_t c, const image::Image8& display) {
+    const ReferenceImage& ref = cases_[c].reference;
+    if (cacheFolder_.empty()) return envelopeWhereDiffers(ref, display);
+    const EnvelopeCodes& codes = envelopeCodes(c);
+    // Each code as a value that encodes to it: the comparison reads the envelope's codes only.
+    std::array<double, 256> value{};
+    for (int code = 0; code < 256; ++code)
+        value[std::size_t(code)] = decodeCode(code, ref.options.output);
+    reference::Result result = ref.result;
+    result.radianceLow.resize(result.radiance.size());
+    result.radianceHigh.resize(result.radiance.size());
+    for (std::size_t p = 0; p < result.radiance.size() / 3; ++p)
+        for (std::size_t ch = 0; ch < 3; ++ch) {
+            result.radianceLow[3 * p + ch] = value[codes.low.rgba[4 * p + ch]];
+            result.radianceHigh[3 * p + ch] = value[codes.high.rgba[4 * p + ch]];
+        }
+    return result;
 }
 
 image::Image8 Grader::render(const std::shared_ptr<const render::ForwardShading>& shading,
@@ -230,7 +305,7 @@ Verdict Grader::grade(const std::shared_ptr<const render::ForwardShading>& shadi
         r.display = render(shading, c, &linear);
         if (options_.abandon && options_.abandon())
             throw Error(ExitCode::Timeout, "a frame of the shader ran past --timeout");
-        const reference::Result result = withEnvelope(ref, r.display);
+        const reference::Result result = withEnvelope(c, r.display);
         r.figures = reference::compareImages(result, ref.display, linear, r.display, tolerances_,
                                              &ref.options.output, true);
         r.pass = r.figures.within(tolerances_);

@@ -86,6 +86,18 @@ class Grader {
     std::string hintAt(const CaseResult& result, std::size_t c) const;
     // The cache file of a mistake's image of case `c`; empty without a cache.
     std::filesystem::path cacheFile(const Mistake& mistake, std::size_t c) const;
+    // The display codes of case `c`'s reference envelope, its least and greatest per channel:
+    // all a comparison of codes reads of it. It does not depend on the learner's shader, and on
+    // a floor with maps it is most of a check's time: with a cache, the whole envelope is
+    // worked out once and kept there (envelopeFile), and every check reads it.
+    struct EnvelopeCodes {
+        image::Image8 low, high;
+    };
+    const EnvelopeCodes& envelopeCodes(std::size_t c);
+    std::filesystem::path envelopeFile(std::size_t c, const char* side) const;
+    // The reference of case `c` with an envelope for comparing `display`'s codes: from the
+    // cached codes, or (without a cache) worked out where `display` differs.
+    reference::Result withEnvelope(std::size_t c, const image::Image8& display);
 
     const vk::Context& context_;
     const Exercise& exercise_;
@@ -98,6 +110,7 @@ class Grader {
     std::vector<CaseData> cases_;
     // The mistakes' images, by mistake then case; loaded or rendered when first needed.
     std::vector<std::vector<std::optional<image::Image8>>> mistakes_;
+    std::vector<std::optional<EnvelopeCodes>> envelopes_; // by case, when first needed
     // The cache's folder for this build, device, exercise version and size (empty: no cache),
     // and each mistake's source hashed.
     std::filesystem::path cacheFolder_;
