@@ -101,7 +101,7 @@ bool CacheWarmer::drawnOrAsk(const render::LiveRenderer::Settings& settings,
     if (drawn_->all(pipelines)) return true;
     {
         std::lock_guard lock(drawn_->mutex);
-        if (drawn_->cacheWarm == true) return true;
+        if (drawn_->cacheWarm.value_or(false)) return true;
     }
     State& s = *wanted_.state;
     std::lock_guard lock(s.mutex);
