@@ -21,9 +21,13 @@ SingleView::SingleView(const vk::Context& context, const Controls& controls, int
     waitForCode(*renderer_);
 }
 
-void SingleView::waitForCode(render::LiveRenderer& renderer) {
+bool SingleView::warmed(const render::LiveRenderer& renderer) const {
     // The warmer draws only its own shading (never a learner's, which may not end).
-    if (!warmer_ || renderer.shadingChoice() != warmer_->shading()) return;
+    return warmer_ && renderer.shadingChoice() == warmer_->shading();
+}
+
+void SingleView::waitForCode(render::LiveRenderer& renderer) {
+    if (!warmed(renderer)) return;
     renderer.setCodeReady([warmer = warmer_](const render::LiveRenderer::Settings& settings,
                                              const std::vector<render::PipelineKey>& pipelines) {
         return warmer->drawnOrAsk(settings, pipelines);
@@ -142,7 +146,7 @@ void SingleView::prefetchNeighbours(const Controls& controls, int frame) {
     prefetchFrom_.reset();
     // The same settings, drawn once on the warmer's device: a key's first frame then finds
     // their code in Mesa's cache. The screenshot's last, as the rarer key.
-    if (!warmer_ || renderer_->shadingChoice() != warmer_->shading()) return;
+    if (!warmed(*renderer_)) return;
     std::vector<render::LiveRenderer::Settings> ahead;
     for (const auto& next : controls.neighbours()) {
         ahead.push_back(renderer_->aheadOf(next.scene, next.output));

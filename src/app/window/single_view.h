@@ -63,6 +63,8 @@ class SingleView final : public WindowView {
     // New settings of `renderer` are drawn once the warmer has built their code, when it draws
     // that renderer's shading (LiveRenderer::setCodeReady).
     void waitForCode(render::LiveRenderer& renderer);
+    // Whether the warmer draws `renderer`'s shading.
+    bool warmed(const render::LiveRenderer& renderer) const;
     // The renderer takes the controls' settings for the presenter's images, without waiting
     // for their pipelines unless the frame is a screenshot's.
     void configure(const Controls& controls, const ViewFrame& frame);
