@@ -155,6 +155,30 @@ Grader::Grader(const vk::Context& context, const Exercise& exercise, GradeOption
     envelopes_.resize(cases_.size());
 }
 
+std::optional<image::Image8> Grader::cachedImage(const fs::path& file) const {
+    std::error_code ec;
+    if (file.empty() || !fs::is_regular_file(file, ec)) return std::nullopt;
+    try {
+        image::Image8 image = image::readPng(file);
+        if (image.width == options_.width && image.height == options_.height) return image;
+    } catch (const Error&) {
+        // A damaged cache file is made again by the caller.
+    }
+    return std::nullopt;
+}
+
+void Grader::keep(const fs::path& file, const image::Image8& image, const char* what) const {
+    if (file.empty()) return;
+    try {
+        fs::create_directories(file.parent_path());
+        image::writePng(file, image);
+    } catch (const std::exception& e) {
+        // Without a cache the check still works; it makes the image again every time.
+        if (options_.verbose)
+            std::fprintf(stderr, "halfway: the %s cache is not written: %s\n", what, e.what());
+    }
+}
+
 fs::path Grader::envelopeFile(std::size_t c, const char* side) const {
     const Case& spec = exercise_.cases[c];
     return cacheFolder_ /
@@ -165,22 +189,12 @@ const Grader::EnvelopeCodes& Grader::envelopeCodes(std::size_t c) {
     std::optional<EnvelopeCodes>& slot = envelopes_[c];
     if (slot) return *slot;
     const fs::path lowFile = envelopeFile(c, "low"), highFile = envelopeFile(c, "high");
-    const auto fits = [&](const image::Image8& image) {
-        return image.width == options_.width && image.height == options_.height;
-    };
-    std::error_code ec;
-    if (fs::is_regular_file(lowFile, ec) && fs::is_regular_file(highFile, ec)) {
-        try {
-            EnvelopeCodes codes{image::readPng(lowFile), image::readPng(highFile)};
-            if (fits(codes.low) && fits(codes.high)) {
-                if (options_.verbose)
-                    std::fprintf(stderr, "halfway: envelope of %s: cached in %s\n",
-                                 exercise_.cases[c].name.c_str(), lowFile.c_str());
-                return slot.emplace(std::move(codes));
-            }
-        } catch (const Error&) {
-            // A damaged cache file is worked out again below.
-        }
+    std::optional<image::Image8> low = cachedImage(lowFile), high = cachedImage(highFile);
+    if (low && high) {
+        if (options_.verbose)
+            std::fprintf(stderr, "halfway: envelope of %s: cached in %s\n",
+                         exercise_.cases[c].name.c_str(), lowFile.c_str());
+        return slot.emplace(EnvelopeCodes{std::move(*low), std::move(*high)});
     }
     const ReferenceImage& ref = cases_[c].reference;
     reference::Result result = ref.result;
@@ -195,14 +209,8 @@ const Grader::EnvelopeCodes& Grader::envelopeCodes(std::size_t c) {
             codes.high.rgba[4 * p + ch] =
                 std::uint8_t(reference::encodeCode(result.radianceHigh[i], ref.options.output));
         }
-    try {
-        fs::create_directories(cacheFolder_);
-        image::writePng(lowFile, codes.low);
-        image::writePng(highFile, codes.high);
-    } catch (const std::exception& e) {
-        if (options_.verbose)
-            std::fprintf(stderr, "halfway: the envelope's cache is not written: %s\n", e.what());
-    }
+    keep(lowFile, codes.low, "envelope's");
+    keep(highFile, codes.high, "envelope's");
     if (options_.verbose)
         std::fprintf(stderr, "halfway: envelope of %s: worked out\n",
                      exercise_.cases[c].name.c_str());
@@ -261,35 +269,17 @@ const image::Image8& Grader::mistakeImage(const Mistake& mistake, std::size_t c)
     std::optional<image::Image8>& slot = mistakes_[m][c];
     if (slot) return *slot;
     const fs::path cached = cacheFile(mistake, c);
-    std::error_code ec;
-    if (!cached.empty() && fs::is_regular_file(cached, ec)) {
-        try {
-            image::Image8 image = image::readPng(cached);
-            if (image.width == options_.width && image.height == options_.height) {
-                if (options_.verbose)
-                    std::fprintf(stderr, "halfway: %s: cached in %s\n", mistake.id.c_str(),
-                                 cached.c_str());
-                return slot.emplace(std::move(image));
-            }
-        } catch (const Error&) {
-            // A damaged cache file is rendered again below.
-        }
+    if (std::optional<image::Image8> image = cachedImage(cached)) {
+        if (options_.verbose)
+            std::fprintf(stderr, "halfway: %s: cached in %s\n", mistake.id.c_str(), cached.c_str());
+        return slot.emplace(std::move(*image));
     }
     // Every missing case of a mistake is rendered at once: its shading is compiled once.
     const auto shading = loadFileShading({.fragment = mistakeFile(exercise_, mistake)}, false);
     for (std::size_t k = 0; k < exercise_.cases.size(); ++k) {
         if (mistakes_[m][k]) continue;
         mistakes_[m][k] = render(shading, k, nullptr);
-        const fs::path file = cacheFile(mistake, k);
-        if (file.empty()) continue;
-        try {
-            fs::create_directories(file.parent_path());
-            image::writePng(file, *mistakes_[m][k]);
-        } catch (const std::exception& e) {
-            // Without a cache the check still works; it renders the mistakes every time.
-            if (options_.verbose)
-                std::fprintf(stderr, "halfway: the mistakes' cache is not written: %s\n", e.what());
-        }
+        keep(cacheFile(mistake, k), *mistakes_[m][k], "mistakes'");
     }
     if (options_.verbose) std::fprintf(stderr, "halfway: %s: rendered\n", mistake.id.c_str());
     return *slot;

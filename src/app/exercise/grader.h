@@ -95,6 +95,13 @@ class Grader {
     };
     const EnvelopeCodes& envelopeCodes(std::size_t c);
     std::filesystem::path envelopeFile(std::size_t c, const char* side) const;
+    // The cache's image at `file`, of the check's size; none where it is missing, damaged or of
+    // another size (the caller makes it again).
+    std::optional<image::Image8> cachedImage(const std::filesystem::path& file) const;
+    // Writes `image` to the cache at `file` (none without a cache); a failure is said with
+    // --verbose only, as "the WHAT cache is not written".
+    void keep(const std::filesystem::path& file, const image::Image8& image,
+              const char* what) const;
     // The reference of case `c` with an envelope for comparing `display`'s codes: from the
     // cached codes, or (without a cache) worked out where `display` differs.
     reference::Result withEnvelope(std::size_t c, const image::Image8& display);
