@@ -3,9 +3,9 @@
 // ones; a shininess that moves is drawn with the runtime exponent, within a code of the variant
 // with the exponent baked in; a switch forgets the compiles queued for the settings before;
 // compiled settings wait for their code where a callback builds it (the window's cache warmer),
-// and not past the wait; a compile that fails is kept as failed; prepared compute targets and a
-// screenshot's; the pass times of a slot's last frame, across a wrap of the queue's timestamp
-// counter too.
+// and not past the wait, and so does a new shading, which takes the targets before; a compile that
+// fails is kept as failed; prepared compute targets and a screenshot's; the pass times of a slot's
+// last frame, across a wrap of the queue's timestamp counter too.
 #include <algorithm>
 #include <condition_variable>
 #include <cstring>
@@ -14,6 +14,7 @@
 
 #include "base/error.h"
 #include "device_fixture.h"
+#include "render/file_shading.h"
 #include "render/live_renderer.h"
 #include "vk/commands.h"
 #include "vk/resources.h"
@@ -210,6 +211,48 @@ TEST_F(LiveTest, SettingsWhoseCodeIsNotBuiltAreDrawnAfterTheWait) {
         std::chrono::duration<double>(render::LiveRenderer::kCodeWaitSeconds + 0.05));
     EXPECT_EQ(draw(renderer, next).rgba, drawnAlone(next).rgba);
     EXPECT_TRUE(renderer.current());
+}
+
+// A new shading's renderer (a learner's shader saved again) asks for the code of its first
+// frame while its pipelines compile, and is ready for it once the code is built or
+// kCodeWaitSeconds after they compiled. It takes the targets of the renderer it replaces: its
+// first frame builds none, and draws what a renderer of that shading alone draws.
+TEST_F(LiveTest, ANewShadingWaitsForItsCodeAndTakesTheTargets) {
+    render::LiveRenderer renderer(context(), scene_, scene::ShaderKind::Specialized, 1);
+    renderer.configure(scene_, live(scene_));
+    draw(renderer, scene_);
+    // A learner's shader of the same settings: targets of the same spec.
+    const render::ShadingChoice mine(
+        scene::ShaderKind::Specialized,
+        render::fileShading(render::compileFiles(
+            {.fragment = sourceDir() / "tests" / "data" / "exercises" / "encode-once.fs"},
+            {.directory = sourceDir() / "shaders",
+             .learnerVertex = vk::loadModule("learner.vert")})));
+    render::LiveRenderer next(context(), renderer.sharedResources(), mine, 1);
+    std::vector<std::vector<render::PipelineKey>> asked;
+    next.setCodeReady([&](const render::LiveRenderer::Settings&,
+                          const std::vector<render::PipelineKey>& pipelines) {
+        asked.push_back(pipelines);
+        return false;
+    });
+    EXPECT_FALSE(next.codeReadyFor(scene_, live(scene_)));
+    while (!next.request(scene_, live(scene_)))
+        next.sharedResources()->waitIdle();
+    EXPECT_FALSE(next.codeReadyFor(scene_, live(scene_))) << "compiled, and not waited for";
+    ASSERT_FALSE(asked.empty());
+    EXPECT_EQ(asked.back(), next.pipelinesOf({.scene = scene_, .live = live(scene_)}));
+    std::this_thread::sleep_for(
+        std::chrono::duration<double>(render::LiveRenderer::kCodeWaitSeconds + 0.05));
+    EXPECT_TRUE(next.codeReadyFor(scene_, live(scene_))) << "waited past kCodeWaitSeconds";
+
+    next.takeTargets(renderer);
+    next.configure(scene_, live(scene_), /*wait=*/false);
+    const image::Image8 first = draw(next, scene_);
+    EXPECT_TRUE(next.current());
+    EXPECT_EQ(next.targetSetsBuilt(), 0) << "the new shading's first frame built targets";
+    render::LiveRenderer alone(context(), scene_, mine, 1);
+    alone.configure(scene_, live(scene_));
+    EXPECT_EQ(first.rgba, draw(alone, scene_).rgba);
 }
 
 TEST_F(LiveTest, MovingShininessIsDrawnWithTheRuntimeExponent) {

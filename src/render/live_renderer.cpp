@@ -161,6 +161,31 @@ bool LiveRenderer::codeBuilt(const Settings& settings) {
     return missing.empty() || codeReady_(settings, missing);
 }
 
+bool LiveRenderer::waitedForCode(std::optional<std::chrono::steady_clock::time_point>& compiledAt) {
+    const auto now = std::chrono::steady_clock::now();
+    if (!compiledAt) compiledAt = now;
+    return std::chrono::duration<double>(now - *compiledAt).count() >= kCodeWaitSeconds;
+}
+
+bool LiveRenderer::codeReadyFor(const scene::Scene& scene, const LiveSettings& live) {
+    const Settings settings{.scene = scene, .live = live};
+    if (std::vector<PipelineKey> pipelines = pipelinesOf(settings); pipelines != codeAsked_) {
+        codeAsked_ = std::move(pipelines);
+        codeAskedCompiledAt_.reset();
+    }
+    if (codeBuilt(settings)) return true;
+    return compiledFor(settings) && waitedForCode(codeAskedCompiledAt_);
+}
+
+void LiveRenderer::takeTargets(LiveRenderer& from) {
+    if (from.resources_ != resources_ || pass_)
+        throw std::logic_error("live renderer: targets taken from other resources or too late");
+    targets_ = std::move(from.targets_);
+    spares_ = std::move(from.spares_);
+    from.spares_.clear();
+    from.pass_.reset(); // it records nothing more
+}
+
 LiveRenderer::Settings LiveRenderer::withRuntime(Settings settings) {
     settings.runtime = true;
     return settings;
@@ -455,10 +480,7 @@ void LiveRenderer::advance() {
     // Asked for while the compile runs: the code is built on another device meanwhile.
     const bool code = codeBuilt(w.settings);
     if (!readyFor(w.settings)) return;
-    const auto now = std::chrono::steady_clock::now();
-    if (!w.compiledAt) w.compiledAt = now;
-    if (!code && std::chrono::duration<double>(now - *w.compiledAt).count() < kCodeWaitSeconds)
-        return;
+    if (!waitedForCode(w.compiledAt) && !code) return;
     const int frames = w.frames;
     apply(w.settings);
     wanted_.reset();

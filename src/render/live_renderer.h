@@ -132,6 +132,16 @@ class LiveRenderer {
     std::optional<Error> failureFor(const scene::Scene& scene, const LiveSettings& settings) {
         return failureOf({.scene = scene, .live = settings});
     }
+    // For a renderer not drawing yet, whose first frame would build the code otherwise: whether
+    // the machine code of what `scene` under `settings` draws with is built (setCodeReady's
+    // callback, asked here, has it built when it is not), or kCodeWaitSeconds have passed since
+    // this found its pipelines compiled. Asked once a frame, from before their compile is done.
+    bool codeReadyFor(const scene::Scene& scene, const LiveSettings& settings);
+    // Takes `from`'s targets and spares before this renderer's first configure(): `from` is
+    // another shading's over the same scene resources, which this one replaces and which draws
+    // nothing after. The first frame then draws into them where their spec is this one's, with
+    // no new memory, whose pages fault at their first write.
+    void takeTargets(LiveRenderer& from);
     const ShadingChoice& shadingChoice() const { return choice_; }
     // Whether nothing configured waits to be drawn: the frames draw exactly the last
     // configure()'s settings, or those failed to compile (failure()) and the frames keep the
@@ -219,6 +229,9 @@ class LiveRenderer {
     bool codeBuilt(const Settings& settings);
     // The pipelines of `settings` this renderer has not drawn.
     std::vector<PipelineKey> notDrawnHere(const Settings& settings);
+    // Whether code not built ahead has been waited for long enough: kCodeWaitSeconds since
+    // `compiledAt`, which is set to now when it is not yet.
+    static bool waitedForCode(std::optional<std::chrono::steady_clock::time_point>& compiledAt);
     // `settings` drawn with the runtime exponent.
     static Settings withRuntime(Settings settings);
     bool sameUnderRuntime(const Settings& a, const Settings& b);
@@ -243,6 +256,9 @@ class LiveRenderer {
     std::optional<Error> failure_; // of the last configure()'s settings (failure())
     CodeReady codeReady_;
     std::set<PipelineKey> drawnHere_; // the pipelines of every settings applied
+    // codeReadyFor()'s: the pipelines it was last asked for, and when they were found compiled.
+    std::vector<PipelineKey> codeAsked_;
+    std::optional<std::chrono::steady_clock::time_point> codeAskedCompiledAt_;
     // Members in creation order; destruction runs bottom-up.
     std::shared_ptr<SceneResources> resources_;
     FrameInputs inputs_;
