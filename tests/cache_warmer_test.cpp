@@ -11,11 +11,13 @@
 #include <gtest/gtest.h>
 
 #include "app/window/cache_warmer.h"
+#include "render/file_shading.h"
 #include "render/live_renderer.h"
 #include "scene/scene.h"
 #include "vk/commands.h"
 #include "vk/context.h"
 #include "vk/resources.h"
+#include "vk/shader_module.h"
 
 namespace halfway::test {
 namespace {
@@ -49,11 +51,11 @@ render::LiveRenderer::Settings settingsOf(const scene::Scene& file, scene::Specu
 
 // One frame of `settings` at 320x180 on a device of its own, closed after it: a device writes
 // its cache entries by the time it is destroyed.
-void drawAlone(render::LiveRenderer::Settings settings) {
+void drawAlone(render::LiveRenderer::Settings settings, const render::ShadingChoice& shading) {
     vk::Context context = openLavapipe();
     {
         settings.live.extent = ::vk::Extent2D{320, 180};
-        render::LiveRenderer renderer(context, settings.scene, {}, 1);
+        render::LiveRenderer renderer(context, settings.scene, shading, 1);
         renderer.configure(settings);
         const vk::Image image =
             vk::createImage(context, {.format = settings.live.targetFormat,
@@ -88,9 +90,10 @@ class CacheWarmerTest : public ::testing::Test {
         fs::remove_all(dir_);
     }
     // The pipelines `settings` draw with (on a device of their own, closed after).
-    std::vector<render::PipelineKey> pipelinesOf(const render::LiveRenderer::Settings& settings) {
+    std::vector<render::PipelineKey> pipelinesOf(const render::LiveRenderer::Settings& settings,
+                                                 const render::ShadingChoice& shading = {}) {
         vk::Context context = openLavapipe();
-        render::LiveRenderer renderer(context, scene_, {}, 1);
+        render::LiveRenderer renderer(context, settings.scene, shading, 1);
         return renderer.pipelinesOf(settings);
     }
     // Once the warmer is idle: it drew `drawn` settings, and nothing went wrong.
@@ -101,9 +104,10 @@ class CacheWarmerTest : public ::testing::Test {
         EXPECT_EQ(warmer.validationMessages(), 0);
     }
     // A frame of `settings` at another size, on another device, adds no entry to the cache.
-    void expectCached(const render::LiveRenderer::Settings& settings) {
+    void expectCached(const render::LiveRenderer::Settings& settings,
+                      const render::ShadingChoice& shading = {}) {
         const int entries = cacheEntries(dir_);
-        drawAlone(settings);
+        drawAlone(settings, shading);
         EXPECT_EQ(cacheEntries(dir_), entries) << "a frame of settings drawn before built new code";
     }
     fs::path dir_;
@@ -115,14 +119,14 @@ TEST_F(CacheWarmerTest, WhatItDrewNeedsNoNewCodeAtAnotherSize) {
     const auto blinn = settingsOf(scene_, scene::SpecularModel::BlinnPhong, 64);
     {
         app::CacheWarmer warmer(openLavapipe, scene_, {}, 0, 0);
-        warmer.warm({phong});
+        warmer.warm({}, {phong});
         expectDrew(warmer, 1);
     }
     if (cacheEntries(dir_) == 0)
         GTEST_SKIP() << "Mesa's shader cache is off (MESA_SHADER_CACHE_DISABLE?)";
     expectCached(phong);
     const int warmed = cacheEntries(dir_);
-    drawAlone(blinn);
+    drawAlone(blinn, {});
     EXPECT_GT(cacheEntries(dir_), warmed) << "settings the warmer did not draw built no code";
 }
 
@@ -134,11 +138,11 @@ TEST_F(CacheWarmerTest, WhatTheWindowWaitsForIsDrawnOnceAndLeftInTheCache) {
     ASSERT_FALSE(pipelines.empty());
     {
         app::CacheWarmer warmer(openLavapipe, scene_, {}, 0, 0);
-        EXPECT_FALSE(warmer.drawnOrAsk(phong, pipelines));
-        EXPECT_FALSE(warmer.drawnOrAsk(phong, pipelines)); // asked once: not queued again
+        EXPECT_FALSE(warmer.drawnOrAsk({}, phong, pipelines));
+        EXPECT_FALSE(warmer.drawnOrAsk({}, phong, pipelines)); // asked once: not queued again
         warmer.waitIdle();
-        EXPECT_TRUE(warmer.drawnOrAsk(phong, pipelines));
-        warmer.warm({phong});
+        EXPECT_TRUE(warmer.drawnOrAsk({}, phong, pipelines));
+        warmer.warm({}, {phong});
         expectDrew(warmer, 1);
     }
     if (cacheEntries(dir_) == 0)
@@ -156,15 +160,49 @@ TEST_F(CacheWarmerTest, AFilledCacheIsFoundByTheFirstDrawAndThenNothingWaits) {
                                            blinnPipelines = pipelinesOf(blinn);
     for (const bool filled : {false, true}) {
         app::CacheWarmer warmer(openLavapipe, scene_, {}, 0, 0);
-        EXPECT_FALSE(warmer.drawnOrAsk(phong, phongPipelines)) << "filled " << filled;
+        EXPECT_FALSE(warmer.drawnOrAsk({}, phong, phongPipelines)) << "filled " << filled;
         warmer.waitIdle();
         if (!filled && cacheEntries(dir_) == 0)
             GTEST_SKIP() << "Mesa's shader cache is off (MESA_SHADER_CACHE_DISABLE?)";
-        EXPECT_EQ(warmer.drawnOrAsk(blinn, blinnPipelines), filled) << "filled " << filled;
+        EXPECT_EQ(warmer.drawnOrAsk({}, blinn, blinnPipelines), filled) << "filled " << filled;
         warmer.waitIdle();
         EXPECT_EQ(warmer.drawn(), filled ? 1 : 2);
         EXPECT_EQ(warmer.validationMessages(), 0);
     }
+}
+
+// A learner's shader saved again is new code, which no run before can have cached: over a
+// cache that halfway's shaders found filled, it is still waited for, drawn once, and left in
+// the cache.
+TEST_F(CacheWarmerTest, ALearnersNewShaderIsWaitedForOverAFilledCache) {
+    const scene::Scene lecture =
+        scene::loadScene(fs::path(HALFWAY_TEST_SOURCE_DIR) / "scenes" / "advanced_lighting.json");
+    auto blinn = settingsOf(lecture, scene::SpecularModel::BlinnPhong, 32);
+    blinn.live.targetFormat = ::vk::Format::eB8G8R8A8Unorm; // the lecture's scene: gamma off
+    const render::ShadingChoice mine(
+        scene::ShaderKind::Specialized,
+        render::fileShading(
+            render::compileFiles({.fragment = fs::path(HALFWAY_TEST_SOURCE_DIR) / "tests" / "data" /
+                                              "exercises" / "blinn-phong.fs"},
+                                 {.directory = fs::path(HALFWAY_TEST_SOURCE_DIR) / "shaders",
+                                  .learnerVertex = vk::loadModule("learner.vert")})));
+    const std::vector<render::PipelineKey> builtIn = pipelinesOf(blinn),
+                                           learners = pipelinesOf(blinn, mine);
+    ASSERT_FALSE(learners.empty());
+    for (const bool filled : {false, true}) {
+        app::CacheWarmer warmer(openLavapipe, lecture, {}, 0, 0);
+        EXPECT_FALSE(warmer.drawnOrAsk({}, blinn, builtIn)) << "filled " << filled;
+        warmer.waitIdle();
+        ASSERT_EQ(warmer.failure(), "");
+        if (!filled && cacheEntries(dir_) == 0)
+            GTEST_SKIP() << "Mesa's shader cache is off (MESA_SHADER_CACHE_DISABLE?)";
+        if (!filled) continue;
+        // The learner's text is new to this warmer: its first draw is what tells.
+        EXPECT_FALSE(warmer.drawnOrAsk(mine, blinn, learners));
+        expectDrew(warmer, 2);
+        EXPECT_TRUE(warmer.drawnOrAsk(mine, blinn, learners));
+    }
+    expectCached(blinn, mine);
 }
 
 TEST_F(CacheWarmerTest, NewSettingsReplaceThoseNotDrawnYet) {
@@ -174,8 +212,8 @@ TEST_F(CacheWarmerTest, NewSettingsReplaceThoseNotDrawnYet) {
     std::vector<render::LiveRenderer::Settings> many;
     for (int i = 0; i < 6; ++i)
         many.push_back(settingsOf(scene_, scene::SpecularModel::Phong, 16 + i));
-    warmer.warm(many);
-    warmer.warm({settingsOf(scene_, scene::SpecularModel::BlinnPhong, 64)});
+    warmer.warm({}, many);
+    warmer.warm({}, {settingsOf(scene_, scene::SpecularModel::BlinnPhong, 64)});
     warmer.waitIdle();
     // At most the one the ahead lane had started, the wanted lane's, and the new one.
     EXPECT_GE(warmer.drawn(), 2);
@@ -187,13 +225,13 @@ TEST_F(CacheWarmerTest, ADeviceThatCannotOpenIsSaidAndDrawsNothing) {
     app::CacheWarmer warmer([]() -> vk::Context { throw std::runtime_error("no such device"); },
                             scene_, {}, 0, 0);
     const auto phong = settingsOf(scene_, scene::SpecularModel::Phong, 16);
-    warmer.warm({phong});
+    warmer.warm({}, {phong});
     warmer.waitIdle();
     EXPECT_EQ(warmer.drawn(), 0);
     EXPECT_NE(warmer.failure().find("no such device"), std::string::npos) << warmer.failure();
     // Nothing waits for code it cannot build.
     const render::PipelineKey key{};
-    EXPECT_TRUE(warmer.drawnOrAsk(phong, {key}));
+    EXPECT_TRUE(warmer.drawnOrAsk({}, phong, {key}));
 }
 
 } // namespace

@@ -171,9 +171,10 @@ void addWindowCommand(CLI::App& app, Action& action) {
                         "(--screenshot never shows the panel)");
     command->add_option("--ui", args->ui, "The panel at start-up, on|off (F1 toggles it) [on]");
     command->add_option("--cache-warmer", args->cacheWarmer,
-                        "On a CPU device (lavapipe), draw what a key press away needs, and what "
-                        "a key asked for, once on devices of their own, so that its first frame "
-                        "finds the code in Mesa's shader cache, on|off [on]");
+                        "On a CPU device (lavapipe), draw what a key press away needs, what a "
+                        "key asked for and a saved --fragment, once on devices of their own, so "
+                        "that the window's first frame of it finds the code in Mesa's shader "
+                        "cache, on|off [on]");
     command->add_flag("--no-vsync", args->noVsync,
                       "Present with IMMEDIATE or MAILBOX, not FIFO (shm: without waiting for "
                       "the server to show each frame)");

@@ -32,8 +32,11 @@ bool CacheWarmer::Drawn::all(const std::vector<render::PipelineKey>& keys) {
     return std::ranges::all_of(keys, [&](const auto& key) { return pipelines.contains(key); });
 }
 
-void CacheWarmer::Drawn::add(const std::vector<render::PipelineKey>& keys) {
+void CacheWarmer::Drawn::add(const render::ShadingChoice& shading,
+                             const std::vector<render::PipelineKey>& keys) {
     std::lock_guard lock(mutex);
+    if (shading.file && std::ranges::find(shadings, shading.file) == shadings.end())
+        shadings.push_back(shading.file);
     pipelines.insert(keys.begin(), keys.end());
 }
 
@@ -74,7 +77,8 @@ void CacheWarmer::stop(Lane& lane) {
     lane.thread.detach();
 }
 
-void CacheWarmer::warm(std::vector<render::LiveRenderer::Settings> settings) {
+void CacheWarmer::warm(const render::ShadingChoice& shading,
+                       std::vector<render::LiveRenderer::Settings> settings) {
     if (settings.empty()) return;
     {
         // The window has drawn its first frame: the wanted lane opens its device, and draws the
@@ -83,7 +87,7 @@ void CacheWarmer::warm(std::vector<render::LiveRenderer::Settings> settings) {
         State& s = *wanted_.state;
         std::lock_guard lock(s.mutex);
         if (!s.open) {
-            s.queue.assign(1, std::move(settings.back()));
+            s.queue.assign(1, Job{shading, std::move(settings.back())});
             settings.pop_back(); // not the ahead lane's too
         }
         s.open = true;
@@ -91,24 +95,27 @@ void CacheWarmer::warm(std::vector<render::LiveRenderer::Settings> settings) {
     }
     State& s = *ahead_.state;
     std::lock_guard lock(s.mutex);
-    s.queue.assign(std::make_move_iterator(settings.begin()),
-                   std::make_move_iterator(settings.end()));
+    s.queue.clear();
+    for (auto& one : settings)
+        s.queue.push_back({shading, std::move(one)});
     s.wake.notify_all();
 }
 
-bool CacheWarmer::drawnOrAsk(const render::LiveRenderer::Settings& settings,
+bool CacheWarmer::drawnOrAsk(const render::ShadingChoice& shading,
+                             const render::LiveRenderer::Settings& settings,
                              const std::vector<render::PipelineKey>& pipelines) {
     if (drawn_->all(pipelines)) return true;
     {
         std::lock_guard lock(drawn_->mutex);
-        if (drawn_->cacheWarm.value_or(false)) return true;
+        const auto warm = drawn_->cacheWarm.find(codeOf(shading));
+        if (warm != drawn_->cacheWarm.end() && warm->second) return true;
     }
     State& s = *wanted_.state;
     std::lock_guard lock(s.mutex);
     if (!s.failure.empty()) return true; // it cannot draw them: nothing waits for it
     if (asked_ == pipelines) return false;
     asked_ = pipelines;
-    s.queue.assign(1, settings);
+    s.queue.assign(1, Job{shading, settings});
     s.open = true;
     s.wake.notify_all();
     return false;
@@ -161,13 +168,16 @@ void CacheWarmer::run(const std::shared_ptr<State>& state, const std::shared_ptr
     if (niceness > 0) setpriority(PRIO_PROCESS, id_t(gettid()), niceness);
     // Everything of the device lives on this thread, and is destroyed here, device last.
     std::optional<vk::Context> context;
-    std::optional<render::LiveRenderer> renderer;
+    // The first shading's renderer, and the last other one's over the same scene resources (a
+    // learner's shader saved again: the text before is not drawn again).
+    std::optional<render::LiveRenderer> first;
+    std::unique_ptr<render::LiveRenderer> other;
     std::map<::vk::Format, vk::Image> images; // what it draws into, one per format
     std::string failed;
     try {
         if (!s.stop) {
             context.emplace(open());
-            renderer.emplace(*context, sceneFile, shading, 1);
+            first.emplace(*context, sceneFile, shading, 1);
         }
     } catch (const std::exception& e) {
         failed = std::string("the cache warmer's device: ") + e.what();
@@ -179,13 +189,20 @@ void CacheWarmer::run(const std::shared_ptr<State>& state, const std::shared_ptr
         s.idle.notify_all();
         s.wake.wait(lock, [&] { return !s.queue.empty() || s.stop; });
         if (s.stop) break;
-        render::LiveRenderer::Settings settings = std::move(s.queue.front());
+        Job job = std::move(s.queue.front());
         s.queue.pop_front();
+        render::LiveRenderer::Settings& settings = job.settings;
         if (!s.failure.empty()) continue; // it warms nothing, and the window goes on as without it
         s.busy = true;
         lock.unlock();
         try {
-            const std::vector<render::PipelineKey> pipelines = renderer->pipelinesOf(settings);
+            if (job.shading != first->shadingChoice() &&
+                (!other || other->shadingChoice() != job.shading))
+                other = std::make_unique<render::LiveRenderer>(*context, first->sharedResources(),
+                                                               job.shading, 1);
+            render::LiveRenderer& renderer =
+                job.shading == first->shadingChoice() ? *first : *other;
+            const std::vector<render::PipelineKey> pipelines = renderer.pipelinesOf(settings);
             if (!drawn->all(pipelines)) {
                 // Small, and the same formats and state as the window's: llvmpipe's code for a
                 // pipeline depends on those, not on the size.
@@ -208,19 +225,20 @@ void CacheWarmer::run(const std::shared_ptr<State>& state, const std::shared_ptr
                                                                            Usage::eTransferSrc}))
                                 .first;
                 }
-                renderer->configure(settings);
+                renderer.configure(settings);
                 const render::ColorTarget target{.image = *image->second.image,
                                                  .view = *image->second.view,
                                                  .before = vk::ImageState::Undefined};
                 // llvmpipe builds or reads the code in the draw, not in configure().
                 const auto start = std::chrono::steady_clock::now();
                 vk::submitAndWait(*context, [&](const ::vk::raii::CommandBuffer& cmd) {
-                    renderer->record(cmd, settings.scene, 0, target, vk::ImageState::TransferSrc);
+                    renderer.record(cmd, settings.scene, 0, target, vk::ImageState::TransferSrc);
                 });
-                drawn->add(pipelines);
-                if (std::exchange(probe, false)) {
+                const bool found = std::chrono::steady_clock::now() - start < kFoundInCache;
+                drawn->add(job.shading, pipelines);
+                if (probe) {
                     std::lock_guard drawnLock(drawn->mutex);
-                    drawn->cacheWarm = std::chrono::steady_clock::now() - start < kFoundInCache;
+                    drawn->cacheWarm.try_emplace(codeOf(job.shading), found);
                 }
                 lock.lock();
                 ++s.drawn;
@@ -235,7 +253,8 @@ void CacheWarmer::run(const std::shared_ptr<State>& state, const std::shared_ptr
         s.validationMessages = context->validationMessages();
     }
     lock.unlock();
-    renderer.reset();
+    other.reset();
+    first.reset();
     images.clear();
     context.reset();
     lock.lock();

@@ -11,12 +11,19 @@
 // window's priority, so that the wait stays short. A thread's priority is fixed when its
 // device's threads are started (they inherit it), and an unprivileged process cannot raise it
 // again: hence two devices, not one.
+//
+// Each settings come with the shading they are drawn with: the window's first, another built-in
+// one, or a learner's shader saved again, whose every new text meets an empty cache. A lane
+// draws them with a renderer of that shading over its one set of scene resources. A learner's
+// shader that loops for ever costs the lane, not the window: llvmpipe stops any shader's loops
+// after 65535 turns, and the window waits at most LiveRenderer::kCodeWaitSeconds.
 #pragma once
 
 #include <chrono>
 #include <condition_variable>
 #include <deque>
 #include <functional>
+#include <map>
 #include <memory>
 #include <mutex>
 #include <optional>
@@ -40,7 +47,7 @@ class CacheWarmer {
     static constexpr std::uint32_t kHeight = 18;
 
     // `open` opens a device (the window's, --device), on a lane's thread; `sceneFile` and
-    // `shading`: the window's renderer's. `aheadNiceness`: the ahead lane's thread's and its
+    // `shading`: the window's first renderer's. `aheadNiceness`: the ahead lane's thread's and its
     // device's threads' priority, from 0 to 19 (the window's frames come first);
     // `wantedNiceness`: the wanted lane's. The ahead lane opens its device at once, the wanted
     // lane at the first warm() (and draws its last settings) or drawnOrAsk(): after the
@@ -51,19 +58,21 @@ class CacheWarmer {
     CacheWarmer(const CacheWarmer&) = delete;
     CacheWarmer& operator=(const CacheWarmer&) = delete;
 
-    // The shading whose pipelines it draws.
-    const render::ShadingChoice& shading() const { return shading_; }
-    // The ahead lane draws these settings once each, in order, in place of any not drawn yet:
-    // those were a key press away from settings the window has left. Settings whose pipelines
-    // either lane has drawn already are passed over.
-    void warm(std::vector<render::LiveRenderer::Settings> settings);
+    // The ahead lane draws these settings of `shading` once each, in order, in place of any not
+    // drawn yet: those were a key press away from settings the window has left. Settings whose
+    // pipelines either lane has drawn already are passed over.
+    void warm(const render::ShadingChoice& shading,
+              std::vector<render::LiveRenderer::Settings> settings);
     // Whether either lane has drawn every one of `pipelines`, or their code is likely in Mesa's
-    // cache already: the wanted lane's first draw (settings the window has not drawn: its
-    // screenshot's, which every run's wanted lane draws first) found its code there, so runs
-    // before filled the cache, and waiting would only delay the key. Also true when the warmer
-    // cannot draw: nothing should wait for it. If not, the wanted lane draws `settings` (whose
-    // pipelines they are) next, in place of what it was asked before and has not started.
-    bool drawnOrAsk(const render::LiveRenderer::Settings& settings,
+    // cache already: the wanted lane's first draw of the code they come from (halfway's
+    // shaders, or one text of a learner's) found its code there, so runs before filled the
+    // cache, and waiting would only delay the key. For halfway's shaders that first draw is
+    // the window's screenshot settings, which the window has not drawn and every run's wanted
+    // lane draws first. Also true when the warmer cannot draw: nothing should wait for it. If
+    // not, the wanted lane draws `settings` of `shading` (whose pipelines they are) next, in
+    // place of what it was asked before and has not started.
+    bool drawnOrAsk(const render::ShadingChoice& shading,
+                    const render::LiveRenderer::Settings& settings,
                     const std::vector<render::PipelineKey>& pipelines);
     // Blocks until neither lane is opening its device or has anything waiting or being drawn
     // (tests).
@@ -82,14 +91,27 @@ class CacheWarmer {
     static int left();
 
   private:
+    // Settings and the shading they are drawn with.
+    struct Job {
+        render::ShadingChoice shading;
+        render::LiveRenderer::Settings settings;
+    };
+    // Where code comes from, as the cache sees it: halfway's shaders (null), which every run
+    // shares, or one text of a learner's shader.
+    static const render::ForwardShading* codeOf(const render::ShadingChoice& shading) {
+        return shading.file.get();
+    }
     // The pipelines either lane has drawn, shared by both threads, and whether the wanted
-    // lane's first draw found its code in the cache (none until it is done).
+    // lane's first draw of each code's found it in the cache (none until it is done). A key's
+    // shading is kept alive here, so that no other shading takes its address.
     struct Drawn {
         std::mutex mutex;
         std::set<render::PipelineKey> pipelines;
-        std::optional<bool> cacheWarm;
+        std::map<const render::ForwardShading*, bool> cacheWarm;
+        std::vector<std::shared_ptr<const render::ForwardShading>> shadings;
         bool all(const std::vector<render::PipelineKey>& keys);
-        void add(const std::vector<render::PipelineKey>& keys);
+        void add(const render::ShadingChoice& shading,
+                 const std::vector<render::PipelineKey>& keys);
     };
     // A wanted lane's draw that took less found its code in Mesa's cache: here such draws took
     // 9-20 ms, and those that built it 98-140 ms.
@@ -98,7 +120,7 @@ class CacheWarmer {
     struct State {
         std::mutex mutex;
         std::condition_variable wake, idle;
-        std::deque<render::LiveRenderer::Settings> queue;
+        std::deque<Job> queue;
         bool open = false;   // open the device now, with or without settings to draw
         bool opened = false; // its device opened, or failed to
         bool busy = false, stop = false, finished = false, left = false;
@@ -110,7 +132,7 @@ class CacheWarmer {
         std::thread thread;
     };
     void start(Lane& lane, int niceness, bool wanted);
-    // `probe`: its first draw tells whether the cache is warm (the wanted lane).
+    // `probe`: its first draw of each code tells whether the cache holds it (the wanted lane).
     static void run(const std::shared_ptr<State>& state, const std::shared_ptr<Drawn>& drawn,
                     const std::function<vk::Context()>& open, const scene::Scene& sceneFile,
                     const render::ShadingChoice& shading, int niceness, bool probe);
@@ -122,7 +144,7 @@ class CacheWarmer {
     scene::Scene sceneFile_;
     render::ShadingChoice shading_;
     std::shared_ptr<Drawn> drawn_ = std::make_shared<Drawn>();
-    std::optional<std::vector<render::PipelineKey>> asked_; // the wanted lane's last settings
+    std::optional<std::vector<render::PipelineKey>> asked_; // the wanted lane's last settings'
     Lane ahead_, wanted_;
 };
 

@@ -21,16 +21,12 @@ SingleView::SingleView(const vk::Context& context, const Controls& controls, int
     waitForCode(*renderer_);
 }
 
-bool SingleView::warmed(const render::LiveRenderer& renderer) const {
-    // The warmer draws only its own shading (never a learner's, which may not end).
-    return warmer_ && renderer.shadingChoice() == warmer_->shading();
-}
-
 void SingleView::waitForCode(render::LiveRenderer& renderer) {
-    if (!warmed(renderer)) return;
-    renderer.setCodeReady([warmer = warmer_](const render::LiveRenderer::Settings& settings,
-                                             const std::vector<render::PipelineKey>& pipelines) {
-        return warmer->drawnOrAsk(settings, pipelines);
+    if (!warmer_) return;
+    renderer.setCodeReady([warmer = warmer_, shading = renderer.shadingChoice()](
+                              const render::LiveRenderer::Settings& settings,
+                              const std::vector<render::PipelineKey>& pipelines) {
+        return warmer->drawnOrAsk(shading, settings, pipelines);
     });
 }
 
@@ -56,6 +52,7 @@ void SingleView::switchShading(const Controls& controls, const ViewFrame& frame)
         next_ = std::make_unique<render::LiveRenderer>(context_, renderer_->sharedResources(),
                                                        wanted, framesInFlight_);
         waitForCode(*next_);
+        nextCompiledAt_.reset();
     }
     const render::LiveSettings settings{.extent = frame.extent,
                                         .targetFormat = frame.format,
@@ -77,11 +74,23 @@ void SingleView::switchShading(const Controls& controls, const ViewFrame& frame)
         }
         return;
     }
+    // The code is asked for once the compile is done, not beside it: the warmer's compile of
+    // the same pipeline and its build of the code then do not share the cores with this
+    // compile and the frames at once. A screenshot does not wait for the code.
+    const auto now = std::chrono::steady_clock::now();
+    if (!nextCompiledAt_) nextCompiledAt_ = now;
+    if (!frame.shot && !next_->codeReadyFor(controls.scene(), settings))
+        return; // the frames keep the shading before meanwhile
+    codeWaitMs_ = std::chrono::duration<double, std::milli>(now - *nextCompiledAt_).count();
+    nextCompiledAt_.reset();
+    // The same targets serve the new shading: its first frame builds none (new memory, each
+    // page's first write a fault) where their spec is the same.
+    next_->takeTargets(*renderer_);
     // Two frames in flight may still read the old renderer's inputs: kept until they are done.
     retired_.push_back({std::move(renderer_), frame.number + framesInFlight_ + 1});
     renderer_ = std::move(next_);
     failed_.reset();
-    computePrepared_ = false; // the spare targets were the old renderer's
+    computePrepared_ = false; // the new shading's compute targets may have another spec
     configured_ = false;
     switched_ = true;
     log_.verbose("shading switched at frame " + std::to_string(frame.number));
@@ -146,7 +155,7 @@ void SingleView::prefetchNeighbours(const Controls& controls, int frame) {
     prefetchFrom_.reset();
     // The same settings, drawn once on the warmer's device: a key's first frame then finds
     // their code in Mesa's cache. The screenshot's last, as the rarer key.
-    if (!warmed(*renderer_)) return;
+    if (!warmer_) return;
     std::vector<render::LiveRenderer::Settings> ahead;
     for (const auto& next : controls.neighbours()) {
         ahead.push_back(renderer_->aheadOf(next.scene, next.output));
@@ -158,7 +167,7 @@ void SingleView::prefetchNeighbours(const Controls& controls, int frame) {
         }
     }
     ahead.push_back(renderer_->shotSettings());
-    warmer_->warm(std::move(ahead));
+    warmer_->warm(renderer_->shadingChoice(), std::move(ahead));
 }
 
 void SingleView::prepareShot(int frame) {

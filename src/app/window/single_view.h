@@ -2,6 +2,7 @@
 // compiles ahead what a key one press away needs.
 #pragma once
 
+#include <chrono>
 #include <memory>
 #include <optional>
 #include <vector>
@@ -45,8 +46,12 @@ class SingleView final : public WindowView {
     std::string title(const Controls& controls, double frameMs) const override {
         return controls.title(frameMs);
     }
-    // The shading the frames draw with now (a new one is drawn once its pipelines are compiled).
+    // The shading the frames draw with now (a new one is drawn once its pipelines are compiled
+    // and their code is built).
     const render::ShadingChoice& drawing() const { return renderer_->shadingChoice(); }
+    // How long the last new shading waited for the warmer to build its code, from when its
+    // pipelines were compiled to its first frame's switch.
+    double codeWaitMs() const { return codeWaitMs_; }
     std::optional<render::PassTimes> gpuTimes(int slot) const override {
         return renderer_->gpuTimes(slot);
     }
@@ -56,15 +61,14 @@ class SingleView final : public WindowView {
   private:
     // Another shading (the uber baseline, the specialized variants, a learner's shader saved
     // again) is another renderer over the same scene resources. It is built beside this one,
-    // whose frames go on while the worker compiles its pipelines; the frame after they are
-    // compiled switches to it, and this one is destroyed once the frames in flight are done
-    // with it. A screenshot's frame waits for the compiles.
+    // whose frames go on while the worker compiles its pipelines and the warmer builds their
+    // code; the frame after both switches to it, with this one's targets, and this one is
+    // destroyed once the frames in flight are done with it. A screenshot's frame waits for the
+    // compiles, not for the code.
     void switchShading(const Controls& controls, const ViewFrame& frame);
-    // New settings of `renderer` are drawn once the warmer has built their code, when it draws
-    // that renderer's shading (LiveRenderer::setCodeReady).
+    // New settings of `renderer` are drawn once the warmer has built their code
+    // (LiveRenderer::setCodeReady), and so is a new shading's first frame.
     void waitForCode(render::LiveRenderer& renderer);
-    // Whether the warmer draws `renderer`'s shading.
-    bool warmed(const render::LiveRenderer& renderer) const;
     // The renderer takes the controls' settings for the presenter's images, without waiting
     // for their pipelines unless the frame is a screenshot's.
     void configure(const Controls& controls, const ViewFrame& frame);
@@ -88,6 +92,9 @@ class SingleView final : public WindowView {
     std::unique_ptr<render::LiveRenderer> renderer_;
     std::unique_ptr<render::LiveRenderer> next_;  // a new shading's, until its pipelines are ready
     std::optional<render::ShadingChoice> failed_; // a shading whose pipelines did not compile
+    // When next_'s pipelines were found compiled, and how long the last switch waited after.
+    std::optional<std::chrono::steady_clock::time_point> nextCompiledAt_;
+    double codeWaitMs_ = 0;
     struct Retired {
         std::unique_ptr<render::LiveRenderer> renderer;
         int until = 0; // the frame from which no frame in flight uses it

@@ -38,12 +38,11 @@ bool mesaCacheOn() {
 }
 
 // A CPU device builds a pipeline's code at its first draw (app/window/cache_warmer.h); other
-// devices build it with the pipeline. A learner's shader, which may never finish a frame, is
-// not drawn on a second device.
+// devices build it with the pipeline.
 std::unique_ptr<CacheWarmer> makeWarmer(const LoopOptions& options, const RenderOptions& render,
                                         const vk::Context& context, const Controls& controls) {
-    if (!options.cacheWarmer || controls.shading().file ||
-        context.properties.deviceType != ::vk::PhysicalDeviceType::eCpu || !mesaCacheOn())
+    if (!options.cacheWarmer || context.properties.deviceType != ::vk::PhysicalDeviceType::eCpu ||
+        !mesaCacheOn())
         return nullptr;
     // What is one key away at nice 19: at nice 0, interleaved key runs without vsync showed a
     // median frame 30-40% longer; at 19 the medians stayed within noise. What a key asked for
@@ -254,12 +253,15 @@ void WindowLoop::reloadDrawn(const ShaderReload& reload) {
     auto ms = [](Clock::duration d) {
         return std::chrono::duration<double, std::milli>(d).count();
     };
-    char line[256];
+    // The split view draws a new shading once compiled; the single view waits for its code.
+    const double code = view_ == single_.get() ? single_->codeWaitMs() : 0;
+    char line[320];
     std::snprintf(line, sizeof line,
-                  "%s reloaded (save %d): glslang %.1f ms, compile %.1f ms, pipeline %.1f ms; "
-                  "%.1f ms from the save seen to the first frame drawn with it",
+                  "%s reloaded (save %d): glslang %.1f ms, compile %.1f ms, pipeline %.1f ms, "
+                  "its code %.1f ms more; %.1f ms from the save seen to the first frame drawn "
+                  "with it",
                   shaderReport_.files.c_str(), reload.serial, reload.glslangMs, reload.compileMs,
-                  ms(now - reloadTaken_), ms(now - reload.seen));
+                  ms(now - reloadTaken_) - code, code, ms(now - reload.seen));
     verbose(line);
     panel_.log(frame_, line);
     std::snprintf(line, sizeof line, "drawn (save %d), %.0f ms after the save", reload.serial,
