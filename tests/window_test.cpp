@@ -769,6 +769,21 @@ TEST_F(WindowTest, AShaderPastTheTimeoutIsLeftForHalfwaysOwn) {
               0);
 }
 
+// Beside a learner's shader, the split view's built-in side needs pipelines of its own: the
+// split view built ahead has them compiled by the worker, not in a frame on the render thread.
+TEST_F(WindowTest, TheSplitViewBuiltAheadBesideALearnersShaderCompilesInTheBackground) {
+    const Outcome w = window(scene("advanced_lighting.json") + kSize + " --fragment " +
+                             source("tests/data/exercises/blinn-phong.fs") +
+                             " --frames 400 --no-vsync --ui off --verbose");
+    ASSERT_EQ(w.code, 0) << w.err;
+    const std::size_t background = w.err.find("(background): specularModel=");
+    EXPECT_NE(background, std::string::npos) << "the split view's side was not built ahead\n"
+                                             << w.err;
+    EXPECT_EQ(w.err.find("pipeline compiled: specularModel="), std::string::npos)
+        << "a built-in pipeline compiled on the render thread\n"
+        << w.err;
+}
+
 // `window --exercise`: the starter is checked and its mistake named; a save that does not
 // compile leaves the last good shader drawing and says why with the line; the next save is
 // drawn (--verbose's reload line) and passes, and the last frame is its render.

@@ -14,6 +14,12 @@ namespace {
                                                  : ::vk::Format::eB8G8R8A8Srgb;
 }
 
+// What a side draws into where the caller's images are UNORM of `format`: its own sRGB image for
+// an sRGB side, else the caller's.
+::vk::Format sideFormat(::vk::Format format, const SideSettings& settings) {
+    return scene::implies(settings.output.gamma).srgbAttachment ? srgbSibling(format) : format;
+}
+
 constexpr ::vk::ImageSubresourceLayers kColor{.aspectMask = ::vk::ImageAspectFlagBits::eColor,
                                               .layerCount = 1};
 
@@ -41,9 +47,8 @@ void SplitFrame::build(Half& half, const SideSettings& settings) {
     half.image.reset();
     half.codes.reset();
     const bool difference = mode_ == SplitMode::Difference;
-    const bool srgb = scene::implies(settings.output.gamma).srgbAttachment;
-    const ::vk::Format target = srgb ? srgbSibling(format_) : format_;
-    if (srgb || difference) {
+    const ::vk::Format target = sideFormat(format_, settings);
+    if (target != format_ || difference) {
         using Usage = ::vk::ImageUsageFlagBits; // TransferDst: compute's codes are copied in
         half.image =
             vk::createImage(context_, {.format = target,
@@ -63,6 +68,22 @@ void SplitFrame::build(Half& half, const SideSettings& settings) {
     half.renderer->configure(
         settings.scene, {.extent = extent_, .targetFormat = target, .output = settings.output});
     half.stale = false;
+}
+
+bool SplitFrame::request(const std::array<SideSettings, 2>& sides, ::vk::Format format,
+                         ::vk::Extent2D extent) {
+    bool ready = true;
+    for (int i = 0; i < 2; ++i) {
+        const SideSettings& side = sides[std::size_t(i)];
+        // A side whose shading changed gets its renderer in prepare(), which compiles for it.
+        if (!halves_[i].reshade)
+            ready =
+                halves_[i].renderer->request(side.scene, {.extent = extent,
+                                                          .targetFormat = sideFormat(format, side),
+                                                          .output = side.output}) &&
+                ready;
+    }
+    return ready;
 }
 
 void SplitFrame::prepare(const std::array<SideSettings, 2>& sides, SplitMode mode,

@@ -45,6 +45,11 @@ class SplitFrame {
     // recorded since the last rebuild (a split view prepared ahead waits for nothing).
     void prepare(const std::array<SideSettings, 2>& sides, SplitMode mode, ::vk::Format format,
                  ::vk::Extent2D extent);
+    // Queues for the scene resources' worker what the sides of `sides` draw with in images of
+    // `format` and `extent`, and returns whether all of it is compiled: a prepare() for them
+    // then compiles nothing on the calling thread.
+    bool request(const std::array<SideSettings, 2>& sides, ::vk::Format format,
+                 ::vk::Extent2D extent);
     // Records the composed frame into `target` (in vk::ImageState::Acquired): side i seen as
     // `scenes[i]` in its columns, the divider in `divider`'s; leaves it in `after`. After
     // prepare(), once slot `slot` is free. The difference mode renders both sides whole, waits

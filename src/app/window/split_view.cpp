@@ -89,13 +89,17 @@ void SplitView::pointer(double x, double y, ::vk::Extent2D framebuffer, bool lef
 
 void SplitView::ahead(const Controls& left, const ViewFrame& frame) {
     if (aheadFor_ == frame.revision && aheadExtent_ == frame.extent) return;
-    right_ = left;
-    right_.setFile(nullptr);
+    Controls right = left;
+    right.setFile(nullptr);
+    // The split view's images are UNORM whatever the window's encoding.
+    const std::array<compose::SideSettings, 2> sides = {settingsOf(left), settingsOf(right)};
+    // Compiled by the worker first: beside a learner's shader, the built-in side's pipelines
+    // are new, and a compile here would fall in the frame (33-50 ms frames, measured).
+    if (!frame_.request(sides, unormOf(frame.format), frame.extent)) return;
+    right_ = std::move(right);
     frame_.invalidate(0);
     frame_.invalidate(1);
-    // The split view's images are UNORM whatever the window's encoding.
-    frame_.prepare({settingsOf(left), settingsOf(right_)}, compose::SplitMode::Halves,
-                   unormOf(frame.format), frame.extent);
+    frame_.prepare(sides, compose::SplitMode::Halves, unormOf(frame.format), frame.extent);
     aheadFor_ = frame.revision;
     aheadExtent_ = frame.extent;
 }

@@ -44,7 +44,8 @@ class SplitView final : public WindowView {
     // Both halves start as the window's settings.
     void enter(const Controls& left) override;
     // Both halves built for the window's settings at the presenter's extent, unless they are
-    // already; without waiting for the device, which uses none of them.
+    // already, once the scene resources' worker has compiled their pipelines (asked here, once
+    // a frame until then); without waiting for the device, which uses none of them.
     void ahead(const Controls& left, const ViewFrame& frame) override;
     // The halves ready for images of this format (UNORM, the split view's) and extent.
     void prepare(const Controls& left, const ViewFrame& frame) override;
