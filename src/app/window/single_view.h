@@ -52,6 +52,8 @@ class SingleView final : public WindowView {
     // How long the last new shading waited for the warmer to build its code, from when its
     // pipelines were compiled to its first frame's switch.
     double codeWaitMs() const { return codeWaitMs_; }
+    // Whether `shading`'s pipelines failed to compile: the frames keep the shading before.
+    bool failed(const render::ShadingChoice& shading) const { return failed_ == shading; }
     std::optional<render::PassTimes> gpuTimes(int slot) const override {
         return renderer_->gpuTimes(slot);
     }

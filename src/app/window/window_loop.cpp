@@ -181,13 +181,19 @@ void WindowLoop::takeReload() {
     shadings_.push_back(reload->shading);
     controls_.setFile(reload->shading);
     if (check_) {
-        check_->submit(reload->shading, reload->serial);
+        checkAfterDraw_ = CheckAfterDraw{reload->shading, reload->serial};
         shaderReport_.grading = true;
     }
     if (!reloadFrames_) reloadSlowest_ = 0;
     reloadFrames_ = {reload->serial, -1};
     reloading_ = std::move(reload);
     reloadTaken_ = Clock::now();
+}
+
+void WindowLoop::submitCheck() {
+    if (!checkAfterDraw_) return;
+    check_->submit(checkAfterDraw_->shading, checkAfterDraw_->serial);
+    checkAfterDraw_.reset();
 }
 
 int WindowLoop::caseOnScreen() const {
@@ -411,7 +417,10 @@ std::optional<WindowLoop::FramePlan> WindowLoop::update(const FrameInput& in) {
     // The panel's widgets change the settings as keys do, before this frame is prepared.
     Reaction r = in.reaction;
     // A scripted run's last frame shows the check of the shader it draws (--screenshot-ui).
-    if (check_ && options_.frames != 0 && frame_ == options_.frames - 1) check_->waitIdle();
+    if (check_ && options_.frames != 0 && frame_ == options_.frames - 1) {
+        submitCheck();
+        check_->waitIdle();
+    }
     takeReload();
     if (check_) shaderReport_.caseOnScreen = caseOnScreen();
     const bool lastFrame = options_.frames != 0 && frame_ == options_.frames - 1;
@@ -457,6 +466,10 @@ std::optional<WindowLoop::FramePlan> WindowLoop::update(const FrameInput& in) {
     view_->prepare(controls_, frame);
     if (reloading_ && (view_ != single_.get() || single_->drawing().file == reloading_->shading))
         plan.reloaded = std::exchange(reloading_, std::nullopt);
+    if (checkAfterDraw_ &&
+        (view_ != single_.get() || single_->drawing().file == checkAfterDraw_->shading ||
+         single_->failed(controls_.shading())))
+        submitCheck();
     // V finds the other view ready: it is built once the single view has settled (its settings
     // drawn, what one press away needs queued) and they have stayed the same a while.
     if (view_ == single_.get() && single_->settled() && frame_ - settledSince_ >= kAheadFrames)

@@ -179,7 +179,16 @@ class WindowLoop {
     std::vector<scene::Scene> caseScenes_;       // its cases' scenes, as the grader sets them
     // The case whose camera, lights and exponent the window shows now; -1: none.
     int caseOnScreen() const;
-    std::optional<ShaderReload> reloading_;    // compiled, its pipelines not yet drawn
+    std::optional<ShaderReload> reloading_; // compiled, its pipelines not yet drawn
+    // The check of a save, handed to check_ once its shading is drawn (or its pipeline failed):
+    // the check's device work does not share the cores with the compile and the code build
+    // the save's first frame waits for.
+    struct CheckAfterDraw {
+        std::shared_ptr<const render::ForwardShading> shading;
+        int serial = 0;
+    };
+    std::optional<CheckAfterDraw> checkAfterDraw_;
+    void submitCheck();
     Clock::time_point reloadTaken_;            // when reloading_ was taken
     double timeout_ = 0;                       // --timeout
     std::optional<Clock::time_point> overdue_; // when a frame ran past it
