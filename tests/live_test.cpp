@@ -244,6 +244,7 @@ TEST_F(LiveTest, ANewShadingWaitsForItsCodeAndTakesTheTargets) {
     std::this_thread::sleep_for(
         std::chrono::duration<double>(render::LiveRenderer::kCodeWaitSeconds + 0.05));
     EXPECT_TRUE(next.codeReadyFor(scene_, live(scene_))) << "waited past kCodeWaitSeconds";
+    EXPECT_GE(next.codeWaitMs(), render::LiveRenderer::kCodeWaitSeconds * 1e3);
 
     next.takeTargets(renderer);
     next.configure(scene_, live(scene_), /*wait=*/false);

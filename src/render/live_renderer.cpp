@@ -173,8 +173,16 @@ bool LiveRenderer::codeReadyFor(const scene::Scene& scene, const LiveSettings& l
         codeAsked_ = std::move(pipelines);
         codeAskedCompiledAt_.reset();
     }
-    if (codeBuilt(settings)) return true;
-    return compiledFor(settings) && waitedForCode(codeAskedCompiledAt_);
+    const bool code = codeBuilt(settings);
+    if (!compiledFor(settings)) return code;
+    return waitedForCode(codeAskedCompiledAt_) || code;
+}
+
+double LiveRenderer::codeWaitMs() const {
+    if (!codeAskedCompiledAt_) return 0;
+    return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() -
+                                                     *codeAskedCompiledAt_)
+        .count();
 }
 
 void LiveRenderer::takeTargets(LiveRenderer& from) {

@@ -135,8 +135,11 @@ class LiveRenderer {
     // For a renderer not drawing yet, whose first frame would build the code otherwise: whether
     // the machine code of what `scene` under `settings` draws with is built (setCodeReady's
     // callback, asked here, has it built when it is not), or kCodeWaitSeconds have passed since
-    // this found its pipelines compiled. Asked once a frame, from before their compile is done.
+    // this found its pipelines compiled. Asked once a frame.
     bool codeReadyFor(const scene::Scene& scene, const LiveSettings& settings);
+    // How long since codeReadyFor() found the pipelines it was last asked for compiled: the
+    // wait for their code so far (0 before).
+    double codeWaitMs() const;
     // Takes `from`'s targets and spares before this renderer's first configure(): `from` is
     // another shading's over the same scene resources, which this one replaces and which draws
     // nothing after. The first frame then draws into them where their spec is this one's, with

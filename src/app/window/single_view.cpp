@@ -52,7 +52,6 @@ void SingleView::switchShading(const Controls& controls, const ViewFrame& frame)
         next_ = std::make_unique<render::LiveRenderer>(context_, renderer_->sharedResources(),
                                                        wanted, framesInFlight_);
         waitForCode(*next_);
-        nextCompiledAt_.reset();
     }
     const render::LiveSettings settings{.extent = frame.extent,
                                         .targetFormat = frame.format,
@@ -77,12 +76,9 @@ void SingleView::switchShading(const Controls& controls, const ViewFrame& frame)
     // The code is asked for once the compile is done, not beside it: the warmer's compile of
     // the same pipeline and its build of the code then do not share the cores with this
     // compile and the frames at once. A screenshot does not wait for the code.
-    const auto now = std::chrono::steady_clock::now();
-    if (!nextCompiledAt_) nextCompiledAt_ = now;
     if (!frame.shot && !next_->codeReadyFor(controls.scene(), settings))
         return; // the frames keep the shading before meanwhile
-    codeWaitMs_ = std::chrono::duration<double, std::milli>(now - *nextCompiledAt_).count();
-    nextCompiledAt_.reset();
+    codeWaitMs_ = next_->codeWaitMs();
     // The same targets serve the new shading: its first frame builds none (new memory, each
     // page's first write a fault) where their spec is the same.
     next_->takeTargets(*renderer_);

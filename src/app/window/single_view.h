@@ -2,7 +2,6 @@
 // compiles ahead what a key one press away needs.
 #pragma once
 
-#include <chrono>
 #include <memory>
 #include <optional>
 #include <vector>
@@ -94,9 +93,7 @@ class SingleView final : public WindowView {
     std::unique_ptr<render::LiveRenderer> renderer_;
     std::unique_ptr<render::LiveRenderer> next_;  // a new shading's, until its pipelines are ready
     std::optional<render::ShadingChoice> failed_; // a shading whose pipelines did not compile
-    // When next_'s pipelines were found compiled, and how long the last switch waited after.
-    std::optional<std::chrono::steady_clock::time_point> nextCompiledAt_;
-    double codeWaitMs_ = 0;
+    double codeWaitMs_ = 0; // how long the last switch waited for the code (codeWaitMs())
     struct Retired {
         std::unique_ptr<render::LiveRenderer> renderer;
         int until = 0; // the frame from which no frame in flight uses it
