@@ -786,7 +786,8 @@ TEST_F(WindowTest, TheSplitViewBuiltAheadBesideALearnersShaderCompilesInTheBackg
 
 // `window --exercise`: the starter is checked and its mistake named; a save that does not
 // compile leaves the last good shader drawing and says why with the line; the next save is
-// drawn (--verbose's reload line) and passes, and the last frame is its render.
+// drawn (--verbose's reload line, its frames paced while it is built) and passes, and the last
+// frame is its render.
 TEST_F(WindowTest, ASaveIsDrawnAndCheckedLive) {
     const fs::path shader = dir_ / "encode.fs";
     fs::copy_file(source("exercises/encode/starter.fs"), shader);
@@ -824,6 +825,9 @@ TEST_F(WindowTest, ASaveIsDrawnAndCheckedLive) {
     EXPECT_NE(log.find("FAIL: your image matches \"not encoded\""), std::string::npos) << log;
     EXPECT_NE(log.find("encode.fs:42: "), std::string::npos) << log; // the appended line
     EXPECT_NE(log.find("ms from the save seen to the first frame drawn with it"), std::string::npos)
+        << log;
+    // The frames waiting for a save's pipeline and code leave the cores to them (a CPU device).
+    EXPECT_NE(log.find(" times the median, while the new shading was built"), std::string::npos)
         << log;
     EXPECT_NE(log.find("exercise encode (save 2, "), std::string::npos) << log;
     EXPECT_NE(log.find("PASS: every case within 1 code"), std::string::npos) << log;

@@ -32,6 +32,7 @@ void SingleView::waitForCode(render::LiveRenderer& renderer) {
 
 void SingleView::prepare(const Controls& controls, const ViewFrame& frame) {
     std::erase_if(retired_, [&](const Retired& r) { return frame.number >= r.until; });
+    switching_ = false;
     if (controls.shading() != renderer_->shadingChoice()) switchShading(controls, frame);
     if (!configured_ || frame.imagesNew || frame.rebuild || frame.linear != configuredLinear_ ||
         frame.format != configuredFormat_ || frame.extent != configuredExtent_)
@@ -70,14 +71,18 @@ void SingleView::switchShading(const Controls& controls, const ViewFrame& frame)
             log_.verbose(std::string("the new shader's pipeline failed: ") + failure->what());
             failed_ = wanted;
             next_.reset();
+            return;
         }
+        switching_ = true;
         return;
     }
     // The code is asked for once the compile is done, not beside it: the warmer's compile of
     // the same pipeline and its build of the code then do not share the cores with this
     // compile and the frames at once. A screenshot does not wait for the code.
-    if (!frame.shot && !next_->codeReadyFor(controls.scene(), settings))
-        return; // the frames keep the shading before meanwhile
+    if (!frame.shot && !next_->codeReadyFor(controls.scene(), settings)) {
+        switching_ = true; // the frames keep the shading before meanwhile
+        return;
+    }
     codeWaitMs_ = next_->codeWaitMs();
     // The same targets serve the new shading: its first frame builds none (new memory, each
     // page's first write a fault) where their spec is the same.

@@ -51,6 +51,7 @@ class SingleView final : public WindowView {
     // How long the last new shading waited for the warmer to build its code, from when its
     // pipelines were compiled to its first frame's switch.
     double codeWaitMs() const { return codeWaitMs_; }
+    bool buildingShading() const override { return switching_; }
     // Whether `shading`'s pipelines failed to compile: the frames keep the shading before.
     bool failed(const render::ShadingChoice& shading) const { return failed_ == shading; }
     std::optional<render::PassTimes> gpuTimes(int slot) const override {
@@ -105,7 +106,8 @@ class SingleView final : public WindowView {
     ::vk::Extent2D configuredExtent_{};
     std::optional<int> prefetchFrom_, shotFrom_;
     bool computePrepared_ = false;
-    bool switched_ = false; // a new shading drawn: compute's targets wait for the neighbours
+    bool switched_ = false;  // a new shading drawn: compute's targets wait for the neighbours
+    bool switching_ = false; // the last prepare() kept the shading before: the new one is built
 };
 
 } // namespace halfway::app

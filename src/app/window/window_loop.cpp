@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
+#include <thread>
 
 #include "app/exercise/grader.h"
 #include "app/frame_stats.h"
@@ -126,6 +127,7 @@ WindowLoop::WindowLoop(const LoopOptions& options, const RenderOptions& render, 
       view_(right ? other_.get() : single_.get()),
       overlay_(context_, kFramesInFlight), idle_{context_.device} {
     verbose("renderer built at frame 0");
+    paceBuilds_ = context_.properties.deviceType == ::vk::PhysicalDeviceType::eCpu;
     const render::ShaderFiles& files = controls_.files();
     if (files.empty()) return;
     shadings_.push_back(controls_.shading().file);
@@ -304,6 +306,9 @@ std::optional<WindowLoop::FrameInput> WindowLoop::input() {
     glfwPollEvents();
     if (glfwWindowShouldClose(window_.get())) return std::nullopt;
     FrameInput in;
+    if (paceMs_ > 0)
+        std::this_thread::sleep_until(last_ +
+                                      std::chrono::microseconds(std::int64_t(paceMs_ * 1e3)));
     const auto now = Clock::now();
     in.dt = std::chrono::duration<double>(now - last_).count();
     last_ = now;
@@ -544,6 +549,7 @@ void WindowLoop::deliver(const FramePlan& plan, const present::Frame& f) {
         panel_.frameTime(ms, gpuTimes_);
         frameMs_.push_back(ms);
         if (frameMs_.size() > 60) frameMs_.pop_front();
+        pace(ms);
         const double median = frameStats({frameMs_.begin(), frameMs_.end()}).median;
         glfwSetWindowTitle(window_.get(), view_->title(controls_, median).c_str());
         // A frame's time is known at the next one: the reload's frames end two after its first.
@@ -561,6 +567,29 @@ void WindowLoop::deliver(const FramePlan& plan, const present::Frame& f) {
         }
     }
     ++frame_;
+}
+
+void WindowLoop::pace(double ms) {
+    if (!paceBuilds_) return;
+    if (view_->buildingShading()) {
+        if (paceMs_ == 0 && !freeMs_.empty())
+            paceMs_ = kPaceFactor * frameStats({freeMs_.begin(), freeMs_.end()}).median;
+        pacedFrames_ += paceMs_ > 0;
+        return;
+    }
+    if (paceMs_ > 0) {
+        char line[160];
+        std::snprintf(line, sizeof line,
+                      "%d frames paced at %.1f ms, %g times the median, while the new shading "
+                      "was built",
+                      pacedFrames_, paceMs_, kPaceFactor);
+        verbose(line);
+    } else {
+        freeMs_.push_back(ms);
+        if (freeMs_.size() > 60) freeMs_.pop_front();
+    }
+    paceMs_ = 0;
+    pacedFrames_ = 0;
 }
 
 std::string WindowLoop::exitLine() {

@@ -127,6 +127,17 @@ class WindowLoop {
     void overlay(const FramePlan& plan, const present::Frame& f);
     // Presents, hands the screenshots to their thread, and times the frame.
     void deliver(const FramePlan& plan, const present::Frame& f);
+    // After a frame `ms` long: whether the next ones are paced. On a CPU device a learner's
+    // save is compiled, and its code drawn on the cache warmer's lane, on the cores the frames
+    // use (WindowView::buildingShading). Unpaced, the frames take both cores and those threads
+    // preempt a frame's rasterizer threads at random: a save's slowest frame 2-4x the median.
+    // Paced, each frame begins kPaceFactor times the median of the unpaced frames before after
+    // the one before: the cores are the build's for the rest, and the frames stay even until
+    // the new shading is drawn. A key's new settings are not paced for: keys come often (a
+    // run with a key every 10 frames paced most of its frames, its median doubled), and their
+    // waits are short.
+    void pace(double ms);
+    static constexpr double kPaceFactor = 2.0;
 
     // This frame's keys, typed and scripted, into `r`; false when one quits.
     bool keys(bool rightHeld, Reaction& r);
@@ -201,6 +212,10 @@ class WindowLoop {
     ShaderReport shaderReport_;
 
     std::deque<double> frameMs_; // the last 60, for the title's median
+    bool paceBuilds_ = false;    // a CPU device's: pace()
+    std::deque<double> freeMs_;  // the last 60 frames not paced, whose median pace() scales
+    double paceMs_ = 0;          // the shortest frame while paced; 0: not paced
+    int pacedFrames_ = 0;        // since paceMs_ was set, for --verbose
     Clock::time_point last_ = Clock::now();
     double lastX_ = 0, lastY_ = 0;
     bool looking_ = false;

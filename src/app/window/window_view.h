@@ -73,6 +73,10 @@ class WindowView {
     // camera, and leaves it in `after`. After prepare(), once slot `slot` is free.
     virtual void record(const ::vk::raii::CommandBuffer& cmd, const render::ColorTarget& target,
                         vk::ImageState after, int slot, const Controls& controls) = 0;
+    // Whether the last frame prepared drew the shading before because the controls' new one (a
+    // learner's save) is being built on other threads: its pipelines compiled, their code
+    // drawn on the cache warmer's lane. The loop paces the frames meanwhile (WindowLoop::pace).
+    virtual bool buildingShading() const { return false; }
     // The window's title for the controls' state and the median frame time.
     virtual std::string title(const Controls& controls, double frameMs) const = 0;
     // The pass times of the last frame recorded into `slot` (the panel's GPU graph), once the
