@@ -52,6 +52,7 @@ void SingleView::switchShading(const Controls& controls, const ViewFrame& frame)
         renderer_->dropAhead();
         next_ = std::make_unique<render::LiveRenderer>(context_, renderer_->sharedResources(),
                                                        wanted, framesInFlight_);
+        codeReadyAt_.reset();
         waitForCode(*next_);
     }
     const render::LiveSettings settings{.extent = frame.extent,
@@ -83,6 +84,16 @@ void SingleView::switchShading(const Controls& controls, const ViewFrame& frame)
         switching_ = true; // the frames keep the shading before meanwhile
         return;
     }
+    // Mesa writes the lane's cache entry on a thread of the lowest priority (SCHED_IDLE, its
+    // disk cache's queue), after the lane's draw: one paced frame more leaves the cores idle
+    // for it before this renderer's first draw looks for the code, which it would otherwise
+    // build itself, in its frame.
+    if (warmer_ && !frame.shot && codeReadyAt_.value_or(frame.number) == frame.number) {
+        codeReadyAt_ = frame.number;
+        switching_ = true;
+        return;
+    }
+    codeReadyAt_.reset();
     codeWaitMs_ = next_->codeWaitMs();
     // The same targets serve the new shading: its first frame builds none (new memory, each
     // page's first write a fault) where their spec is the same.

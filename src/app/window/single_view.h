@@ -106,7 +106,8 @@ class SingleView final : public WindowView {
     ::vk::Extent2D configuredExtent_{};
     std::optional<int> prefetchFrom_, shotFrom_;
     bool computePrepared_ = false;
-    bool switched_ = false;  // a new shading drawn: compute's targets wait for the neighbours
+    bool switched_ = false; // a new shading drawn: compute's targets wait for the neighbours
+    std::optional<int> codeReadyAt_; // the frame the new shading's code was found built
     bool switching_ = false; // the last prepare() kept the shading before: the new one is built
 };
 
