@@ -826,8 +826,9 @@ TEST_F(WindowTest, ASaveIsDrawnAndCheckedLive) {
     EXPECT_NE(log.find("encode.fs:42: "), std::string::npos) << log; // the appended line
     EXPECT_NE(log.find("ms from the save seen to the first frame drawn with it"), std::string::npos)
         << log;
-    // The frames waiting for a save's pipeline and code leave the cores to them (a CPU device).
-    EXPECT_NE(log.find(" times the median, while the new shading was built"), std::string::npos)
+    // The frames waiting for a save's pipeline, code and check leave the cores to them (a CPU
+    // device).
+    EXPECT_NE(log.find(" times the median, while the new shading was built or checked"), std::string::npos)
         << log;
     EXPECT_NE(log.find("exercise encode (save 2, "), std::string::npos) << log;
     EXPECT_NE(log.find("PASS: every case within 1 code"), std::string::npos) << log;

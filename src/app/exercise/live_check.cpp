@@ -46,6 +46,11 @@ void LiveCheck::waitIdle() {
     idle_.wait(lock, [this] { return (!next_ && !busy_) || stop_; });
 }
 
+bool LiveCheck::busy() const {
+    std::lock_guard lock(mutex_);
+    return next_ || busy_;
+}
+
 int LiveCheck::validationMessages() const {
     std::lock_guard lock(mutex_);
     return validationMessages_;

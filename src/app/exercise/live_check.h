@@ -45,6 +45,8 @@ class LiveCheck {
     std::optional<LiveVerdict> take();
     // Waits until every submitted shading is graded (a window's scripted last frame).
     void waitIdle();
+    // Whether a shading is being graded or waits to be; never waits.
+    bool busy() const;
     // The validation layer's messages on the check's device, for the exit code.
     int validationMessages() const;
 

@@ -571,7 +571,7 @@ void WindowLoop::deliver(const FramePlan& plan, const present::Frame& f) {
 
 void WindowLoop::pace(double ms) {
     if (!paceBuilds_) return;
-    if (view_->buildingShading()) {
+    if (view_->buildingShading() || (check_ && (checkAfterDraw_ || check_->busy()))) {
         if (paceMs_ == 0 && !freeMs_.empty())
             paceMs_ = kPaceFactor * frameStats({freeMs_.begin(), freeMs_.end()}).median;
         pacedFrames_ += paceMs_ > 0;
@@ -580,9 +580,9 @@ void WindowLoop::pace(double ms) {
     if (paceMs_ > 0) {
         char line[160];
         std::snprintf(line, sizeof line,
-                      "%d frames paced at %.1f ms, %g times the median, while the new shading "
-                      "was built",
-                      pacedFrames_, paceMs_, kPaceFactor);
+                      "%d frame%s paced at %.1f ms, %g times the median, while the new shading "
+                      "was built or checked",
+                      pacedFrames_, pacedFrames_ == 1 ? "" : "s", paceMs_, kPaceFactor);
         verbose(line);
     } else {
         freeMs_.push_back(ms);

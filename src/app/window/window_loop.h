@@ -128,14 +128,14 @@ class WindowLoop {
     // Presents, hands the screenshots to their thread, and times the frame.
     void deliver(const FramePlan& plan, const present::Frame& f);
     // After a frame `ms` long: whether the next ones are paced. On a CPU device a learner's
-    // save is compiled, and its code drawn on the cache warmer's lane, on the cores the frames
-    // use (WindowView::buildingShading). Unpaced, the frames take both cores and those threads
-    // preempt a frame's rasterizer threads at random: a save's slowest frame 2-4x the median.
-    // Paced, each frame begins kPaceFactor times the median of the unpaced frames before after
-    // the one before: the cores are the build's for the rest, and the frames stay even until
-    // the new shading is drawn. A key's new settings are not paced for: keys come often (a
-    // run with a key every 10 frames paced most of its frames, its median doubled), and their
-    // waits are short.
+    // save is compiled, its code drawn on the cache warmer's lane (WindowView::buildingShading)
+    // and, with --exercise, checked on the check's device, all on the cores the frames use.
+    // Unpaced, the frames take both cores and those threads preempt a frame's rasterizer
+    // threads at random: a save's slowest frame 2-4x the median. Paced, each frame begins
+    // kPaceFactor times the median of the unpaced frames before after the one before: the
+    // cores are the save's for the rest, and the frames stay even until it is drawn and
+    // checked. A key's new settings are not paced for: keys come often (a run with a key every
+    // 10 frames paced most of its frames, its median doubled), and their waits are short.
     void pace(double ms);
     static constexpr double kPaceFactor = 2.0;
 
