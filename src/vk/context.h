@@ -63,6 +63,8 @@ struct Context {
     std::function<void()> frameOverdue;
 
     int validationMessages() const { return validationLog->messages.load(); }
+    // A CPU device (lavapipe): its frames and every other thread share the same cores.
+    bool cpu() const { return properties.deviceType == ::vk::PhysicalDeviceType::eCpu; }
 };
 
 // Creates everything above; throws halfway::Error(NoDevice) naming the missing piece when no

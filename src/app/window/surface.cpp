@@ -91,7 +91,7 @@ std::unique_ptr<present::Presenter> createPresenter(const vk::Context& context, 
     // This GLFW (3.3) draws through X11 only; glfwGetX11Display is null when it has none.
     Display* display = glfwGetX11Display();
     const bool x11 = display != nullptr;
-    const bool cpu = context.properties.deviceType == ::vk::PhysicalDeviceType::eCpu;
+    const bool cpu = context.cpu();
     bool shm = request.path == PresentPath::Shm;
     if (request.path == PresentPath::Auto) {
         const bool dri3 = x11 && swapchainSharesMemory(display);

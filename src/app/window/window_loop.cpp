@@ -42,9 +42,7 @@ bool mesaCacheOn() {
 // devices build it with the pipeline.
 std::unique_ptr<CacheWarmer> makeWarmer(const LoopOptions& options, const RenderOptions& render,
                                         const vk::Context& context, const Controls& controls) {
-    if (!options.cacheWarmer || context.properties.deviceType != ::vk::PhysicalDeviceType::eCpu ||
-        !mesaCacheOn())
-        return nullptr;
+    if (!options.cacheWarmer || !context.cpu() || !mesaCacheOn()) return nullptr;
     // What is one key away at nice 19: at nice 0, interleaved key runs without vsync showed a
     // median frame 30-40% longer; at 19 the medians stayed within noise. What a key asked for
     // at nice 0: the frames wait for it.
@@ -127,7 +125,6 @@ WindowLoop::WindowLoop(const LoopOptions& options, const RenderOptions& render, 
       view_(right ? other_.get() : single_.get()),
       overlay_(context_, kFramesInFlight), idle_{context_.device} {
     verbose("renderer built at frame 0");
-    paceBuilds_ = context_.properties.deviceType == ::vk::PhysicalDeviceType::eCpu;
     const render::ShaderFiles& files = controls_.files();
     if (files.empty()) return;
     shadings_.push_back(controls_.shading().file);
@@ -570,7 +567,7 @@ void WindowLoop::deliver(const FramePlan& plan, const present::Frame& f) {
 }
 
 void WindowLoop::pace(double ms) {
-    if (!paceBuilds_) return;
+    if (!context_.cpu()) return;
     if (view_->buildingShading() || (check_ && (checkAfterDraw_ || check_->busy()))) {
         if (paceMs_ == 0 && !freeMs_.empty())
             paceMs_ = kPaceFactor * frameStats({freeMs_.begin(), freeMs_.end()}).median;

@@ -212,7 +212,6 @@ class WindowLoop {
     ShaderReport shaderReport_;
 
     std::deque<double> frameMs_; // the last 60, for the title's median
-    bool paceBuilds_ = false;    // a CPU device's: pace()
     std::deque<double> freeMs_;  // the last 60 frames not paced, whose median pace() scales
     double paceMs_ = 0;          // the shortest frame while paced; 0: not paced
     int pacedFrames_ = 0;        // since paceMs_ was set, for --verbose
